@@ -1,0 +1,67 @@
+"""ament_python build for wing_model (works with colcon and with plain pip)."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = "wing_model"
+
+NODES = [
+    "kinematics_generator",
+    "force_estimator",
+    "power_monitor",
+    "mission_planner",
+    "recorder",
+    "rerun_bridge",
+    "mock_actuator",
+]
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=find_packages(exclude=["test", "test.*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name + "/config", glob("config/*.yaml")),
+        ("share/" + package_name + "/config/missions", glob("config/missions/*.yaml")),
+        ("share/" + package_name + "/launch_scripts", glob("launch_scripts/*.py")),
+    ],
+    python_requires=">=3.10",
+    install_requires=[
+        "numpy>=1.26",
+        "scipy>=1.11",
+        "PyYAML>=6.0",
+        "matplotlib>=3.8",
+        "tqdm>=4.66",
+        "mcap>=1.2",
+        "mcap-ros2-support>=0.5",
+        "zstandard>=0.22",
+        "rerun-sdk==0.41.*",
+    ],
+    extras_require={
+        # ROS 2 from PyPI wheels; users with a system ROS 2 install skip this extra.
+        "ros": [
+            "ros-rclpy",
+            "ros-rmw-fastrtps-cpp",
+            "ros-std-msgs",
+            "ros-std-srvs",
+            "ros-sensor-msgs",
+            "ros-geometry-msgs",
+            "ros-nav-msgs",
+            "ros-trajectory-msgs",
+            "ros-diagnostic-msgs",
+            "ros-rosgraph-msgs",
+        ],
+        "test": ["pytest", "pytest-timeout", "hypothesis", "rosbags", "ruff"],
+    },
+    zip_safe=True,
+    maintainer="wing_model developers",
+    maintainer_email="wing_model@example.com",
+    description="Multi-modal flapping-wing model and ROS 2 vehicle-controller node graph",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": ["wing-model = wing_model.cli.main:main"]
+        + [f"{node} = wing_model.nodes.{node}:main" for node in NODES],
+    },
+)

@@ -1,0 +1,50 @@
+"""``wing-model``: one console script, one module per subcommand.
+
+Each subcommand module exposes ``add_parser(subparsers)`` which registers its parser and
+sets ``func(args) -> int``. Modules must not import rclpy at import time so that the
+offline tools work without ROS.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from wing_model import __version__
+from wing_model.errors import UserError
+
+# Order is the order shown in --help.
+SUBCOMMAND_MODULES = [
+    "wing_model.cli.aquatic",
+    "wing_model.cli.aerial",
+]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="wing-model",
+        description="Multi-modal flapping-wing model and ROS 2 vehicle-controller graph.",
+    )
+    parser.add_argument("--version", action="version", version=f"wing-model {__version__}")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    subparsers.required = True
+    for module_name in SUBCOMMAND_MODULES:
+        importlib.import_module(module_name).add_parser(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except UserError as exc:
+        print(f"wing-model {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
