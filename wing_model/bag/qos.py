@@ -1,0 +1,99 @@
+"""QoS profiles in rosbag2's metadata form (ROS-free).
+
+A profile is a plain dict with rosbag2 v9 keys and lower-case policy names::
+
+    {history: keep_last, depth: 10, reliability: reliable, durability: volatile,
+     deadline: {sec, nsec}, lifespan: {sec, nsec}, liveliness: automatic,
+     liveliness_lease_duration: {sec, nsec}, avoid_ros_namespace_conventions: false}
+
+``metadata.yaml`` (version 9) stores a list of them; the MCAP channel metadata key
+``offered_qos_profiles`` stores the same list as YAML text. Infinite durations are
+``{sec: 9223372036, nsec: 854775807}`` (2**63 - 1 ns) as rosbag2 writes them.
+"""
+
+from __future__ import annotations
+
+import yaml
+
+INFINITE_NS = 2**63 - 1
+_POLICY_KEYS = ("history", "reliability", "durability", "liveliness")
+_DURATION_KEYS = ("deadline", "lifespan", "liveliness_lease_duration")
+_LEGACY = {  # rosbag2 <= v8 stored enum integers
+    "history": ["system_default", "keep_last", "keep_all", "unknown"],
+    "reliability": ["system_default", "reliable", "best_effort", "unknown", "best_available"],
+    "durability": ["system_default", "transient_local", "volatile", "unknown", "best_available"],
+    "liveliness": ["system_default", "automatic", "", "manual_by_topic", "unknown", "best_available"],
+}
+
+
+def duration_dict(nanoseconds: int) -> dict:
+    """``{sec, nsec}`` of a duration given in ns (int)."""
+    return {"sec": int(nanoseconds) // 1_000_000_000, "nsec": int(nanoseconds) % 1_000_000_000}
+
+
+def duration_ns(value: dict) -> int:
+    """Inverse of :func:`duration_dict` (ns, int)."""
+    return int(value.get("sec", 0)) * 1_000_000_000 + int(value.get("nsec", 0))
+
+
+def profile_dict(
+    history: str = "keep_last",
+    depth: int = 10,
+    reliability: str = "reliable",
+    durability: str = "volatile",
+    deadline_ns: int = INFINITE_NS,
+    lifespan_ns: int = INFINITE_NS,
+    liveliness: str = "automatic",
+    liveliness_lease_duration_ns: int = INFINITE_NS,
+    avoid_ros_namespace_conventions: bool = False,
+) -> dict:
+    """One QoS profile in rosbag2 v9 form; durations in ns."""
+    return {
+        "history": history.lower(),
+        "depth": int(depth),
+        "reliability": reliability.lower(),
+        "durability": durability.lower(),
+        "deadline": duration_dict(deadline_ns),
+        "lifespan": duration_dict(lifespan_ns),
+        "liveliness": liveliness.lower(),
+        "liveliness_lease_duration": duration_dict(liveliness_lease_duration_ns),
+        "avoid_ros_namespace_conventions": bool(avoid_ros_namespace_conventions),
+    }
+
+
+def dump_profiles(profiles: list[dict]) -> str:
+    """YAML text of a profile list (the MCAP channel ``offered_qos_profiles`` value)."""
+    if not profiles:
+        return ""
+    return yaml.safe_dump(list(profiles), default_flow_style=False, sort_keys=False).strip()
+
+
+def parse_profiles(value: str | list | None) -> list[dict]:
+    """Profiles from YAML text or a list, accepting rosbag2 v9 names and older enum integers."""
+    items = yaml.safe_load(value) if isinstance(value, str) else value
+    out = []
+    for item in items or []:
+        prof = dict(item)
+        for key in _POLICY_KEYS:
+            val = prof.get(key, "system_default")
+            if isinstance(val, int):
+                names = _LEGACY[key]
+                val = names[val] if 0 <= val < len(names) else "unknown"
+            prof[key] = str(val).lower()
+        for key in _DURATION_KEYS:
+            prof[key] = duration_dict(duration_ns(prof.get(key) or {"sec": 9223372036, "nsec": 854775807}))
+        prof["depth"] = int(prof.get("depth", 0))
+        prof["avoid_ros_namespace_conventions"] = bool(prof.get("avoid_ros_namespace_conventions", False))
+        out.append(prof)
+    return out
+
+
+def summarize(profiles: list[dict]) -> str:
+    """Short text like ``reliable/volatile/keep_last(10)`` for ``bag info``."""
+    if not profiles:
+        return "-"
+    texts = []
+    for p in profiles:
+        hist = p["history"] if p["history"] != "keep_last" else f"keep_last({p['depth']})"
+        texts.append(f"{p['reliability']}/{p['durability']}/{hist}")
+    return ", ".join(sorted(set(texts)))

@@ -1,0 +1,191 @@
+"""Write rosbag2-layout MCAP bags with the ``mcap`` library (ROS-free).
+
+Layout and conventions follow ``ros2 bag record -s mcap`` (rosbag2_storage_mcap):
+
+* ``<dir>/<dir-name>_0.mcap`` and ``<dir>/metadata.yaml`` (rosbag2_bagfile_information version 9);
+* MCAP header profile ``ros2``; one schema per type, named ``pkg/msg/Type``, encoding ``ros2msg``,
+  data = full definition with ``MSG:`` separators; channels with message encoding ``cdr`` and metadata
+  ``offered_qos_profiles`` (YAML text) and ``topic_type_hash``;
+* zstd-compressed chunks; a ``rosbag2`` metadata record holding ``serialized_metadata`` on close.
+
+``flush()`` closes the chunk in progress and pushes it to the OS, so a writer process that is killed
+loses only what it received since the last flush.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+from mcap.writer import CompressionType, Writer
+
+from wing_model import __version__
+from wing_model.bag.msgdefs import full_definition, split_type
+from wing_model.bag.qos import dump_profiles
+from wing_model.errors import UserError
+
+METADATA_VERSION = 9
+ROS_DISTRO = "kilted"  # the rclpy 9.x wheels this project is pinned to
+LIBRARY = f"wing_model {__version__} (rosbag2_storage_mcap conventions)"
+
+
+@dataclass
+class TopicRecord:
+    """Book-keeping for one topic: channel id, type, QoS and message count."""
+
+    name: str
+    type_name: str
+    channel_id: int
+    offered_qos_profiles: list[dict]
+    type_hash: str = ""
+    count: int = 0
+    extra: dict = field(default_factory=dict)
+
+
+def bag_file_name(bag_dir: Path, index: int = 0) -> str:
+    """``<dir-name>_<index>.mcap``, rosbag2's split-file naming."""
+    return f"{Path(bag_dir).name}_{index}.mcap"
+
+
+class BagWriter:
+    """A rosbag2-style MCAP bag being written.
+
+    Args:
+        bag_dir: directory to create (must not exist or be empty).
+        chunk_size: uncompressed chunk size in bytes before a chunk is closed on its own.
+        compression: ``"zstd"`` or ``"none"``.
+    """
+
+    def __init__(self, bag_dir: str | Path, *, chunk_size: int = 1 << 20, compression: str = "zstd"):
+        self.bag_dir = Path(bag_dir)
+        if self.bag_dir.exists() and (not self.bag_dir.is_dir() or any(self.bag_dir.iterdir())):
+            raise UserError(f"bag output {str(self.bag_dir)!r}: already exists; choose a new directory")
+        if compression not in ("zstd", "none"):
+            raise UserError(f"bag compression {compression!r}: allowed are 'zstd' and 'none'")
+        try:
+            self.bag_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise UserError(f"bag output {str(self.bag_dir)!r}: cannot create directory ({exc.strerror})") from None
+        self.path = self.bag_dir / bag_file_name(self.bag_dir)
+        self._stream = open(self.path, "wb")  # noqa: SIM115 - closed in close()
+        self._writer = Writer(
+            self._stream,
+            chunk_size=chunk_size,
+            compression=CompressionType.ZSTD if compression == "zstd" else CompressionType.NONE,
+        )
+        self._writer.start(profile="ros2", library=LIBRARY)
+        self._schemas: dict[str, int] = {}
+        self.topics: dict[str, TopicRecord] = {}
+        self.start_ns: int | None = None
+        self.end_ns: int | None = None
+        self.closed = False
+        self.last_flush_wall = time.monotonic()
+
+    def add_topic(
+        self,
+        topic: str,
+        type_name: str,
+        offered_qos_profiles: list[dict],
+        type_hash: str = "",
+        definition: str | None = None,
+    ) -> TopicRecord:
+        """Register a topic (idempotent). ``definition`` defaults to the installed full ``.msg`` text."""
+        if topic in self.topics:
+            return self.topics[topic]
+        split_type(type_name)
+        if type_name not in self._schemas:
+            text = definition if definition is not None else full_definition(type_name)
+            self._schemas[type_name] = self._writer.register_schema(
+                name=type_name, encoding="ros2msg", data=text.encode("utf-8")
+            )
+        metadata = {"offered_qos_profiles": dump_profiles(offered_qos_profiles)}
+        if type_hash:
+            metadata["topic_type_hash"] = type_hash
+        channel_id = self._writer.register_channel(
+            topic=topic, message_encoding="cdr", schema_id=self._schemas[type_name], metadata=metadata
+        )
+        rec = TopicRecord(topic, type_name, channel_id, list(offered_qos_profiles), type_hash)
+        self.topics[topic] = rec
+        return rec
+
+    def write(self, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int | None = None) -> None:
+        """Append one serialized (CDR) message; times in ns (int) on the recording clock."""
+        rec = self.topics[topic]
+        self._writer.add_message(
+            channel_id=rec.channel_id,
+            log_time=int(log_time_ns),
+            publish_time=max(0, int(log_time_ns if publish_time_ns is None else publish_time_ns)),
+            data=bytes(data),
+            sequence=rec.count,
+        )
+        rec.count += 1
+        self.start_ns = log_time_ns if self.start_ns is None else min(self.start_ns, log_time_ns)
+        self.end_ns = log_time_ns if self.end_ns is None else max(self.end_ns, log_time_ns)
+
+    def flush(self) -> None:
+        """Write the chunk in progress and hand it to the OS (survives a SIGKILL of this process)."""
+        self._writer.flush()
+        self.last_flush_wall = time.monotonic()
+
+    @property
+    def message_count(self) -> int:
+        return sum(t.count for t in self.topics.values())
+
+    def metadata(self, custom_data: dict | None = None) -> dict:
+        """The ``rosbag2_bagfile_information`` mapping for the current state."""
+        start = self.start_ns or 0
+        duration = (self.end_ns - self.start_ns) if self.start_ns is not None else 0
+        count = self.message_count
+        return {
+            "version": METADATA_VERSION,
+            "storage_identifier": "mcap",
+            "duration": {"nanoseconds": int(duration)},
+            "starting_time": {"nanoseconds_since_epoch": int(start)},
+            "message_count": count,
+            "topics_with_message_count": [
+                {
+                    "topic_metadata": {
+                        "name": t.name,
+                        "type": t.type_name,
+                        "serialization_format": "cdr",
+                        "offered_qos_profiles": list(t.offered_qos_profiles),  # v9: a list
+                        "type_description_hash": t.type_hash,
+                    },
+                    "message_count": t.count,
+                }
+                for t in self.topics.values()
+            ],
+            "compression_format": "",
+            "compression_mode": "",
+            "relative_file_paths": [self.path.name],
+            "files": [
+                {
+                    "path": self.path.name,
+                    "starting_time": {"nanoseconds_since_epoch": int(start)},
+                    "duration": {"nanoseconds": int(duration)},
+                    "message_count": count,
+                }
+            ],
+            "custom_data": {str(k): str(v) for k, v in (custom_data or {}).items()} or None,
+            "ros_distro": ROS_DISTRO,
+        }
+
+    def close(self, custom_data: dict | None = None) -> dict:
+        """Finish the MCAP (summary, indexes), write ``metadata.yaml``; return the metadata mapping."""
+        if self.closed:
+            return self.metadata(custom_data)
+        info = self.metadata(custom_data)
+        text = yaml.safe_dump(info, default_flow_style=False, sort_keys=False)
+        self._writer.add_metadata("rosbag2", {"serialized_metadata": text, "ROS_DISTRO": ROS_DISTRO})
+        self._writer.finish()
+        self._stream.close()
+        tmp = self.bag_dir / "metadata.yaml.tmp"
+        tmp.write_text(
+            yaml.safe_dump({"rosbag2_bagfile_information": info}, default_flow_style=False, sort_keys=False),
+            encoding="utf-8",
+        )
+        tmp.replace(self.bag_dir / "metadata.yaml")
+        self.closed = True
+        return info
