@@ -18,6 +18,7 @@ from wing_model.errors import UserError
 SUBCOMMAND_MODULES = [
     "wing_model.cli.aquatic",
     "wing_model.cli.aerial",
+    "wing_model.cli.chart",
 ]
 
 

@@ -1,0 +1,1 @@
+"""Design tools: parametric performance charts and mission optimisation."""
