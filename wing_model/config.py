@@ -72,7 +72,7 @@ def require_range(name: str, value, lo=-math.inf, hi=math.inf, *, lo_open=False,
     below = number <= lo if lo_open else number < lo
     above = number >= hi if hi_open else number > hi
     if below or above:
-        raise error(f"{name}: {_fmt_value(value)} is out of range; allowed {allowed}")
+        raise error(f"{name}: {_fmt_value(number)} is out of range; allowed {allowed}")
     return number
 
 
