@@ -1,0 +1,174 @@
+"""Mission planner state machine on simulated time with a fake wall clock (no ROS)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from wing_model.mission.model import Gait, Phase
+from wing_model.mission.state_machine import MissionStateMachine, State, chunks_for_phase
+
+AIR = Gait(9.0, math.radians(31.0), math.radians(10.0), math.radians(90.0), 0.0)
+WATER = Gait(2.5, math.radians(10.7), math.radians(23.6), math.radians(90.0), math.radians(20.0))
+REST = Gait(2.5, 0.0, 0.0, math.radians(90.0), 0.0)
+DT = 0.1
+
+
+def phase(name, medium, speed, duration, gait, depth=None):
+    return Phase(name=name, medium=medium, speed=speed, duration=duration, distance=speed * duration,
+                 gait=gait, depth=depth)
+
+
+def mission():
+    # chunk counts at dt = 0.1 s: 0.30 -> 3, 0.24 -> 2 (nearest boundary 0.2), 0.46 -> 5, 0.10 -> 1
+    return [
+        phase("cruise", "air", 19.1, 0.30, AIR),
+        phase("plunge", "water", 5.0, 0.24, WATER),
+        phase("dive", "water", 1.5, 0.46, WATER, depth=40.0),
+        phase("rest", "water", 0.0, 0.10, REST),
+    ]
+
+
+POWER = {"cruise": 60.0, "plunge": 8.0, "dive": 5.0, "rest": 0.0}  # W per phase, made up
+
+
+def run_lockstep(sm: MissionStateMachine, clock: list[float], stop_after: int | None = None):
+    """Issue and acknowledge chunks like the graph would; energy counter = sum of POWER * dt."""
+    energy = 0.0
+    issued, events = [], []
+    events += sm.start(clock[0])
+    while not sm.finished:
+        commands, evs = sm.next_commands()
+        events += evs
+        assert commands, "a RUNNING machine with nothing in flight must issue a chunk"
+        for cmd in commands:
+            issued.append(cmd)
+            energy += POWER[cmd.phase_name] * DT
+            clock[0] += 0.01
+            events += sm.on_power(cmd.stamp, energy, clock[0])
+            if stop_after is not None and len(issued) == stop_after:
+                return issued, events
+    return issued, events
+
+
+def test_phase_ends_at_nearest_chunk_boundary():
+    assert chunks_for_phase(phase("a", "air", 10.0, 1.04, AIR), DT) == 10
+    assert chunks_for_phase(phase("a", "air", 10.0, 1.06, AIR), DT) == 11
+    assert chunks_for_phase(phase("a", "air", 10.0, 1.05, AIR), DT) == 11  # tie -> later boundary
+    assert chunks_for_phase(phase("a", "air", 10.0, 0.01, AIR), DT) == 1  # never zero chunks
+    # distance phase: 100 m at 19.1 m/s = 5.2356 s -> 52 chunks
+    p = Phase("d", "air", 19.1, 100.0 / 19.1, 100.0, AIR)
+    assert chunks_for_phase(p, DT) == 52
+
+
+def test_transitions_stamps_and_report_on_simulated_time():
+    sm = MissionStateMachine(mission(), DT, mission_name="test")
+    assert sm.state is State.IDLE
+    assert sm.next_commands() == ([], [])  # nothing before start
+    issued, events = run_lockstep(sm, [100.0])
+    assert sm.state is State.COMPLETE
+    assert [c.phase_name for c in issued] == ["cruise"] * 3 + ["plunge"] * 2 + ["dive"] * 5 + ["rest"]
+    assert [c.index for c in issued] == list(range(11))
+    assert [c.stamp for c in issued] == pytest.approx([0.1 * k for k in range(11)])
+    # gait is (re)commanded on the first chunk and where it changes: plunge->dive keeps the same gait
+    assert [c.index for c in issued if c.gait_changed] == [0, 3, 10]
+    # distance along track at each chunk start
+    assert issued[3].distance == pytest.approx(3 * 0.1 * 19.1)
+    assert issued[5].distance == pytest.approx(3 * 0.1 * 19.1 + 2 * 0.1 * 5.0)
+    assert issued[5].depth == 40.0
+    kinds = [(e.kind, e.phase_name, round(e.sim_time, 9)) for e in events]
+    assert kinds == [("started", "cruise", 0.0), ("phase", "plunge", 0.3), ("phase", "dive", 0.5),
+                     ("phase", "rest", 1.0), ("complete", "rest", 1.1)]
+    report = sm.report()
+    assert report["state"] == "COMPLETE" and report["aborted"] is None
+    rows = {p["name"]: p for p in report["phases"]}
+    assert list(rows) == ["cruise", "plunge", "dive", "rest"]
+    assert rows["plunge"]["duration_s"] == pytest.approx(0.2)  # actual, not the nominal 0.24 s
+    assert rows["dive"]["distance_m"] == pytest.approx(0.5 * 1.5)
+    assert rows["cruise"]["energy_J"] == pytest.approx(60.0 * 0.3)
+    assert rows["cruise"]["mean_power_W"] == pytest.approx(60.0)
+    assert rows["dive"]["energy_J"] == pytest.approx(5.0 * 0.5)
+    assert rows["rest"]["energy_J"] == pytest.approx(0.0, abs=1e-12)
+    assert report["total_energy_J"] == pytest.approx(18.0 + 1.6 + 2.5)
+    assert report["total_duration_s"] == pytest.approx(1.1)
+    assert sm.progress == 1.0
+
+
+def test_window_limits_chunks_in_flight_and_drains_before_gait_change():
+    sm = MissionStateMachine(mission(), DT, max_chunks_in_flight=2)
+    sm.start(0.0)
+    commands, _ = sm.next_commands()
+    assert [c.index for c in commands] == [0, 1]  # W = 2 in flight
+    assert sm.next_commands() == ([], [])
+    sm.on_power(0.0, 6.0, 0.1)
+    assert [c.index for c in sm.next_commands()[0]] == [2]
+    sm.on_power(0.1, 12.0, 0.2)
+    # chunk 3 changes the gait: it waits until chunk 2 is acknowledged although the window has room
+    assert sm.next_commands() == ([], [])
+    sm.on_power(0.2, 18.0, 0.3)
+    commands, events = sm.next_commands()
+    assert [c.index for c in commands] == [3, 4] and commands[0].gait_changed
+    assert [e.phase_name for e in events] == ["plunge"]
+
+
+def test_out_of_order_and_duplicate_acknowledgements():
+    sm = MissionStateMachine(mission(), DT, max_chunks_in_flight=3)
+    sm.start(0.0)
+    sm.next_commands()
+    sm.on_power(0.1, 12.0, 0.1)  # chunk 1 before chunk 0
+    assert sm.acknowledged_chunks == 0
+    sm.on_power(0.0, 6.0, 0.2)
+    assert sm.acknowledged_chunks == 2
+    sm.on_power(0.0, 99.0, 0.3)  # repeat: ignored
+    sm.on_power(0.9, 99.0, 0.3)  # not issued: ignored
+    assert sm.acknowledged_chunks == 2 and sm.sim_time == pytest.approx(0.2)
+
+
+def test_abort_on_battery_exhaustion_keeps_phases_so_far():
+    sm = MissionStateMachine(mission(), DT, battery_reserve=0.05, safe_retraction=math.radians(45.0))
+    issued, _ = run_lockstep(sm, [0.0], stop_after=4)  # 3 cruise chunks + 1 plunge chunk done
+    assert sm.on_battery(0.20) == [] and sm.state is State.RUNNING
+    events = sm.on_battery(0.05)
+    assert sm.state is State.ABORTED
+    assert [e.kind for e in events] == ["aborted"]
+    assert "battery" in sm.abort_reason and "5.0 %" in sm.abort_reason
+    assert sm.next_commands() == ([], [])  # nothing more is issued
+    hold = sm.safe_gait
+    assert (hold.roll_amplitude, hold.pitch_amplitude) == (0.0, 0.0)
+    assert hold.retraction == pytest.approx(math.radians(45.0))
+    assert hold.as_parameters()["retraction_deg"] == pytest.approx(45.0)
+    report = sm.report()
+    assert report["state"] == "ABORTED" and report["aborted"] == sm.abort_reason
+    assert [(p["name"], round(p["duration_s"], 9)) for p in report["phases"]] == [("cruise", 0.3), ("plunge", 0.1)]
+    assert report["phases"][1]["energy_J"] == pytest.approx(8.0 * 0.1)
+    assert sm.abort("again") == []  # already final
+
+
+def test_abort_on_stale_input_uses_wall_clock_only_while_running():
+    sm = MissionStateMachine(mission(), DT, stale_timeout=2.0)
+    assert sm.check_stale(1e9) == []  # IDLE: never stale
+    sm.start(10.0)
+    sm.next_commands()
+    assert sm.check_stale(11.9) == []
+    sm.on_power(0.0, 6.0, 11.5)  # acknowledgement resets the timer
+    sm.next_commands()
+    assert sm.check_stale(13.4) == [] and sm.state is State.RUNNING
+    events = sm.check_stale(13.6)
+    assert sm.state is State.ABORTED and events[0].kind == "aborted"
+    assert sm.abort_reason.startswith("stale input") and "t=0.100 s" in sm.abort_reason
+    assert sm.report()["phases"][0]["duration_s"] == pytest.approx(0.1)
+
+
+def test_stale_check_disabled_and_no_abort_after_complete():
+    sm = MissionStateMachine(mission()[:1], DT, stale_timeout=math.inf, battery_reserve=0.5)
+    run_lockstep(sm, [0.0])
+    assert sm.state is State.COMPLETE
+    assert sm.on_battery(0.0) == [] and sm.check_stale(1e9) == [] and sm.state is State.COMPLETE
+
+
+def test_start_twice_is_refused():
+    sm = MissionStateMachine(mission(), DT)
+    sm.start(0.0)
+    with pytest.raises(RuntimeError, match="RUNNING"):
+        sm.start(1.0)
