@@ -13,8 +13,8 @@ from wing_model.bag.writer import BagWriter
 def _stamp(ns: int | None) -> str:
     if ns is None:
         return "-"
-    when = datetime.fromtimestamp(ns / 1e9, tz=UTC)
-    return f"{when:%b %d %Y %H:%M:%S}.{ns % 1_000_000_000:09d} ({ns / 1e9:.9f})"
+    when = datetime.fromtimestamp(ns // 1_000_000_000, tz=UTC)
+    return f"{when:%b %d %Y %H:%M:%S}.{ns % 1_000_000_000:09d} ({ns // 1_000_000_000}.{ns % 1_000_000_000:09d})"
 
 
 def _size(n: int) -> str:

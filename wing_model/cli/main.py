@@ -19,6 +19,7 @@ SUBCOMMAND_MODULES = [
     "wing_model.cli.aquatic",
     "wing_model.cli.aerial",
     "wing_model.cli.chart",
+    "wing_model.cli.bag",
 ]
 
 

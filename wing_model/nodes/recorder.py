@@ -1,0 +1,267 @@
+"""``recorder`` node: record topics of the graph into a rosbag2-layout MCAP bag.
+
+Raw (serialized) subscriptions store every message exactly as received. Topics are discovered
+periodically, so topics that appear later are recorded too. ``log_time`` is the receive time on the
+node clock (``/clock`` when ``use_sim_time`` is true); ``publish_time`` is the DDS source timestamp
+when the node runs on the system clock, and on simulated time the receive time minus the measured
+transport latency (received - source timestamp, wall clock), because DDS only stamps wall time.
+
+Run: ``python -m wing_model.nodes.recorder --ros-args -p output:=DIR [-p regex:=... -p exclude:=...]``
+"""
+
+from __future__ import annotations
+
+import re
+import signal
+import sys
+import time
+
+from wing_model.ros_env import ensure_ros_environment
+
+ensure_ros_environment()
+
+import rclpy  # noqa: E402
+from rcl_interfaces.msg import (  # noqa: E402
+    FloatingPointRange,
+    IntegerRange,
+    ParameterDescriptor,
+    ParameterType,
+    SetParametersResult,
+)
+from rclpy.clock import Clock, ClockType  # noqa: E402
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from rclpy.signals import SignalHandlerOptions  # noqa: E402
+
+from wing_model.bag.gaps import GapTracker  # noqa: E402
+from wing_model.bag.msgdefs import starts_with_stamp  # noqa: E402
+from wing_model.bag.qos import profile_dict  # noqa: E402
+from wing_model.bag.reader import message_class  # noqa: E402
+from wing_model.bag.writer import BagWriter  # noqa: E402
+from wing_model.errors import UserError  # noqa: E402
+
+
+def qos_to_dict(qos: QoSProfile) -> dict:
+    """rosbag2 v9 profile dict of an rclpy QoSProfile."""
+    return profile_dict(
+        history=qos.history.name,
+        depth=qos.depth,
+        reliability=qos.reliability.name,
+        durability=qos.durability.name,
+        deadline_ns=qos.deadline.nanoseconds,
+        lifespan_ns=qos.lifespan.nanoseconds,
+        liveliness=qos.liveliness.name,
+        liveliness_lease_duration_ns=qos.liveliness_lease_duration.nanoseconds,
+        avoid_ros_namespace_conventions=qos.avoid_ros_namespace_conventions,
+    )
+
+
+def _compile(name: str, pattern: str) -> re.Pattern | None:
+    if not pattern:
+        return None
+    try:
+        return re.compile(pattern)
+    except re.error as exc:
+        raise UserError(f"parameter {name}={pattern!r}: not a valid regular expression ({exc})") from None
+
+
+class Recorder(Node):
+    """Subscribe (raw) to the selected topics and write them to a bag; see module docstring."""
+
+    def __init__(self, **kwargs):
+        super().__init__("recorder", **kwargs)
+        d = self.declare_parameter
+        d("output", "", ParameterDescriptor(description="Bag directory to create (must not exist).", read_only=True))
+        d(
+            "topics",
+            [""],
+            ParameterDescriptor(
+                type=ParameterType.PARAMETER_STRING_ARRAY,
+                description="Exact topic names to record; empty with empty regex = all topics.",
+                read_only=True,
+            ),
+        )
+        d("regex", "", ParameterDescriptor(description="Record topics matching this regex (re.search).", read_only=True))
+        d("exclude", "", ParameterDescriptor(description="Never record topics matching this regex.", read_only=True))
+        d(
+            "flush_interval",
+            0.5,
+            ParameterDescriptor(
+                description="Wall seconds between chunk flushes: at most this much is lost on SIGKILL.",
+                floating_point_range=[FloatingPointRange(from_value=0.01, to_value=60.0)],
+            ),
+        )
+        d(
+            "discovery_period",
+            0.2,
+            ParameterDescriptor(
+                description="Wall seconds between topic discovery passes.",
+                floating_point_range=[FloatingPointRange(from_value=0.02, to_value=60.0)],
+            ),
+        )
+        d(
+            "max_cache",
+            1000,
+            ParameterDescriptor(
+                description="Subscription history depth (messages buffered per topic before the recorder takes them).",
+                integer_range=[IntegerRange(from_value=1, to_value=100000, step=1)],
+                read_only=True,
+            ),
+        )
+        d(
+            "gap_factor",
+            5.0,
+            ParameterDescriptor(
+                description="A header-stamp step larger than this many median periods counts as a gap.",
+                floating_point_range=[FloatingPointRange(from_value=1.5, to_value=1000.0)],
+                read_only=True,
+            ),
+        )
+        gp = self.get_parameter
+        output = gp("output").value
+        if not output:
+            raise UserError("parameter output='': give the bag directory to create, e.g. -p output:=runs/bag1")
+        self._topics = {t for t in gp("topics").value if t}
+        self._regex = _compile("regex", gp("regex").value)
+        self._exclude = _compile("exclude", gp("exclude").value)
+        self._depth = gp("max_cache").value
+        self._sim = gp("use_sim_time").value
+        self.writer = BagWriter(output)
+        self.gaps = GapTracker(gp("gap_factor").value)
+        self._subs: dict[str, object] = {}
+        self._skipped: set[str] = set()
+        self._since_flush = 0
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._discovery_timer = self.create_timer(gp("discovery_period").value, self.discover, clock=steady)
+        self._flush_timer = self.create_timer(gp("flush_interval").value, self.flush, clock=steady)
+        self.discover()
+        self.get_logger().info(f"recording into {self.writer.path}")
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        for p in params:
+            if p.name in ("flush_interval", "discovery_period") and not (0.0 < float(p.value) <= 60.0):
+                return SetParametersResult(successful=False, reason=f"{p.name}={p.value}: allowed is (0, 60] s")
+        for p in params:
+            timer = {"flush_interval": self._flush_timer, "discovery_period": self._discovery_timer}.get(p.name)
+            if timer is not None:
+                timer.timer_period_ns = int(float(p.value) * 1e9)
+                timer.reset()
+        return SetParametersResult(successful=True)
+
+    def wanted(self, topic: str) -> bool:
+        """Selection rule: exact list or regex (all topics when both empty), minus exclusions."""
+        if self._exclude is not None and self._exclude.search(topic):
+            return False
+        if not self._topics and self._regex is None:
+            return True
+        return topic in self._topics or (self._regex is not None and bool(self._regex.search(topic)))
+
+    def discover(self) -> None:
+        """Subscribe to every newly visible topic that matches the selection."""
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self._subs or topic in self._skipped or not self.wanted(topic):
+                continue
+            pubs = self.get_publishers_info_by_topic(topic)
+            if not pubs:
+                continue  # only subscribers so far: wait for a publisher to learn QoS
+            type_name = types[0]
+            try:
+                msg_type = message_class(type_name)
+            except UserError as exc:
+                self.get_logger().warning(f"not recording {topic}: {exc}")
+                self._skipped.add(topic)
+                continue
+            offered = [qos_to_dict(p.qos_profile) for p in pubs]
+            reliable = all(p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in pubs)
+            latched = all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in pubs)
+            qos = QoSProfile(
+                history=HistoryPolicy.KEEP_LAST,
+                depth=self._depth,
+                reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+                durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
+            )
+            self.writer.add_topic(topic, type_name, offered, str(pubs[0].topic_type_hash))
+            self.gaps.add_topic(topic, stamped=starts_with_stamp(type_name))
+            self._subs[topic] = self.create_subscription(
+                msg_type, topic, lambda data, info, t=topic: self._on_message(t, data, info), qos, raw=True
+            )
+            self.get_logger().info(f"subscribed to {topic} [{type_name}]")
+
+    def _on_message(self, topic: str, data: bytes, info: dict) -> None:
+        log_ns = self.get_clock().now().nanoseconds
+        source, received = info.get("source_timestamp", 0), info.get("received_timestamp", 0)
+        if self._sim:
+            publish_ns = log_ns - max(0, received - source) if source and received else log_ns
+        else:
+            publish_ns = source or log_ns
+        self.writer.write(topic, data, log_ns, publish_ns)
+        gid = info.get("publisher_gid") or {}
+        self.gaps.on_message(topic, data, gid.get("data", b""), info.get("publication_sequence_number"))
+        self._since_flush += 1
+
+    def flush(self) -> None:
+        if self._since_flush:
+            self.writer.flush()
+            self._since_flush = 0
+
+    def finish(self) -> dict:
+        """Close the bag (summary, index, metadata.yaml) and log per-topic counts and gaps."""
+        report = self.gaps.report()
+        info = self.writer.close(self.gaps.custom_data())
+        log = self.get_logger()
+        for t in self.writer.topics.values():
+            log.info(f"{t.name}: {t.count} messages; {report.get(t.name, 'no gaps detected')}")
+        log.info(f"closed {self.writer.path} ({info['message_count']} messages)")
+        return info
+
+
+def run(args=None, parameter_overrides=None, duration: float | None = None) -> int:
+    """Run the recorder until SIGINT/SIGTERM (or ``duration`` wall seconds); return the exit code.
+
+    The signal handlers only set a flag: the loop then takes what is still queued in the
+    subscriptions, closes the bag properly and returns 0.
+    """
+    stop: list[int] = []
+
+    def on_signal(signum, _frame):
+        stop.append(signum)
+
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    node = None
+    try:
+        node = Recorder(parameter_overrides=parameter_overrides or [])
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        deadline = None if duration is None else time.monotonic() + duration
+        while not stop and (deadline is None or time.monotonic() < deadline):
+            executor.spin_once(timeout_sec=0.05)
+        idle = 0
+        while idle < 5:  # drain: take messages already delivered to the subscriptions
+            before = node.writer.message_count
+            executor.spin_once(timeout_sec=0.01)
+            idle = idle + 1 if node.writer.message_count == before else 0
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except UserError as exc:
+        print(f"recorder: error: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.finish()
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+    return 0
+
+
+def main(args=None) -> None:
+    sys.exit(run(args))
+
+
+if __name__ == "__main__":
+    main()
