@@ -133,16 +133,18 @@ def _stream_records(path: Path, scan: BagScan) -> Iterator[tuple[Schema | None, 
             if not footer:
                 raise McapError("no footer")
         except Exception as exc:  # noqa: BLE001 - any decode failure means "stop here and report"
-            kind = "truncated" if _looks_truncated(exc) else "corrupt"
+            kind = "corrupt" if _ends_with_magic(path) else "truncated"
             scan.problem = (
                 f"{path.name} is {kind} ({type(exc).__name__}: {str(exc) or 'unexpected end'}); "
                 f"readable data ends near byte {scan.readable_bytes} of {scan.size_bytes}"
             )
 
 
-def _looks_truncated(exc: Exception) -> bool:
-    text = f"{type(exc).__name__} {exc}".lower()
-    return any(w in text for w in ("endoffile", "end of file", "no footer", "eof", "truncat", "magic"))
+def _ends_with_magic(path: Path) -> bool:
+    """A file that still ends with the MCAP magic was closed; a failure inside it is corruption."""
+    with open(path, "rb") as f:
+        f.seek(max(0, path.stat().st_size - len(MAGIC)))
+        return f.read() == MAGIC
 
 
 def _iter_file(path: Path, scan: BagScan, topics) -> Iterator[tuple[Schema | None, Channel, Message]]:

@@ -1,0 +1,138 @@
+"""ROS-free bag file tests: rosbag2 layout, schemas, independent readers, bad inputs."""
+
+from __future__ import annotations
+
+import struct
+
+import pytest
+import yaml
+from mcap.reader import make_reader
+from rosbags.highlevel import AnyReader
+
+from wing_model.bag import BagWriter, bag_info, format_info, iter_messages, recover
+from wing_model.bag.msgdefs import DELIMITER, full_definition
+from wing_model.bag.qos import parse_profiles, profile_dict
+from wing_model.cli.main import main
+
+# std_msgs/msg/String type hash (as DDS reports it; rosbags recomputes and checks it)
+STRING_HASH = "RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18"
+
+
+def _string_cdr(text: str) -> bytes:
+    """CDR (little endian) of std_msgs/String: encapsulation, uint32 length incl. NUL, bytes."""
+    raw = text.encode() + b"\0"
+    return b"\x00\x01\x00\x00" + struct.pack("<I", len(raw)) + raw
+
+
+def _write_string_bag(path, n=50, flush_at=None):
+    w = BagWriter(path)
+    w.add_topic("/chatter", "std_msgs/msg/String", [profile_dict(depth=7)], STRING_HASH)
+    for k in range(n):
+        w.write("/chatter", _string_cdr(f"hello {k}"), 1_000 + k * 10_000_000, 900 + k * 10_000_000)
+        if flush_at is not None and k == flush_at:
+            w.flush()
+    return w
+
+
+def test_definition_has_every_dependency_once_with_rosbag2_separator():
+    text = full_definition("trajectory_msgs/msg/JointTrajectory")
+    names = [line[5:] for line in text.splitlines() if line.startswith("MSG: ")]
+    assert names == [
+        "std_msgs/msg/Header",
+        "builtin_interfaces/msg/Time",
+        "trajectory_msgs/msg/JointTrajectoryPoint",
+        "builtin_interfaces/msg/Duration",
+    ]
+    assert text.count(DELIMITER + "\nMSG: ") == 4
+    assert text.splitlines()[0].startswith("#") and "JointTrajectoryPoint[] points" in text.split(DELIMITER)[0]
+
+
+def test_layout_metadata_and_channel_conventions(tmp_path):
+    bag = tmp_path / "mission"
+    _write_string_bag(bag).close({"note": "x"})
+    assert sorted(p.name for p in bag.iterdir()) == ["metadata.yaml", "mission_0.mcap"]
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert meta["version"] == 9 and meta["storage_identifier"] == "mcap"
+    assert meta["message_count"] == 50 and meta["files"][0]["message_count"] == 50
+    assert meta["starting_time"]["nanoseconds_since_epoch"] == 1_000
+    assert meta["duration"]["nanoseconds"] == 49 * 10_000_000
+    topic = meta["topics_with_message_count"][0]
+    assert topic["topic_metadata"]["offered_qos_profiles"][0]["depth"] == 7
+    assert topic["topic_metadata"]["type_description_hash"] == STRING_HASH
+    assert meta["custom_data"] == {"note": "x"}
+    with open(bag / "mission_0.mcap", "rb") as f:
+        reader = make_reader(f)
+        assert reader.get_header().profile == "ros2"
+        summary = reader.get_summary()
+        (channel,) = summary.channels.values()
+        schema = summary.schemas[channel.schema_id]
+        assert (schema.name, schema.encoding, channel.message_encoding) == ("std_msgs/msg/String", "ros2msg", "cdr")
+        assert parse_profiles(channel.metadata["offered_qos_profiles"])[0]["depth"] == 7
+        assert channel.metadata["topic_type_hash"] == STRING_HASH
+        assert {c.compression for c in summary.chunk_indexes} == {"zstd"}
+        assert summary.statistics.channel_message_counts[channel.id] == meta["message_count"]
+        assert [m.name for m in reader.iter_metadata()] == ["rosbag2"]
+
+
+@pytest.mark.parametrize("target", ["dir", "file"])
+def test_rosbags_reads_directory_and_plain_file(tmp_path, target):
+    bag = tmp_path / "b"
+    _write_string_bag(bag).close()
+    path = bag if target == "dir" else bag / "b_0.mcap"
+    with AnyReader([path]) as reader:
+        got = [(c.topic, reader.deserialize(raw, c.msgtype).data, t) for c, t, raw in reader.messages()]
+    assert got == [("/chatter", f"hello {k}", 1_000 + k * 10_000_000) for k in range(50)]
+    ours = list(iter_messages(path))
+    assert [o[4] for o in ours] == [_string_cdr(f"hello {k}") for k in range(50)]
+    assert ours[3][2:4] == (1_000 + 3 * 10_000_000, 900 + 3 * 10_000_000)
+
+
+def test_truncated_file_reports_and_recovers_flushed_messages(tmp_path, capsys):
+    w = _write_string_bag(tmp_path / "t", n=30, flush_at=19)  # chunk with messages 0..19 on disk
+    size_after_flush = w.path.stat().st_size
+    data = w.path.read_bytes()[:size_after_flush]  # as if killed right after the flush
+    broken = tmp_path / "broken.mcap"
+    broken.write_bytes(data + b"\x06\x10\x00")  # plus a partial record
+    info = bag_info(broken)
+    assert info.message_count == 20 and len(info.problems) == 1 and "truncated" in info.problems[0]
+    assert main(["bag", "info", str(broken), "--recover", str(tmp_path / "rec")]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith("warning: broken.mcap is truncated")
+    assert any("Count: 20 " in line for line in out)
+    with AnyReader([tmp_path / "rec"]) as reader:
+        texts = [reader.deserialize(raw, c.msgtype).data for c, _t, raw in reader.messages()]
+    assert texts == [f"hello {k}" for k in range(20)]
+
+
+@pytest.mark.parametrize(
+    ("make", "expect"),
+    [
+        (lambda p: p / "missing", "does not exist"),
+        (lambda p: (p / "g.mcap").write_bytes(b"not an mcap at all") and p / "g.mcap", "bad magic"),
+        (lambda p: (p / "e.mcap").write_bytes(b"") or p / "e.mcap", "empty file"),
+        (lambda p: (p / "d").mkdir() or p / "d", "no metadata.yaml"),
+    ],
+)
+def test_bad_inputs_give_one_line_errors(tmp_path, capsys, make, expect):
+    path = make(tmp_path)
+    assert main(["bag", "info", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and expect in err and "Traceback" not in err
+
+
+def test_unknown_message_type_is_a_one_line_error(tmp_path, capsys):
+    w = BagWriter(tmp_path / "u")
+    w.add_topic("/x", "nosuch_msgs/msg/Thing", [profile_dict()], definition="int32 a\n")
+    w.write("/x", b"\x00\x01\x00\x00\x01\x00\x00\x00", 5)
+    w.close()
+    assert main(["bag", "info", str(tmp_path / "u")]) == 0
+    assert "Type: nosuch_msgs/msg/Thing | Count: 1" in format_info(bag_info(tmp_path / "u"))
+    assert main(["bag", "play", str(tmp_path / "u")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "'nosuch_msgs/msg/Thing': not installed" in err
+
+
+def test_writer_refuses_existing_bag(tmp_path):
+    _write_string_bag(tmp_path / "b").close()
+    with pytest.raises(Exception, match="already exists"):
+        BagWriter(tmp_path / "b")
