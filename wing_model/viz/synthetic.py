@@ -1,0 +1,106 @@
+"""A synthetic run as the graph would publish it (tests and benchmarks): ROS message objects in order.
+
+Imports ROS message packages (call ``wing_model.ros_env.ensure_ros_environment()`` first).
+Harmonic gait from :func:`wing_model.physics.kinematics.harmonic_joint_kinematics`; loads and powers
+are simple closed forms so tests can compute every logged value by hand.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+
+from wing_model.physics.kinematics import harmonic_joint_kinematics
+
+NS = 1_000_000_000
+JOINT_NAMES = ["left_roll", "left_pitch", "left_retraction", "right_roll", "right_pitch", "right_retraction"]
+
+
+def _time(ns: int):
+    from builtin_interfaces.msg import Time
+
+    return Time(sec=int(ns // NS), nanosec=int(ns % NS))
+
+
+def _duration(ns: int):
+    from builtin_interfaces.msg import Duration
+
+    return Duration(sec=int(ns // NS), nanosec=int(ns % NS))
+
+
+def trajectory(stamp_ns: int, offsets_ns, positions, velocities=None, accelerations=None, effort=None,
+               names=JOINT_NAMES):
+    """trajectory_msgs/JointTrajectory with one point per row of the (T, J) arrays."""
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+    msg = JointTrajectory(joint_names=list(names))
+    msg.header.stamp = _time(stamp_ns)
+    for i, off in enumerate(offsets_ns):
+        p = JointTrajectoryPoint(time_from_start=_duration(int(off)))
+        p.positions = [float(x) for x in positions[i]]
+        for name, arr in (("velocities", velocities), ("accelerations", accelerations), ("effort", effort)):
+            if arr is not None:
+                setattr(p, name, [float(x) for x in arr[i]])
+        msg.points.append(p)
+    return msg
+
+
+def wrench(stamp_ns: int, force, moment=(0.0, 0.0, 0.0), frame: str = "base_link_frd"):
+    from geometry_msgs.msg import WrenchStamped
+
+    msg = WrenchStamped()
+    msg.header.stamp = _time(stamp_ns)
+    msg.header.frame_id = frame
+    msg.wrench.force.x, msg.wrench.force.y, msg.wrench.force.z = (float(x) for x in force)
+    msg.wrench.torque.x, msg.wrench.torque.y, msg.wrench.torque.z = (float(x) for x in moment)
+    return msg
+
+
+def synthetic_run(duration: float = 2.0, sample_rate: float = 200.0, samples_per_message: int = 20,
+                  frequency: float = 2.5, roll_amplitude: float = 0.6, pitch_amplitude: float = 0.4,
+                  retraction: float = 0.2, dive_at: float = 1.0) -> Iterator[tuple[str, object]]:
+    """Yield ``(topic, msg)`` for a run of ``duration`` s: per chunk setpoints, torques (= 0.1 × angle
+    N·m), wrenches (right force = (chunk index, 0.5, −1) N; left mirrored), joint power (= angle W,
+    energy = t J), a power summary, battery, odom (speed 1.5 m/s, altitude 1 − t m) and mission state
+    'cruise' then 'dive' at ``dive_at``.
+    """
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import BatteryState, JointState
+    from std_msgs.msg import String
+
+    n = int(round(duration * sample_rate))
+    period = int(round(NS / sample_rate))
+    for k, start in enumerate(range(0, n, samples_per_message)):
+        idx = np.arange(start, min(n, start + samples_per_message))
+        t_ns = idx * period
+        stamp = int(t_ns[0])
+        offsets = t_ns - stamp
+        kin = harmonic_joint_kinematics(t_ns / NS, frequency, roll_amplitude, pitch_amplitude,
+                                        retraction=retraction)
+        q = np.concatenate([kin.angle, kin.angle], axis=1)  # left == right (symmetric gait)
+        rates = np.concatenate([kin.rate, kin.rate], axis=1)
+        acc = np.concatenate([kin.accel, kin.accel], axis=1)
+        yield "setpoints", trajectory(stamp, offsets, q, rates, acc)
+        yield "estimated_torques", trajectory(stamp, offsets, q, rates, acc, effort=0.1 * q)
+        yield "fluid_wrench/right", wrench(stamp, (float(k), 0.5, -1.0))
+        yield "fluid_wrench/left", wrench(stamp, (float(k), -0.5, -1.0))
+        yield "fluid_wrench/total", wrench(stamp, (2.0 * k, 0.0, -2.0))
+        power = np.concatenate([q, q.sum(axis=1, keepdims=True)], axis=1)
+        energy = np.repeat((t_ns / NS)[:, None], 7, axis=1)
+        yield "joint_power", trajectory(stamp, offsets, energy, power, names=[*JOINT_NAMES, "total"])
+        end = int(t_ns[-1])
+        summary = JointState(name=[*JOINT_NAMES, "total"])
+        summary.header.stamp = _time(end)
+        summary.position = [float(end / NS)] * 7
+        summary.velocity = [0.0] * 6 + [float(k)]
+        yield "power_summary", summary
+        bat = BatteryState(voltage=7.4, current=-0.5, charge=2.0 - end / NS / 100, percentage=1.0 - end / NS / 100)
+        bat.header.stamp = _time(end)
+        yield "battery", bat
+        odom = Odometry()
+        odom.header.stamp = _time(stamp)
+        odom.pose.pose.position.z = 1.0 - stamp / NS
+        odom.twist.twist.linear.x = 1.5
+        yield "odom", odom
+        yield "mission_state", String(data="cruise" if stamp / NS < dive_at else "dive")
