@@ -32,8 +32,8 @@
       speed: 19.1            # m/s (paper)
     gait_water:
       frequency: 2.5         # Hz (paper)
-      roll_amplitude_deg: 10.7   # from Strouhal 0.18 (Lapsansky et al. 2020), see docs
+      roll_amplitude_deg: 20.0   # assumption: Strouhal 0.33 (St 0.18 gives no thrust in this model), see docs
       pitch_amplitude_deg: 23.6  # mean chord angle 15.6 / 31.6 deg (Lapsansky et al. 2020)
       phase_deg: 90.0        # paper eq 3
-      retraction_deg: 0.0    # provisional
+      retraction_deg: 0.0    # assumption: full-length wing; beta is a design variable (paper: up to 45 deg)
       speed: 1.5             # m/s (paper)

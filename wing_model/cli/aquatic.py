@@ -49,6 +49,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 
 def resolve_inputs(args) -> dict:
     """All inputs of ``cycle_performance`` in SI/rad, flags over defaults (validated)."""
+    from wing_model.physics import DEFAULT_PITCH_AXIS
+
     defaults = load_defaults(args.params if args.params else config_file("guillemot.yaml"))
     vehicle, model, gait = defaults.vehicle, defaults.model, defaults.gait_water
     # SI fallbacks; a flag given in degrees is converted, a default stays exactly as loaded.
@@ -87,6 +89,7 @@ def resolve_inputs(args) -> dict:
         "power_mode": power_mode,
         "added_mass": not args.no_added_mass,
         "gyroscopic": not args.no_gyroscopic,
+        "pitch_axis_chords": DEFAULT_PITCH_AXIS,
         "params_file": str(defaults.source),
     }
 
@@ -102,16 +105,21 @@ def evaluate(inputs: dict) -> dict:
         cd_max=inputs["cd_max"], wing_thickness=inputs["wing_thickness_m"],
         wing_density=inputs["wing_density_kg_m3"], n_steps=inputs["n_steps"],
         n_elements=inputs["n_elements"], power_mode=inputs["power_mode"], added_mass=inputs["added_mass"],
-        gyroscopic=inputs["gyroscopic"])
-    return {
+        gyroscopic=inputs["gyroscopic"], pitch_axis=inputs["pitch_axis_chords"])
+    result = {
         "thrust_N": float(perf.thrust),
         "power_W": float(perf.power),
         "roll_power_W": float(perf.roll_power),
         "pitch_power_W": float(perf.pitch_power),
         "peak_roll_torque_Nm": float(perf.peak_roll_torque),
         "peak_pitch_torque_Nm": float(perf.peak_pitch_torque),
-        "inputs": inputs,
     }
+    # Further outputs when the physics provides them (not part of the fixed contract).
+    for field, key in (("retraction_power", "retraction_power_W"), ("vertical_force", "vertical_force_N")):
+        if field in perf._fields:
+            result[key] = float(getattr(perf, field))
+    result["inputs"] = inputs
+    return result
 
 
 def run(args) -> int:
@@ -133,6 +141,8 @@ def run(args) -> int:
         ("peak roll torque", result["peak_roll_torque_Nm"], "N m"),
         ("peak pitch torque", result["peak_pitch_torque_Nm"], "N m"),
     ]
+    if "vertical_force_N" in result:
+        rows.append(("mean vertical force", result["vertical_force_N"], "N (+ down)"))
     for label, value, unit in rows:
         print(f"{label:<20} {value:10.4g} {unit}")
     return 0
