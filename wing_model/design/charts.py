@@ -143,6 +143,14 @@ def chart_constants(defaults) -> dict:
     }
 
 
+def _aquatic_note(constants: Mapping[str, float], physics_options: Mapping) -> str:
+    """One line naming the constants of an aquatic chart."""
+    merged = {**constants, **physics_options}
+    return (f"$C_{{Lmax}}$ = {merged['cl_max']:g}, $C_{{Dmax}}$ = {merged['cd_max']:g}, "
+            f"$\\rho$ = {merged['fluid_density']:g} kg/m³, "
+            f"power mode {merged.get('power_mode', 'net')}, pitch leads roll by 90 deg, both wings")
+
+
 def _axis(name: str, symbol: str, unit: str, values, display_scale: float = 1.0) -> ChartAxis:
     return ChartAxis(name, symbol, unit, np.asarray(values, dtype=float).reshape(-1), display_scale)
 
@@ -229,7 +237,7 @@ def fig6_chart(constants: Mapping[str, float], *, resolution: int = 25, speeds=F
     thrust, power = _aquatic_cells(params, shape, constants, progress=progress, per_panel=per_panel,
                                    **physics_options)
     title = (f"Fig 6: aquatic flapping power, semi-span {semi_span:g} m, chord {chord:g} m, "
-             r"$\beta$ = 0 deg")
+             r"$\beta$ = 0 deg" + "\n" + _aquatic_note(constants, physics_options))
     return NestedChart("fig6", title, rows, cols, x, y, power, thrust)
 
 
@@ -264,7 +272,8 @@ def fig7_chart(constants: Mapping[str, float], *, resolution: int = 25, semi_spa
     thrust, power = _aquatic_cells(params, shape, constants, progress=progress, per_panel=per_panel,
                                    **physics_options)
     title = (f"Fig 7: aquatic flapping power, $U_f$ = {forward_speed:g} m/s, $f$ = {frequency:g} Hz, "
-             f"aspect ratio {aspect_ratio:g} (chord = semi-span / {aspect_ratio / 2:g})")
+             f"aspect ratio {aspect_ratio:g} (chord = semi-span / {aspect_ratio / 2:g})\n"
+             + _aquatic_note(constants, physics_options))
     return NestedChart("fig7", title, rows, cols, x, y, power, thrust)
 
 
@@ -296,7 +305,10 @@ def fig8_chart(constants: Mapping[str, float], *, resolution: int = 25, masses=F
     power = aerial_power(speed, *geometry, **kwargs).total
     if progress is not None:
         progress(rows.values.size * cols.values.size)
-    title = "Fig 8: minimum aerial power (at the minimum-power speed)"
+    title = ("Fig 8: minimum aerial power (eq 26 at the minimum-power speed)\n"
+             f"k = {kwargs['k_induced']:g}, $C_{{D,pro}}$ = {kwargs['cd_profile']:g}, "
+             f"$C_{{D,body}}$ = {kwargs['cd_body']:g} on $\\pi \\O_h^2/4$, "
+             f"$\\rho_{{air}}$ = {kwargs['rho_air']:g} kg/m³, wing area $S = b c$")
     return NestedChart("fig8", title, rows, cols, x, y, np.array(power))
 
 
@@ -306,7 +318,7 @@ _R10 = (1.0, 1.25, 1.6, 2.0, 2.5, 3.2, 4.0, 5.0, 6.3, 8.0)  # Renard series: eve
 def _levels(data: np.ma.MaskedArray, n_levels: int):
     """Shared contour levels for every panel of a figure.
 
-    Log-spaced (Renard R10 fill levels, 1-2-5 labelled lines) when the unmasked power spans more
+    Log-spaced (Renard R10 fill levels, 1-1.5-2-3-5-7 or 1-2-5 labelled lines) when the unmasked power spans more
     than 30x, else linear. Returns (fill_levels, line_levels, norm or None).
     """
     values = data.compressed()
@@ -317,7 +329,8 @@ def _levels(data: np.ma.MaskedArray, n_levels: int):
     if lo > 0.0 and hi / lo > 30.0:
         fill = LogLocator(subs=_R10).tick_values(lo, hi)
         fill = fill[(fill > lo / 1.3) & (fill < hi * 1.3)]
-        lines = LogLocator(subs=(1.0, 2.0, 5.0)).tick_values(lo, hi)
+        subs = (1.0, 1.5, 2.0, 3.0, 5.0, 7.0) if hi / lo < 300.0 else (1.0, 2.0, 5.0)  # ~8 lines a decade max
+        lines = LogLocator(subs=subs).tick_values(lo, hi)
         lines = lines[(lines > lo) & (lines < hi)]
         return fill, lines, LogNorm(fill[0], fill[-1])
     if hi <= lo:
