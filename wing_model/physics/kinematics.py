@@ -1,0 +1,171 @@
+"""Joint kinematics, rotation matrices and wing angular velocity / acceleration (paper eqs 1-3, 9-13).
+
+Conventions (see docs/model.md):
+
+* Body axes XYZ: X forward, Y starboard, Z down. Wing axes xyz coincide with XYZ at zero joint angles.
+* Joint vector q = [roll φ, pitch θ, retraction β] on the last axis.
+* ``R = Rβ Rθ Rφ`` maps body components to wing components, ``v_wing = R @ v_body``:
+  Rφ is a frame rotation about X by +φ (positive roll moves the starboard tip down: a downstroke),
+  Rθ a frame rotation about the rolled y axis by **−θ** (positive pitch = leading edge down, so the
+  paper's angle of attack α = γ − θ holds and θ = θ0 cos ωt feathers the wing on the downstroke),
+  Rβ a frame rotation about the pitched z axis by +β (positive retraction sweeps the tip aft).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+
+class JointKinematics(NamedTuple):
+    """Joint angles, rates and accelerations; last axis = joint [roll φ, pitch θ, retraction β]."""
+
+    angle: np.ndarray  #: (..., T, 3) rad
+    rate: np.ndarray  #: (..., T, 3) rad/s
+    accel: np.ndarray  #: (..., T, 3) rad/s^2
+
+
+def harmonic_joint_kinematics(t, frequency, roll_amplitude, pitch_amplitude, phase=np.pi / 2,
+                              retraction=0.0) -> JointKinematics:
+    """Harmonic flapping (eqs 1-3): φ = φ0 sin ωt, θ = θ0 sin(ωt + ψ), β constant, ω = 2πf.
+
+    With the default ψ = π/2 this is the paper's eq 3, θ = θ0 cos ωt.
+
+    Args:
+        t: sample times, s, shape (..., T) or (T,).
+        frequency: flapping frequency f, Hz, broadcastable to the batch shape (...).
+        roll_amplitude: φ0, rad, broadcastable to (...).
+        pitch_amplitude: θ0, rad, broadcastable to (...).
+        phase: ψ, pitch lead over roll, rad, broadcastable to (...).
+        retraction: constant β, rad, broadcastable to (...).
+
+    Returns:
+        JointKinematics with analytic angle, rate and accel, each (..., T, 3).
+    """
+    t = np.asarray(t, dtype=float)
+    f, phi0, th0, psi, beta = (np.asarray(x, dtype=float)[..., None]
+                               for x in (frequency, roll_amplitude, pitch_amplitude, phase, retraction))
+    w = 2.0 * np.pi * f
+    wt = w * t
+    s_r, c_r = np.sin(wt), np.cos(wt)
+    s_p, c_p = np.sin(wt + psi), np.cos(wt + psi)
+    shape = np.broadcast_shapes(wt.shape, beta.shape, phi0.shape, th0.shape, psi.shape)
+    zero = np.zeros(shape)
+    angle = np.stack(np.broadcast_arrays(phi0 * s_r, th0 * s_p, beta + zero), axis=-1)
+    rate = np.stack(np.broadcast_arrays(phi0 * w * c_r, th0 * w * c_p, zero), axis=-1)
+    accel = np.stack(np.broadcast_arrays(-phi0 * w * w * s_r, -th0 * w * w * s_p, zero), axis=-1)
+    return JointKinematics(angle, rate, accel)
+
+
+def _sincos(angle):
+    angle = np.asarray(angle, dtype=float)
+    return np.sin(angle[..., 0]), np.cos(angle[..., 0]), np.sin(angle[..., 1]), np.cos(angle[..., 1]), \
+        np.sin(angle[..., 2]), np.cos(angle[..., 2])
+
+
+def rotation_matrix(angle) -> np.ndarray:
+    """R = Rβ Rθ Rφ (eq 9): maps body XYZ components to wing xyz components.
+
+    Args:
+        angle: joint angles [φ, θ, β], rad, shape (..., 3).
+
+    Returns:
+        R, shape (..., 3, 3), proper orthonormal. Row i is wing axis i in body components.
+    """
+    sf, cf, st, ct, sb, cb = _sincos(angle)
+    # Rφ = [[1,0,0],[0,cf,sf],[0,-sf,cf]]; Rθ = [[ct,0,st],[0,1,0],[-st,0,ct]] (rotation by -θ about y);
+    # Rβ = [[cb,sb,0],[-sb,cb,0],[0,0,1]].  A = Rθ Rφ:
+    a0 = (ct, -st * sf, st * cf)
+    a1 = (np.zeros_like(cf), cf, sf)
+    a2 = (-st, -ct * sf, ct * cf)
+    rows = (
+        tuple(cb * a0[k] + sb * a1[k] for k in range(3)),
+        tuple(-sb * a0[k] + cb * a1[k] for k in range(3)),
+        a2,
+    )
+    return np.stack([np.stack(np.broadcast_arrays(*row), axis=-1) for row in rows], axis=-2)
+
+
+def joint_axes_wing(angle) -> np.ndarray:
+    """Unit joint axes e_i in wing components, such that ω = Σ q̇_i e_i.
+
+    Roll: body X; pitch: minus the rolled y axis y' (positive θ is leading edge down); retraction: z.
+
+    Args:
+        angle: joint angles [φ, θ, β], rad, shape (..., 3).
+
+    Returns:
+        shape (..., 3 joints, 3 components).
+    """
+    sf, cf, st, ct, sb, cb = _sincos(angle)
+    zero = np.zeros_like(sb)
+    e_roll = (ct * cb, -ct * sb, -st)
+    e_pitch = (-sb, -cb, zero)
+    e_retr = (zero, zero, zero + 1.0)
+    return np.stack([np.stack(np.broadcast_arrays(*e), axis=-1) for e in (e_roll, e_pitch, e_retr)], axis=-2)
+
+
+def wing_angular_velocity(kin: JointKinematics) -> np.ndarray:
+    """Wing angular velocity in wing axes (corrected eq 10), including β̇.
+
+    ω = (φ̇ cθ cβ − θ̇ sβ,  −φ̇ cθ sβ − θ̇ cβ,  −φ̇ sθ + β̇).
+
+    Args:
+        kin: joint angles (rad), rates (rad/s), shapes (..., T, 3).
+
+    Returns:
+        ω, rad/s, shape (..., T, 3).
+    """
+    sf, cf, st, ct, sb, cb = _sincos(kin.angle)
+    dphi, dth, dbe = (kin.rate[..., i] for i in range(3))
+    return np.stack([dphi * ct * cb - dth * sb,
+                     -dphi * ct * sb - dth * cb,
+                     -dphi * st + dbe], axis=-1)
+
+
+def wing_angular_acceleration(kin: JointKinematics) -> np.ndarray:
+    """Wing angular acceleration α = dω/dt in wing axes (corrected eq 11).
+
+    Because ω × ω = 0 the time derivative of ω's wing components is α's wing components:
+
+    α_x = φ̈ cθ cβ − φ̇ θ̇ sθ cβ − φ̇ β̇ cθ sβ − θ̈ sβ − θ̇ β̇ cβ
+    α_y = −φ̈ cθ sβ + φ̇ θ̇ sθ sβ − φ̇ β̇ cθ cβ − θ̈ cβ + θ̇ β̇ sβ
+    α_z = −φ̈ sθ − φ̇ θ̇ cθ + β̈
+
+    Args:
+        kin: joint angles (rad), rates (rad/s), accels (rad/s^2), shapes (..., T, 3).
+
+    Returns:
+        α, rad/s^2, shape (..., T, 3).
+    """
+    sf, cf, st, ct, sb, cb = _sincos(kin.angle)
+    dphi, dth, dbe = (kin.rate[..., i] for i in range(3))
+    ddphi, ddth, ddbe = (kin.accel[..., i] for i in range(3))
+    ax = ddphi * ct * cb - dphi * dth * st * cb - dphi * dbe * ct * sb - ddth * sb - dth * dbe * cb
+    ay = -ddphi * ct * sb + dphi * dth * st * sb - dphi * dbe * ct * cb - ddth * cb + dth * dbe * sb
+    az = -ddphi * st - dphi * dth * ct + ddbe
+    return np.stack([ax, ay, az], axis=-1)
+
+
+def to_body(R, v_wing) -> np.ndarray:
+    """Body components Rᵀ v of wing-axis vectors (eqs 12-13).
+
+    Args:
+        R: rotation matrices, shape (..., 3, 3).
+        v_wing: vectors in wing axes, shape (..., 3).
+
+    Returns:
+        shape (..., 3).
+    """
+    return np.einsum("...ji,...j->...i", R, v_wing)
+
+
+def body_angular_velocity(kin: JointKinematics) -> np.ndarray:
+    """ω in body axes, Rᵀ ω_xyz (eq 12); rad/s, shape (..., T, 3)."""
+    return to_body(rotation_matrix(kin.angle), wing_angular_velocity(kin))
+
+
+def body_angular_acceleration(kin: JointKinematics) -> np.ndarray:
+    """α in body axes, Rᵀ α_xyz (eq 13); rad/s^2, shape (..., T, 3)."""
+    return to_body(rotation_matrix(kin.angle), wing_angular_acceleration(kin))

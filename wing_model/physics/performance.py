@@ -1,0 +1,124 @@
+"""Cycle-averaged thrust and power of a wing pair over one harmonic wingbeat (eqs 19-20), batched."""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+from typing import NamedTuple
+
+import numpy as np
+
+from wing_model.errors import UserError
+from wing_model.physics.inertia import DEFAULT_PITCH_AXIS
+from wing_model.physics.kinematics import harmonic_joint_kinematics
+from wing_model.physics.wing import wing_core
+
+POWER_MODES = ("net", "positive")
+DEFAULT_POWER_MODE = "net"
+#: batch chunk size target, in design x time x element samples, to keep temporaries cache-sized
+_CHUNK_SAMPLES = 1 << 20
+
+
+class CyclePerformance(NamedTuple):
+    """Cycle means for BOTH wings; every field shape (...)."""
+
+    thrust: np.ndarray  #: N, mean body-X fluid force of both wings (positive forward)
+    power: np.ndarray  #: W, both wings, roll + pitch + retraction joint power per power_mode
+    roll_power: np.ndarray  #: W, both wings
+    pitch_power: np.ndarray  #: W, both wings
+    peak_roll_torque: np.ndarray  #: N m, max |τ_roll| over the cycle, one joint
+    peak_pitch_torque: np.ndarray  #: N m, max |τ_pitch| over the cycle, one joint
+
+
+def cycle_mean(x, axis=-1) -> np.ndarray:
+    """Mean over one period sampled at n equally spaced points, endpoint excluded.
+
+    For such samples this is the exact period mean of any trigonometric polynomial of degree < n.
+
+    Args:
+        x: samples, any shape; the period runs along ``axis``.
+        axis: time axis.
+    """
+    return np.mean(x, axis=axis)
+
+
+def cycle_times(frequency, n_steps: int) -> np.ndarray:
+    """Sample times t_k = k / (n f), k = 0..n−1 (endpoint excluded), s, shape (..., n)."""
+    f = np.asarray(frequency, dtype=float)[..., None]
+    return np.arange(n_steps) / (n_steps * f)
+
+
+def _joint_power_mean(joint_power, power_mode):
+    if power_mode == "net":
+        return cycle_mean(joint_power, axis=-2)
+    return cycle_mean(np.maximum(joint_power, 0.0), axis=-2)
+
+
+def _validate(n_steps, n_elements, power_mode):
+    if power_mode not in POWER_MODES:
+        raise UserError(f"power_mode={power_mode!r} is invalid: use one of {', '.join(POWER_MODES)}")
+    if int(n_steps) != n_steps or n_steps < 2:
+        raise UserError(f"n_steps={n_steps!r} is invalid: use an integer >= 2")
+    if int(n_elements) != n_elements or n_elements < 1:
+        raise UserError(f"n_elements={n_elements!r} is invalid: use an integer >= 1")
+
+
+def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplitude, phase, frequency,
+                      forward_speed, *, fluid_density, cl_max, cd_max, wing_thickness, wing_density,
+                      n_steps=64, n_elements=20, power_mode=DEFAULT_POWER_MODE, added_mass=True,
+                      gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS, workers=None) -> CyclePerformance:
+    """Thrust and power of both wings over one harmonic wingbeat, for a batch of designs.
+
+    All design arguments broadcast to one batch shape (...). The wingbeat is sampled at ``n_steps``
+    equally spaced instants, endpoint excluded, so means are exact periodic means.
+
+    Args:
+        semi_span: m. chord: m. retraction: β, rad. roll_amplitude: φ0, rad. pitch_amplitude: θ0, rad.
+        phase: ψ, rad (π/2 gives the paper's eq 3). frequency: f, Hz. forward_speed: U, m/s.
+        fluid_density: kg/m^3. cl_max, cd_max: eq 6-7 maxima. wing_thickness: m. wing_density: kg/m^3.
+        n_steps: samples per wingbeat. n_elements: blade elements per wing.
+        power_mode: "net" (mean of τ q̇ per joint, the paper's; default) or "positive" (mean of
+            max(τ q̇, 0) per joint, for drives that cannot regenerate).
+        added_mass, gyroscopic, pitch_axis: as in :func:`~wing_model.physics.wing.evaluate_wing`.
+        workers: threads over batch chunks (default: up to 2, the CPU count).
+
+    Returns:
+        CyclePerformance, each field shape (...).
+    """
+    _validate(n_steps, n_elements, power_mode)
+    params = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (
+        semi_span, chord, retraction, roll_amplitude, pitch_amplitude, phase, frequency, forward_speed,
+        fluid_density, cl_max, cd_max, wing_thickness, wing_density, pitch_axis)))
+    shape = params[0].shape
+    flat = [p.reshape(-1) for p in params]
+    n = flat[0].size
+    n_steps, n_elements = int(n_steps), int(n_elements)
+    # Half-wave symmetry: sample k + n/2 is the mirror image (Z -> -Z) of sample k, with the same body-X
+    # force, the same joint powers and opposite torques, so for even n the first half gives exact means.
+    n_eval = n_steps // 2 if n_steps % 2 == 0 else n_steps
+    chunk = max(1, _CHUNK_SAMPLES // (n_eval * n_elements))
+    out = np.empty((6, n))
+
+    def run(lo):
+        sl = slice(lo, min(n, lo + chunk))
+        (s, c, beta, phi0, th0, psi, f, U, rho, cl, cd, t_w, rho_w, a) = (p[sl] for p in flat)
+        t = cycle_times(f, n_steps)[..., :n_eval]
+        kin = harmonic_joint_kinematics(t, f, phi0, th0, psi, beta)
+        core = wing_core(kin, s, c, U, rho, cl_max=cl, cd_max=cd, wing_thickness=t_w, wing_density=rho_w,
+                         n_elements=n_elements, added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=a)
+        joint_mean = 2.0 * _joint_power_mean(core.joint_torque * kin.rate, power_mode)
+        peak = np.abs(core.joint_torque).max(axis=-2)
+        thrust = 2.0 * cycle_mean(np.einsum("...i,...i->...", core.roll_axis, core.force_wing), axis=-1)
+        out[:, sl] = (thrust, joint_mean.sum(axis=-1), joint_mean[:, 0], joint_mean[:, 1], peak[:, 0], peak[:, 1])
+
+    starts = range(0, n, chunk)
+    if workers is None:
+        workers = min(2, os.cpu_count() or 1)
+    if workers > 1 and len(starts) > 1:
+        with ThreadPoolExecutor(max_workers=workers) as pool:  # numpy releases the GIL in its loops
+            list(pool.map(run, starts))
+    else:
+        for lo in starts:
+            run(lo)
+    fields = [out[i].reshape(shape) for i in range(6)]
+    return CyclePerformance(*fields)
