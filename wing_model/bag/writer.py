@@ -76,6 +76,7 @@ class BagWriter:
             compression=CompressionType.ZSTD if compression == "zstd" else CompressionType.NONE,
         )
         self._writer.start(profile="ros2", library=LIBRARY)
+        self._stream.flush()  # the header is on disk at once: even an early kill leaves an MCAP file
         self._schemas: dict[str, int] = {}
         self.topics: dict[str, TopicRecord] = {}
         self.start_ns: int | None = None
