@@ -1,0 +1,116 @@
+"""``wing-model optimize``: the paper's genetic design search for a mission (offline, no ROS)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from wing_model.cli.mission_energy import format_table, load, mission_help, parse_n_steps
+from wing_model.config import require_int_range
+
+HELP = "genetic design search: wing geometry + aquatic gait minimising mission energy"
+
+
+def add_parser(subparsers) -> argparse.ArgumentParser:
+    parser = subparsers.add_parser(
+        "optimize", help=HELP,
+        description=HELP + " subject to aquatic thrust >= body drag at the swimming speed "
+        "(scipy differential evolution; --pareto: pymoo NSGA-II aerial vs aquatic energy). "
+        "Bounds: docs/missions.md.")
+    parser.add_argument("mission", help=mission_help())
+    parser.add_argument("--seed", metavar="N", default="0", help="random seed, integers >= 0 (default 0)")
+    parser.add_argument("--popsize", metavar="N", default=None,
+                        help="differential evolution: population multiplier (default 15); "
+                        "NSGA-II: population size (default 60)")
+    parser.add_argument("--maxiter", metavar="N", default=None,
+                        help="maximum generations (default 300; NSGA-II: generations, default 80)")
+    parser.add_argument("--pareto", action="store_true",
+                        help="trade-off front between aerial and aquatic energy (NSGA-II)")
+    parser.add_argument("--params", metavar="FILE", help="defaults file (default config/guillemot.yaml)")
+    parser.add_argument("--n-steps", metavar="N", help="samples per wingbeat cycle, integers >= 64")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.set_defaults(func=run)
+    return parser
+
+
+class Progress:
+    """tqdm bar on a terminal; plain lines (every ``every`` generations) when stderr is not a TTY."""
+
+    def __init__(self, label: str, total: int, stream=None, every: int = 10):
+        self.stream = stream or sys.stderr
+        self.label = label
+        self.total = total
+        self.every = every
+        self.bar = None
+        if self.stream.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, desc=label, unit="gen", file=self.stream, leave=False)
+
+    def __call__(self, generation: int, best: float) -> None:
+        if self.bar is not None:
+            self.bar.update(generation - self.bar.n)
+            self.bar.set_postfix_str(f"best {best:.1f} J")
+        elif generation == 1 or generation % self.every == 0:
+            shown = f"{best:.1f} J" if math.isfinite(best) else "no feasible design yet"
+            print(f"{self.label}: generation {generation}/{self.total} best {shown}", file=self.stream,
+                  flush=True)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def run(args) -> int:
+    from wing_model.design.optimize import optimize_design
+    from wing_model.design.pareto import pareto_front
+
+    seed = require_int_range("--seed", args.seed, 0, 2**32 - 1)
+    popsize = None if args.popsize is None else require_int_range("--popsize", args.popsize, 4, 1000)
+    maxiter = None if args.maxiter is None else require_int_range("--maxiter", args.maxiter, 1, 100000)
+    n_steps = parse_n_steps(args.n_steps)
+    mission, constants = load(args.mission, args.params)
+    if args.pareto:
+        gens = maxiter or 80
+        progress = Progress(f"optimize {mission.name} --pareto", gens)
+        try:
+            front = pareto_front(mission, constants, seed=seed, pop_size=popsize or 60, generations=gens,
+                                 n_steps=n_steps, progress=progress)
+        finally:
+            progress.close()
+        if args.json:
+            print(json.dumps({"mission": mission.name, "pareto": [p.as_dict() for p in front]}))
+        else:
+            print(f"mission {mission.name}: {len(front)} non-dominated designs (aerial vs aquatic energy)")
+            print(f"{'aerial J':>10} {'aquatic J':>10} {'total J':>10} {'span m':>7} {'chord m':>7} "
+                  f"{'retr deg':>8} {'roll deg':>8} {'pitch deg':>9} {'f Hz':>5}")
+            for p in front:
+                d = p.design
+                print(f"{p.aerial_energy_J:>10.1f} {p.aquatic_energy_J:>10.1f} {p.total_energy_J:>10.1f} "
+                      f"{d['span_m']:>7.3f} {d['chord_m']:>7.3f} {d['retraction_deg']:>8.1f} "
+                      f"{d['roll_amplitude_deg']:>8.1f} {d['pitch_amplitude_deg']:>9.1f} {d['frequency_hz']:>5.2f}")
+        return 0
+    total = maxiter or 300
+    progress = Progress(f"optimize {mission.name}", total)
+    try:
+        result = optimize_design(mission, constants, seed=seed, popsize=popsize or 15, maxiter=total,
+                                 n_steps=n_steps, progress=progress)
+    finally:
+        progress.close()
+    report = result.as_dict()
+    if args.json:
+        print(json.dumps(report))
+        return 0
+    d = report["design"]
+    print(f"mission {mission.name}: optimal design ({result.generations} generations, "
+          f"{result.evaluations} designs evaluated, {'converged' if result.converged else result.message})")
+    print(f"  span {d['span_m']:.3f} m (semi-span {d['semi_span_m']:.3f} m), chord {d['chord_m']:.3f} m, "
+          f"retraction {d['retraction_deg']:.1f} deg")
+    print(f"  aquatic gait: roll {d['roll_amplitude_deg']:.1f} deg, pitch {d['pitch_amplitude_deg']:.1f} deg, "
+          f"frequency {d['frequency_hz']:.2f} Hz")
+    for speed, thrust in result.thrust_N.items():
+        print(f"  swim thrust {thrust:.3f} N >= body drag {result.drag_N[speed]:.3f} N at {speed} m/s")
+    print(format_table(report))
+    return 0
