@@ -19,6 +19,8 @@ SUBCOMMAND_MODULES = [
     "wing_model.cli.aquatic",
     "wing_model.cli.aerial",
     "wing_model.cli.chart",
+    "wing_model.cli.mission_energy",
+    "wing_model.cli.optimize",
     "wing_model.cli.bag",
 ]
 
