@@ -9,7 +9,7 @@ import yaml
 from mcap.reader import make_reader
 from rosbags.highlevel import AnyReader
 
-from wing_model.bag import BagWriter, bag_info, format_info, iter_messages, recover
+from wing_model.bag import BagWriter, bag_info, format_info, iter_messages
 from wing_model.bag.msgdefs import DELIMITER, full_definition
 from wing_model.bag.qos import parse_profiles, profile_dict
 from wing_model.cli.main import main
