@@ -1,0 +1,329 @@
+"""mission_planner: runs a mission (config/missions/*.yaml) as a state machine on simulated time.
+
+A thin shell over :class:`wing_model.mission.state_machine.MissionStateMachine`. For each chunk *k* it
+sets the generator's gait parameters (asynchronously, only when they change) and then publishes
+``odom`` stamped ``t_k`` with the phase's forward speed and altitude (negative under water), which lets
+the generator produce, and the force estimator process, chunk *k*. The power monitor's ``joint_power``
+messages acknowledge chunks and carry the energy counter; ``battery`` gives the state of charge.
+
+Publishes ``mission_state`` (latched), ``mission_events`` and ``mission_report`` (latched JSON); offers
+``~/start`` and ``~/abort`` (std_srvs/Trigger). See docs/mission_planner.md and docs/interfaces.md.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections import deque
+from pathlib import Path
+
+import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
+
+# isort: split
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from nav_msgs.msg import Odometry
+from rcl_interfaces.srv import SetParameters
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import BatteryState
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+from trajectory_msgs.msg import JointTrajectory
+
+from wing_model.errors import ConfigError
+from wing_model.mission.model import load_mission
+from wing_model.mission.state_machine import ChunkCommand, Event, GaitCommand, MissionStateMachine, State
+from wing_model.nodes import common
+from wing_model.nodes.common import ParameterSpec as P
+
+#: mission_state and mission_report: the latest value for late joiners (latched).
+LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: mission_events: every transition of a run is kept for late joiners (a mission has few phases... or
+#: a few hundred with repeated dives: depth bounds the replay).
+EVENTS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
+LEVELS = {State.IDLE: DiagnosticStatus.OK, State.RUNNING: DiagnosticStatus.OK,
+          State.COMPLETE: DiagnosticStatus.OK, State.ABORTED: DiagnosticStatus.ERROR}
+ODOM_FRAME, BODY_FRAME = "odom", "base_link_frd"
+
+
+def _unit_interval(value) -> str | None:
+    return None if 0.0 <= value < 1.0 else "must be in [0, 1)"
+
+
+PARAMETERS = [
+    P("mission", Parameter.Type.STRING, common.plain_descriptor(
+        "Mission: a shipped name (config/missions/<name>.yaml) or a YAML path", read_only=True),
+      lambda v: None if v else "must not be empty"),
+    P("autostart", Parameter.Type.BOOL, common.plain_descriptor(
+        "Start the mission as soon as the generator's parameter service is up (else call ~/start)",
+        read_only=True)),
+    P("report_path", Parameter.Type.STRING, common.plain_descriptor(
+        "Write the mission report JSON here when the mission ends ('' = do not write)")),
+    P("sample_rate", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Generator sample rate, Hz (must equal the generator's)", 1.0, 100000.0, read_only=True), common.positive),
+    P("samples_per_message", Parameter.Type.INTEGER, common.int_descriptor(
+        "Generator samples per chunk (must equal the generator's)", 1, 10000, read_only=True)),
+    P("max_chunks_in_flight", Parameter.Type.INTEGER, common.int_descriptor(
+        "Chunks issued (odom sent) but not yet acknowledged on joint_power", 1, common.CHAIN_DEPTH // 2,
+        read_only=True)),
+    P("battery_reserve", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Abort when the battery state of charge (0..1) falls to or below this", 0.0, 1.0), _unit_interval),
+    P("stale_timeout", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Abort when RUNNING and no joint_power acknowledgement arrived for this long (wall clock), s",
+        0.0, 3600.0), common.positive),
+    P("safe_retraction_deg", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Retraction of the safe hold gait commanded on abort, degrees", 0.0, 90.0)),
+    P("air_altitude", Parameter.Type.DOUBLE, common.float_descriptor(
+        "odom position.z during air phases, m (> 0: the force estimator reads z >= 0 as air)", 0.0, 10000.0,
+        read_only=True), common.positive),
+    P("surface_depth", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Depth used for water phases without a depth (surface swimming, rest), m (> 0: z < 0 is water)",
+        0.0, 100.0, read_only=True), common.positive),
+    P("generator_node", Parameter.Type.STRING, common.plain_descriptor(
+        "Name of the kinematics generator whose gait parameters are set (relative to the namespace)",
+        read_only=True), lambda v: None if v else "must not be empty"),
+]
+
+
+class MissionPlanner(Node):
+    """Drives the graph chunk by chunk from a mission file."""
+
+    def __init__(self):
+        super().__init__("mission_planner")
+        self.exit_code = 0
+        v = common.declare_all(self, PARAMETERS)
+        self._v = v
+        self.mission = load_mission(v["mission"])
+        dt = v["samples_per_message"] / v["sample_rate"]
+        self.sm = MissionStateMachine(
+            self.mission.phases, dt, max_chunks_in_flight=v["max_chunks_in_flight"],
+            battery_reserve=v["battery_reserve"], stale_timeout=v["stale_timeout"],
+            safe_retraction=math.radians(v["safe_retraction_deg"]), mission_name=self.mission.name)
+        self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
+
+        self._odom_pub = self.create_publisher(Odometry, "odom", common.CHAIN_QOS)
+        self._state_pub = self.create_publisher(DiagnosticArray, "mission_state", LATCHED_QOS)
+        self._events_pub = self.create_publisher(DiagnosticArray, "mission_events", EVENTS_QOS)
+        self._report_pub = self.create_publisher(String, "mission_report", LATCHED_QOS)
+        self.create_subscription(JointTrajectory, "joint_power", self._on_power, common.CHAIN_QOS)
+        self.create_subscription(BatteryState, "battery", self._on_battery, common.STATUS_QOS)
+        self.create_service(Trigger, "~/start", self._srv_start)
+        self.create_service(Trigger, "~/abort", self._srv_abort)
+        self._param_client = self.create_client(SetParameters, f"{v['generator_node']}/set_parameters")
+
+        self._queue: deque[ChunkCommand] = deque()  # issued by the state machine, odom not yet sent
+        self._gait_sent: GaitCommand | None = None  # gait the generator confirmed
+        self._gait_request = None  # future of the set_parameters call in flight
+        self._reported = False
+        self._last_state_publish = -1.0
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.01, self._tick, clock=self._steady)
+        self._publish_state()
+        self.get_logger().info(
+            f"mission {self.mission.name}: {len(self.sm.plan)} phases, {self.sm.total_chunks} chunks of "
+            f"{dt:g} s = {self.sm.total_duration:g} s simulated; autostart {v['autostart']}")
+
+    def _accept_changes(self, params) -> str | None:
+        for p in params:
+            if p.name == "battery_reserve":
+                self.sm.battery_reserve = float(p.value)
+            elif p.name == "stale_timeout":
+                self.sm.stale_timeout = float(p.value)
+            elif p.name == "safe_retraction_deg":
+                self.sm.safe_retraction = math.radians(p.value)
+            if p.name in self._v:
+                self._v[p.name] = p.value
+        return None
+
+    # ------------------------------------------------------------------ services
+    def _srv_start(self, _request, response):
+        if self.sm.state is not State.IDLE:
+            response.success, response.message = False, f"mission is {self.sm.state.value}, not IDLE"
+        elif not self._param_client.service_is_ready():
+            response.success, response.message = False, "kinematics generator parameter service not available"
+        else:
+            self._start()
+            response.success, response.message = True, f"mission {self.mission.name} started"
+        return response
+
+    def _srv_abort(self, _request, response):
+        if self.sm.finished:
+            response.success, response.message = False, f"mission already {self.sm.state.value}"
+        else:
+            self._handle(self.sm.abort("abort requested on ~/abort"))
+            response.success, response.message = True, "mission aborted"
+        return response
+
+    # ------------------------------------------------------------------ flow
+    def _start(self) -> None:
+        self._handle(self.sm.start(time.monotonic()))
+        self._pump()
+
+    def _tick(self) -> None:
+        if self.sm.state is State.IDLE and self._v["autostart"] and self._param_client.service_is_ready():
+            self._start()
+        self._handle(self.sm.check_stale(time.monotonic()))
+        now = time.monotonic()
+        if now - self._last_state_publish > 0.2:  # progress for watchers; transitions publish at once
+            self._publish_state()
+
+    def _on_power(self, msg: JointTrajectory) -> None:
+        if not msg.points:
+            return
+        names = list(msg.joint_names)
+        column = names.index("total") if "total" in names else len(names) - 1
+        energy = float(msg.points[-1].positions[column])
+        self._handle(self.sm.on_power(common.stamp_ns(msg.header.stamp) / common.NS_PER_S, energy,
+                                      time.monotonic()))
+        self._pump()
+
+    def _on_battery(self, msg: BatteryState) -> None:
+        if math.isfinite(msg.percentage):
+            self._handle(self.sm.on_battery(float(msg.percentage)))
+
+    def _pump(self) -> None:
+        """Take the chunks the state machine allows and send them in order (gait first when it changes)."""
+        commands, events = self.sm.next_commands()
+        self._queue.extend(commands)
+        self._handle(events)
+        self._send_queue()
+
+    def _send_queue(self) -> None:
+        while self._queue and self._gait_request is None and self.sm.state is State.RUNNING:
+            cmd = self._queue[0]
+            if cmd.gait != self._gait_sent:
+                self._request_gait(cmd.gait)
+                return
+            self._queue.popleft()
+            self._odom_pub.publish(self._odom(cmd))
+
+    def _request_gait(self, gait: GaitCommand) -> None:
+        request = SetParameters.Request()
+        request.parameters = [Parameter(name, value=float(value)).to_parameter_msg()
+                              for name, value in gait.as_parameters().items()]
+        future = self._param_client.call_async(request)
+        self._gait_request = future
+        future.add_done_callback(lambda f, g=gait: self._on_gait_set(f, g))
+
+    def _on_gait_set(self, future, gait: GaitCommand) -> None:
+        self._gait_request = None
+        if self.sm.finished:
+            return
+        try:
+            results = future.result().results
+        except Exception as exc:  # noqa: BLE001 - the service call failed in transport
+            self._handle(self.sm.abort(f"setting the generator's gait failed: {exc}"))
+            return
+        refused = [r.reason for r in results if not r.successful]
+        if refused:
+            self._handle(self.sm.abort(f"the generator refused the gait: {refused[0]}"))
+            return
+        self._gait_sent = gait
+        self._send_queue()
+
+    def _odom(self, cmd: ChunkCommand) -> Odometry:
+        msg = Odometry()
+        msg.header.stamp = common.time_msg(common.seconds_to_ns(cmd.stamp))
+        msg.header.frame_id = ODOM_FRAME
+        msg.child_frame_id = BODY_FRAME
+        msg.pose.pose.position.x = float(cmd.distance)
+        if cmd.medium == "water":
+            depth = cmd.depth if cmd.depth else self._v["surface_depth"]
+            msg.pose.pose.position.z = -float(depth)
+        else:
+            msg.pose.pose.position.z = float(self._v["air_altitude"])
+        msg.pose.pose.orientation.w = 1.0
+        msg.twist.twist.linear.x = float(cmd.speed)
+        return msg
+
+    # ------------------------------------------------------------------ outputs
+    def _handle(self, events: list[Event]) -> None:
+        for event in events:
+            self._publish_event(event)
+            if event.kind == "aborted":
+                self.get_logger().error(event.text)
+                self._queue.clear()
+                self._hold()
+            else:
+                self.get_logger().info(event.text)
+        if events:
+            self._publish_state()
+        if self.sm.finished and not self._reported:
+            self._finish()
+
+    def _hold(self) -> None:
+        """Safe hold on abort: no flapping, safe retraction (no odom follows, so the generator stops)."""
+        if not self._param_client.service_is_ready():
+            return
+        request = SetParameters.Request()
+        request.parameters = [Parameter(name, value=float(value)).to_parameter_msg()
+                              for name, value in self.sm.safe_gait.as_parameters().items()]
+        self._param_client.call_async(request)
+
+    def _finish(self) -> None:
+        self._reported = True
+        report = self.sm.report()
+        report["source"] = self.mission.source
+        text = json.dumps(report, indent=2)
+        self._report_pub.publish(String(data=text))
+        path = self._v["report_path"]
+        if path:
+            try:
+                Path(path).parent.mkdir(parents=True, exist_ok=True)
+                Path(path).write_text(text + "\n", encoding="utf-8")
+            except OSError as exc:
+                self.get_logger().error(f"cannot write report_path {path!r}: {exc}")
+        self.get_logger().info(f"mission {self.sm.state.value}: total energy {report['total_energy_J']:.6g} J "
+                               f"over {report['total_duration_s']:.6g} s")
+
+    def _publish_state(self) -> None:
+        self._last_state_publish = time.monotonic()
+        sm = self.sm
+        phase = sm.phase
+        values = {
+            "state": sm.state.value, "mission": self.mission.name, "phase": phase.name,
+            "phase_index": str(sm.phase_index), "phase_count": str(len(sm.plan)), "medium": phase.medium,
+            "progress": f"{sm.progress:.6f}", "sim_time": f"{sm.sim_time:.6f}",
+            "total_duration": f"{sm.total_duration:.6f}", "reason": sm.abort_reason or "",
+        }
+        status = DiagnosticStatus(level=LEVELS[sm.state], name=f"{self.get_fully_qualified_name()}: mission",
+                                  message=sm.state.value if sm.abort_reason is None else sm.abort_reason,
+                                  hardware_id="wing_model",
+                                  values=[KeyValue(key=k, value=x) for k, x in values.items()])
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = common.time_msg(common.seconds_to_ns(sm.sim_time))
+        self._state_pub.publish(msg)
+
+    def _publish_event(self, event: Event) -> None:
+        values = {"kind": event.kind, "phase": event.phase_name, "phase_index": str(event.phase_index),
+                  "sim_time": f"{event.sim_time:.6f}"}
+        level = DiagnosticStatus.ERROR if event.kind == "aborted" else DiagnosticStatus.OK
+        status = DiagnosticStatus(level=level, name=f"{self.get_fully_qualified_name()}: event",
+                                  message=event.text, hardware_id="wing_model",
+                                  values=[KeyValue(key=k, value=x) for k, x in values.items()])
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = common.time_msg(common.seconds_to_ns(event.sim_time))
+        self._events_pub.publish(msg)
+
+
+def _make() -> MissionPlanner:
+    try:
+        return MissionPlanner()
+    except ConfigError:
+        raise
+    except ValueError as exc:  # state machine refused the numbers
+        raise ConfigError(f"mission_planner: {exc}") from None
+
+
+def main(args=None) -> int:
+    return common.run_node(_make, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
