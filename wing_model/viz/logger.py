@@ -28,6 +28,11 @@ def stamp_ns(stamp) -> int:
     return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
 
 
+def _level(status) -> int:
+    """DiagnosticStatus level as int (rclpy gives a 1-byte ``bytes``)."""
+    return int.from_bytes(status.level, "little") if isinstance(status.level, bytes) else int(status.level)
+
+
 def _time_column(t_ns) -> rr.TimeColumn:
     return rr.TimeColumn(TIMELINE, duration=np.asarray(t_ns, dtype=np.int64).astype("timedelta64[ns]"))
 
@@ -56,7 +61,7 @@ class RunLogger:
         self._pose_q = np.zeros((0, 2, 3))
         self._pending_wrenches: list[tuple[int, np.ndarray, str, str]] = []
         self._medium: str | None = None
-        self._phase: str | None = None
+        self._phase: tuple[str, str, str] | None = None
         self._diag_levels: dict[str, int] = {}
         self._log_static()
 
@@ -225,24 +230,33 @@ class RunLogger:
             self._log_status(t)
 
     def mission_state(self, msg) -> None:
-        """Mission phase changes as marked events (std_msgs/String ``data`` = phase name)."""
-        phase = str(msg.data)
-        if phase == self._phase:
-            return
-        self._phase = phase
-        t = self._pose_t[-1] if len(self._pose_t) else 0
-        stamp = getattr(msg, "header", None)
-        if stamp is not None:
-            t = stamp_ns(stamp.stamp)
-        self._set_time(int(t))
-        self.rec.log(ent.EVENTS_MISSION, rr.TextLog(f"phase: {phase}", level="INFO"))
-        self._log_status(int(t))
+        """Mission state (DiagnosticArray, KeyValues state / phase / medium): logged when they change."""
+        t = stamp_ns(msg.header.stamp)
+        for status in msg.status:
+            values = {kv.key: kv.value for kv in status.values}
+            key = (values.get("state", ""), values.get("phase", ""), values.get("medium", ""))
+            if key == self._phase:
+                continue
+            self._phase = key
+            self._set_time(t)
+            self.rec.log(ent.EVENTS_MISSION, rr.TextLog(
+                f"{key[0]}: phase {key[1]!r} ({key[2]})", level=ent.DIAG_LEVELS.get(_level(status), "INFO")))
+            self._log_status(t)
+
+    def mission_events(self, msg) -> None:
+        """Mission events (DiagnosticArray: message = text, KeyValue kind) as marked events."""
+        t = stamp_ns(msg.header.stamp)
+        self._set_time(t)
+        for status in msg.status:
+            kind = next((kv.value for kv in status.values if kv.key == "kind"), "event")
+            self.rec.log(ent.EVENTS_MISSION, rr.TextLog(f"[{kind}] {status.message}",
+                                                        level=ent.DIAG_LEVELS.get(_level(status), "INFO")))
 
     def diagnostics(self, msg) -> None:
         """Diagnostic status changes (level per name) as text-log events."""
         t = stamp_ns(msg.header.stamp)
         for status in msg.status:
-            level = int.from_bytes(status.level, "little") if isinstance(status.level, bytes) else int(status.level)
+            level = _level(status)
             if self._diag_levels.get(status.name) == level:
                 continue
             self._diag_levels[status.name] = level
@@ -252,5 +266,7 @@ class RunLogger:
 
     def _log_status(self, t: int) -> None:
         self._set_time(t)
+        state, phase, planned = self._phase or ("n/a", "n/a", "n/a")
         self.rec.log(ent.STATUS, rr.TextDocument(
-            f"**phase:** {self._phase or 'n/a'}  \n**medium:** {self._medium or 'n/a'}", media_type="text/markdown"))
+            f"**mission:** {state}  \n**phase:** {phase} (planned medium: {planned})  \n"
+            f"**medium now:** {self._medium or 'n/a'}", media_type="text/markdown"))

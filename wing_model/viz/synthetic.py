@@ -63,11 +63,11 @@ def synthetic_run(duration: float = 2.0, sample_rate: float = 200.0, samples_per
     """Yield ``(topic, msg)`` for a run of ``duration`` s: per chunk setpoints, torques (= 0.1 × angle
     N·m), wrenches (right force = (chunk index, 0.5, −1) N; left mirrored), joint power (= angle W,
     energy = t J), a power summary, battery, odom (speed 1.5 m/s, altitude 1 − t m) and mission state
-    'cruise' then 'dive' at ``dive_at``.
+    (DiagnosticArray) phase 'cruise' (air) then 'dive' (water) at ``dive_at``.
     """
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
     from nav_msgs.msg import Odometry
     from sensor_msgs.msg import BatteryState, JointState
-    from std_msgs.msg import String
 
     n = int(round(duration * sample_rate))
     period = int(round(NS / sample_rate))
@@ -103,4 +103,10 @@ def synthetic_run(duration: float = 2.0, sample_rate: float = 200.0, samples_per
         odom.pose.pose.position.z = 1.0 - stamp / NS
         odom.twist.twist.linear.x = 1.5
         yield "odom", odom
-        yield "mission_state", String(data="cruise" if stamp / NS < dive_at else "dive")
+        phase, medium = ("cruise", "air") if stamp / NS < dive_at else ("dive", "water")
+        state = DiagnosticArray(status=[DiagnosticStatus(name="mission_planner: mission", message="running",
+                                                         values=[KeyValue(key="state", value="running"),
+                                                                 KeyValue(key="phase", value=phase),
+                                                                 KeyValue(key="medium", value=medium)])])
+        state.header.stamp = _time(stamp)
+        yield "mission_state", state

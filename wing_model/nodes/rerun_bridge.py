@@ -1,0 +1,133 @@
+"""rerun_bridge: the graph's topics shown live in Rerun (vehicle and wings in 3D, forces, design series).
+
+Subscribes every topic of :data:`wing_model.viz.topics.ROUTES` and hands each decoded message to the
+same :class:`wing_model.viz.logger.RunLogger` that ``wing-model view`` uses offline. Writes an ``.rrd``
+file by default (parameter ``mode: file``); ``spawn`` starts a native viewer, ``connect`` streams to
+``connect_url``, ``web`` serves the web viewer on 127.0.0.1 only (``output`` is written as well when set).
+"""
+
+from __future__ import annotations
+
+import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
+
+# isort: split
+
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from wing_model.bag.reader import message_class
+from wing_model.errors import ConfigError, UserError
+from wing_model.nodes import common
+from wing_model.nodes.common import ParameterSpec as P
+from wing_model.viz.geometry import WingGeometry
+from wing_model.viz.logger import RunLogger
+from wing_model.viz.sinks import MODES, open_recording
+from wing_model.viz.topics import ROUTES
+
+#: Subscription profiles matching the publishers (mission_planner: latched state, transient-local events).
+QOS = {
+    "chain": common.CHAIN_QOS, "status": common.STATUS_QOS, "diagnostics": common.DIAGNOSTICS_QOS,
+    "latched": QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL),
+    "events": QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL),
+}
+
+
+def _choice(value) -> str | None:
+    return None if value in MODES else f"allowed: {', '.join(MODES)}"
+
+
+def _rrd(value) -> str | None:
+    return None if value == "" or str(value).endswith(".rrd") else "expected '' or a path ending in .rrd"
+
+
+def _defaults() -> dict:
+    from wing_model.config import guillemot_defaults
+
+    v = guillemot_defaults().vehicle
+    return {"vehicle.semi_span": v.semi_span, "vehicle.chord": v.chord, "vehicle.hull_diameter": v.hull_diameter}
+
+
+PARAMETERS = [
+    P("mode", Parameter.Type.STRING, common.plain_descriptor(
+        "Where the view goes: file (.rrd, headless), spawn (native viewer), connect (connect_url), "
+        "web (web viewer on 127.0.0.1)", read_only=True, choices=MODES), _choice),
+    P("output", Parameter.Type.STRING, common.plain_descriptor(
+        "Recording file (.rrd) written in every mode; '' = none (not allowed with mode file)",
+        read_only=True), _rrd),
+    P("connect_url", Parameter.Type.STRING, common.plain_descriptor(
+        "Viewer gRPC URL for mode connect; '' = rerun+http://127.0.0.1:9876/proxy", read_only=True)),
+    P("web_port", Parameter.Type.INTEGER, common.int_descriptor("Web viewer HTTP port (mode web)", 1, 65535,
+                                                                read_only=True)),
+    P("grpc_port", Parameter.Type.INTEGER, common.int_descriptor("gRPC proxy port (mode web)", 1, 65535,
+                                                                 read_only=True)),
+    P("recording_id", Parameter.Type.STRING, common.plain_descriptor(
+        "Rerun recording id; '' = random", read_only=True)),
+    P("mesh_rate_hz", Parameter.Type.DOUBLE, common.float_descriptor(
+        "3D wing animation rate in simulated time, Hz (time series keep every sample)", 0.1, 1000.0),
+      common.positive),
+    P("force_scale", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Force arrow length per newton, m/N", 0.0001, 10.0), common.positive),
+    P("vehicle.semi_span", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Wing semi-span, m (default config/guillemot.yaml)", 0.001, 10.0, read_only=True), common.positive),
+    P("vehicle.chord", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Wing chord, m (default config/guillemot.yaml)", 0.001, 10.0, read_only=True), common.positive),
+    P("vehicle.hull_diameter", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Hull diameter, m (default config/guillemot.yaml)", 0.0, 5.0, read_only=True), common.non_negative),
+]
+DEFAULTS = {"mode": "file", "output": "wing_model.rrd", "connect_url": "", "web_port": 9090, "grpc_port": 9876,
+            "recording_id": "", "mesh_rate_hz": 30.0, "force_scale": 0.02}
+
+
+class RerunBridge(Node):
+    """Logs the graph's topics into one Rerun recording on the sim_time timeline."""
+
+    def __init__(self):
+        super().__init__("rerun_bridge")
+        defaults = {**DEFAULTS, **_defaults()}
+        v = {}
+        for spec in PARAMETERS:
+            value = self.declare_parameter(spec.name, defaults[spec.name], spec.descriptor).value
+            reason = spec.check(value) if spec.check else None
+            if reason:
+                raise ConfigError(f"rerun_bridge: parameter '{spec.name}' = {value!r}: {reason}")
+            v[spec.name] = value
+        self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS))
+        self.add_post_set_parameters_callback(self._apply)
+        try:
+            self.target = open_recording(v["mode"], v["output"] or None, connect_url=v["connect_url"] or None,
+                                         grpc_port=v["grpc_port"], web_port=v["web_port"],
+                                         recording_id=v["recording_id"] or None)
+        except UserError as exc:
+            raise ConfigError(f"rerun_bridge: {exc}") from None
+        geometry = WingGeometry(v["vehicle.semi_span"], v["vehicle.chord"], v["vehicle.hull_diameter"])
+        self.logger_ = RunLogger(self.target.recording, geometry, mesh_rate_hz=v["mesh_rate_hz"],
+                                 force_scale=v["force_scale"], routes=ROUTES)
+        for route in ROUTES:
+            self.create_subscription(message_class(route.type_name), route.topic,
+                                     lambda msg, topic=route.topic: self.logger_.log_message(topic, msg),
+                                     QOS[route.qos])
+        where = self.target.url or v["output"] or v["connect_url"] or v["mode"]
+        self.get_logger().info(f"logging {len(ROUTES)} topics to Rerun ({v['mode']}): {where}")
+
+    def _apply(self, params: list[Parameter]) -> None:
+        for p in params:
+            if p.name == "mesh_rate_hz":
+                self.logger_.mesh_period_ns = max(1, int(round(1e9 / p.value)))
+            elif p.name == "force_scale":
+                self.logger_.force_scale = float(p.value)
+
+    def on_shutdown(self) -> None:
+        """Called by common.run_node: log what is pending, finish the .rrd, stop the web server."""
+        self.logger_.close()
+        self.target.close()
+
+
+def main(args=None) -> int:
+    return common.run_node(RerunBridge, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
