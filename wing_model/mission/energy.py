@@ -207,11 +207,12 @@ def evaluate_batch(mission: Mission, design: Design | None = None, *, constants,
             phase = phases[conditions[key][0]]
             g = phase.gait
             if key[0] == "design":
-                rows.append((s, c, beta, phi0, theta0, freq, phase.gait.phase, phase.speed))
+                rows.append((s, c, beta, phi0, theta0, phase.gait.phase, freq, phase.speed))
             else:
                 one = np.ones(n_batch)
                 rows.append((s, c, g.retraction * one, g.roll_amplitude * one, g.pitch_amplitude * one,
-                             g.frequency * one, g.phase, phase.speed))
+                             g.phase, g.frequency * one, phase.speed))
+        # cycle_performance argument order: semi_span, chord, retraction, roll, pitch, phase, frequency, speed
         cat = [np.concatenate([np.broadcast_to(r[j], (n_batch,)) for r in rows]) for j in range(8)]
         m, e, v = constants.model, constants.environment, constants.vehicle
         perf = _cycle(cat[0], cat[1], cat[2], cat[3], cat[4], cat[5], cat[6], cat[7],

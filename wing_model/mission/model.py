@@ -181,6 +181,8 @@ def _check_keys(mapping: Mapping, allowed: tuple[str, ...], where: str) -> None:
 
 def _checked(limit: Limit, value: object, where: str, key: str) -> float:
     """``limit.check`` with the one-line message ``"<where>: key '<key>': <value> ...; allowed ..."``."""
+    if isinstance(value, bool):  # YAML true/false is not a number (and would print as 1/0)
+        raise ConfigError(f"{where}: key {key!r}: {value!r} is not a number; allowed {limit.describe()}")
     return limit.check(f"{where}: key {key!r}", value, error=ConfigError)
 
 
