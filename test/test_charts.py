@@ -31,10 +31,15 @@ def fig7(constants) -> charts.NestedChart:
 
 
 def png_size(path) -> tuple[int, int]:
-    """(width, height) in pixels from a PNG's IHDR chunk."""
+    """(width, height) in pixels of a PNG, checked against its decoded image."""
+    from matplotlib.image import imread
+
     data = path.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
-    return struct.unpack(">II", data[16:24])
+    width, height = struct.unpack(">II", data[16:24])  # IHDR chunk
+    image = imread(path)
+    assert image.shape[:2] == (height, width) and image.std() > 0.05  # decodes, not a blank canvas
+    return width, height
 
 
 # ----------------------------------------------------------------------------------------- compute
