@@ -26,6 +26,7 @@ from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
 from matplotlib.ticker import FormatStrFormatter, LogLocator, MaxNLocator, NullFormatter
 
+from wing_model.physics import cycle_performance
 from wing_model.physics.aerial import aerial_power, min_power_speed
 
 DEG = np.pi / 180.0
@@ -185,8 +186,6 @@ def _aquatic_cells(params: Mapping[str, np.ndarray], shape: tuple[int, int, int,
     Returns:
         (thrust [N], power [W]), each of ``shape``.
     """
-    from wing_model.physics import cycle_performance
-
     names = ("semi_span", "chord", "retraction", "roll_amplitude", "pitch_amplitude", "phase",
              "frequency", "forward_speed")
     n_panels = shape[0] * shape[1]
