@@ -1,0 +1,250 @@
+"""Helpers shared by the node modules: QoS profiles, parameter descriptors, stamps, trajectories, main().
+
+Import this module only from node modules (it imports rclpy); ``import wing_model.nodes`` has already
+fixed the environment by then.
+"""
+
+from __future__ import annotations
+
+import array
+import sys
+from collections.abc import Callable, Sequence
+
+import numpy as np
+import rclpy
+from builtin_interfaces.msg import Duration, Time
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from wing_model.errors import ConfigError
+
+NS_PER_S = 1_000_000_000
+
+#: Per-chunk data chain (setpoints, estimated_torques, joint_power, odom): nothing may be lost.
+#: Transient-local so that a subscriber matched slightly late still gets the first chunks; the depth
+#: bounds that replay and is far above any useful max_chunks_in_flight.
+CHAIN_DEPTH = 64
+CHAIN_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=CHAIN_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
+#: Decimated or summary streams (wrenches, battery, power summary): reliable, volatile, modest depth.
+STATUS_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=50,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)
+#: /clock: only the latest value matters; reliable publishers also serve best-effort subscribers.
+CLOCK_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)
+#: /diagnostics as diagnostic_updater publishes it.
+DIAGNOSTICS_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)
+
+# --------------------------------------------------------------------------------------------------
+# parameters
+
+
+def float_descriptor(description: str, lo: float, hi: float, *, read_only: bool = False) -> ParameterDescriptor:
+    return ParameterDescriptor(
+        description=description, read_only=read_only,
+        floating_point_range=[FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)],
+    )
+
+
+def int_descriptor(description: str, lo: int, hi: int, *, read_only: bool = False) -> ParameterDescriptor:
+    return ParameterDescriptor(
+        description=description, read_only=read_only,
+        integer_range=[IntegerRange(from_value=int(lo), to_value=int(hi), step=1)],
+    )
+
+
+def plain_descriptor(description: str, *, read_only: bool = False, choices: Sequence[str] = ()) -> ParameterDescriptor:
+    constraints = f"one of {', '.join(repr(c) for c in choices)}" if choices else ""
+    return ParameterDescriptor(description=description, read_only=read_only, additional_constraints=constraints)
+
+
+class ParameterSpec:
+    """One declared parameter: name, rclpy type, descriptor and an optional extra validator.
+
+    ``check(value) -> str | None`` returns the reason a value is refused (None = fine).
+    Ranges in the descriptor are also enforced by rclpy itself.
+    """
+
+    def __init__(self, name: str, ptype: Parameter.Type, descriptor: ParameterDescriptor,
+                 check: Callable[[object], str | None] | None = None):
+        self.name, self.ptype, self.descriptor, self.check = name, ptype, descriptor, check
+
+
+def declare_all(node: Node, specs: Sequence[ParameterSpec]) -> dict[str, object]:
+    """Declare every parameter without a code default (defaults come from config/*.yaml).
+
+    Raises ConfigError naming the first parameter that no parameter file set or whose value is bad.
+    """
+    values = {}
+    for spec in specs:
+        try:
+            param = node.declare_parameter(spec.name, spec.ptype, spec.descriptor)
+        except Exception as exc:  # noqa: BLE001 - rclpy raises several types for a bad override
+            raise ConfigError(f"{node.get_name()}: parameter '{spec.name}': {exc}") from None
+        if param.type_ == Parameter.Type.NOT_SET or param.value is None:
+            raise ConfigError(
+                f"{node.get_name()}: parameter '{spec.name}' is not set: pass --params-file "
+                "config/guillemot.yaml --params-file config/graph.yaml (or -p name:=value)"
+            )
+        reason = spec.check(param.value) if spec.check else None
+        if reason:
+            raise ConfigError(f"{node.get_name()}: parameter '{spec.name}' = {param.value!r}: {reason}")
+        values[spec.name] = param.value
+    return values
+
+
+def validating_callback(specs: Sequence[ParameterSpec], extra: Callable[[list], str | None] | None = None):
+    """A set-parameters callback refusing values a ParameterSpec.check rejects, with the reason."""
+    by_name = {s.name: s for s in specs}
+
+    def callback(params: list[Parameter]) -> SetParametersResult:
+        for p in params:
+            spec = by_name.get(p.name)
+            if spec is None or spec.check is None:
+                continue
+            reason = spec.check(p.value)
+            if reason:
+                return SetParametersResult(successful=False, reason=f"{p.name} = {p.value!r}: {reason}")
+        if extra is not None:
+            reason = extra(params)
+            if reason:
+                return SetParametersResult(successful=False, reason=reason)
+        return SetParametersResult(successful=True)
+
+    return callback
+
+
+def positive(value) -> str | None:
+    return None if value > 0 else "must be > 0"
+
+
+def non_negative(value) -> str | None:
+    return None if value >= 0 else "must be >= 0"
+
+
+# --------------------------------------------------------------------------------------------------
+# time
+
+
+def seconds_to_ns(t: float) -> int:
+    return int(round(t * NS_PER_S))
+
+
+def time_msg(ns: int) -> Time:
+    return Time(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)
+
+
+def stamp_ns(stamp) -> int:
+    """Nanoseconds of a builtin_interfaces Time or Duration."""
+    return stamp.sec * NS_PER_S + stamp.nanosec
+
+
+# --------------------------------------------------------------------------------------------------
+# trajectories
+
+
+def _doubles(row) -> array.array:
+    return array.array("d", row)
+
+
+def build_trajectory(stamp: int, joint_names: Sequence[str], offsets_ns: Sequence[int], positions: np.ndarray,
+                     velocities: np.ndarray | None = None, accelerations: np.ndarray | None = None,
+                     effort: np.ndarray | None = None) -> JointTrajectory:
+    """A JointTrajectory stamped ``stamp`` ns with one point per row (arrays (T, J), SI units)."""
+    msg = JointTrajectory()
+    msg.header.stamp = time_msg(stamp)
+    msg.joint_names = list(joint_names)
+    columns = [np.ascontiguousarray(a, dtype=float) if a is not None else None
+               for a in (positions, velocities, accelerations, effort)]
+    points = []
+    for i, off in enumerate(offsets_ns):
+        p = JointTrajectoryPoint()
+        p.positions = _doubles(columns[0][i])
+        if columns[1] is not None:
+            p.velocities = _doubles(columns[1][i])
+        if columns[2] is not None:
+            p.accelerations = _doubles(columns[2][i])
+        if columns[3] is not None:
+            p.effort = _doubles(columns[3][i])
+        p.time_from_start = Duration(sec=off // NS_PER_S, nanosec=off % NS_PER_S)
+        points.append(p)
+    msg.points = points
+    return msg
+
+
+class TrajectoryArrays:
+    """A JointTrajectory unpacked to numpy: times (T,) ns absolute; fields (T, J) or None if absent."""
+
+    def __init__(self, msg: JointTrajectory):
+        points = msg.points
+        self.stamp = stamp_ns(msg.header.stamp)
+        self.joint_names = list(msg.joint_names)
+        self.offsets = np.array([stamp_ns(p.time_from_start) for p in points], dtype=np.int64)
+        self.times = self.stamp + self.offsets
+        n_joints = len(self.joint_names)
+        self.positions = self._field(points, "positions", n_joints)
+        self.velocities = self._field(points, "velocities", n_joints)
+        self.accelerations = self._field(points, "accelerations", n_joints)
+        self.effort = self._field(points, "effort", n_joints)
+
+    @staticmethod
+    def _field(points, name, n_joints):
+        rows = [getattr(p, name) for p in points]
+        if not rows or any(len(r) != n_joints for r in rows):
+            return None
+        return np.array(rows, dtype=float).reshape(len(rows), n_joints)
+
+
+# --------------------------------------------------------------------------------------------------
+# main()
+
+
+def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) -> int:
+    """rclpy.init, build the node, spin one SingleThreadedExecutor until SIGINT/SIGTERM; return 0.
+
+    rclpy's default signal handlers cover SIGINT and SIGTERM; either ends spin() through
+    ExternalShutdownException or KeyboardInterrupt, both a clean exit (code 0). A ConfigError while
+    building the node prints one line and returns 2.
+    """
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = node_factory()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        done = getattr(node, "done", None)  # an rclpy Future a node completes to end by itself
+        if done is not None:
+            executor.spin_until_future_complete(done)
+        else:
+            executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr, flush=True)
+        return 2
+    finally:
+        if node is not None:
+            finish = getattr(node, "on_shutdown", None)
+            if finish is not None:
+                finish()
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return getattr(node, "exit_code", 0) or 0

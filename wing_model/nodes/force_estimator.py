@@ -1,0 +1,203 @@
+"""force_estimator: fluid loads and motor torques for each setpoint chunk (one physics call per chunk).
+
+Subscribes ``setpoints`` and ``odom``; publishes ``estimated_torques`` (the setpoints plus ``effort`` =
+motor torque) and the fluid wrenches ``fluid_wrench/left``, ``fluid_wrench/right`` (window means) and
+``fluid_wrench/total`` (chunk mean of both wings). See docs/interfaces.md.
+"""
+
+from __future__ import annotations
+
+import bisect
+from collections import deque
+
+import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
+
+# isort: split
+
+import numpy as np
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from trajectory_msgs.msg import JointTrajectory
+
+from wing_model.nodes import common
+from wing_model.nodes.common import ParameterSpec as P
+from wing_model.physics import JointKinematics, evaluate_wing, mirror_to_port
+
+MEDIA = ("air", "water")
+
+
+def _medium(value) -> str | None:
+    return None if value in MEDIA else f"use one of {', '.join(MEDIA)}"
+
+
+def _f(name, description, lo, hi, read_only=True, check=common.positive):
+    return P(name, Parameter.Type.DOUBLE, common.float_descriptor(description, lo, hi, read_only=read_only), check)
+
+
+PARAMETERS = [
+    _f("vehicle.semi_span", "Semi-span of one wing, m", 0.0, 10.0),
+    _f("vehicle.chord", "Mean wing chord, m", 0.0, 5.0),
+    _f("vehicle.wing_thickness", "Flat-plate wing thickness, m", 0.0, 1.0),
+    _f("vehicle.wing_density", "Flat-plate wing density, kg/m^3", 0.0, 30000.0),
+    _f("model.cl_max", "Harmonic lift maximum C_Lmax (eq 6)", 0.0, 10.0),
+    _f("model.cd_max", "Harmonic drag maximum C_Dmax (eq 7)", 0.0, 10.0),
+    P("model.n_elements", Parameter.Type.INTEGER, common.int_descriptor(
+        "Blade elements per wing", 1, 1000, read_only=True)),
+    _f("environment.rho_water", "Water density, kg/m^3", 0.0, 2000.0),
+    _f("environment.rho_air", "Air density, kg/m^3", 0.0, 10.0),
+    P("medium", Parameter.Type.STRING, common.plain_descriptor(
+        "Fluid when no odom is used: 'air' or 'water'", choices=MEDIA), _medium),
+    _f("forward_speed", "Forward speed through the fluid when no odom is used, m/s", -100.0, 100.0,
+       read_only=False, check=None),
+    P("added_mass", Parameter.Type.BOOL, common.plain_descriptor(
+        "Include the added-mass inertia (eq 8)", read_only=True)),
+    P("gyroscopic", Parameter.Type.BOOL, common.plain_descriptor(
+        "Include the gyroscopic term w x (I w) in the torques", read_only=True)),
+    P("wait_for_odometry", Parameter.Type.BOOL, common.plain_descriptor(
+        "Hold each chunk until an odom stamped >= its stamp arrives; take the flow from the latest odom "
+        "stamped <= the chunk stamp", read_only=True)),
+    P("wrench_decimation", Parameter.Type.INTEGER, common.int_descriptor(
+        "Samples averaged per fluid_wrench/left|right message (1 = every sample); must divide the chunk",
+        1, 10000)),
+    P("frame_id", Parameter.Type.STRING, common.plain_descriptor(
+        "Body frame of the wrenches (FRD)", read_only=True)),
+]
+
+
+class ForceEstimator(Node):
+    """Thin shell over :func:`wing_model.physics.evaluate_wing`: both wings in one vectorised call."""
+
+    def __init__(self):
+        super().__init__("force_estimator")
+        v = common.declare_all(self, PARAMETERS)
+        self._v = v
+        self._medium = v["medium"]
+        self._speed = float(v["forward_speed"])
+        self._decimation = int(v["wrench_decimation"])
+        self._wait_odom = bool(v["wait_for_odometry"])
+        self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
+
+        self._torque_pub = self.create_publisher(JointTrajectory, "estimated_torques", common.CHAIN_QOS)
+        self._wrench_pubs = [self.create_publisher(WrenchStamped, f"fluid_wrench/{side}", common.STATUS_QOS)
+                             for side in ("left", "right", "total")]
+        self.create_subscription(JointTrajectory, "setpoints", self._on_setpoints, common.CHAIN_QOS)
+        self.create_subscription(Odometry, "odom", self._on_odom, common.CHAIN_QOS)
+        self._odom_stamps: list[int] = []  # sorted
+        self._odom_flow: list[tuple[str, float]] = []
+        self._pending: deque[JointTrajectory] = deque()
+        self._last_end = None
+        self.gaps = 0
+        self.rejected = 0
+
+    def _accept_changes(self, params) -> str | None:
+        for p in params:
+            if p.name == "medium":
+                self._medium = p.value
+            elif p.name == "forward_speed":
+                self._speed = float(p.value)
+            elif p.name == "wrench_decimation":
+                self._decimation = int(p.value)
+        return None
+
+    # ------------------------------------------------------------------ inputs
+    def _on_odom(self, msg: Odometry) -> None:
+        stamp = common.stamp_ns(msg.header.stamp)
+        medium = "water" if msg.pose.pose.position.z < 0.0 else "air"
+        i = bisect.bisect_right(self._odom_stamps, stamp)
+        self._odom_stamps.insert(i, stamp)
+        self._odom_flow.insert(i, (medium, float(msg.twist.twist.linear.x)))
+        self._drain()
+
+    def _on_setpoints(self, msg: JointTrajectory) -> None:
+        self._pending.append(msg)
+        self._drain()
+
+    def _flow(self, stamp: int) -> tuple[str, float] | None:
+        """(medium, forward speed) for a chunk stamped ``stamp`` ns, or None to keep waiting."""
+        if not self._odom_stamps:
+            return None if self._wait_odom else (self._medium, self._speed)
+        if self._wait_odom and self._odom_stamps[-1] < stamp:
+            return None
+        i = bisect.bisect_right(self._odom_stamps, stamp) - 1
+        flow = self._odom_flow[max(i, 0)]
+        # odometry older than the chunk is no longer needed (keep the one in use)
+        if i > 0:
+            del self._odom_stamps[:i], self._odom_flow[:i]
+        return flow
+
+    def _drain(self) -> None:
+        while self._pending:
+            flow = self._flow(common.stamp_ns(self._pending[0].header.stamp))
+            if flow is None:
+                return
+            self._process(self._pending.popleft(), *flow)
+
+    # ------------------------------------------------------------------ physics
+    def _process(self, msg: JointTrajectory, medium: str, speed: float) -> None:
+        traj = common.TrajectoryArrays(msg)
+        n = len(traj.offsets)
+        if (n == 0 or len(traj.joint_names) != 6 or traj.positions is None or traj.velocities is None
+                or traj.accelerations is None):
+            self.rejected += 1
+            self.get_logger().error("setpoints message without 6 joints x (positions, velocities, "
+                                    f"accelerations) at stamp {traj.stamp} ns: ignored")
+            return
+        if self._last_end is not None and traj.stamp - self._last_end[0] > 1.5 * self._last_end[1]:
+            self.gaps += 1
+            self.get_logger().warning(f"setpoints gap before stamp {traj.stamp} ns (chunk missing)")
+        step = int(traj.offsets[1] - traj.offsets[0]) if n > 1 else 0
+        self._last_end = (int(traj.times[-1]), step or traj.stamp - (self._last_end or (0, 0))[0])
+
+        def sides(a):  # (T, 6) -> (2, T, 3): [left, right]
+            return a.reshape(n, 2, 3).transpose(1, 0, 2)
+
+        kin = JointKinematics(sides(traj.positions), sides(traj.velocities), sides(traj.accelerations))
+        v = self._v
+        rho = v["environment.rho_water"] if medium == "water" else v["environment.rho_air"]
+        loads = evaluate_wing(
+            kin, v["vehicle.semi_span"], v["vehicle.chord"], speed, rho,
+            cl_max=v["model.cl_max"], cd_max=v["model.cd_max"], wing_thickness=v["vehicle.wing_thickness"],
+            wing_density=v["vehicle.wing_density"], n_elements=v["model.n_elements"],
+            added_mass=v["added_mass"], gyroscopic=v["gyroscopic"])
+        effort = loads.joint_torque.transpose(1, 0, 2).reshape(n, 6)
+        out = common.build_trajectory(traj.stamp, traj.joint_names, traj.offsets.tolist(), traj.positions,
+                                      traj.velocities, traj.accelerations, effort)
+        self._torque_pub.publish(out)
+        self._publish_wrenches(traj, loads)
+
+    def _publish_wrenches(self, traj: common.TrajectoryArrays, loads) -> None:
+        # index 0 of the batch is the port (left) wing, evaluated as a starboard wing then mirrored
+        force = np.stack([mirror_to_port(loads.force_body[0]), loads.force_body[1]])  # (2, T, 3)
+        moment = np.stack([mirror_to_port(loads.moment_body[0], pseudo=True), loads.moment_body[1]])
+        n = force.shape[1]
+        frame = self._v["frame_id"]
+        d = self._decimation if n % self._decimation == 0 else n
+        f_win = force.reshape(2, n // d, d, 3).mean(axis=2)
+        m_win = moment.reshape(2, n // d, d, 3).mean(axis=2)
+        for side in (0, 1):
+            for w in range(n // d):
+                self._wrench_pubs[side].publish(_wrench(int(traj.times[w * d]), frame, f_win[side, w], m_win[side, w]))
+        total_f = force.sum(axis=0).mean(axis=0)
+        total_m = moment.sum(axis=0).mean(axis=0)
+        self._wrench_pubs[2].publish(_wrench(traj.stamp, frame, total_f, total_m))
+
+
+def _wrench(stamp: int, frame: str, force, moment) -> WrenchStamped:
+    msg = WrenchStamped()
+    msg.header.stamp = common.time_msg(stamp)
+    msg.header.frame_id = frame
+    f = msg.wrench.force
+    f.x, f.y, f.z = (float(x) for x in force)
+    m = msg.wrench.torque
+    m.x, m.y, m.z = (float(x) for x in moment)
+    return msg
+
+
+def main(args=None) -> int:
+    return common.run_node(ForceEstimator, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

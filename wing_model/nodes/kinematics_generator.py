@@ -1,0 +1,209 @@
+"""kinematics_generator: owns simulated time; streams wing joint setpoints from the harmonic gait.
+
+Publishes ``/clock`` and ``setpoints`` (trajectory_msgs/JointTrajectory, one chunk of
+``samples_per_message`` samples per message) and subscribes to ``joint_power`` (the power monitor's
+per-chunk output, the lock-step acknowledgement) and ``odom``. See docs/interfaces.md.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
+
+# isort: split
+
+import numpy as np
+from nav_msgs.msg import Odometry
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.task import Future
+from rosgraph_msgs.msg import Clock as ClockMsg
+from trajectory_msgs.msg import JointTrajectory
+
+from wing_model.gait import GaitTarget, StreamingGait
+from wing_model.nodes import common
+from wing_model.nodes.common import ParameterSpec as P
+
+GAIT_PARAMETERS = ("frequency", "roll_amplitude_deg", "pitch_amplitude_deg", "phase_deg", "retraction_deg")
+
+
+def _six_names(value) -> str | None:
+    names = list(value)
+    if len(names) != 6 or len(set(names)) != 6 or not all(names):
+        return "needs 6 distinct non-empty names: left roll, pitch, retraction, then right roll, pitch, retraction"
+    return None
+
+
+PARAMETERS = [
+    P("joint_names", Parameter.Type.STRING_ARRAY, common.plain_descriptor(
+        "Joint names: [left roll, left pitch, left retraction, right roll, right pitch, right retraction]",
+        read_only=True), _six_names),
+    P("sample_rate", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Setpoint sample rate, Hz", 1.0, 100000.0, read_only=True), common.positive),
+    P("samples_per_message", Parameter.Type.INTEGER, common.int_descriptor(
+        "Samples per setpoints message (chunk)", 1, 10000, read_only=True)),
+    P("frequency", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Wingbeat frequency f, Hz; the stroke phase stays continuous when it changes", 0.0, 50.0)),
+    P("roll_amplitude_deg", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Roll amplitude phi_0, degrees (ramped over ramp_time)", 0.0, 90.0)),
+    P("pitch_amplitude_deg", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Pitch amplitude theta_0, degrees (ramped over ramp_time)", 0.0, 90.0)),
+    P("phase_deg", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Pitch lead psi over roll, degrees (ramped over ramp_time)", -180.0, 180.0)),
+    P("retraction_deg", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Wing retraction (sweep) angle, degrees (ramped over ramp_time)", -90.0, 90.0)),
+    P("ramp_time", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Duration of amplitude, phase and retraction ramps, s", 0.0, 60.0)),
+    P("max_chunks_in_flight", Parameter.Type.INTEGER, common.int_descriptor(
+        "Lock-step window: chunks published but not yet acknowledged on joint_power", 1,
+        common.CHAIN_DEPTH // 2)),
+    P("speed_factor", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Simulated seconds per wall second; 0 = as fast as the window allows", 0.0, 1.0e6)),
+    P("duration", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Simulated seconds to produce, then stop; 0 = forever", 0.0, 1.0e7, read_only=True)),
+    P("wait_for_odometry", Parameter.Type.BOOL, common.plain_descriptor(
+        "Produce chunk k only once an odom message stamped >= t_k has arrived", read_only=True)),
+    P("exit_when_done", Parameter.Type.BOOL, common.plain_descriptor(
+        "Exit (code 0) once the last chunk of `duration` is acknowledged", read_only=True)),
+]
+
+
+class KinematicsGenerator(Node):
+    """Streams the harmonic gait in acknowledged chunks on simulated time."""
+
+    def __init__(self):
+        super().__init__("kinematics_generator")
+        self.exit_code = 0
+        self.done = Future()
+        v = common.declare_all(self, PARAMETERS)
+        self._names = list(v["joint_names"])
+        self._n = int(v["samples_per_message"])
+        self._fs = float(v["sample_rate"])
+        self._gait_values = {k: float(v[k]) for k in GAIT_PARAMETERS}
+        self._gait = StreamingGait(self._target(), self._fs, float(v["ramp_time"]))
+        self._window = int(v["max_chunks_in_flight"])
+        self._speed = float(v["speed_factor"])
+        self._wait_odom = bool(v["wait_for_odometry"])
+        self._exit_when_done = bool(v["exit_when_done"])
+        duration = float(v["duration"])
+        self._last_chunk = math.ceil(duration * self._fs / self._n - 1e-9) if duration > 0 else None
+        self._gait_dirty = False
+        self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
+
+        self._clock_pub = self.create_publisher(ClockMsg, "/clock", common.CLOCK_QOS)
+        self._setpoint_pub = self.create_publisher(JointTrajectory, "setpoints", common.CHAIN_QOS)
+        self._ack_sub = self.create_subscription(JointTrajectory, "joint_power", self._on_ack, common.CHAIN_QOS)
+        self._odom_sub = self.create_subscription(Odometry, "odom", self._on_odom, common.CHAIN_QOS)
+
+        self._next_chunk = 0
+        self._in_flight: dict[int, int] = {}  # chunk index -> stamp ns
+        self._acked = 0
+        self.dropped = 0
+        self._odom_stamp = -1
+        self._started = False
+        self._wall_start = 0.0
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._timer = self.create_timer(0.002 if self._speed > 0 else 0.02, self._try_produce, clock=self._steady)
+        self.get_logger().info(
+            f"{self._n} samples/message at {self._fs:g} Hz, window {self._window}, "
+            f"speed {'max' if self._speed == 0 else f'{self._speed:g}x'}, "
+            f"duration {'forever' if self._last_chunk is None else f'{duration:g} s'}")
+
+    # ---------------------------------------------------------------- parameters
+    def _target(self) -> GaitTarget:
+        g = self._gait_values
+        return GaitTarget.from_degrees(g["frequency"], g["roll_amplitude_deg"], g["pitch_amplitude_deg"],
+                                       g["phase_deg"], g["retraction_deg"])
+
+    def _accept_changes(self, params) -> str | None:
+        for p in params:
+            if p.name in GAIT_PARAMETERS:
+                self._gait_values[p.name] = float(p.value)
+                self._gait_dirty = True
+            elif p.name == "ramp_time":
+                self._gait.ramp_time = float(p.value)
+            elif p.name == "max_chunks_in_flight":
+                self._window = int(p.value)
+            elif p.name == "speed_factor":
+                # re-anchor pacing so the new factor applies from the current simulated time
+                self._speed = float(p.value)
+                self._wall_start = time.monotonic() - (self._gait.next_time / self._speed if self._speed else 0)
+        return None
+
+    # ---------------------------------------------------------------- flow control
+    def _on_ack(self, msg: JointTrajectory) -> None:
+        index = round(common.stamp_ns(msg.header.stamp) * self._fs / (self._n * common.NS_PER_S))
+        if index not in self._in_flight:
+            return  # a replayed (transient-local) or foreign acknowledgement
+        for earlier in [k for k in self._in_flight if k < index]:
+            self.dropped += 1
+            del self._in_flight[earlier]
+            self.get_logger().warning(f"chunk {earlier} was never acknowledged (dropped)")
+        del self._in_flight[index]
+        self._acked += 1
+        self._try_produce()
+        self._check_done()
+
+    def _on_odom(self, msg: Odometry) -> None:
+        self._odom_stamp = max(self._odom_stamp, common.stamp_ns(msg.header.stamp))
+        self._try_produce()
+
+    def _ready(self) -> bool:
+        if not self._started:
+            if self._setpoint_pub.get_subscription_count() == 0:
+                return False
+            self._started = True
+            self._wall_start = time.monotonic()
+        if len(self._in_flight) >= self._window:
+            return False
+        if self._last_chunk is not None and self._next_chunk >= self._last_chunk:
+            return False
+        t_next = self._gait.next_time
+        if self._wait_odom and self._odom_stamp < common.seconds_to_ns(t_next):
+            return False
+        return not (self._speed > 0 and time.monotonic() < self._wall_start + t_next / self._speed)
+
+    def _try_produce(self) -> None:
+        while self._ready():
+            self._produce()
+
+    def _produce(self) -> None:
+        if self._gait_dirty:
+            self._gait.set_target(self._target())
+            self._gait_dirty = False
+        chunk = self._gait.next_chunk(self._n)
+        index = self._next_chunk
+        first_sample = index * self._n
+        sample_ns = [common.seconds_to_ns(i / self._fs) for i in range(first_sample, first_sample + self._n)]
+        stamp = sample_ns[0]
+        offsets = [s - stamp for s in sample_ns]
+        both = (np.concatenate([a, a], axis=1) for a in (chunk.angle, chunk.rate, chunk.accel))
+        msg = common.build_trajectory(stamp, self._names, offsets, *both)
+        self._clock_pub.publish(ClockMsg(clock=common.time_msg(stamp)))
+        self._in_flight[index] = stamp
+        self._next_chunk += 1
+        self._setpoint_pub.publish(msg)
+
+    def _check_done(self) -> None:
+        if self._last_chunk is None or self._next_chunk < self._last_chunk or self._in_flight or self.done.done():
+            return
+        wall = time.monotonic() - self._wall_start
+        sim = self._last_chunk * self._n / self._fs
+        self._clock_pub.publish(ClockMsg(clock=common.time_msg(common.seconds_to_ns(sim))))
+        self.get_logger().info(
+            f"finished: chunks={self._last_chunk} samples={self._last_chunk * self._n} simulated={sim:.3f} s "
+            f"wall={wall:.3f} s realtime_factor={sim / wall if wall > 0 else float('inf'):.1f} "
+            f"dropped={self.dropped}")
+        if self._exit_when_done:
+            self.done.set_result(True)
+
+
+def main(args=None) -> int:
+    return common.run_node(KinematicsGenerator, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

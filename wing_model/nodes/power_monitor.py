@@ -1,0 +1,183 @@
+"""power_monitor: joint power, wingbeat-cycle mean, energy and a battery model from estimated torques.
+
+Subscribes ``estimated_torques``; publishes ``joint_power`` (per chunk; also the generator's lock-step
+acknowledgement), ``power_summary``, ``battery`` and ``/diagnostics``. See docs/interfaces.md.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
+
+# isort: split
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import BatteryState, JointState
+from trajectory_msgs.msg import JointTrajectory
+
+from wing_model.nodes import common
+from wing_model.nodes.common import ParameterSpec as P
+from wing_model.physics import POWER_MODES
+from wing_model.power_stream import PowerAccumulator
+
+LEVEL_NAMES = {DiagnosticStatus.OK: "OK", DiagnosticStatus.WARN: "WARN", DiagnosticStatus.ERROR: "ERROR"}
+
+
+def _power_mode(value) -> str | None:
+    return None if value in POWER_MODES else f"use one of {', '.join(POWER_MODES)}"
+
+
+PARAMETERS = [
+    P("model.power_mode", Parameter.Type.STRING, common.plain_descriptor(
+        "'net': energy is the integral of signed tau*qdot; 'positive': negative joint power is not recovered",
+        read_only=True, choices=POWER_MODES), _power_mode),
+    P("battery_capacity", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Battery capacity, Ah", 0.0, 1000.0, read_only=True), common.positive),
+    P("battery_voltage", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Battery nominal voltage, V (constant-voltage model)", 0.0, 1000.0, read_only=True), common.positive),
+    P("drivetrain_efficiency", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Battery energy per joint energy drawn = 1 / efficiency", 0.0, 1.0, read_only=True), common.positive),
+    P("power_limit", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Diagnostics WARN when the cycle-mean total power exceeds this, W", 0.0, 1.0e6)),
+    P("stale_timeout", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Diagnostics ERROR when no estimated_torques arrived for this long (wall clock), s", 0.0, 3600.0),
+      common.positive),
+    P("diagnostics_period", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Wall-clock period of /diagnostics, s (also sent at once on a level change)", 0.0, 60.0),
+      common.positive),
+]
+
+
+class PowerMonitor(Node):
+    """Integrates joint power per chunk (numbers from message stamps only: deterministic)."""
+
+    def __init__(self):
+        super().__init__("power_monitor")
+        v = common.declare_all(self, PARAMETERS)
+        self._v = v
+        self._acc = PowerAccumulator(v["model.power_mode"])
+        self._capacity_j = v["battery_capacity"] * 3600.0 * v["battery_voltage"]
+        self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
+
+        self._power_pub = self.create_publisher(JointTrajectory, "joint_power", common.CHAIN_QOS)
+        self._summary_pub = self.create_publisher(JointState, "power_summary", common.STATUS_QOS)
+        self._battery_pub = self.create_publisher(BatteryState, "battery", common.STATUS_QOS)
+        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", common.DIAGNOSTICS_QOS)
+        self.create_subscription(JointTrajectory, "estimated_torques", self._on_torques, common.CHAIN_QOS)
+
+        self._level = DiagnosticStatus.OK
+        self._message = "waiting for estimated_torques"
+        self._last_input = None
+        self._last_stamp = 0
+        self.invalid = 0
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._timer = self.create_timer(v["diagnostics_period"], self._publish_diagnostics, clock=self._steady)
+
+    def _accept_changes(self, params) -> str | None:
+        for p in params:
+            if p.name in self._v:
+                self._v[p.name] = p.value
+        return None
+
+    # ------------------------------------------------------------------ chunks
+    def _on_torques(self, msg: JointTrajectory) -> None:
+        self._last_input = time.monotonic()
+        traj = common.TrajectoryArrays(msg)
+        problem = _invalid(traj)
+        if problem is None and traj.stamp < self._acc.last_time_ns:
+            problem = f"stamp {traj.stamp} ns is older than the previous chunk"
+        if problem is not None:
+            self.invalid += 1
+            self.get_logger().error(f"invalid estimated_torques: {problem}; ignored")
+            self._set_level(DiagnosticStatus.ERROR, f"invalid input: {problem}")
+            return
+        chunk = self._acc.add(traj.times, traj.effort, traj.velocities, roll=traj.positions[:, 3])
+        names = [*traj.joint_names, "total"]
+        self._power_pub.publish(common.build_trajectory(
+            traj.stamp, names, traj.offsets.tolist(), chunk.energy, chunk.power))
+        end_ns = int(traj.times[-1])
+        self._last_stamp = end_ns
+        summary = JointState(name=names)
+        summary.header.stamp = common.time_msg(end_ns)
+        summary.position = chunk.energy[-1].tolist()
+        summary.velocity = chunk.cycle_mean.tolist()
+        self._summary_pub.publish(summary)
+        self._battery_pub.publish(self._battery(end_ns, chunk))
+        total_mean = float(chunk.cycle_mean[-1])
+        if total_mean > self._v["power_limit"]:
+            self._set_level(DiagnosticStatus.WARN,
+                            f"cycle-mean power {total_mean:.3f} W above limit {self._v['power_limit']:g} W")
+        else:
+            self._set_level(DiagnosticStatus.OK, f"cycle-mean power {total_mean:.3f} W")
+
+    def _battery(self, stamp: int, chunk) -> BatteryState:
+        used = float(chunk.energy[-1, -1]) / self._v["drivetrain_efficiency"]
+        volts = float(self._v["battery_voltage"])
+        msg = BatteryState()
+        msg.header.stamp = common.time_msg(stamp)
+        msg.voltage = volts
+        msg.current = -float(chunk.chunk_mean_total) / self._v["drivetrain_efficiency"] / volts
+        msg.capacity = msg.design_capacity = float(self._v["battery_capacity"])
+        msg.charge = max(self._capacity_j - used, 0.0) / (3600.0 * volts)
+        msg.percentage = msg.charge / msg.capacity
+        msg.power_supply_status = BatteryState.POWER_SUPPLY_STATUS_DISCHARGING
+        msg.power_supply_health = (BatteryState.POWER_SUPPLY_HEALTH_GOOD if msg.charge > 0
+                                   else BatteryState.POWER_SUPPLY_HEALTH_DEAD)
+        msg.power_supply_technology = BatteryState.POWER_SUPPLY_TECHNOLOGY_UNKNOWN
+        msg.present = True
+        msg.temperature = math.nan  # not modelled
+        msg.location = "hull"
+        return msg
+
+    # ------------------------------------------------------------------ diagnostics
+    def _set_level(self, level, message) -> None:
+        changed = level != self._level
+        self._level, self._message = level, message
+        if changed:
+            self._publish_diagnostics()
+
+    def _publish_diagnostics(self) -> None:
+        if (self._last_input is not None and time.monotonic() - self._last_input > self._v["stale_timeout"]
+                and self._level != DiagnosticStatus.ERROR):
+            self._level, self._message = DiagnosticStatus.ERROR, (
+                f"stale: no estimated_torques for more than {self._v['stale_timeout']:g} s")
+        status = DiagnosticStatus(level=self._level, name=f"{self.get_fully_qualified_name()}: power",
+                                  message=self._message, hardware_id="wing_model")
+        status.values = [KeyValue(key=k, value=str(x)) for k, x in (
+            ("energy_used_J", f"{self._acc.total_energy:.6g}"),
+            ("cycle_mean_power_W", f"{self._acc.cycle_mean_total:.6g}"),
+            ("chunks", self._acc.chunks), ("invalid_inputs", self.invalid),
+            ("sim_time_s", f"{self._last_stamp / common.NS_PER_S:.6f}"))]
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = common.time_msg(self._last_stamp)
+        self._diag_pub.publish(msg)
+
+
+def _invalid(traj: common.TrajectoryArrays) -> str | None:
+    if len(traj.offsets) == 0:
+        return "no points"
+    if len(traj.joint_names) != 6:
+        return f"{len(traj.joint_names)} joints, expected 6"
+    for name in ("positions", "velocities", "effort"):
+        a = getattr(traj, name)
+        if a is None:
+            return f"points lack {name} for every joint"
+        if not np.all(np.isfinite(a)):
+            return f"non-finite {name}"
+    if np.any(np.diff(traj.offsets) <= 0):
+        return "time_from_start not increasing"
+    return None
+
+
+def main(args=None) -> int:
+    return common.run_node(PowerMonitor, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,91 @@
+"""Streaming joint-power bookkeeping for the power monitor: energy and wingbeat-cycle mean. No ROS import.
+
+Per sample i and joint j the mechanical power is ``P_ij = tau_ij * qdot_ij`` (W, as
+:func:`wing_model.physics.evaluate_wing` defines ``joint_power``). The power *drawn* is ``P`` in power
+mode ``net`` and ``max(P, 0)`` in mode ``positive`` (negative work not recovered). Energy is the
+trapezoidal integral of the drawn power over the sample times, carried across chunks. The wingbeat-cycle
+mean is the energy drawn between the two latest upward zero crossings of the starboard roll angle divided
+by the time between them (before two crossings: the mean since the first sample).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from wing_model.physics import POWER_MODES
+
+NS_PER_S = 1e9
+
+
+class ChunkPower(NamedTuple):
+    """Results for one chunk of T samples and J joints; column J (the last) is the total."""
+
+    power: np.ndarray  #: (T, J+1) W, signed tau*qdot
+    energy: np.ndarray  #: (T, J+1) J, energy drawn since the first sample, at each sample
+    cycle_mean: np.ndarray  #: (J+1,) W, mean drawn power over the latest complete wingbeat
+    chunk_mean_total: float  #: W, mean drawn total power over this chunk's samples
+
+
+class PowerAccumulator:
+    """Carries energy, the previous sample and roll zero crossings from chunk to chunk."""
+
+    def __init__(self, power_mode: str = "net"):
+        if power_mode not in POWER_MODES:
+            raise ValueError(f"power_mode={power_mode!r}: use one of {', '.join(POWER_MODES)}")
+        self.power_mode = power_mode
+        self.last_time_ns = -1
+        self.chunks = 0
+        self._prev = None  # (t s, drawn (J+1,), energy (J+1,), roll) of the previous sample
+        self._first_t = None
+        self._crossings: list[tuple[float, np.ndarray]] = []  # (t s, energy (J+1,)), latest two
+        self.cycle_mean_total = 0.0
+        self.total_energy = 0.0
+
+    def add(self, times_ns, effort, velocity, roll) -> ChunkPower:
+        """Add a chunk: times_ns (T,) int ns; effort (T, J) N m; velocity (T, J) rad/s; roll (T,) rad."""
+        t = np.asarray(times_ns, dtype=np.int64).astype(float) / NS_PER_S
+        power = np.asarray(effort, dtype=float) * np.asarray(velocity, dtype=float)
+        power = np.concatenate([power, power.sum(axis=1, keepdims=True)], axis=1)
+        joint_drawn = power[:, :-1] if self.power_mode == "net" else np.maximum(power[:, :-1], 0.0)
+        drawn = np.concatenate([joint_drawn, joint_drawn.sum(axis=1, keepdims=True)], axis=1)
+        roll = np.asarray(roll, dtype=float)
+        if self._prev is None:
+            self._first_t = t[0]
+            t_all, d_all, r_all, e0 = t, drawn, roll, np.zeros(drawn.shape[1])
+            increments = 0.5 * (d_all[1:] + d_all[:-1]) * np.diff(t_all)[:, None]
+            energy = e0 + np.concatenate([np.zeros((1, drawn.shape[1])), np.cumsum(increments, axis=0)])
+            e_all = energy
+        else:
+            t_prev, d_prev, e_prev, r_prev = self._prev
+            t_all = np.concatenate([[t_prev], t])
+            d_all = np.concatenate([d_prev[None], drawn])
+            r_all = np.concatenate([[r_prev], roll])
+            increments = 0.5 * (d_all[1:] + d_all[:-1]) * np.diff(t_all)[:, None]
+            energy = e_prev + np.cumsum(increments, axis=0)
+            e_all = np.concatenate([e_prev[None], energy])
+        self._record_crossings(t_all, r_all, e_all)
+        self._prev = (t[-1], drawn[-1], energy[-1], roll[-1])
+        self.last_time_ns = int(times_ns[-1])
+        self.chunks += 1
+        if len(self._crossings) >= 2:
+            (t0, e0c), (t1, e1c) = self._crossings[-2:]
+            cycle = (e1c - e0c) / (t1 - t0)
+        elif t[-1] > self._first_t:
+            cycle = energy[-1] / (t[-1] - self._first_t)
+        else:
+            cycle = drawn[-1].copy()
+        self.cycle_mean_total = float(cycle[-1])
+        self.total_energy = float(energy[-1, -1])
+        return ChunkPower(power, energy, cycle, float(drawn[:, -1].mean()))
+
+    def _record_crossings(self, t, roll, energy) -> None:
+        """Upward zero crossings (roll[i-1] < 0 <= roll[i]), time and energy linearly interpolated."""
+        idx = np.flatnonzero((roll[:-1] < 0.0) & (roll[1:] >= 0.0)) + 1
+        for i in idx:
+            frac = -roll[i - 1] / (roll[i] - roll[i - 1])
+            tc = t[i - 1] + frac * (t[i] - t[i - 1])
+            ec = energy[i - 1] + frac * (energy[i] - energy[i - 1])
+            self._crossings.append((tc, ec))
+        del self._crossings[:-2]
