@@ -226,8 +226,7 @@ class RunLogger:
             self._set_time(t)
             color = ent.WATER_HULL_COLOR if medium == "water" else ent.AIR_COLOR
             self.rec.log(ent.HULL, rr.Ellipsoids3D.from_fields(colors=[color]))
-            self.rec.log(ent.EVENTS_MEDIUM, rr.TextLog(f"medium: {medium}", level="INFO"))
-            self._log_status(t)
+            self.rec.log(ent.EVENTS_MEDIUM, rr.TextLog(f"medium: {medium} (altitude {z:.3f} m)", level="INFO"))
 
     def mission_state(self, msg) -> None:
         """Mission state (DiagnosticArray, KeyValues state / phase / medium): logged when they change."""
@@ -268,5 +267,4 @@ class RunLogger:
         self._set_time(t)
         state, phase, planned = self._phase or ("n/a", "n/a", "n/a")
         self.rec.log(ent.STATUS, rr.TextDocument(
-            f"**mission:** {state}  \n**phase:** {phase} (planned medium: {planned})  \n"
-            f"**medium now:** {self._medium or 'n/a'}", media_type="text/markdown"))
+            f"**mission:** {state}  \n**phase:** {phase}  \n**medium:** {planned}", media_type="text/markdown"))
