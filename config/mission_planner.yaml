@@ -1,7 +1,7 @@
 # mission_planner parameters, ROS 2 parameter-file format. SI units; degrees only in *_deg keys.
 # sample_rate, samples_per_message and max_chunks_in_flight must equal the kinematics generator's
 # (config/graph.yaml): `wing-model mission` copies them from the generator's entry. See docs/mission_planner.md.
-mission_planner:
+/**/mission_planner:
   ros__parameters:
     mission: guillemot          # shipped name (config/missions/<name>.yaml) or a YAML path
     autostart: true             # start once the generator's parameter service is up (else ~/start)
