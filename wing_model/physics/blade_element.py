@@ -93,7 +93,7 @@ def element_forces(flow: ElementFlow, chord, dr, fluid_density, cl_max, cd_max):
     return scale * (cd - cl) * wx * wz, scale * (cl * wx * wx + cd * wz * wz)
 
 
-def blade_sums(w_x, w_z, xi):
+def blade_sums(w_x, w_z, xi, out=None, work=None):
     """Spanwise sums of the three element terms that fix the blade-element loads.
 
     With V = |(w_x, w_z)| the element force per ρ c dr is
@@ -101,29 +101,34 @@ def blade_sums(w_x, w_z, xi):
     follow from Σ_j ξ_j^k Q_j (k = 0, 1) of Q = (w_x w_z²/V, w_z V, w_z³/V); see :func:`blade_loads`.
 
     Args:
-        w_x, w_z: relative flow, m/s, shape (..., E).
+        w_x, w_z: relative flow, m/s, shape (M, E) (overwritten when ``work`` is given).
         xi: element midpoints over the semi-span, r_j / s, shape (E,).
+        out: optional result array, shape (3, M, 2).
+        work: optional scratch, shape (5, M, E): reuse it to avoid allocations in loops.
 
     Returns:
-        shape (..., 3 terms, 2 moments k), m^2/s^2.
+        shape (3 terms, M, 2 moments k), m^2/s^2.
     """
-    w_x, w_z = np.broadcast_arrays(w_x, w_z)
-    n_e = w_x.shape[-1]
-    terms = np.empty(w_x.shape[:-1] + (3, n_e))
-    speed = w_x * w_x
-    wz2 = w_z * w_z
-    speed += wz2
-    speed += _TINY
+    w_x, w_z = np.broadcast_arrays(np.asarray(w_x, dtype=float), np.asarray(w_z, dtype=float))
+    m, n_e = w_x.shape
+    if work is None:
+        work = np.empty((5, m, n_e))
+    terms, speed, wz2 = work[:3], work[3], work[4]
+    np.multiply(w_x, w_x, out=speed)
+    np.multiply(w_z, w_z, out=wz2)
+    np.add(speed, wz2, out=speed)
+    np.add(speed, _TINY, out=speed)
     np.sqrt(speed, out=speed)
-    np.multiply(w_z, speed, out=terms[..., 1, :])
-    wz2 /= speed  # w_z² / V
-    np.multiply(w_x, wz2, out=terms[..., 0, :])
-    np.multiply(w_z, wz2, out=terms[..., 2, :])
+    np.multiply(w_z, speed, out=terms[1])
+    np.divide(wz2, speed, out=wz2)  # w_z² / V
+    np.multiply(w_x, wz2, out=terms[0])
+    np.multiply(w_z, wz2, out=terms[2])
     weights = np.stack([np.ones_like(xi), xi], axis=-1)
-    return (terms.reshape(-1, n_e) @ weights).reshape(terms.shape[:-1] + (2,))  # one GEMM
+    res = np.matmul(terms.reshape(3 * m, n_e), weights, out=None if out is None else out.reshape(3 * m, 2))
+    return res.reshape(3, m, 2)
 
 
-def linear_flow_sums(a_x, b_x, a_z, b_z, xi, rows_per_chunk: int = 2048):
+def linear_flow_sums(a_x, b_x, a_z, b_z, xi, rows_per_chunk: int = 1024):
     """:func:`blade_sums` for flows linear along the span, w = a + b ξ_j, in cache-sized chunks.
 
     The wing-axis flow of a rigid wing is linear in r: w_x = −U e_x + ω_z r and
@@ -135,20 +140,26 @@ def linear_flow_sums(a_x, b_x, a_z, b_z, xi, rows_per_chunk: int = 2048):
         rows_per_chunk: rows of E elements processed at once.
 
     Returns:
-        shape (..., 3, 2), as :func:`blade_sums`.
+        shape (3, ..., 2): term, batch, moment k, as :func:`blade_sums`.
     """
     arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a_x, b_x, a_z, b_z)))
     shape = arrays[0].shape
     ax, bx, az, bz = (v.reshape(-1, 1) for v in arrays)
-    out = np.empty((ax.shape[0], 3, 2))
-    for lo in range(0, ax.shape[0], rows_per_chunk):
-        sl = slice(lo, lo + rows_per_chunk)
-        w_x = bx[sl] * xi
-        w_x += ax[sl]
-        w_z = bz[sl] * xi
-        w_z += az[sl]
-        out[sl] = blade_sums(w_x, w_z, xi)
-    return out.reshape(shape + (3, 2))
+    n_rows, n_e = ax.shape[0], len(xi)
+    out = np.empty((3, n_rows, 2))
+    rows = min(rows_per_chunk, max(n_rows, 1))
+    work = np.empty((5, rows, n_e))
+    flow = np.empty((2, rows, n_e))
+    for lo in range(0, n_rows, rows):
+        hi = min(n_rows, lo + rows)
+        k = hi - lo
+        w_x, w_z = flow[0, :k], flow[1, :k]
+        np.multiply(bx[lo:hi], xi, out=w_x)
+        np.add(w_x, ax[lo:hi], out=w_x)
+        np.multiply(bz[lo:hi], xi, out=w_z)
+        np.add(w_z, az[lo:hi], out=w_z)
+        out[:, lo:hi] = blade_sums(w_x, w_z, xi, work=work[:, :k])
+    return out.reshape((3,) + shape + (2,))
 
 
 def blade_loads(sums, semi_span, chord, x_cp, fluid_density, cl_max, cd_max, n_elements):
@@ -158,7 +169,7 @@ def blade_loads(sums, semi_span, chord, x_cp, fluid_density, cl_max, cd_max, n_e
     M_x = Σ r dF_z, M_y = −x_cp F_z, M_z = −Σ r dF_x (moments of p = (x_cp, r, 0) about the root).
 
     Args:
-        sums: shape (..., T, 3, 2) from :func:`blade_sums`.
+        sums: shape (3, ..., T, 2) from :func:`linear_flow_sums`.
         semi_span, chord, x_cp: m, shape (...). fluid_density: kg/m^3. cl_max, cd_max: shape (...).
         n_elements: E.
 
@@ -171,8 +182,8 @@ def blade_loads(sums, semi_span, chord, x_cp, fluid_density, cl_max, cd_max, n_e
     s = col(semi_span)
     k = col(fluid_density) * col(chord) * s / n_elements
     cl, dc = col(cl_max), col(cd_max) - col(cl_max)
-    fx = k * dc * sums[..., 0, 0]
-    fz = k * (cl * sums[..., 1, 0] + dc * sums[..., 2, 0])
-    mx = k * s * (cl * sums[..., 1, 1] + dc * sums[..., 2, 1])
-    mz = -k * s * dc * sums[..., 0, 1]
+    fx = k * dc * sums[0, ..., 0]
+    fz = k * (cl * sums[1, ..., 0] + dc * sums[2, ..., 0])
+    mx = k * s * (cl * sums[1, ..., 1] + dc * sums[2, ..., 1])
+    mz = -k * s * dc * sums[0, ..., 1]
     return (fx, np.zeros_like(fx), fz), (mx, -col(x_cp) * fz, mz)

@@ -106,6 +106,38 @@ def joint_axes_wing(angle) -> np.ndarray:
     return np.stack([np.stack(np.broadcast_arrays(*e), axis=-1) for e in (e_roll, e_pitch, e_retr)], axis=-2)
 
 
+def angular_components(st, ct, sb, cb, rate, accel=None):
+    """Component form of the corrected eqs 10-11 (wing axes), for callers that avoid stacking.
+
+    Args:
+        st, ct, sb, cb: sin θ, cos θ, sin β, cos β, broadcastable to one shape (...).
+        rate: (φ̇, θ̇, β̇), rad/s, each broadcastable to (...).
+        accel: (φ̈, θ̈, β̈), rad/s^2, or None to skip α.
+
+    Returns:
+        ((ω_x, ω_y, ω_z), (α_x, α_y, α_z) or None).
+    """
+    dphi, dth, dbe = rate
+    omega = (dphi * ct * cb - dth * sb, -dphi * ct * sb - dth * cb, dbe - dphi * st)
+    if accel is None:
+        return omega, None
+    ddphi, ddth, ddbe = accel
+    # α = dω/dt; the β̇ terms vanish for a constant retraction angle
+    p = dphi * dth * st
+    q = dphi * ct
+    ax = (ddphi * ct - p) * cb - ddth * sb - dbe * (q * sb + dth * cb)
+    ay = (p - ddphi * ct) * sb - ddth * cb - dbe * (q * cb - dth * sb)
+    az = ddbe - ddphi * st - dth * q
+    return omega, (ax, ay, az)
+
+
+def _components(kin: JointKinematics, with_accel: bool):
+    theta, beta = kin.angle[..., 1], kin.angle[..., 2]
+    rate = tuple(kin.rate[..., i] for i in range(3))
+    accel = tuple(kin.accel[..., i] for i in range(3)) if with_accel else None
+    return angular_components(np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta), rate, accel)
+
+
 def wing_angular_velocity(kin: JointKinematics) -> np.ndarray:
     """Wing angular velocity in wing axes (corrected eq 10), including β̇.
 
@@ -117,11 +149,7 @@ def wing_angular_velocity(kin: JointKinematics) -> np.ndarray:
     Returns:
         ω, rad/s, shape (..., T, 3).
     """
-    sf, cf, st, ct, sb, cb = _sincos(kin.angle)
-    dphi, dth, dbe = (kin.rate[..., i] for i in range(3))
-    return np.stack([dphi * ct * cb - dth * sb,
-                     -dphi * ct * sb - dth * cb,
-                     -dphi * st + dbe], axis=-1)
+    return np.stack(_components(kin, False)[0], axis=-1)
 
 
 def wing_angular_acceleration(kin: JointKinematics) -> np.ndarray:
@@ -139,13 +167,7 @@ def wing_angular_acceleration(kin: JointKinematics) -> np.ndarray:
     Returns:
         α, rad/s^2, shape (..., T, 3).
     """
-    sf, cf, st, ct, sb, cb = _sincos(kin.angle)
-    dphi, dth, dbe = (kin.rate[..., i] for i in range(3))
-    ddphi, ddth, ddbe = (kin.accel[..., i] for i in range(3))
-    ax = ddphi * ct * cb - dphi * dth * st * cb - dphi * dbe * ct * sb - ddth * sb - dth * dbe * cb
-    ay = -ddphi * ct * sb + dphi * dth * st * sb - dphi * dbe * ct * cb - ddth * cb + dth * dbe * sb
-    az = -ddphi * st - dphi * dth * ct + ddbe
-    return np.stack([ax, ay, az], axis=-1)
+    return np.stack(_components(kin, True)[1], axis=-1)
 
 
 def to_body(R, v_wing) -> np.ndarray:

@@ -10,8 +10,7 @@ import numpy as np
 
 from wing_model.errors import UserError
 from wing_model.physics.inertia import DEFAULT_PITCH_AXIS
-from wing_model.physics.kinematics import harmonic_joint_kinematics
-from wing_model.physics.wing import wing_core
+from wing_model.physics.wing import wing_core_components
 
 POWER_MODES = ("net", "positive")
 DEFAULT_POWER_MODE = "net"
@@ -23,7 +22,7 @@ class CyclePerformance(NamedTuple):
     """Cycle means for BOTH wings; every field shape (...)."""
 
     thrust: np.ndarray  #: N, mean body-X fluid force of both wings (positive forward)
-    power: np.ndarray  #: W, both wings, roll + pitch + retraction joint power per power_mode
+    power: np.ndarray  #: W, both wings, roll + pitch joint power per power_mode (β is constant: no retraction power)
     roll_power: np.ndarray  #: W, both wings
     pitch_power: np.ndarray  #: W, both wings
     peak_roll_torque: np.ndarray  #: N m, max |τ_roll| over the cycle, one joint
@@ -46,12 +45,6 @@ def cycle_times(frequency, n_steps: int) -> np.ndarray:
     """Sample times t_k = k / (n f), k = 0..n−1 (endpoint excluded), s, shape (..., n)."""
     f = np.asarray(frequency, dtype=float)[..., None]
     return np.arange(n_steps) / (n_steps * f)
-
-
-def _joint_power_mean(joint_power, power_mode):
-    if power_mode == "net":
-        return cycle_mean(joint_power, axis=-2)
-    return cycle_mean(np.maximum(joint_power, 0.0), axis=-2)
 
 
 def _validate(n_steps, n_elements, power_mode):
@@ -102,14 +95,26 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
     def run(lo):
         sl = slice(lo, min(n, lo + chunk))
         (s, c, beta, phi0, th0, psi, f, U, rho, cl, cd, t_w, rho_w, a) = (p[sl] for p in flat)
-        t = cycle_times(f, n_steps)[..., :n_eval]
-        kin = harmonic_joint_kinematics(t, f, phi0, th0, psi, beta)
-        core = wing_core(kin, s, c, U, rho, cl_max=cl, cd_max=cd, wing_thickness=t_w, wing_density=rho_w,
-                         n_elements=n_elements, added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=a)
-        joint_mean = 2.0 * _joint_power_mean(core.joint_torque * kin.rate, power_mode)
-        peak = np.abs(core.joint_torque).max(axis=-2)
-        thrust = 2.0 * cycle_mean(np.einsum("...i,...i->...", core.roll_axis, core.force_wing), axis=-1)
-        out[:, sl] = (thrust, joint_mean.sum(axis=-1), joint_mean[:, 0], joint_mean[:, 1], peak[:, 0], peak[:, 1])
+        # harmonic kinematics (eqs 1-3) in component form; ωt_k = 2πk/n for the samples t_k = k/(n f)
+        w = (2.0 * np.pi * f)[:, None]
+        wt = (2.0 * np.pi / n_steps) * np.arange(n_eval)
+        s_r, c_r = np.sin(wt), np.cos(wt)
+        wtp = wt + psi[:, None]
+        s_p, c_p = np.sin(wtp), np.cos(wtp)
+        theta = th0[:, None] * s_p
+        rate = (phi0[:, None] * w * c_r, th0[:, None] * w * c_p, 0.0)
+        accel = (-phi0[:, None] * w * w * s_r, -th0[:, None] * w * w * s_p, 0.0)
+        (ex, _, ez), (fx, _, fz), _, torque = wing_core_components(
+            np.sin(theta), np.cos(theta), np.sin(beta)[:, None], np.cos(beta)[:, None], rate, accel,
+            s, c, U, rho, cl_max=cl, cd_max=cd, wing_thickness=t_w, wing_density=rho_w, n_elements=n_elements,
+            added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=a)
+        powers = [torque[i] * rate[i] for i in range(2)]
+        if power_mode == "positive":
+            powers = [np.maximum(p, 0.0) for p in powers]
+        roll_p, pitch_p = (2.0 * cycle_mean(p, axis=-1) for p in powers)
+        thrust = 2.0 * cycle_mean(ex * fx + ez * fz, axis=-1)  # body X = R X̂ · F_wing, F_y = 0
+        out[:, sl] = (thrust, roll_p + pitch_p, roll_p, pitch_p,
+                      np.abs(torque[0]).max(axis=-1), np.abs(torque[1]).max(axis=-1))
 
     starts = range(0, n, chunk)
     if workers is None:

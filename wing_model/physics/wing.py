@@ -23,10 +23,9 @@ from wing_model.physics.inertia import (
 )
 from wing_model.physics.kinematics import (
     JointKinematics,
+    angular_components,
     rotation_matrix,
     to_body,
-    wing_angular_acceleration,
-    wing_angular_velocity,
 )
 
 
@@ -68,17 +67,22 @@ class CoreLoads(NamedTuple):
     joint_torque: np.ndarray  #: N m, [roll, pitch, retraction]
 
 
-def wing_core(kin: JointKinematics, semi_span, chord, forward_speed, fluid_density, *, cl_max, cd_max,
-              wing_thickness, wing_density, n_elements=20, added_mass=True, gyroscopic=True,
-              pitch_axis=DEFAULT_PITCH_AXIS) -> CoreLoads:
-    """Wing-axis loads and joint torques, written component-wise for speed (arguments: evaluate_wing)."""
-    n_elements = _check_elements(n_elements)
-    omega = wing_angular_velocity(kin)
-    alpha = wing_angular_acceleration(kin)
-    theta, beta = kin.angle[..., 1], kin.angle[..., 2]
-    st, ct, sb, cb = np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta)
-    roll_axis = np.stack([ct * cb, -ct * sb, -st], axis=-1)
+def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_speed, fluid_density, *,
+                         cl_max, cd_max, wing_thickness, wing_density, n_elements=20, added_mass=True,
+                         gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS):
+    """Component-wise core of :func:`wing_core` (no (..., 3) stacking), for batched sweeps.
 
+    Args:
+        st, ct, sb, cb: sin θ, cos θ, sin β, cos β, broadcastable to (..., T).
+        rate, accel: joint rate (rad/s) and accel (rad/s^2) triples, each broadcastable to (..., T).
+        semi_span ... pitch_axis: design parameters as in :func:`evaluate_wing`, shape (...).
+
+    Returns:
+        (roll_axis, force, moment, torque): four triples of (..., T) arrays (wing axes; N, N m, N m).
+    """
+    n_elements = _check_elements(n_elements)
+    (ox, oy, oz), (ax, ay, az) = angular_components(st, ct, sb, cb, rate, accel)
+    ex, ey, ez = ct * cb, -ct * sb, -st  # body X̂ in wing axes
     s = np.asarray(semi_span, dtype=float)
     c = np.asarray(chord, dtype=float)
     a = np.asarray(pitch_axis, dtype=float)
@@ -86,16 +90,12 @@ def wing_core(kin: JointKinematics, semi_span, chord, forward_speed, fluid_densi
     xi = (np.arange(n_elements) + 0.5) / n_elements
     U = np.asarray(forward_speed, dtype=float)[..., None]
     sc = s[..., None]
-    sums = linear_flow_sums(
-        -U * roll_axis[..., 0], omega[..., 2] * sc,
-        omega[..., 1] * x_cp[..., None] - U * roll_axis[..., 2], -omega[..., 0] * sc, xi)
+    sums = linear_flow_sums(-U * ex, oz * sc, oy * x_cp[..., None] - U * ez, -ox * sc, xi)
     (fx, fy, fz), (mx, my, mz) = blade_loads(sums, s, c, x_cp, fluid_density, cl_max, cd_max, n_elements)
 
     inertia = wing_inertia(s, c, fluid_density, wing_thickness=wing_thickness, wing_density=wing_density,
                            n_elements=n_elements, added_mass=added_mass, pitch_axis=a)
     ixx, ixy, iyy, izz = (inertia[..., i, j, None] for i, j in ((0, 0), (0, 1), (1, 1), (2, 2)))
-    ox, oy, oz = omega[..., 0], omega[..., 1], omega[..., 2]
-    ax, ay, az = alpha[..., 0], alpha[..., 1], alpha[..., 2]
     hx = ixx * ax + ixy * ay - mx
     hy = ixy * ax + iyy * ay - my
     hz = izz * az - mz
@@ -104,11 +104,22 @@ def wing_core(kin: JointKinematics, semi_span, chord, forward_speed, fluid_densi
         hx = hx + oy * lz - oz * ly
         hy = hy + oz * lx - ox * lz
         hz = hz + ox * ly - oy * lx
-    torque = np.stack([hx * roll_axis[..., 0] + hy * roll_axis[..., 1] + hz * roll_axis[..., 2],
-                       -sb * hx - cb * hy, hz], axis=-1)
-    force = np.stack(np.broadcast_arrays(fx, fy, fz), axis=-1)
-    moment = np.stack(np.broadcast_arrays(mx, my, mz), axis=-1)
-    return CoreLoads(roll_axis, force, moment, torque)
+    torque = (hx * ex + hy * ey + hz * ez, -sb * hx - cb * hy, hz)
+    return (ex, ey, ez), (fx, fy, fz), (mx, my, mz), torque
+
+
+def wing_core(kin: JointKinematics, semi_span, chord, forward_speed, fluid_density, *, cl_max, cd_max,
+              wing_thickness, wing_density, n_elements=20, added_mass=True, gyroscopic=True,
+              pitch_axis=DEFAULT_PITCH_AXIS) -> CoreLoads:
+    """Wing-axis loads and joint torques without the body-axis transforms (arguments: evaluate_wing)."""
+    theta, beta = kin.angle[..., 1], kin.angle[..., 2]
+    rate = tuple(kin.rate[..., i] for i in range(3))
+    accel = tuple(kin.accel[..., i] for i in range(3))
+    parts = wing_core_components(
+        np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta), rate, accel, semi_span, chord, forward_speed,
+        fluid_density, cl_max=cl_max, cd_max=cd_max, wing_thickness=wing_thickness, wing_density=wing_density,
+        n_elements=n_elements, added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=pitch_axis)
+    return CoreLoads(*(np.stack(np.broadcast_arrays(*p), axis=-1) for p in parts))
 
 
 def evaluate_wing(kin: JointKinematics, semi_span, chord, forward_speed, fluid_density, *, cl_max, cd_max,
