@@ -29,7 +29,7 @@ def fig6_grid():
                        indexing="ij")
 
 
-def run_batch(U, f, phi0, th0, workers=None):
+def run_batch(U, f, phi0, th0, workers=1):
     return cycle_performance(0.4, 0.1, 0.0, phi0, th0, np.pi / 2, f, U, **WATER, n_steps=64, n_elements=20,
                              workers=workers)
 
@@ -43,15 +43,15 @@ def main(argv=None) -> int:
     U, f, phi0, th0 = fig6_grid()
     n = U.size
     run_batch(U, f, phi0, th0)  # warm-up
-    times = []
+    times, times_threads = [], []
     for _ in range(args.repeat):
         t0 = time.perf_counter()
         perf = run_batch(U, f, phi0, th0)
         times.append(time.perf_counter() - t0)
-    wall = min(times)
-    t0 = time.perf_counter()
-    run_batch(U, f, phi0, th0, workers=1)
-    wall_1 = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        run_batch(U, f, phi0, th0, workers=None)
+        times_threads.append(time.perf_counter() - t0)
+    wall, wall_threads = min(times), min(times_threads)
 
     rng = np.random.default_rng(0)
     idx = rng.choice(n, size=min(n, max(200, args.single_subset)), replace=False)
@@ -66,7 +66,7 @@ def main(argv=None) -> int:
         "n_steps": 64,
         "n_elements": 20,
         "wall_s": round(wall, 4),
-        "wall_s_one_thread": round(wall_1, 4),
+        "wall_s_threads_per_cpu": round(wall_threads, 4),
         "designs_per_second": round(n / wall),
         "single_call_s_per_design": round(per_design_single, 6),
         "single_subset": len(idx),
@@ -78,7 +78,8 @@ def main(argv=None) -> int:
         "numpy": np.__version__,
     }
     print(f"Fig 6 grid: {n} designs x 64 steps x 20 elements, inertia + added mass")
-    print(f"batched: best of {args.repeat} = {wall:.3f} s ({n / wall:,.0f} designs/s); one thread {wall_1:.3f} s")
+    print(f"batched (workers=1): best of {args.repeat} = {wall:.3f} s ({n / wall:,.0f} designs/s); "
+          f"one thread per CPU: {wall_threads:.3f} s")
     print(f"one design per call: {per_design_single * 1e3:.3f} ms/design measured on {len(idx)} designs, "
           f"extrapolated to {n}: {single_total:.2f} s")
     print(f"batch vs single: {single_total / wall:.1f}x")

@@ -59,7 +59,7 @@ def _validate(n_steps, n_elements, power_mode):
 def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplitude, phase, frequency,
                       forward_speed, *, fluid_density, cl_max, cd_max, wing_thickness, wing_density,
                       n_steps=64, n_elements=20, power_mode=DEFAULT_POWER_MODE, added_mass=True,
-                      gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS, workers=None) -> CyclePerformance:
+                      gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS, workers=1) -> CyclePerformance:
     """Thrust and power of both wings over one harmonic wingbeat, for a batch of designs.
 
     All design arguments broadcast to one batch shape (...). The wingbeat is sampled at ``n_steps``
@@ -73,7 +73,7 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
         power_mode: "net" (mean of τ q̇ per joint, the paper's; default) or "positive" (mean of
             max(τ q̇, 0) per joint, for drives that cannot regenerate).
         added_mass, gyroscopic, pitch_axis: as in :func:`~wing_model.physics.wing.evaluate_wing`.
-        workers: threads over batch chunks (default: up to 2, the CPU count).
+        workers: threads over batch chunks (default 1; None = CPU count, helps only on idle cores).
 
     Returns:
         CyclePerformance, each field shape (...).
@@ -118,7 +118,7 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
 
     starts = range(0, n, chunk)
     if workers is None:
-        workers = min(2, os.cpu_count() or 1)
+        workers = os.cpu_count() or 1
     if workers > 1 and len(starts) > 1:
         with ThreadPoolExecutor(max_workers=workers) as pool:  # numpy releases the GIL in its loops
             list(pool.map(run, starts))
