@@ -17,8 +17,11 @@ $(STAMP): setup.py requirements/ros.txt requirements/lock.txt
 	$(BIN)/python -m pip install --quiet --no-deps -e .
 	touch $@
 
+# Each run gets its own time-stamped directory: a second `make demo` never touches the first run's bag.
+RUN_ID := $(shell date +%Y%m%d-%H%M%S)
 demo: $(STAMP)
-	$(BIN)/wing-model mission guillemot --speed max --record runs/guillemot --rerun runs/guillemot.rrd
+	mkdir -p runs
+	$(BIN)/wing-model mission guillemot --speed max --record runs/guillemot-$(RUN_ID) --rerun runs/guillemot-$(RUN_ID).rrd
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
