@@ -12,7 +12,8 @@ from wing_model.physics import (
 )
 
 D = np.deg2rad
-WATER = dict(fluid_density=1025.0, cl_max=1.8, cd_max=1.7, wing_thickness=0.005, wing_density=1200.0)
+# project defaults (docs/model_aerial_defaults.md): C_Lmax = C_Dmax = 1.2, 3 mm neutrally buoyant plate
+WATER = dict(fluid_density=1025.0, cl_max=1.2, cd_max=1.2, wing_thickness=0.003, wing_density=1025.0)
 
 
 def _fig7(semi_span, retraction_deg, roll_deg=45.0, pitch_deg=12.0, **kw):
