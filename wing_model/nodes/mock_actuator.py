@@ -1,0 +1,304 @@
+"""mock_actuator: stands in for the wing-actuator driver (contract: docs/hardware_interface.md).
+
+Subscribes ``setpoints`` (trajectory_msgs/JointTrajectory chunks; ``effort``, when present, is the
+feed-forward torque: the launcher remaps it to ``estimated_torques``) and ``estop`` (std_msgs/Bool,
+latched). Publishes ``joint_states`` (sensor_msgs/JointState: measured position, velocity, effort; one
+message per setpoint sample, stamped with the sample time) and ``/diagnostics``. Services ``~/estop``
+and ``~/reset`` (std_srvs/Trigger).
+
+Each joint is a :class:`wing_model.actuator.ServoBank` servo. Time comes only from the setpoint stamps
+(deterministic, seeded noise). Watchdog (wall clock, since simulated time stops with the setpoints):
+after ``setpoint_timeout`` s without a valid chunk the servos hold the last measured position (or
+``safe_pose_deg`` when ``use_safe_pose``), publishing at ``hold_rate`` Hz with stamps advancing with
+wall time, and /diagnostics turns WARN. E-stop: the servos track the safe pose on the setpoints' time
+base (setpoints are ignored and counted) until ``~/reset`` or ``estop: false``; /diagnostics ERROR.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
+
+# isort: split
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Bool
+from std_srvs.srv import Trigger
+from trajectory_msgs.msg import JointTrajectory
+
+from wing_model.actuator import Noise, ServoBank, ServoParams
+from wing_model.nodes import common, validation
+from wing_model.nodes.common import ParameterSpec as P
+from wing_model.nodes.kinematics_generator import _six_names
+
+#: joint_states: one message per sample (360-400 Hz, bursts of a chunk). Reliable and deep enough for
+#: max_chunks_in_flight chunks of samples so that a consumer pairing states with chunks loses nothing;
+#: a reliable subscriber with the ros2_control default (depth 10) is compatible.
+JOINT_STATES_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                              durability=DurabilityPolicy.VOLATILE)
+#: estop: latched, so that a node started after the e-stop still obeys it.
+ESTOP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+WAITING, TRACKING, HOLD, ESTOP = "WAITING", "TRACKING", "HOLD", "ESTOP"
+LEVELS = {WAITING: DiagnosticStatus.OK, TRACKING: DiagnosticStatus.OK, HOLD: DiagnosticStatus.WARN,
+          ESTOP: DiagnosticStatus.ERROR}
+
+
+def _per_joint(positive: bool):
+    def check(value) -> str | None:
+        values = list(value)
+        if len(values) not in (3, 6):
+            return "give 3 values (roll, pitch, retraction; both sides) or 6 (left then right)"
+        if not all(math.isfinite(x) for x in values):
+            return "every value must be finite"
+        if positive and not all(x > 0 for x in values):
+            return "every value must be > 0 (use a large number for 'no limit')"
+        return None
+
+    return check
+
+
+def _doubles(name, description, positive=True):
+    return P(name, Parameter.Type.DOUBLE_ARRAY, common.plain_descriptor(description, read_only=True),
+             _per_joint(positive))
+
+
+def _f(name, description, lo, hi, check=common.positive, read_only=True):
+    return P(name, Parameter.Type.DOUBLE, common.float_descriptor(description, lo, hi, read_only=read_only), check)
+
+
+PARAMETERS = [
+    P("joint_names", Parameter.Type.STRING_ARRAY, common.plain_descriptor(
+        "Joint names, as the setpoints carry them (left roll, pitch, retraction, right ...)", read_only=True),
+      _six_names),
+    _doubles("bandwidth_hz", "Closed-loop servo bandwidth (natural frequency, -3 dB at damping 0.707), Hz"),
+    _f("damping_ratio", "Closed-loop damping ratio zeta of every servo", 0.0, 10.0),
+    _doubles("max_velocity", "Joint speed limit, rad/s"),
+    _doubles("max_effort", "Motor torque limit, N m"),
+    _doubles("inertia", "Effective inertia about each joint (rotor + wing), kg m^2"),
+    _f("delay", "Transport delay between setpoint and servo, s (rounded to whole samples)", 0.0, 1.0,
+       common.non_negative),
+    _f("noise_position", "Measurement noise standard deviation, rad", 0.0, 1.0, common.non_negative),
+    _f("noise_velocity", "Measurement noise standard deviation, rad/s", 0.0, 100.0, common.non_negative),
+    _f("noise_effort", "Measurement noise standard deviation, N m", 0.0, 100.0, common.non_negative),
+    P("seed", Parameter.Type.INTEGER, common.int_descriptor("Seed of the noise generator", 0, 2**31 - 1,
+                                                            read_only=True)),
+    _f("setpoint_timeout", "Watchdog: hold after this long without a valid setpoint chunk (wall clock), s",
+       0.0, 60.0, read_only=False),
+    P("use_safe_pose", Parameter.Type.BOOL, common.plain_descriptor(
+        "On timeout and e-stop go to safe_pose_deg (true) or hold the last measured position (false)")),
+    _doubles("safe_pose_deg", "Safe pose, degrees (3: roll, pitch, retraction of both sides, or 6)", False),
+    _f("hold_rate", "joint_states rate while holding without setpoints (wall clock), Hz", 0.0, 1000.0),
+    _f("diagnostics_period", "Wall-clock period of /diagnostics, s (also sent at once on a change)", 0.0, 60.0,
+       read_only=False),
+]
+
+
+def _six(values) -> np.ndarray:
+    a = np.asarray(list(values), dtype=float)
+    return np.concatenate([a, a]) if a.size == 3 else a
+
+
+class MockActuator(Node):
+    """Servo models tracking the setpoints; watchdog, e-stop, input validation (see module docstring)."""
+
+    def __init__(self):
+        super().__init__("mock_actuator")
+        v = common.declare_all(self, PARAMETERS)
+        self._v = v
+        self._names = list(v["joint_names"])
+        self._params = ServoParams(bandwidth_hz=_six(v["bandwidth_hz"]), damping_ratio=float(v["damping_ratio"]),
+                                   max_velocity=_six(v["max_velocity"]), max_effort=_six(v["max_effort"]),
+                                   inertia=_six(v["inertia"]))
+        self._params.arrays(6)  # validated again as arrays
+        self._noise = Noise(float(v["noise_position"]), float(v["noise_velocity"]), float(v["noise_effort"]),
+                            int(v["seed"]))
+        self._safe_pose = np.radians(_six(v["safe_pose_deg"]))
+        self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
+
+        self._state_pub = self.create_publisher(JointState, "joint_states", JOINT_STATES_QOS)
+        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", common.DIAGNOSTICS_QOS)
+        self.create_subscription(JointTrajectory, "setpoints", self._on_setpoints, common.CHAIN_QOS)
+        self.create_subscription(Bool, "estop", self._on_estop_topic, ESTOP_QOS)
+        self.create_service(Trigger, "~/estop", self._srv_estop)
+        self.create_service(Trigger, "~/reset", self._srv_reset)
+
+        self.validator = validation.InputValidator()
+        self.bank: ServoBank | None = None
+        self.state = WAITING
+        self._reason = "waiting for setpoints"
+        self._dt = None  # s between setpoint samples (from the first chunk)
+        self._target = None  # (6,) rad held in HOLD / ESTOP
+        self._last_chunk_wall = None
+        self._last_hold_wall = 0.0
+        self.counts = {"chunks": 0, "samples": 0, "late_samples": 0, "ignored_in_estop": 0, "timeouts": 0}
+        self._saturated = np.zeros((2, 6), dtype=int)  # effort, velocity samples at the limit
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.005, self._watchdog, clock=self._steady)
+        self._diag_timer = self.create_timer(v["diagnostics_period"], self._publish_diagnostics, clock=self._steady)
+
+    def _accept_changes(self, params) -> str | None:
+        for p in params:
+            if p.name == "safe_pose_deg":
+                self._safe_pose = np.radians(_six(p.value))
+            if p.name in self._v:
+                self._v[p.name] = p.value
+            if p.name == "diagnostics_period":
+                self._diag_timer.cancel()
+                self._diag_timer = self.create_timer(float(p.value), self._publish_diagnostics, clock=self._steady)
+        return None
+
+    # ------------------------------------------------------------------ setpoints
+    def _on_setpoints(self, msg: JointTrajectory) -> None:
+        problem = validation.trajectory_problem(msg, expected_names=self._names)
+        traj = common.TrajectoryArrays(msg) if problem is None else None
+        first = last = None
+        if traj is not None:
+            first, last = int(traj.times[0]), int(traj.times[-1])
+        if not self.validator.accept("setpoints", problem, first, last):
+            self.get_logger().error(f"invalid setpoints ignored: {self.validator.last_problem}", throttle_duration_sec=1.0)
+            self._publish_diagnostics()
+            return
+        self._last_chunk_wall = time.monotonic()
+        times = traj.times / common.NS_PER_S
+        if self.bank is None:
+            self._dt = float(np.diff(times)[0]) if len(times) > 1 else 1.0 / self._v["hold_rate"]
+            delay_samples = round(self._v["delay"] / self._dt)
+            self.bank = ServoBank(6, self._params, delay_samples=delay_samples, noise=self._noise)
+        keep = times > self.bank.time if self.bank.time is not None else np.ones(len(times), bool)
+        self.counts["late_samples"] += int(np.count_nonzero(~keep))
+        if not np.any(keep):
+            return
+        self.counts["chunks"] += 1
+        self.counts["samples"] += int(np.count_nonzero(keep))
+        if self.state == ESTOP:
+            self.counts["ignored_in_estop"] += 1
+            measured = self.bank.hold(times[keep], self._target)
+        else:
+            if self.state != TRACKING:
+                self._set_state(TRACKING, "tracking setpoints")
+            def sel(a):
+                return None if a is None else a[keep]
+            measured = self.bank.step(times[keep], traj.positions[keep], sel(traj.velocities),
+                                      sel(traj.accelerations), sel(traj.effort))
+        self._saturated += np.stack([measured.effort_saturated, measured.velocity_saturated])
+        self._publish_states(traj.times[keep], measured)
+
+    def _publish_states(self, times_ns, measured) -> None:
+        for i, t in enumerate(times_ns):
+            msg = JointState(name=self._names)
+            msg.header.stamp = common.time_msg(int(t))
+            msg.position = measured.position[i].tolist()
+            msg.velocity = measured.velocity[i].tolist()
+            msg.effort = measured.effort[i].tolist()
+            self._state_pub.publish(msg)
+
+    # ------------------------------------------------------------------ watchdog, e-stop
+    def _hold_target(self) -> np.ndarray:
+        if self._v["use_safe_pose"] or self.bank is None:
+            return self._safe_pose.copy()
+        return self.bank.q.copy()
+
+    def _watchdog(self) -> None:
+        now = time.monotonic()
+        if (self.state == TRACKING and self._last_chunk_wall is not None
+                and now - self._last_chunk_wall > self._v["setpoint_timeout"]):
+            self.counts["timeouts"] += 1
+            self._target = self._hold_target()
+            self._set_state(HOLD, f"no setpoints for more than {self._v['setpoint_timeout']:g} s: holding "
+                                  f"{np.degrees(self._target).round(2).tolist()} deg")
+        if self.state in (HOLD, ESTOP) and self.bank is not None and self._last_chunk_wall is not None:
+            idle = now - max(self._last_chunk_wall, self._last_hold_wall)
+            if idle >= 1.0 / self._v["hold_rate"] and now - self._last_chunk_wall > self._v["setpoint_timeout"]:
+                self._hold_step(now)
+
+    def _hold_step(self, now: float) -> None:
+        """Advance the held servos by the wall time since the last output, publish the newest sample."""
+        elapsed = now - max(self._last_chunk_wall, self._last_hold_wall)
+        n = int(min(max(round(elapsed / self._dt), 1), 1000))
+        times = self.bank.time + self._dt * np.arange(1, n + 1)
+        measured = self.bank.hold(times, self._target)
+        self._last_hold_wall = now
+        last = type(measured)(*(a[-1:] for a in (measured.position, measured.velocity, measured.effort)),
+                              measured.effort_saturated, measured.velocity_saturated)
+        self._publish_states([common.seconds_to_ns(times[-1])], last)
+
+    def engage_estop(self, source: str) -> None:
+        if self.state == ESTOP:
+            return
+        self._target = self._hold_target()
+        self._set_state(ESTOP, f"e-stop ({source}): holding {np.degrees(self._target).round(2).tolist()} deg")
+        if self.bank is not None and self.bank.time is not None:
+            self._last_hold_wall = 0.0
+            self._hold_step(time.monotonic())
+
+    def release_estop(self, source: str) -> bool:
+        if self.state != ESTOP:
+            return False
+        self._set_state(HOLD, f"e-stop released ({source}): holding until setpoints arrive")
+        self._last_chunk_wall = self._last_chunk_wall or time.monotonic()
+        return True
+
+    def _on_estop_topic(self, msg: Bool) -> None:
+        if msg.data:
+            self.engage_estop("estop topic")
+        else:
+            self.release_estop("estop topic")
+
+    def _srv_estop(self, _request, response):
+        self.engage_estop("~/estop service")
+        response.success, response.message = True, self._reason
+        return response
+
+    def _srv_reset(self, _request, response):
+        released = self.release_estop("~/reset service")
+        response.success = released
+        response.message = self._reason if released else f"not in e-stop (state {self.state})"
+        return response
+
+    # ------------------------------------------------------------------ diagnostics
+    def _set_state(self, state: str, reason: str) -> None:
+        self.state, self._reason = state, reason
+        log = self.get_logger().error if state == ESTOP else (
+            self.get_logger().warning if state == HOLD else self.get_logger().info)
+        log(reason)
+        self._publish_diagnostics()
+
+    def _publish_diagnostics(self) -> None:
+        level = LEVELS[self.state]
+        message = self._reason
+        if self.validator.total_rejected:
+            message += "; " + self.validator.summary()
+            level = max(level, DiagnosticStatus.WARN)
+        values = [("state", self.state), *((k, str(n)) for k, n in self.counts.items()),
+                  *self.validator.diagnostic_values()]
+        values += [(f"{kind}_saturated/{name}", str(int(n))) for kind, row in zip(("effort", "velocity"),
+                   self._saturated, strict=True) for name, n in zip(self._names, row, strict=True)]
+        if self.bank is not None and self.bank.time is not None:
+            values.append(("sim_time_s", f"{self.bank.time:.6f}"))
+        if self._last_chunk_wall is not None:
+            values.append(("setpoint_age_s", f"{time.monotonic() - self._last_chunk_wall:.3f}"))
+        status = DiagnosticStatus(level=level,
+                                  name=f"{self.get_fully_qualified_name()}: actuator", message=message,
+                                  hardware_id="wing_model/mock_actuator",
+                                  values=[KeyValue(key=k, value=x) for k, x in values])
+        msg = DiagnosticArray(status=[status])
+        if self.bank is not None and self.bank.time is not None:
+            msg.header.stamp = common.time_msg(common.seconds_to_ns(self.bank.time))
+        self._diag_pub.publish(msg)
+
+
+def main(args=None) -> int:
+    return common.run_node(MockActuator, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,190 @@
+"""Reusable input checks for every subscriber: reject, count, report on /diagnostics, never propagate.
+
+Checks (each returns the reason a message is refused, or None):
+
+* :func:`trajectory_problem` - a JointTrajectory chunk: points present, joint names (exact list or count),
+  every required field with one value per joint, optional fields empty or full, all values finite,
+  ``time_from_start`` strictly increasing.
+* :func:`joint_state_problem` - a sensor_msgs/JointState: names, array lengths, finite values.
+* :class:`InputValidator` - per-topic stamp order (a message whose first sample is not after the previous
+  accepted message's last sample is "going backwards") plus rejection counters per topic and reason kind,
+  and the key/value pairs and message for a diagnostic_msgs/DiagnosticStatus.
+
+Imports no rclpy (messages are duck-typed), so it is usable from tests and tools as well as nodes.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Sequence
+
+import numpy as np
+
+NS_PER_S = 1_000_000_000
+TRAJECTORY_FIELDS = ("positions", "velocities", "accelerations", "effort")
+
+
+def stamp_ns(stamp) -> int:
+    """Nanoseconds of a builtin_interfaces Time or Duration."""
+    return int(stamp.sec) * NS_PER_S + int(stamp.nanosec)
+
+
+def _names_problem(names: Sequence[str], expected: Sequence[str] | None, n_joints: int | None) -> str | None:
+    names = list(names)
+    if expected is not None and names != list(expected):
+        return f"joint names {names} differ from the expected {list(expected)}"
+    if n_joints is not None and len(names) != n_joints:
+        return f"{len(names)} joint names, expected {n_joints}"
+    if len(set(names)) != len(names):
+        return f"duplicate joint names {names}"
+    return None
+
+
+def trajectory_problem(msg, *, expected_names: Sequence[str] | None = None, n_joints: int | None = None,
+                       required: Sequence[str] = ("positions",)) -> str | None:
+    """Why a trajectory_msgs/JointTrajectory chunk must be refused (None = valid).
+
+    Args:
+        msg: the message (anything with ``joint_names`` and ``points``).
+        expected_names: the exact joint-name list required (None = any distinct names).
+        n_joints: required number of joints when ``expected_names`` is None (None = any).
+        required: point fields that must hold one value per joint; the other fields of
+            ``TRAJECTORY_FIELDS`` must be empty or hold one value per joint.
+    """
+    problem = _names_problem(msg.joint_names, expected_names, n_joints)
+    if problem:
+        return problem
+    points = msg.points
+    if len(points) == 0:
+        return "no points"
+    j = len(msg.joint_names)
+    for name in TRAJECTORY_FIELDS:
+        lengths = {len(getattr(p, name)) for p in points}
+        if lengths != {j} and (name in required or lengths != {0}):
+            return f"{name}: lengths {sorted(lengths)} per point, expected {j} in every point"
+        if lengths == {j} and j > 0:
+            values = np.array([getattr(p, name) for p in points], dtype=float)
+            if not np.all(np.isfinite(values)):
+                bad = np.argwhere(~np.isfinite(values))[0]
+                return f"{name}: non-finite value {float(values[tuple(bad)])!r} at point {bad[0]}, joint {bad[1]}"
+    offsets = np.array([stamp_ns(p.time_from_start) for p in points], dtype=np.int64)
+    if np.any(offsets < 0) or np.any(np.diff(offsets) <= 0):
+        return "time_from_start not strictly increasing from >= 0"
+    return None
+
+
+def arrays_problem(traj, *, expected_names: Sequence[str] | None = None, n_joints: int | None = None,
+                   required: Sequence[str] = ("positions",)) -> str | None:
+    """Like :func:`trajectory_problem` for a chunk already unpacked to arrays (``common.TrajectoryArrays``
+    or ``trajectory_cdr.Trajectory``: ``joint_names``, ``offsets`` (T,) ns, fields (T, J) or None when
+    some point lacks one value per joint)."""
+    problem = _names_problem(traj.joint_names, expected_names, n_joints)
+    if problem:
+        return problem
+    if len(traj.offsets) == 0:
+        return "no points"
+    for name in TRAJECTORY_FIELDS:
+        values = getattr(traj, name)
+        if values is None:
+            if name in required:
+                return f"{name}: lengths differ from {len(traj.joint_names)} (one value per joint) in some point"
+            continue
+        if not np.all(np.isfinite(values)):
+            bad = np.argwhere(~np.isfinite(values))[0]
+            return f"{name}: non-finite value {float(values[tuple(bad)])!r} at point {bad[0]}, joint {bad[1]}"
+    offsets = np.asarray(traj.offsets)
+    if np.any(offsets < 0) or np.any(np.diff(offsets) <= 0):
+        return "time_from_start not strictly increasing from >= 0"
+    return None
+
+
+def joint_state_problem(msg, *, expected_names: Sequence[str] | None = None,
+                        n_joints: int | None = None, required: Sequence[str] = ("position",)) -> str | None:
+    """Why a sensor_msgs/JointState must be refused (None = valid); ``required`` like above for
+    ``position``, ``velocity``, ``effort`` (the others may be empty, as the message definition allows)."""
+    problem = _names_problem(msg.name, expected_names, n_joints)
+    if problem:
+        return problem
+    j = len(msg.name)
+    for name in ("position", "velocity", "effort"):
+        values = np.asarray(getattr(msg, name), dtype=float)
+        if len(values) != j and (name in required or len(values) != 0):
+            return f"{name}: {len(values)} values for {j} joints"
+        if not np.all(np.isfinite(values)):
+            return f"{name}: non-finite value {float(values[~np.isfinite(values)][0])!r}"
+    return None
+
+
+def _kind(reason: str) -> str:
+    """Counter key of a reason: 'non_finite', 'names', 'lengths', 'stamp', 'empty' or 'other'."""
+    text = reason.lower()
+    for kind, words in (("non_finite", ("non-finite",)), ("stamp", ("backwards", "stamp", "time_from_start")),
+                        ("names", ("name",)), ("lengths", ("length", "values for")), ("empty", ("no points",))):
+        if any(w in text for w in words):
+            return kind
+    return "other"
+
+
+class InputValidator:
+    """Stamp order and rejection bookkeeping of one node's inputs (topics keyed by name).
+
+    ``accept(topic, problem, first_ns, last_ns)`` returns True if the message may be used: ``problem``
+    is the result of a content check (None = fine); the stamps are then checked against the previous
+    accepted message on that topic. A refused message increments ``rejected[topic]`` and
+    ``by_kind[(topic, kind)]`` and becomes ``last_problem``.
+    """
+
+    def __init__(self):
+        self.accepted: Counter[str] = Counter()
+        self.rejected: Counter[str] = Counter()
+        self.by_kind: Counter[tuple[str, str]] = Counter()
+        self.last_problem: str | None = None
+        self._last_ns: dict[str, int] = {}
+
+    @property
+    def total_rejected(self) -> int:
+        return sum(self.rejected.values())
+
+    def stamp_problem(self, topic: str, first_ns: int) -> str | None:
+        last = self._last_ns.get(topic)
+        if last is not None and first_ns <= last:
+            return f"stamp {first_ns} ns going backwards (not after {last} ns)"
+        return None
+
+    def accept(self, topic: str, problem: str | None, first_ns: int | None = None,
+               last_ns: int | None = None) -> bool:
+        if problem is None and first_ns is not None:
+            problem = self.stamp_problem(topic, first_ns)
+        if problem is not None:
+            self.rejected[topic] += 1
+            self.by_kind[(topic, _kind(problem))] += 1
+            self.last_problem = f"{topic}: {problem}"
+            return False
+        self.accepted[topic] += 1
+        if first_ns is not None:
+            self._last_ns[topic] = int(last_ns if last_ns is not None else first_ns)
+        return True
+
+    def reset_stamps(self, topic: str | None = None) -> None:
+        """Forget the stamp order (all topics or one), e.g. after a deliberate restart of the stream."""
+        if topic is None:
+            self._last_ns.clear()
+        else:
+            self._last_ns.pop(topic, None)
+
+    def diagnostic_values(self) -> list[tuple[str, str]]:
+        """(key, value) pairs for DiagnosticStatus.values: ``rejected/<topic>``, ``rejected/<topic>/<kind>``."""
+        values = [("rejected_inputs", str(self.total_rejected))]
+        for topic in sorted(set(self.rejected) | set(self.accepted)):
+            values.append((f"accepted/{topic}", str(self.accepted[topic])))
+            values.append((f"rejected/{topic}", str(self.rejected[topic])))
+        values += [(f"rejected/{t}/{k}", str(n)) for (t, k), n in sorted(self.by_kind.items())]
+        if self.last_problem:
+            values.append(("last_rejection", self.last_problem))
+        return values
+
+    def summary(self) -> str:
+        """One line for a DiagnosticStatus.message ('' if nothing was rejected)."""
+        if not self.total_rejected:
+            return ""
+        return f"{self.total_rejected} invalid input(s) rejected, last: {self.last_problem}"
