@@ -32,13 +32,14 @@ EVENTS_MISSION = "events/mission"
 EVENTS_MEDIUM = "events/medium"
 EVENTS_DIAGNOSTICS = "events/diagnostics"
 
-SERIES_NAMES = {**{p: list(SIDE_LABELS) for p in ANGLE.values()},
-                **{p: list(SIDE_LABELS) for p in TORQUE.values()}}
+JOINT_POWER = {dof: f"plots/power/joint/{dof}" for dof in DOFS}  # W, [starboard, port]
+SERIES_NAMES = {p: list(SIDE_LABELS) for p in (*ANGLE.values(), *TORQUE.values(), *JOINT_POWER.values())}
 XYZ_NAMES = ["X (forward)", "Y (starboard)", "Z (down)"]
 
 AIR_COLOR = (200, 200, 210, 255)
 WATER_HULL_COLOR = (40, 90, 160, 255)
 WATER_COLOR = (30, 120, 200, 90)
 WING_COLOR = {"starboard": (60, 180, 75, 255), "port": (230, 25, 75, 255)}
+SIDE_COLORS = [WING_COLOR["starboard"], WING_COLOR["port"]]  # series colours of [starboard, port] plots
 FORCE_COLOR = (255, 165, 0, 255)
 DIAG_LEVELS = {0: "INFO", 1: "WARN", 2: "ERROR", 3: "DEBUG"}

@@ -94,7 +94,7 @@ class RunLogger:
                                                triangle_indices=[[0, 1, 2], [0, 2, 3]],
                                                albedo_factor=ent.WING_COLOR[side]), static=True)
         for path, names in ent.SERIES_NAMES.items():
-            rec.log(path, rr.SeriesLines(names=names), static=True)
+            rec.log(path, rr.SeriesLines(names=names, colors=ent.SIDE_COLORS), static=True)
         rec.log(ent.SURFACE, rr.Boxes3D(half_sizes=[[2.0, 2.0, 0.0005]], colors=[ent.WATER_COLOR],
                                         fill_mode="solid"), static=True)
 
@@ -192,7 +192,7 @@ class RunLogger:
             return
         t, p = self._trajectory(msg, "velocities")
         for k, dof in enumerate(DOFS):
-            self._scalars(f"{ent.POWER}/joint/{dof}", t, p[:, :, k])
+            self._scalars(ent.JOINT_POWER[dof], t, p[:, :, k])
         power = np.array([pt.velocities[6] for pt in msg.points], dtype=float)
         energy = np.array([pt.positions[6] for pt in msg.points], dtype=float)
         self._scalars(f"{ent.POWER}/instantaneous", t, power)

@@ -26,7 +26,16 @@ LOOPBACK = "127.0.0.1"
 
 
 def rerun_executable() -> str:
-    """The ``rerun`` CLI next to this interpreter, else on PATH; UserError if neither exists."""
+    """The ``rerun`` binary bundled with rerun-sdk (``rerun_cli``; not its Python wrapper script, which
+    would not pass signals on), else ``rerun`` next to this interpreter or on PATH; UserError if none."""
+    try:
+        import rerun_cli
+
+        bundled = Path(rerun_cli.__file__).with_name("rerun")
+        if bundled.is_file():
+            return str(bundled)
+    except ImportError:
+        pass
     candidate = Path(sys.executable).with_name("rerun")
     if candidate.is_file():
         return str(candidate)
