@@ -41,11 +41,11 @@ def small(tmp_path):
 
 
 def hand_aerial_power(u, semi_span, chord, c=DEFAULTS):
-    """Eqs 23-25 written out, with b = 2 s + d and S = 2 s c."""
+    """Eqs 23-25 written out, with b = 2 s + d and S = b c (wing area includes the body strip)."""
     v, m, e = c.vehicle, c.model, c.environment
     b = 2 * semi_span + v.hull_diameter
     induced = 2 * m.k_induced * v.mass**2 * e.g**2 / (math.pi * e.rho_air * u * b**2)
-    profile = 0.5 * e.rho_air * (2 * semi_span * chord) * u**3 * m.cd_profile
+    profile = 0.5 * e.rho_air * (b * chord) * u**3 * m.cd_profile
     parasite = 0.5 * e.rho_air * (math.pi * v.hull_diameter**2 / 4) * u**3 * m.cd_body
     return induced + profile + parasite
 

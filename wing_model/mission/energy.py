@@ -6,8 +6,9 @@ duration. Everything is vectorised over a batch of designs so that the optimiser
 population with one ``cycle_performance`` call (identical water conditions, such as the repeated
 dives of a foraging bout, are evaluated once).
 
-Geometry convention (docs/missions.md): full aerial span b = 2 semi_span + hull_diameter, aerial wing
-area S = 2 semi_span chord (the hull strip between the wing roots carries no wing area).
+Geometry convention (docs/missions.md): full aerial span b = 2 semi_span + hull_diameter and wing area
+S = b chord (Pennycuick's wing area includes the body strip between the wing roots), exactly as
+``wing-model aerial --span b --chord c``: one code path, :func:`wing_model.physics.aerial.aerial_power`.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wing_model.mission.model import Mission, Phase
-from wing_model.physics.aerial import AerialPower, frontal_area, induced_power, parasite_power, profile_power
+from wing_model.physics.aerial import AerialPower, aerial_power, frontal_area, wingspan
 
 MIN_STEPS = 64  # time samples per wingbeat cycle for mission energy (n_steps >= 64)
 
@@ -133,17 +134,12 @@ def default_design(constants, mission: Mission | None = None) -> Design:
 def aerial_phase_power(speed, semi_span, chord, constants) -> AerialPower:
     """Eq 26 power [W] at airspeed ``speed`` [m/s] for wings of ``semi_span``, ``chord`` [m] (any shape).
 
-    Uses b = 2 semi_span + hull_diameter and S = 2 semi_span chord (see module docstring).
+    Uses b = 2 semi_span + hull_diameter and S = b chord (see module docstring).
     """
     v, m, e = constants.vehicle, constants.model, constants.environment
-    s = np.asarray(semi_span, dtype=float)
-    c = np.asarray(chord, dtype=float)
-    p_ind = induced_power(speed, v.mass, 2.0 * s + v.hull_diameter, k_induced=m.k_induced, rho_air=e.rho_air,
-                          g=e.g)
-    p_pro = profile_power(speed, 2.0 * s * c, cd_profile=m.cd_profile, rho_air=e.rho_air)
-    p_par = parasite_power(speed, frontal_area(v.hull_diameter), cd_body=m.cd_body, rho_air=e.rho_air)
-    p_ind, p_pro, p_par = np.broadcast_arrays(p_ind, p_pro, p_par)
-    return AerialPower(p_ind, p_pro, p_par, p_ind + p_pro + p_par)
+    return aerial_power(speed, v.mass, wingspan(semi_span, v.hull_diameter), chord, v.hull_diameter,
+                        k_induced=m.k_induced, cd_profile=m.cd_profile, cd_body=m.cd_body,
+                        rho_air=e.rho_air, g=e.g)
 
 
 def swim_drag(speed, constants):
