@@ -21,7 +21,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from trajectory_msgs.msg import JointTrajectory
 
-from wing_model.nodes import common
+from wing_model.nodes import common, trajectory_cdr
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.physics import JointKinematics, evaluate_wing, mirror_to_port
 
@@ -82,11 +82,11 @@ class ForceEstimator(Node):
         self._torque_pub = self.create_publisher(JointTrajectory, "estimated_torques", common.CHAIN_QOS)
         self._wrench_pubs = [self.create_publisher(WrenchStamped, f"fluid_wrench/{side}", common.STATUS_QOS)
                              for side in ("left", "right", "total")]
-        self.create_subscription(JointTrajectory, "setpoints", self._on_setpoints, common.CHAIN_QOS)
+        self.create_subscription(JointTrajectory, "setpoints", self._on_setpoints, common.CHAIN_QOS, raw=True)
         self.create_subscription(Odometry, "odom", self._on_odom, common.CHAIN_QOS)
         self._odom_stamps: list[int] = []  # sorted
         self._odom_flow: list[tuple[str, float]] = []
-        self._pending: deque[JointTrajectory] = deque()
+        self._pending: deque[trajectory_cdr.Trajectory] = deque()
         self._last_end = None
         self.gaps = 0
         self.rejected = 0
@@ -110,8 +110,8 @@ class ForceEstimator(Node):
         self._odom_flow.insert(i, (medium, float(msg.twist.twist.linear.x)))
         self._drain()
 
-    def _on_setpoints(self, msg: JointTrajectory) -> None:
-        self._pending.append(msg)
+    def _on_setpoints(self, raw: bytes) -> None:
+        self._pending.append(trajectory_cdr.decode(raw))
         self._drain()
 
     def _flow(self, stamp: int) -> tuple[str, float] | None:
@@ -129,14 +129,13 @@ class ForceEstimator(Node):
 
     def _drain(self) -> None:
         while self._pending:
-            flow = self._flow(common.stamp_ns(self._pending[0].header.stamp))
+            flow = self._flow(self._pending[0].stamp)
             if flow is None:
                 return
             self._process(self._pending.popleft(), *flow)
 
     # ------------------------------------------------------------------ physics
-    def _process(self, msg: JointTrajectory, medium: str, speed: float) -> None:
-        traj = common.TrajectoryArrays(msg)
+    def _process(self, traj: trajectory_cdr.Trajectory, medium: str, speed: float) -> None:
         n = len(traj.offsets)
         if (n == 0 or len(traj.joint_names) != 6 or traj.positions is None or traj.velocities is None
                 or traj.accelerations is None):
@@ -162,12 +161,12 @@ class ForceEstimator(Node):
             wing_density=v["vehicle.wing_density"], n_elements=v["model.n_elements"],
             added_mass=v["added_mass"], gyroscopic=v["gyroscopic"])
         effort = loads.joint_torque.transpose(1, 0, 2).reshape(n, 6)
-        out = common.build_trajectory(traj.stamp, traj.joint_names, traj.offsets.tolist(), traj.positions,
-                                      traj.velocities, traj.accelerations, effort)
+        out = trajectory_cdr.encode(traj.stamp, traj.joint_names, traj.offsets.tolist(),
+                                    [traj.positions, traj.velocities, traj.accelerations, effort])
         self._torque_pub.publish(out)
         self._publish_wrenches(traj, loads)
 
-    def _publish_wrenches(self, traj: common.TrajectoryArrays, loads) -> None:
+    def _publish_wrenches(self, traj: trajectory_cdr.Trajectory, loads) -> None:
         # index 0 of the batch is the port (left) wing, evaluated as a starboard wing then mirrored
         force = np.stack([mirror_to_port(loads.force_body[0]), loads.force_body[1]])  # (2, T, 3)
         moment = np.stack([mirror_to_port(loads.moment_body[0], pseudo=True), loads.moment_body[1]])

@@ -24,7 +24,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.gait import GaitTarget, StreamingGait
-from wing_model.nodes import common
+from wing_model.nodes import common, trajectory_cdr
 from wing_model.nodes.common import ParameterSpec as P
 
 GAIT_PARAMETERS = ("frequency", "roll_amplitude_deg", "pitch_amplitude_deg", "phase_deg", "retraction_deg")
@@ -95,7 +95,8 @@ class KinematicsGenerator(Node):
 
         self._clock_pub = self.create_publisher(ClockMsg, "/clock", common.CLOCK_QOS)
         self._setpoint_pub = self.create_publisher(JointTrajectory, "setpoints", common.CHAIN_QOS)
-        self._ack_sub = self.create_subscription(JointTrajectory, "joint_power", self._on_ack, common.CHAIN_QOS)
+        self._ack_sub = self.create_subscription(JointTrajectory, "joint_power", self._on_ack, common.CHAIN_QOS,
+                                                 raw=True)
         self._odom_sub = self.create_subscription(Odometry, "odom", self._on_odom, common.CHAIN_QOS)
 
         self._next_chunk = 0
@@ -134,8 +135,8 @@ class KinematicsGenerator(Node):
         return None
 
     # ---------------------------------------------------------------- flow control
-    def _on_ack(self, msg: JointTrajectory) -> None:
-        index = round(common.stamp_ns(msg.header.stamp) * self._fs / (self._n * common.NS_PER_S))
+    def _on_ack(self, raw: bytes) -> None:
+        index = round(trajectory_cdr.decode_stamp(raw) * self._fs / (self._n * common.NS_PER_S))
         if index not in self._in_flight:
             return  # a replayed (transient-local) or foreign acknowledgement
         for earlier in [k for k in self._in_flight if k < index]:
@@ -181,7 +182,7 @@ class KinematicsGenerator(Node):
         stamp = sample_ns[0]
         offsets = [s - stamp for s in sample_ns]
         both = (np.concatenate([a, a], axis=1) for a in (chunk.angle, chunk.rate, chunk.accel))
-        msg = common.build_trajectory(stamp, self._names, offsets, *both)
+        msg = trajectory_cdr.encode(stamp, self._names, offsets, [*both, None])
         self._clock_pub.publish(ClockMsg(clock=common.time_msg(stamp)))
         self._in_flight[index] = stamp
         self._next_chunk += 1

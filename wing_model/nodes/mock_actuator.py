@@ -267,9 +267,12 @@ class MockActuator(Node):
     # ------------------------------------------------------------------ diagnostics
     def _set_state(self, state: str, reason: str) -> None:
         self.state, self._reason = state, reason
-        log = self.get_logger().error if state == ESTOP else (
-            self.get_logger().warning if state == HOLD else self.get_logger().info)
-        log(reason)
+        if state == ESTOP:  # one call site per severity (rclpy caches it per call site)
+            self.get_logger().error(reason)
+        elif state == HOLD:
+            self.get_logger().warning(reason)
+        else:
+            self.get_logger().info(reason)
         self._publish_diagnostics()
 
     def _publish_diagnostics(self) -> None:

@@ -7,6 +7,7 @@ acknowledgement), ``power_summary``, ``battery`` and ``/diagnostics``. See docs/
 from __future__ import annotations
 
 import math
+import struct
 import time
 
 import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
@@ -21,7 +22,7 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import BatteryState, JointState
 from trajectory_msgs.msg import JointTrajectory
 
-from wing_model.nodes import common
+from wing_model.nodes import common, trajectory_cdr
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.physics import POWER_MODES
 from wing_model.power_stream import PowerAccumulator
@@ -69,9 +70,10 @@ class PowerMonitor(Node):
         self._summary_pub = self.create_publisher(JointState, "power_summary", common.STATUS_QOS)
         self._battery_pub = self.create_publisher(BatteryState, "battery", common.STATUS_QOS)
         self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", common.DIAGNOSTICS_QOS)
-        self.create_subscription(JointTrajectory, "estimated_torques", self._on_torques, common.CHAIN_QOS)
+        self.create_subscription(JointTrajectory, "estimated_torques", self._on_torques, common.CHAIN_QOS,
+                                 raw=True)
 
-        self._level = DiagnosticStatus.OK
+        self._level = None  # the first chunk's level is published at once
         self._message = "waiting for estimated_torques"
         self._last_input = None
         self._last_stamp = 0
@@ -86,9 +88,14 @@ class PowerMonitor(Node):
         return None
 
     # ------------------------------------------------------------------ chunks
-    def _on_torques(self, msg: JointTrajectory) -> None:
+    def _on_torques(self, raw: bytes) -> None:
         self._last_input = time.monotonic()
-        traj = common.TrajectoryArrays(msg)
+        try:
+            traj = trajectory_cdr.decode(raw)
+        except (ValueError, struct.error, UnicodeDecodeError) as exc:
+            self.invalid += 1
+            self._set_level(DiagnosticStatus.ERROR, f"invalid input: undecodable message ({exc})")
+            return
         problem = _invalid(traj)
         if problem is None and traj.stamp < self._acc.last_time_ns:
             problem = f"stamp {traj.stamp} ns is older than the previous chunk"
@@ -99,8 +106,6 @@ class PowerMonitor(Node):
             return
         chunk = self._acc.add(traj.times, traj.effort, traj.velocities, roll=traj.positions[:, 3])
         names = [*traj.joint_names, "total"]
-        self._power_pub.publish(common.build_trajectory(
-            traj.stamp, names, traj.offsets.tolist(), chunk.energy, chunk.power))
         end_ns = int(traj.times[-1])
         self._last_stamp = end_ns
         summary = JointState(name=names)
@@ -109,6 +114,9 @@ class PowerMonitor(Node):
         summary.velocity = chunk.cycle_mean.tolist()
         self._summary_pub.publish(summary)
         self._battery_pub.publish(self._battery(end_ns, chunk))
+        # joint_power last: it is the generator's acknowledgement, so everything above is out before
+        self._power_pub.publish(trajectory_cdr.encode(
+            traj.stamp, names, traj.offsets.tolist(), [chunk.energy, chunk.power, None, None]))
         total_mean = float(chunk.cycle_mean[-1])
         if total_mean > self._v["power_limit"]:
             self._set_level(DiagnosticStatus.WARN,
@@ -147,7 +155,7 @@ class PowerMonitor(Node):
                 and self._level != DiagnosticStatus.ERROR):
             self._level, self._message = DiagnosticStatus.ERROR, (
                 f"stale: no estimated_torques for more than {self._v['stale_timeout']:g} s")
-        status = DiagnosticStatus(level=self._level, name=f"{self.get_fully_qualified_name()}: power",
+        status = DiagnosticStatus(level=DiagnosticStatus.OK if self._level is None else self._level, name=f"{self.get_fully_qualified_name()}: power",
                                   message=self._message, hardware_id="wing_model")
         status.values = [KeyValue(key=k, value=str(x)) for k, x in (
             ("energy_used_J", f"{self._acc.total_energy:.6g}"),
@@ -159,7 +167,7 @@ class PowerMonitor(Node):
         self._diag_pub.publish(msg)
 
 
-def _invalid(traj: common.TrajectoryArrays) -> str | None:
+def _invalid(traj: trajectory_cdr.Trajectory) -> str | None:
     if len(traj.offsets) == 0:
         return "no points"
     if len(traj.joint_names) != 6:

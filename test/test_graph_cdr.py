@@ -1,0 +1,60 @@
+"""The fast JointTrajectory CDR codec agrees with rclpy's serializer in both directions."""
+
+import numpy as np
+import pytest
+
+import wing_model.nodes  # noqa: F401
+
+# isort: split
+
+from rclpy.serialization import deserialize_message, serialize_message
+from trajectory_msgs.msg import JointTrajectory
+
+from wing_model.nodes import common, trajectory_cdr
+
+NAMES = ["a", "bb", "ccc", "dddd", "e", "ff"]
+
+
+def _arrays(n=7, j=6, seed=1):
+    rng = np.random.default_rng(seed)
+    return [rng.normal(size=(n, j)) for _ in range(4)]
+
+
+@pytest.mark.parametrize("present", [(1, 1, 1, 1), (1, 1, 1, 0), (1, 0, 0, 1), (1, 0, 1, 0)])
+def test_encode_is_read_by_rclpy(present):
+    fields = [a if p else None for a, p in zip(_arrays(), present, strict=True)]
+    offsets = [k * 2_777_778 for k in range(7)]
+    stamp = 12 * 10**9 + 345
+    msg = deserialize_message(trajectory_cdr.encode(stamp, NAMES, offsets, fields, "frd"), JointTrajectory)
+    assert common.stamp_ns(msg.header.stamp) == stamp and msg.header.frame_id == "frd"
+    assert list(msg.joint_names) == NAMES
+    assert [common.stamp_ns(p.time_from_start) for p in msg.points] == offsets
+    for name, f in zip(("positions", "velocities", "accelerations", "effort"), fields, strict=True):
+        got = np.array([list(getattr(p, name)) for p in msg.points])
+        if f is None:
+            assert got.size == 0
+        else:
+            np.testing.assert_array_equal(got, f)
+
+
+def test_decode_reads_rclpy_bytes():
+    pos, vel, acc, eff = _arrays(n=5)
+    msg = common.build_trajectory(7 * 10**9, NAMES, [0, 10, 20, 30, 40], pos, vel, acc, None)
+    t = trajectory_cdr.decode(serialize_message(msg))
+    assert t.stamp == 7 * 10**9 and t.joint_names == NAMES
+    np.testing.assert_array_equal(t.times, 7 * 10**9 + np.array([0, 10, 20, 30, 40]))
+    np.testing.assert_array_equal(t.positions, pos)
+    np.testing.assert_array_equal(t.accelerations, acc)
+    assert t.effort is None
+    assert trajectory_cdr.decode_stamp(serialize_message(msg)) == 7 * 10**9
+
+
+def test_round_trip_and_errors():
+    fields = _arrays(n=3)
+    t = trajectory_cdr.decode(trajectory_cdr.encode(5, NAMES, [0, 1, 2], fields))
+    for a, b in zip((t.positions, t.velocities, t.accelerations, t.effort), fields, strict=True):
+        np.testing.assert_array_equal(a, b)
+    with pytest.raises(ValueError):
+        trajectory_cdr.encode(0, NAMES, [0, 1], fields)
+    with pytest.raises(ValueError):
+        trajectory_cdr.decode(b"\x01\x00\x00\x00" + bytes(16))

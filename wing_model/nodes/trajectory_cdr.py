@@ -1,0 +1,155 @@
+"""Fast CDR (XCDR1 little-endian, as rmw_fastrtps writes it) codec for trajectory_msgs/JointTrajectory.
+
+The node graph moves whole chunks of samples per message; building and converting one rclpy point object
+per sample costs far more than the physics. Nodes therefore publish the serialized bytes produced here
+(``Publisher.publish(bytes)``) and subscribe with ``raw=True``. The bytes are standard
+trajectory_msgs/JointTrajectory CDR: any ROS 2 subscriber, bag or tool reads them normally.
+Round trips against ``rclpy.serialization`` are checked in test/test_graph_cdr.py. No ROS import.
+"""
+
+from __future__ import annotations
+
+import struct
+from collections.abc import Sequence
+
+import numpy as np
+
+NS_PER_S = 1_000_000_000
+_HEADER = b"\x00\x01\x00\x00"  # CDR_LE encapsulation
+_U32 = struct.Struct("<I")
+_TIME = struct.Struct("<iI")
+
+
+class Trajectory:
+    """A decoded JointTrajectory: stamp (ns), joint_names, offsets (T,) ns from the stamp, times (T,) ns
+    absolute, and positions / velocities / accelerations / effort as (T, J) float arrays (None when a
+    point lacks the field for some joint)."""
+
+    __slots__ = ("stamp", "frame_id", "joint_names", "offsets", "times", "positions", "velocities",
+                 "accelerations", "effort")
+
+    def __init__(self, stamp, frame_id, joint_names, offsets, fields):
+        self.stamp = int(stamp)
+        self.frame_id = frame_id
+        self.joint_names = joint_names
+        self.offsets = np.asarray(offsets, dtype=np.int64)
+        self.times = self.stamp + self.offsets
+        self.positions, self.velocities, self.accelerations, self.effort = fields
+
+
+def _string(out: bytearray, text: str) -> None:
+    _pad(out, 4)
+    data = text.encode() + b"\x00"
+    out += _U32.pack(len(data))
+    out += data
+
+
+def _pad(out: bytearray, align: int) -> None:
+    rem = (len(out) - 4) % align
+    if rem:
+        out += b"\x00" * (align - rem)
+
+
+def encode(stamp: int, joint_names: Sequence[str], offsets_ns: Sequence[int],
+           fields: Sequence[np.ndarray | None], frame_id: str = "") -> bytes:
+    """Serialize a JointTrajectory.
+
+    stamp: header stamp, ns. offsets_ns: (T,) time_from_start of each point, ns.
+    fields: [positions, velocities, accelerations, effort], each (T, J) (SI units) or None (empty).
+    """
+    out = bytearray(_HEADER)
+    out += _TIME.pack(stamp // NS_PER_S, stamp % NS_PER_S)
+    _string(out, frame_id)
+    _pad(out, 4)
+    out += _U32.pack(len(joint_names))
+    for name in joint_names:
+        _string(out, name)
+    _pad(out, 4)
+    n_points = len(offsets_ns)
+    out += _U32.pack(n_points)
+    rows = [None if f is None else np.ascontiguousarray(f, dtype="<f8") for f in fields]
+    for f in rows:
+        if f is not None and f.shape[0] != n_points:
+            raise ValueError(f"field has {f.shape[0]} rows for {n_points} points")
+    empty = _U32.pack(0)
+    for i, off in enumerate(offsets_ns):
+        for f in rows:
+            _pad(out, 4)
+            if f is None or f.shape[1] == 0:
+                out += empty
+                continue
+            out += _U32.pack(f.shape[1])
+            _pad(out, 8)
+            out += f[i].tobytes()
+        _pad(out, 4)
+        off = int(off)
+        out += _TIME.pack(off // NS_PER_S, off % NS_PER_S)
+    return bytes(out)
+
+
+class _Reader:
+    def __init__(self, buf):
+        if bytes(buf[:2]) != b"\x00\x01":
+            raise ValueError("not little-endian CDR")
+        self.buf = memoryview(buf)
+        self.pos = 4
+
+    def align(self, n):
+        rem = (self.pos - 4) % n
+        if rem:
+            self.pos += n - rem
+
+    def u32(self):
+        self.align(4)
+        (v,) = _U32.unpack_from(self.buf, self.pos)
+        self.pos += 4
+        return v
+
+    def time(self):
+        self.align(4)
+        sec, nsec = _TIME.unpack_from(self.buf, self.pos)
+        self.pos += 8
+        return sec * NS_PER_S + nsec
+
+    def string(self):
+        n = self.u32()
+        text = bytes(self.buf[self.pos:self.pos + n - 1]).decode()
+        self.pos += n
+        return text
+
+    def doubles(self):
+        n = self.u32()
+        if n == 0:
+            return None
+        self.align(8)
+        a = np.frombuffer(self.buf, dtype="<f8", count=n, offset=self.pos)
+        self.pos += 8 * n
+        return a
+
+
+def decode(buf) -> Trajectory:
+    """Parse serialized JointTrajectory bytes (as a ``raw=True`` subscription delivers them)."""
+    r = _Reader(buf)
+    stamp = r.time()
+    frame_id = r.string()
+    names = [r.string() for _ in range(r.u32())]
+    n_points = r.u32()
+    columns = [[], [], [], []]
+    offsets = np.empty(n_points, dtype=np.int64)
+    for i in range(n_points):
+        for col in columns:
+            col.append(r.doubles())
+        offsets[i] = r.time()
+    fields = []
+    n_joints = len(names)
+    for col in columns:
+        if n_points and all(a is not None and a.shape[0] == n_joints for a in col):
+            fields.append(np.array(col, dtype=float))
+        else:
+            fields.append(None)
+    return Trajectory(stamp, frame_id, names, offsets, fields)
+
+
+def decode_stamp(buf) -> int:
+    """Only the header stamp (ns) of serialized JointTrajectory bytes."""
+    return _Reader(buf).time()
