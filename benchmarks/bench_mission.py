@@ -32,20 +32,19 @@ def main() -> int:
     mission = load_mission(args.mission)
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = Path(tmp) / "run"
-        report_dir = run_dir if args.record else Path(tmp) / "report"
-        cmd = [sys.executable, "-m", "wing_model.cli.main", "mission", args.mission, "--speed", "max"]
-        params = Path(tmp) / "report.yaml"
-        params.write_text(f"/**/mission_planner:\n  ros__parameters:\n    report_path: {report_dir}/mission_report.json\n")
-        cmd += ["--params", str(params)]
-        if args.record:
-            cmd += ["--record", str(run_dir)]
+        cmd = [sys.executable, "-m", "wing_model.cli.main", "mission", args.mission, "--speed", "max",
+               "--record", str(run_dir)]
+        if not args.record:  # the report still lands in run_dir; record only the small topics
+            params = Path(tmp) / "small_bag.yaml"
+            params.write_text("/**/recorder:\n  ros__parameters:\n    regex: mission_.*\n")
+            cmd += ["--params", str(params)]
         t0 = time.monotonic()
         result = subprocess.run(cmd, capture_output=True, text=True)
         wall = time.monotonic() - t0
         if result.returncode != 0:
             print(result.stderr[-4000:], file=sys.stderr)
             return 1
-        report = json.loads((report_dir / "mission_report.json").read_text())
+        report = json.loads((run_dir / "mission_report.json").read_text())
     offline = mission_energy(mission, constants=mission_constants(mission, guillemot_defaults())).as_dict()
     worst = 0.0
     for graph, ref in zip(report["phases"], offline["phases"], strict=True):

@@ -137,7 +137,7 @@ def build_specs(args, mission, extra: list[Path], workdir: Path) -> list:
     common_files = [*files, override_file]
     specs = []
     if args.record is not None:  # first, so it is subscribed before the first chunk
-        specs.append(NodeSpec("recorder", "recorder", [], {"output": str(Path(args.record).resolve()),
+        specs.append(NodeSpec("recorder", "recorder", list(extra), {"output": str(Path(args.record).resolve()),
                                                            "use_sim_time": True}))
     if args.rerun is not None:
         specs.append(NodeSpec("rerun_bridge", "rerun_bridge", common_files,
