@@ -9,8 +9,8 @@ and ``~/reset`` (std_srvs/Trigger).
 Each joint is a :class:`wing_model.actuator.ServoBank` servo. Time comes only from the setpoint stamps
 (deterministic, seeded noise). Watchdog (wall clock, since simulated time stops with the setpoints):
 after ``setpoint_timeout`` s without a valid chunk the servos hold the last measured position (or
-``safe_pose_deg`` when ``use_safe_pose``), publishing at ``hold_rate`` Hz with stamps advancing with
-wall time, and /diagnostics turns WARN. E-stop: the servos track the safe pose on the setpoints' time
+``safe_pose_deg`` when ``use_safe_pose``), publishing at ``hold_rate`` Hz stamped with the frozen
+simulated time (the last sample's), and /diagnostics turns WARN. E-stop: the servos track the safe pose on the setpoints' time
 base (setpoints are ignored and counted) until ``~/reset`` or ``estop: false``; /diagnostics ERROR.
 """
 
@@ -221,15 +221,20 @@ class MockActuator(Node):
                 self._hold_step(now)
 
     def _hold_step(self, now: float) -> None:
-        """Advance the held servos by the wall time since the last output, publish the newest sample."""
+        """Advance the held servos by the wall time since the last output and publish the newest sample.
+
+        Simulated time is frozen while no setpoints arrive (as /clock is), so the sample is stamped with
+        the last setpoint sample time, like a ros2_control broadcaster stamping with a stopped clock.
+        """
         elapsed = now - max(self._last_chunk_wall, self._last_hold_wall)
         n = int(min(max(round(elapsed / self._dt), 1), 1000))
-        times = self.bank.time + self._dt * np.arange(1, n + 1)
-        measured = self.bank.hold(times, self._target)
+        frozen = self.bank.time
+        measured = self.bank.hold(frozen + self._dt * np.arange(1, n + 1), self._target)
+        self.bank.time = frozen
         self._last_hold_wall = now
         last = type(measured)(*(a[-1:] for a in (measured.position, measured.velocity, measured.effort)),
                               measured.effort_saturated, measured.velocity_saturated)
-        self._publish_states([common.seconds_to_ns(times[-1])], last)
+        self._publish_states([common.seconds_to_ns(frozen)], last)
 
     def engage_estop(self, source: str) -> None:
         if self.state == ESTOP:
