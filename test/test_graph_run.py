@@ -11,8 +11,8 @@ import sys
 import numpy as np
 import pytest
 import yaml
-
 from graph_probe import Probe
+
 from wing_model.nodes import common
 from wing_model.paths import config_file
 from wing_model.physics import harmonic_joint_kinematics

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 import struct
 import time
+from collections import deque
 
 import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
@@ -22,7 +23,7 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import BatteryState, JointState
 from trajectory_msgs.msg import JointTrajectory
 
-from wing_model.nodes import common, trajectory_cdr
+from wing_model.nodes import common, trajectory_cdr, validation
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.physics import POWER_MODES
 from wing_model.power_stream import PowerAccumulator
@@ -34,7 +35,13 @@ def _power_mode(value) -> str | None:
     return None if value in POWER_MODES else f"use one of {', '.join(POWER_MODES)}"
 
 
+POWER_SOURCES = ("commanded", "measured")
+
 PARAMETERS = [
+    P("power_source", Parameter.Type.STRING, common.plain_descriptor(
+        "'commanded': tau*qdot of estimated_torques; 'measured': velocity and effort of joint_states (the "
+        "actuators or mock_actuator) interpolated at the chunk's sample times", read_only=True,
+        choices=POWER_SOURCES), lambda v: None if v in POWER_SOURCES else f"use one of {', '.join(POWER_SOURCES)}"),
     P("model.power_mode", Parameter.Type.STRING, common.plain_descriptor(
         "'net': energy is the integral of signed tau*qdot; 'positive': negative joint power is not recovered",
         read_only=True, choices=POWER_MODES), _power_mode),
@@ -72,6 +79,15 @@ class PowerMonitor(Node):
         self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", common.DIAGNOSTICS_QOS)
         self.create_subscription(JointTrajectory, "estimated_torques", self._on_torques, common.CHAIN_QOS,
                                  raw=True)
+        self._measured = v["power_source"] == "measured"
+        self._pending: deque = deque()  # chunks waiting for joint_states up to their last sample
+        self._states: list[tuple[int, np.ndarray]] = []  # (stamp ns, (3, 6) position, velocity, effort)
+        self._state_names: list[str] | None = None
+        self.state_check = validation.InputValidator()
+        if self._measured:
+            from wing_model.nodes.mock_actuator import JOINT_STATES_QOS
+
+            self.create_subscription(JointState, "joint_states", self._on_joint_state, JOINT_STATES_QOS)
 
         self._level = None  # the first chunk's level is published at once
         self._message = "waiting for estimated_torques"
@@ -104,6 +120,49 @@ class PowerMonitor(Node):
             self.get_logger().error(f"invalid estimated_torques: {problem}; ignored")
             self._set_level(DiagnosticStatus.ERROR, f"invalid input: {problem}")
             return
+        if self._measured:
+            self._pending.append(traj)
+            self._drain()
+        else:
+            self._process(traj)
+
+    def _on_joint_state(self, msg: JointState) -> None:
+        stamp = common.stamp_ns(msg.header.stamp)
+        if self._states and stamp == self._states[-1][0]:
+            return  # a held state re-sent at frozen simulated time (docs/hardware_interface.md)
+        problem = validation.joint_state_problem(msg, expected_names=self._state_names, n_joints=6,
+                                                 required=("position", "velocity", "effort"))
+        if not self.state_check.accept("joint_states", problem, stamp):
+            self.invalid += 1
+            self.get_logger().error(f"invalid joint_states ignored: {self.state_check.last_problem}",
+                                    throttle_duration_sec=1.0)
+            self._set_level(DiagnosticStatus.ERROR, f"invalid input: {self.state_check.last_problem}")
+            return
+        self._state_names = self._state_names or list(msg.name)
+        self._states.append((stamp, np.array([msg.position, msg.velocity, msg.effort], dtype=float)))
+        self._drain()
+
+    def _drain(self) -> None:
+        """Process pending chunks whose sample times the measured joint states cover."""
+        while self._pending and self._states and self._states[-1][0] >= self._pending[0].times[-1]:
+            traj = self._pending.popleft()
+            try:
+                order = [self._state_names.index(n) for n in traj.joint_names]
+            except ValueError:
+                self.invalid += 1
+                self._set_level(DiagnosticStatus.ERROR, f"invalid input: joint_states names {self._state_names} "
+                                f"lack some of {traj.joint_names}")
+                continue
+            t = np.array([s[0] for s in self._states], dtype=float)
+            data = np.stack([s[1] for s in self._states])[:, :, order]  # (M, 3, 6)
+            at = [np.stack([np.interp(traj.times.astype(float), t, data[:, k, j]) for j in range(len(order))],
+                           axis=1) for k in range(3)]
+            traj.positions, traj.velocities, traj.effort = at
+            keep = max(int(np.searchsorted(t, traj.times[-1], side="right")) - 1, 0)
+            del self._states[:keep]
+            self._process(traj)
+
+    def _process(self, traj) -> None:
         chunk = self._acc.add(traj.times, traj.effort, traj.velocities, roll=traj.positions[:, 3])
         names = [*traj.joint_names, "total"]
         end_ns = int(traj.times[-1])
