@@ -43,7 +43,7 @@ def test_positive_mode_does_not_recover_negative_work():
     # mean of max(cos, 0) over a beat: 1/pi per joint; exactly, the trapezoid on the 40-sample grid
     t = np.arange(41) / FS
     expected = np.trapezoid(np.maximum(np.cos(2 * math.pi * 9 * t), 0.0), t) * 9.0
-    assert b.cycle_mean[6] == pytest.approx(6 * expected, rel=1e-9)
+    assert b.cycle_mean[6] == pytest.approx(6 * expected, rel=1e-6)  # ns-rounded stamps
     assert expected == pytest.approx(1 / math.pi, rel=5e-3)
     np.testing.assert_array_equal(a.power, b.power)  # instantaneous power is the signed tau*qdot
 
