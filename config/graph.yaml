@@ -32,6 +32,7 @@
     use_sim_time: true
 /**/power_monitor:
   ros__parameters:
+    power_source: commanded    # 'measured': from joint_states (launch --mock-hardware sets it)
     battery_capacity: 2.0      # Ah (assumption: a 2 Ah pack)
     battery_voltage: 7.4       # V, nominal 2S lithium-polymer (assumption)
     drivetrain_efficiency: 1.0 # battery energy = joint energy / efficiency (1 = ideal)
