@@ -208,11 +208,25 @@ class Launcher:
         return 1 if failed else 0
 
 
-def graph_specs(params_files: Sequence[Path | str], generator_overrides: dict | None = None) -> list[NodeSpec]:
-    """The three-node graph of issue 3, every node with the same parameter files (later ones win)."""
+def graph_specs(params_files: Sequence[Path | str], generator_overrides: dict | None = None,
+                mock_hardware: bool = False) -> list[NodeSpec]:
+    """The three-node graph of issue 3, every node with the same parameter files (later ones win).
+
+    ``mock_hardware``: also start ``mock_actuator`` (config/mock_actuator.yaml; it follows
+    ``estimated_torques``, i.e. setpoints with feed-forward effort) and let the power monitor use the
+    measured ``joint_states``. Without it a real driver (docs/hardware_interface.md) may run alongside.
+    """
     files = list(params_files)
-    return [
-        NodeSpec("power_monitor", "power_monitor", files),
+    specs = []
+    monitor = {}
+    if mock_hardware:
+        from wing_model.paths import config_file
+
+        specs.append(NodeSpec("mock_actuator", "mock_actuator", [*files, config_file("mock_actuator.yaml")],
+                              remaps={"setpoints": "estimated_torques"}))
+        monitor["power_source"] = "measured"
+    return specs + [
+        NodeSpec("power_monitor", "power_monitor", files, monitor),
         NodeSpec("force_estimator", "force_estimator", files),
         NodeSpec("kinematics_generator", "kinematics_generator", files, dict(generator_overrides or {})),
     ]

@@ -32,6 +32,9 @@ def add_parser(subparsers) -> None:
                    help="stop after this much simulated time (default: run until Ctrl-C)")
     p.add_argument("--speed", metavar="FACTOR|max", default=None,
                    help="simulated seconds per wall second, or 'max' (default: graph.yaml, 1.0)")
+    p.add_argument("--mock-hardware", action=argparse.BooleanOptionalAction, default=False,
+                   help="also run mock_actuator (servo models) and compute power from its measured joint_states "
+                        "(default: no mock; a real driver may provide joint_states, docs/hardware_interface.md)")
     p.add_argument("--namespace", metavar="NS", default="", help="run the whole graph under this namespace")
     p.set_defaults(func=run)
 
@@ -52,6 +55,6 @@ def run(args: argparse.Namespace) -> int:
         overrides.update(duration=args.duration, exit_when_done=True)
     if args.speed is not None:
         overrides["speed_factor"] = parse_speed(args.speed)
-    launcher = Launcher(graph_specs(files, overrides), namespace=args.namespace)
+    launcher = Launcher(graph_specs(files, overrides, mock_hardware=args.mock_hardware), namespace=args.namespace)
     # the generator exits 0 only once its last chunk is acknowledged (duration reached)
     return launcher.run(stop_when_exited("kinematics_generator"))
