@@ -11,10 +11,11 @@ import pytest
 
 from wing_model.cli.main import main
 from wing_model.config import guillemot_defaults
-from wing_model.design.optimize import DesignBounds, MissionEvaluator, optimize_design
+from wing_model.design.optimize import DesignBounds, MissionEvaluator, optimize_design, with_power_mode
 from wing_model.design.pareto import pareto_front
+from wing_model.errors import UserError
 from wing_model.mission import load_mission
-from wing_model.mission.energy import mission_constants
+from wing_model.mission.energy import Design, mission_constants, mission_energy
 
 C = guillemot_defaults()
 DEG45 = math.radians(45.0)
@@ -27,8 +28,8 @@ def mission_file(tmp_path, body: str):
 
 
 def test_aerial_only_optimum_matches_closed_form(tmp_path):
-    # P(s, c) = A / b^2 + B 2 s c + parasite, b = 2 s + d: P rises with c (optimum at the lower bound)
-    # and dP/ds = -4 A / b^3 + 2 B c = 0 gives b^3 = 2 A / (B c).
+    # P(s, c) = A / b^2 + B b c + parasite, b = 2 s + d, S = b c: P rises with c (optimum at the lower
+    # bound) and dP/db = -2 A / b^3 + B c = 0 gives b^3 = 2 A / (B c).
     u = 19.1
     mission = mission_file(tmp_path, f"""
         mission:
@@ -138,3 +139,46 @@ def test_cli_optimize_json_contract(capsys, tmp_path):
     assert "generation" in out.err  # plain progress lines when stderr is not a TTY
     assert main(["optimize", str(path), "--seed", "-1"]) == 2
     assert "--seed" in capsys.readouterr().err
+
+
+def test_positive_power_mode_costs_at_least_net_for_the_same_designs(swim_mission):
+    # Same designs, two power modes: the mean of max(P, 0) per joint is >= the mean of P, so the water
+    # energy can only rise; the aerial energy does not depend on the mode. At the bird's 2.5 Hz gait
+    # the wing's inertia returns power in part of the stroke, so "positive" costs strictly more there.
+    g = C.gait_water
+    x = np.array([[0.291, 0.5], [0.078, 0.06], [0.0, 0.3], [g.roll_amplitude, math.radians(10.0)],
+                  [g.pitch_amplitude, math.radians(10.0)], [g.frequency, 0.7]])
+    net = MissionEvaluator(swim_mission, with_power_mode(C, "net")).objectives(x)
+    pos = MissionEvaluator(swim_mission, with_power_mode(C, "positive")).objectives(x)
+    np.testing.assert_allclose(pos[0], net[0], rtol=1e-12)
+    assert np.all(pos[1] >= net[1])
+    assert pos[1, 0] > net[1, 0] * 1.01
+    assert with_power_mode(C, None) is C
+    with pytest.raises(UserError, match="power_mode"):
+        with_power_mode(C, "gross")
+
+
+def test_cli_power_mode_and_geometry_bounds(capsys, tmp_path):
+    path = tmp_path / "m.yaml"
+    path.write_text("mission: {name: s, phases: [{name: fly, medium: air, speed: 15.0, duration: 10.0},"
+                    " {name: swim, medium: water, speed: 1.0, duration: 10.0}]}\n")
+    args = ["optimize", str(path), "--json", "--seed", "1", "--maxiter", "30", "--semi-span", "0.3", "0.35",
+            "--chord", "0.078", "0.1"]
+    assert main(args + ["--power-mode", "positive"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    d = report["design"]
+    assert 0.3 <= d["semi_span_m"] <= 0.35 and 0.078 <= d["chord_m"] <= 0.1
+    assert report["optimizer"]["power_mode"] == "positive"
+    assert report["constraints"]["feasible"]
+    # the reported energy is the positive-mode energy of the reported design
+    design = Design(d["semi_span_m"], d["chord_m"], math.radians(d["retraction_deg"]),
+                    math.radians(d["roll_amplitude_deg"]), math.radians(d["pitch_amplitude_deg"]),
+                    d["frequency_hz"])
+    mission = load_mission(path, defaults=C)
+    expect = mission_energy(mission, design, constants=with_power_mode(C, "positive")).total_energy_J
+    assert report["total_energy_J"] == pytest.approx(expect, rel=1e-9)
+    for bad, flag in ((["--power-mode", "gross"], "--power-mode"), (["--chord", "0.1", "0.05"], "--chord"),
+                      (["--semi-span", "0", "0.3"], "--semi-span"), (["--chord", "a", "b"], "--chord")):
+        assert main(["optimize", str(path), *bad]) == 2
+        err = capsys.readouterr().err
+        assert flag in err and "Traceback" not in err and len(err.strip().splitlines()) == 1

@@ -8,7 +8,8 @@ import math
 import sys
 
 from wing_model.cli.mission_energy import format_table, load, mission_help, parse_n_steps
-from wing_model.config import require_int_range
+from wing_model.config import POWER_MODES, require_choice, require_int_range
+from wing_model.errors import UserError
 
 HELP = "genetic design search: wing geometry + aquatic gait minimising mission energy"
 
@@ -28,6 +29,13 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                         help="maximum generations (default 300; NSGA-II: generations, default 80)")
     parser.add_argument("--pareto", action="store_true",
                         help="trade-off front between aerial and aquatic energy (NSGA-II)")
+    parser.add_argument("--power-mode", metavar="MODE", default=None,
+                        help="aquatic joint power: net (mean of signed power, negative power recovered) or "
+                        "positive (motors that cannot regenerate); default: model.power_mode of the config")
+    parser.add_argument("--semi-span", metavar=("LO", "HI"), nargs=2, default=None,
+                        help="semi-span bounds in m, 0 < LO <= HI (default 0.15 0.60)")
+    parser.add_argument("--chord", metavar=("LO", "HI"), nargs=2, default=None,
+                        help="chord bounds in m, 0 < LO <= HI (default 0.04 0.15)")
     parser.add_argument("--params", metavar="FILE", help="defaults file (default config/guillemot.yaml)")
     parser.add_argument("--n-steps", metavar="N", help="samples per wingbeat cycle, integers >= 64")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
@@ -63,25 +71,46 @@ class Progress:
             self.bar.close()
 
 
+def parse_interval(flag: str, values, default: tuple[float, float]) -> tuple[float, float]:
+    """(lo, hi) in m from two command-line strings; one-line UserError naming ``flag`` otherwise."""
+    if values is None:
+        return default
+    try:
+        lo, hi = (float(v) for v in values)
+    except ValueError:
+        raise UserError(f"{flag}: {' '.join(values)} is not two numbers; allowed 0 < LO <= HI (m)") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo <= hi):
+        raise UserError(f"{flag}: {lo:g} {hi:g} is out of range; allowed 0 < LO <= HI (m)")
+    return lo, hi
+
+
 def run(args) -> int:
-    from wing_model.design.optimize import optimize_design
+    import dataclasses
+
+    from wing_model.design.optimize import DesignBounds, optimize_design, with_power_mode
     from wing_model.design.pareto import pareto_front
 
     seed = require_int_range("--seed", args.seed, 0, 2**32 - 1)
     popsize = None if args.popsize is None else require_int_range("--popsize", args.popsize, 4, 1000)
     maxiter = None if args.maxiter is None else require_int_range("--maxiter", args.maxiter, 1, 100000)
     n_steps = parse_n_steps(args.n_steps)
+    power_mode = None if args.power_mode is None else require_choice("--power-mode", args.power_mode, POWER_MODES)
+    base = DesignBounds()
+    bounds = dataclasses.replace(base, semi_span=parse_interval("--semi-span", args.semi_span, base.semi_span),
+                                 chord=parse_interval("--chord", args.chord, base.chord))
     mission, constants = load(args.mission, args.params)
+    constants = with_power_mode(constants, power_mode)
     if args.pareto:
         gens = maxiter or 80
         progress = Progress(f"optimize {mission.name} --pareto", gens)
         try:
-            front = pareto_front(mission, constants, seed=seed, pop_size=popsize or 60, generations=gens,
+            front = pareto_front(mission, constants, bounds=bounds, seed=seed, pop_size=popsize or 60, generations=gens,
                                  n_steps=n_steps, progress=progress)
         finally:
             progress.close()
         if args.json:
-            print(json.dumps({"mission": mission.name, "pareto": [p.as_dict() for p in front]}))
+            print(json.dumps({"mission": mission.name, "power_mode": constants.model.power_mode,
+                              "pareto": [p.as_dict() for p in front]}))
         else:
             print(f"mission {mission.name}: {len(front)} non-dominated designs (aerial vs aquatic energy)")
             print(f"{'aerial J':>10} {'aquatic J':>10} {'total J':>10} {'span m':>7} {'chord m':>7} "
@@ -95,7 +124,7 @@ def run(args) -> int:
     total = maxiter or 300
     progress = Progress(f"optimize {mission.name}", total)
     try:
-        result = optimize_design(mission, constants, seed=seed, popsize=popsize or 15, maxiter=total,
+        result = optimize_design(mission, constants, bounds=bounds, seed=seed, popsize=popsize or 15, maxiter=total,
                                  n_steps=n_steps, progress=progress)
     finally:
         progress.close()
@@ -105,7 +134,8 @@ def run(args) -> int:
         return 0
     d = report["design"]
     print(f"mission {mission.name}: optimal design ({result.generations} generations, "
-          f"{result.evaluations} designs evaluated, {'converged' if result.converged else result.message})")
+          f"{result.evaluations} designs evaluated, {'converged' if result.converged else result.message}, "
+          f"power mode {constants.model.power_mode})")
     print(f"  span {d['span_m']:.3f} m (semi-span {d['semi_span_m']:.3f} m), chord {d['chord_m']:.3f} m, "
           f"retraction {d['retraction_deg']:.1f} deg")
     print(f"  aquatic gait: roll {d['roll_amplitude_deg']:.1f} deg, pitch {d['pitch_amplitude_deg']:.1f} deg, "

@@ -10,6 +10,7 @@ sharing the physics evaluation with the objective through a per-design cache.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -17,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import NonlinearConstraint, differential_evolution
 
+from wing_model.config import POWER_MODES
 from wing_model.errors import UserError
 from wing_model.mission.energy import BatchEnergy, Design, MissionEnergy, evaluate_batch, mission_energy
 from wing_model.mission.model import Mission
@@ -78,6 +80,21 @@ class OptimizationResult:
                           "evaluations": self.evaluations, "converged": self.converged,
                           "message": self.message, **self.extra},
         }
+
+
+def with_power_mode(constants, power_mode: str | None):
+    """``constants`` with ``model.power_mode`` replaced (``None`` keeps the configured mode).
+
+    Args:
+        constants: :class:`wing_model.config.Defaults`.
+        power_mode: "net" (mean signed joint power: negative power is recovered) or "positive" (mean of
+            the positive part per joint: actuators that cannot regenerate); ``None``: unchanged.
+    """
+    if power_mode is None:
+        return constants
+    if power_mode not in POWER_MODES:
+        raise UserError(f"power_mode: {power_mode!r} is invalid; allowed {', '.join(POWER_MODES)}")
+    return dataclasses.replace(constants, model=dataclasses.replace(constants.model, power_mode=power_mode))
 
 
 def design_from_vector(x) -> Design:
@@ -186,5 +203,7 @@ def optimize_design(mission: Mission, constants, *, bounds: DesignBounds | None 
         mission=mission.name, design=design, energy=energy, thrust_N=thrust, drag_N=drag, feasible=feasible,
         generations=int(result.nit), evaluations=int(evaluator.designs_evaluated),
         converged=bool(result.success), message=str(result.message),
-        hull_diameter=float(constants.vehicle.hull_diameter), extra={"seed": seed, "popsize": popsize},
+        hull_diameter=float(constants.vehicle.hull_diameter),
+        extra={"seed": seed, "popsize": popsize, "power_mode": constants.model.power_mode,
+               "bounds_si_rad": {name: list(lim) for name, lim in zip(VARIABLES, limits, strict=True)}},
     )
