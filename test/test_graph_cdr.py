@@ -58,3 +58,13 @@ def test_round_trip_and_errors():
         trajectory_cdr.encode(0, NAMES, [0, 1], fields)
     with pytest.raises(ValueError):
         trajectory_cdr.decode(b"\x01\x00\x00\x00" + bytes(16))
+
+
+def test_decode_points_with_differing_lengths():
+    pos, vel, acc, eff = _arrays(n=3)
+    msg = common.build_trajectory(0, NAMES, [0, 1, 2], pos, vel, acc, eff)
+    msg.points[1].velocities = [1.0, 2.0]  # malformed point: the field is then reported absent
+    t = trajectory_cdr.decode(serialize_message(msg))
+    np.testing.assert_array_equal(t.positions, pos)
+    np.testing.assert_array_equal(t.effort, eff)
+    assert t.velocities is None

@@ -157,7 +157,6 @@ class KinematicsGenerator(Node):
             if self._setpoint_pub.get_subscription_count() == 0:
                 return False
             self._started = True
-            self._wall_start = time.monotonic()
         if len(self._in_flight) >= self._window:
             return False
         if self._last_chunk is not None and self._next_chunk >= self._last_chunk:
@@ -177,6 +176,8 @@ class KinematicsGenerator(Node):
             self._gait_dirty = False
         chunk = self._gait.next_chunk(self._n)
         index = self._next_chunk
+        if index == 0:
+            self._wall_start = time.monotonic()  # pacing and the realtime factor count from chunk 0
         first_sample = index * self._n
         sample_ns = [common.seconds_to_ns(i / self._fs) for i in range(first_sample, first_sample + self._n)]
         stamp = sample_ns[0]

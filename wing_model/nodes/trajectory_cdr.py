@@ -50,6 +50,28 @@ def _pad(out: bytearray, align: int) -> None:
         out += b"\x00" * (align - rem)
 
 
+def _layout(n_points: int, sizes: Sequence[int], start: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """Payload offsets (bytes after the encapsulation header) of each point's sequence lengths (T, 4),
+    first doubles (T, 4; -1 when empty) and time_from_start (T,), and the end offset."""
+    lengths = np.empty((n_points, 4), dtype=np.int64)
+    data = np.full((n_points, 4), -1, dtype=np.int64)
+    stamps = np.empty(n_points, dtype=np.int64)
+    pos = start
+    for i in range(n_points):
+        for f, n in enumerate(sizes):
+            pos += -pos % 4
+            lengths[i, f] = pos
+            pos += 4
+            if n:
+                pos += -pos % 8
+                data[i, f] = pos
+                pos += 8 * n
+        pos += -pos % 4
+        stamps[i] = pos
+        pos += 8
+    return lengths, data, stamps, pos
+
+
 def encode(stamp: int, joint_names: Sequence[str], offsets_ns: Sequence[int],
            fields: Sequence[np.ndarray | None], frame_id: str = "") -> bytes:
     """Serialize a JointTrajectory.
@@ -67,24 +89,24 @@ def encode(stamp: int, joint_names: Sequence[str], offsets_ns: Sequence[int],
     _pad(out, 4)
     n_points = len(offsets_ns)
     out += _U32.pack(n_points)
-    rows = [None if f is None else np.ascontiguousarray(f, dtype="<f8") for f in fields]
+    rows = [None if f is None else np.asarray(f, dtype=float) for f in fields]
     for f in rows:
-        if f is not None and f.shape[0] != n_points:
-            raise ValueError(f"field has {f.shape[0]} rows for {n_points} points")
-    empty = _U32.pack(0)
-    for i, off in enumerate(offsets_ns):
-        for f in rows:
-            _pad(out, 4)
-            if f is None or f.shape[1] == 0:
-                out += empty
-                continue
-            out += _U32.pack(f.shape[1])
-            _pad(out, 8)
-            out += f[i].tobytes()
-        _pad(out, 4)
-        off = int(off)
-        out += _TIME.pack(off // NS_PER_S, off % NS_PER_S)
-    return bytes(out)
+        if f is not None and (f.ndim != 2 or f.shape[0] != n_points):
+            raise ValueError(f"field has shape {f.shape} for {n_points} points")
+    sizes = [0 if f is None else f.shape[1] for f in rows]
+    lengths, data, stamps, end = _layout(n_points, sizes, len(out) - 4)
+    buf = np.zeros(4 + end + (-end % 8), dtype=np.uint8)
+    buf[:len(out)] = np.frombuffer(bytes(out), dtype=np.uint8)
+    payload = buf[4:]
+    u32, f64 = payload.view("<u4"), payload.view("<f8")
+    u32[lengths // 4] = np.asarray(sizes, dtype=np.uint32)
+    off = np.asarray(offsets_ns, dtype=np.int64)
+    u32[stamps // 4] = (off // NS_PER_S).astype(np.uint32)  # int32 sec >= 0
+    u32[stamps // 4 + 1] = (off % NS_PER_S).astype(np.uint32)
+    for f, (rows_f, n) in enumerate(zip(rows, sizes, strict=True)):
+        if n:
+            f64[(data[:, f] // 8)[:, None] + np.arange(n)] = rows_f
+    return buf[:4 + end].tobytes()
 
 
 class _Reader:
@@ -129,6 +151,39 @@ class _Reader:
 
 def decode(buf) -> Trajectory:
     """Parse serialized JointTrajectory bytes (as a ``raw=True`` subscription delivers them)."""
+    r = _Reader(buf)
+    stamp = r.time()
+    frame_id = r.string()
+    names = [r.string() for _ in range(r.u32())]
+    n_points = r.u32()
+    n_joints = len(names)
+    first = r.pos - 4
+    payload = np.frombuffer(r.buf, dtype=np.uint8, offset=4)
+    usable = len(payload) - len(payload) % 8
+    u32 = payload[:len(payload) - len(payload) % 4].view("<u4")
+    f64 = payload[:usable].view("<f8")
+    # the layout follows from the sequence lengths of the first point when every point has the same ones
+    sizes = []
+    pos = first
+    for _ in range(4):
+        pos += -pos % 4
+        sizes.append(int(u32[pos // 4]) if n_points else 0)
+        pos += 4 + (-(pos + 4) % 8 if sizes[-1] else 0) + 8 * sizes[-1]
+    lengths, data, stamps, end = _layout(n_points, sizes, first)
+    if end > len(payload) or not np.array_equal(u32[lengths // 4], np.broadcast_to(sizes, lengths.shape)):
+        return _decode_slow(buf)
+    offsets = u32[stamps // 4].astype(np.int64) * NS_PER_S + u32[stamps // 4 + 1]
+    fields = []
+    for f, n in enumerate(sizes):
+        if n_points and n == n_joints and n:
+            fields.append(f64[(data[:, f] // 8)[:, None] + np.arange(n)].copy())
+        else:
+            fields.append(None)
+    return Trajectory(stamp, frame_id, names, offsets, fields)
+
+
+def _decode_slow(buf) -> Trajectory:
+    """Point-by-point parse (points with differing sequence lengths)."""
     r = _Reader(buf)
     stamp = r.time()
     frame_id = r.string()

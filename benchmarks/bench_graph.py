@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""Benchmark the three-node graph (separate processes) at a realistic setpoint rate.
+
+Runs kinematics_generator, force_estimator and power_monitor through the launcher at ``--speed max`` for
+``--duration`` simulated seconds (40 samples per 9 Hz wingbeat = 360 Hz, graph.yaml) with a probe node in
+this process, and prints
+
+* realtime_factor: simulated seconds / wall seconds from chunk 0 to the last acknowledgement
+  (the generator's own figure),
+* latency_median_ms / latency_p99_ms: wall time from a setpoints chunk to its joint_power chunk,
+  both as received by the probe,
+* dropped: chunks the generator counted as never acknowledged, plus setpoint chunks the probe saw
+  without a joint_power chunk.
+
+``--json`` makes the last line one JSON object. Example: python benchmarks/bench_graph.py --json
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import os
+import re
+import sys
+import threading
+import time
+
+import numpy as np
+
+import wing_model.nodes  # noqa: F401
+
+# isort: split
+
+import rclpy
+from nav_msgs.msg import Odometry
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from trajectory_msgs.msg import JointTrajectory
+
+from wing_model.launcher import Launcher, default_params_files, graph_specs, stop_when_exited
+from wing_model.nodes import common, trajectory_cdr
+
+
+class Probe(threading.Thread):
+    """Records the wall time at which each chunk stamp is seen on setpoints and joint_power."""
+
+    def __init__(self, domain_id: int, duration: float):
+        super().__init__(daemon=True)
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = rclpy.create_node("bench_probe", context=self.context)
+        self.seen = {"setpoints": {}, "joint_power": {}}
+        self.subs = [self.node.create_subscription(JointTrajectory, topic, self._recorder(topic), common.CHAIN_QOS,
+                                                   raw=True) for topic in self.seen]
+        self.odom = self.node.create_publisher(Odometry, "odom", common.CHAIN_QOS)
+        self.duration = duration
+        self.stop = threading.Event()
+
+    def _recorder(self, topic):
+        book = self.seen[topic]
+
+        def callback(raw):
+            book.setdefault(trajectory_cdr.decode_stamp(raw), time.monotonic())
+
+        return callback
+
+    def run(self):
+        executor = SingleThreadedExecutor(context=self.context)
+        executor.add_node(self.node)
+        sent = False
+        while not self.stop.is_set():
+            executor.spin_once(timeout_sec=0.05)
+            if not sent and all(s.get_publisher_count() for s in self.subs) and self.odom.get_subscription_count() >= 2:
+                for t in (0.0, self.duration):  # start the graph only once this probe is matched
+                    msg = Odometry()
+                    msg.header.stamp = common.time_msg(common.seconds_to_ns(t))
+                    msg.pose.pose.position.z = 25.0
+                    msg.twist.twist.linear.x = 19.1
+                    self.odom.publish(msg)
+                sent = True
+        executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=120.0, help="simulated seconds (default 120)")
+    parser.add_argument("--window", type=int, default=None, help="max_chunks_in_flight (default graph.yaml)")
+    parser.add_argument("--samples-per-message", type=int, default=None, help="chunk size (default graph.yaml)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    args = parser.parse_args(argv)
+
+    env = dict(os.environ)
+    domain = int(env.setdefault("ROS_DOMAIN_ID", "77"))
+    overrides = {"duration": args.duration, "speed_factor": 0.0, "exit_when_done": True, "wait_for_odometry": True}
+    if args.window:
+        overrides["max_chunks_in_flight"] = args.window
+    if args.samples_per_message:
+        overrides["samples_per_message"] = args.samples_per_message
+    specs = graph_specs(default_params_files(), overrides)
+    specs[1].parameters["wait_for_odometry"] = True  # force_estimator
+    probe = Probe(domain, args.duration)
+    probe.start()
+    log = io.StringIO()
+    code = Launcher(specs, env=env, output=log).run(stop_when_exited("kinematics_generator"))
+    probe.stop.set()
+    probe.join(timeout=10)
+    text = log.getvalue()
+    finished = re.search(r"finished: chunks=(\d+) .*realtime_factor=([\d.inf]+) dropped=(\d+)", text)
+    if code != 0 or finished is None:
+        print(text, file=sys.stderr)
+        print(f"bench_graph: graph failed (exit {code})", file=sys.stderr)
+        return 1
+    sent, acked = probe.seen["setpoints"], probe.seen["joint_power"]
+    latency = np.array([acked[s] - sent[s] for s in sent if s in acked]) * 1e3
+    result = {
+        "realtime_factor": float(finished.group(2)),
+        "dropped": int(finished.group(3)) + sum(1 for s in sent if s not in acked),
+        "latency_median_ms": float(np.median(latency)),
+        "latency_p99_ms": float(np.percentile(latency, 99)),
+        "chunks": int(finished.group(1)),
+        "simulated_s": args.duration,
+        "setpoint_rate_hz": 360.0,
+        "samples_per_message": args.samples_per_message or 40,
+    }
+    print(f"realtime factor {result['realtime_factor']:.1f}x over {args.duration:g} s simulated, "
+          f"{result['chunks']} chunks, dropped {result['dropped']}, latency setpoint->power median "
+          f"{result['latency_median_ms']:.2f} ms, p99 {result['latency_p99_ms']:.2f} ms")
+    if args.json:
+        print(json.dumps(result))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
