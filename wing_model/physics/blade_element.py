@@ -128,38 +128,86 @@ def blade_sums(w_x, w_z, xi, out=None, work=None):
     return res.reshape(3, m, 2)
 
 
-def linear_flow_sums(a_x, b_x, a_z, b_z, xi, rows_per_chunk: int = 1024):
-    """:func:`blade_sums` for flows linear along the span, w = a + b ξ_j, in cache-sized chunks.
+def inverse_speed_moments(c0, c1, c2, xi, n_max: int = 4, rows_per_chunk: int = 4096):
+    """Spanwise moments Σ_j ξ_j^n / V_j, n = 0..n_max, of a speed with V_j² = c0 + c1 ξ_j + c2 ξ_j².
+
+    The element stage of :func:`linear_flow_loads`: per element only V², its clamp, √ and 1/V are
+    formed, each as one pass over a (E, rows) block (V² and the moments are matrix products).
+    V² is clamped at the smallest normal float, so a vanishing flow gives a finite 1/V.
+
+    Args:
+        c0, c1, c2: quadratic coefficients of V², m^2/s^2, broadcastable to one shape (...).
+        xi: element midpoints over the semi-span, r_j / s, shape (E,).
+        n_max: highest moment order.
+        rows_per_chunk: (...) entries per block of E elements (keeps the block cache-sized).
+
+    Returns:
+        shape (n_max + 1, ...), s/m.
+    """
+    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (c0, c1, c2)))
+    shape = arrays[0].shape
+    rows = arrays[0].size
+    coef = np.empty((3, rows))
+    for i, v in enumerate(arrays):
+        coef[i] = v.reshape(-1)
+    xi = np.asarray(xi, dtype=float)
+    n_e = xi.size
+    quad = np.stack([np.ones_like(xi), xi, xi * xi], axis=1)  # (E, 3)
+    powers = xi[None, :] ** np.arange(n_max + 1)[:, None]  # (n_max + 1, E)
+    out = np.empty((n_max + 1, rows))
+    step = max(1, min(rows_per_chunk, rows))
+    buf = np.empty(n_e * step)
+    for lo in range(0, rows, step):
+        hi = min(rows, lo + step)
+        v = buf[:n_e * (hi - lo)].reshape(n_e, hi - lo)
+        np.matmul(quad, coef[:, lo:hi], out=v)  # V²
+        np.maximum(v, _TINY, out=v)
+        np.sqrt(v, out=v)
+        np.divide(1.0, v, out=v)
+        np.matmul(powers, v, out=out[:, lo:hi])
+    return out.reshape((n_max + 1,) + shape)
+
+
+def linear_flow_loads(a_x, b_x, a_z, b_z, xi, semi_span, chord, x_cp, fluid_density, cl_max, cd_max,
+                      rows_per_chunk: int = 4096):
+    """Blade-element force and root moment (wing axes) for a flow linear along the span, w = a + b ξ_j.
 
     The wing-axis flow of a rigid wing is linear in r: w_x = −U e_x + ω_z r and
-    w_z = −U e_z + ω_y x_cp − ω_x r, so with r = s ξ only four (..., T) arrays are needed.
+    w_z = −U e_z + ω_y x_cp − ω_x r, so with r = s ξ only four (...) arrays describe it. The element
+    forces per ρ c dr are dF_x = (C_D − C_L) w_x w_z²/V and dF_z = w_z (C_L w_x² + C_D w_z²)/V: cubic
+    polynomials in ξ over V. Their spanwise sums Σ ξ^k P(ξ_j)/V_j (k = 0 for the force, 1 for the root
+    moment) are therefore combinations of the moments M_n = Σ ξ_j^n / V_j, n = 0..4
+    (:func:`inverse_speed_moments`), so the per-element work is only V and 1/V. Equal to the
+    element-by-element :func:`element_forces` up to rounding (cancellation grows only where the flow
+    nearly vanishes at an element, |w_j| ≪ |a| + |b|).
 
     Args:
         a_x, b_x, a_z, b_z: m/s, broadcastable to one shape (...).
         xi: r_j / s, shape (E,).
-        rows_per_chunk: rows of E elements processed at once.
+        semi_span, chord, x_cp: m; fluid_density: kg/m^3; cl_max, cd_max: eq 6-7 maxima; each
+            broadcastable to (...).
+        rows_per_chunk: passed to :func:`inverse_speed_moments`.
 
     Returns:
-        shape (3, ..., 2): term, batch, moment k, as :func:`blade_sums`.
+        ((F_x, F_y, F_z), (M_x, M_y, M_z)): N and N m, wing axes, each shape (...); F_y is 0.0 (scalar).
     """
-    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a_x, b_x, a_z, b_z)))
-    shape = arrays[0].shape
-    ax, bx, az, bz = (v.reshape(-1, 1) for v in arrays)
-    n_rows, n_e = ax.shape[0], len(xi)
-    out = np.empty((3, n_rows, 2))
-    rows = min(rows_per_chunk, max(n_rows, 1))
-    work = np.empty((5, rows, n_e))
-    flow = np.empty((2, rows, n_e))
-    for lo in range(0, n_rows, rows):
-        hi = min(n_rows, lo + rows)
-        k = hi - lo
-        w_x, w_z = flow[0, :k], flow[1, :k]
-        np.multiply(bx[lo:hi], xi, out=w_x)
-        np.add(w_x, ax[lo:hi], out=w_x)
-        np.multiply(bz[lo:hi], xi, out=w_z)
-        np.add(w_z, az[lo:hi], out=w_z)
-        out[:, lo:hi] = blade_sums(w_x, w_z, xi, work=work[:, :k])
-    return out.reshape((3,) + shape + (2,))
+    a_x, b_x, a_z, b_z = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a_x, b_x, a_z, b_z)))
+    x0, x1, x2 = a_x * a_x, 2.0 * a_x * b_x, b_x * b_x  # w_x² = x0 + x1 ξ + x2 ξ²
+    z0, z1, z2 = a_z * a_z, 2.0 * a_z * b_z, b_z * b_z  # w_z²
+    m = inverse_speed_moments(x0 + z0, x1 + z1, x2 + z2, xi, 4, rows_per_chunk)
+    cl = np.asarray(cl_max, dtype=float)
+    cd = np.asarray(cd_max, dtype=float)
+    # H_n = Σ ξ^n Q(ξ)/V for the quadratics Q = w_z² and C_L w_x² + C_D w_z², n = 0..2
+    h_x = z0 * m[0:3] + z1 * m[1:4] + z2 * m[2:5]
+    h_z = (cl * x0 + cd * z0) * m[0:3] + (cl * x1 + cd * z1) * m[1:4] + (cl * x2 + cd * z2) * m[2:5]
+    s_x = a_x * h_x[0:2] + b_x * h_x[1:3]  # Σ ξ^k w_x w_z²/V, k = 0, 1
+    s_z = a_z * h_z[0:2] + b_z * h_z[1:3]  # Σ ξ^k w_z (C_L w_x² + C_D w_z²)/V
+    s = np.asarray(semi_span, dtype=float)
+    k = np.asarray(fluid_density, dtype=float) * np.asarray(chord, dtype=float) * s / len(xi)
+    kd = k * (cd - cl)
+    fx = kd * s_x[0]
+    fz = k * s_z[0]
+    return (fx, 0.0, fz), ((k * s) * s_z[1], -np.asarray(x_cp, dtype=float) * fz, -(kd * s) * s_x[1])
 
 
 def blade_loads(sums, semi_span, chord, x_cp, fluid_density, cl_max, cd_max, n_elements):
@@ -169,7 +217,7 @@ def blade_loads(sums, semi_span, chord, x_cp, fluid_density, cl_max, cd_max, n_e
     M_x = Σ r dF_z, M_y = −x_cp F_z, M_z = −Σ r dF_x (moments of p = (x_cp, r, 0) about the root).
 
     Args:
-        sums: shape (3, ..., T, 2) from :func:`linear_flow_sums`.
+        sums: shape (3, ..., T, 2) from :func:`blade_sums` (term, batch, moment k).
         semi_span, chord, x_cp: m, shape (...). fluid_density: kg/m^3. cl_max, cd_max: shape (...).
         n_elements: E.
 

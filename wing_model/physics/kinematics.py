@@ -111,23 +111,28 @@ def angular_components(st, ct, sb, cb, rate, accel=None):
 
     Args:
         st, ct, sb, cb: sin θ, cos θ, sin β, cos β, broadcastable to one shape (...).
-        rate: (φ̇, θ̇, β̇), rad/s, each broadcastable to (...).
-        accel: (φ̈, θ̈, β̈), rad/s^2, or None to skip α.
+        rate: (φ̇, θ̇, β̇), rad/s, each broadcastable to (...); β̇ may be None (constant retraction).
+        accel: (φ̈, θ̈, β̈), rad/s^2 (β̈ may be None), or None to skip α.
 
     Returns:
         ((ω_x, ω_y, ω_z), (α_x, α_y, α_z) or None).
     """
     dphi, dth, dbe = rate
-    omega = (dphi * ct * cb - dth * sb, -dphi * ct * sb - dth * cb, dbe - dphi * st)
+    q = dphi * ct
+    omega = (q * cb - dth * sb, -(q * sb + dth * cb), -dphi * st if dbe is None else dbe - dphi * st)
     if accel is None:
         return omega, None
     ddphi, ddth, ddbe = accel
-    # α = dω/dt; the β̇ terms vanish for a constant retraction angle
-    p = dphi * dth * st
-    q = dphi * ct
-    ax = (ddphi * ct - p) * cb - ddth * sb - dbe * (q * sb + dth * cb)
-    ay = (p - ddphi * ct) * sb - ddth * cb - dbe * (q * cb - dth * sb)
-    az = ddbe - ddphi * st - dth * q
+    # α = dω/dt: the ω formula with (φ̇ cθ, θ̇) -> (φ̈ cθ − φ̇ θ̇ sθ, θ̈), plus the β̇ terms
+    g = ddphi * ct - dphi * dth * st
+    ax = g * cb - ddth * sb
+    ay = -(g * sb + ddth * cb)
+    az = -(ddphi * st + dth * q)
+    if dbe is not None:
+        ax = ax - dbe * (q * sb + dth * cb)
+        ay = ay - dbe * (q * cb - dth * sb)
+    if ddbe is not None:
+        az = az + ddbe
     return omega, (ax, ay, az)
 
 

@@ -14,8 +14,8 @@ from wing_model.physics.wing import wing_core_components
 
 POWER_MODES = ("net", "positive")
 DEFAULT_POWER_MODE = "net"
-#: batch chunk size target, in design x time x element samples, to keep temporaries cache-sized
-_CHUNK_SAMPLES = 1 << 20
+#: batch chunk size target, in design x time samples, to keep the (T, N) temporaries cache-sized
+_CHUNK_SAMPLES = 1 << 14
 
 
 class CyclePerformance(NamedTuple):
@@ -89,32 +89,35 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
     # Half-wave symmetry: sample k + n/2 is the mirror image (Z -> -Z) of sample k, with the same body-X
     # force, the same joint powers and opposite torques, so for even n the first half gives exact means.
     n_eval = n_steps // 2 if n_steps % 2 == 0 else n_steps
-    chunk = max(1, _CHUNK_SAMPLES // (n_eval * n_elements))
+    chunk = max(1, _CHUNK_SAMPLES // n_eval)
     out = np.empty((6, n))
+    # time tables, shape (T, 1): ωt_k = 2πk/n for the samples t_k = k/(n f)
+    wt = (2.0 * np.pi / n_steps) * np.arange(n_eval)[:, None]
+    s_r, c_r = np.sin(wt), np.cos(wt)
 
     def run(lo):
+        # time-major layout: samples (T, N) against designs (N,), so every pass runs over long rows
         sl = slice(lo, min(n, lo + chunk))
         (s, c, beta, phi0, th0, psi, f, U, rho, cl, cd, t_w, rho_w, a) = (p[sl] for p in flat)
-        # harmonic kinematics (eqs 1-3) in component form; ωt_k = 2πk/n for the samples t_k = k/(n f)
-        w = (2.0 * np.pi * f)[:, None]
-        wt = (2.0 * np.pi / n_steps) * np.arange(n_eval)
-        s_r, c_r = np.sin(wt), np.cos(wt)
-        wtp = wt + psi[:, None]
-        s_p, c_p = np.sin(wtp), np.cos(wtp)
-        theta = th0[:, None] * s_p
-        rate = (phi0[:, None] * w * c_r, th0[:, None] * w * c_p, 0.0)
-        accel = (-phi0[:, None] * w * w * s_r, -th0[:, None] * w * w * s_p, 0.0)
+        # harmonic kinematics (eqs 1-3): sin(ωt + ψ) by the angle-addition formula, β constant
+        w = 2.0 * np.pi * f
+        s_psi, c_psi = np.sin(psi), np.cos(psi)
+        s_p = s_r * c_psi + c_r * s_psi
+        c_p = c_r * c_psi - s_r * s_psi
+        theta = th0 * s_p
+        rate = ((phi0 * w) * c_r, (th0 * w) * c_p, None)
+        accel = (-(phi0 * w * w) * s_r, -(w * w) * theta, None)
         (ex, _, ez), (fx, _, fz), _, torque = wing_core_components(
-            np.sin(theta), np.cos(theta), np.sin(beta)[:, None], np.cos(beta)[:, None], rate, accel,
+            np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta), rate, accel,
             s, c, U, rho, cl_max=cl, cd_max=cd, wing_thickness=t_w, wing_density=rho_w, n_elements=n_elements,
             added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=a)
         powers = [torque[i] * rate[i] for i in range(2)]
         if power_mode == "positive":
             powers = [np.maximum(p, 0.0) for p in powers]
-        roll_p, pitch_p = (2.0 * cycle_mean(p, axis=-1) for p in powers)
-        thrust = 2.0 * cycle_mean(ex * fx + ez * fz, axis=-1)  # body X = R X̂ · F_wing, F_y = 0
+        roll_p, pitch_p = (2.0 * cycle_mean(p, axis=0) for p in powers)
+        thrust = 2.0 * cycle_mean(ex * fx + ez * fz, axis=0)  # body X = R X̂ · F_wing, F_y = 0
         out[:, sl] = (thrust, roll_p + pitch_p, roll_p, pitch_p,
-                      np.abs(torque[0]).max(axis=-1), np.abs(torque[1]).max(axis=-1))
+                      np.abs(torque[0]).max(axis=0), np.abs(torque[1]).max(axis=0))
 
     starts = range(0, n, chunk)
     if workers is None:

@@ -15,7 +15,7 @@ from typing import NamedTuple
 import numpy as np
 
 from wing_model.errors import UserError
-from wing_model.physics.blade_element import blade_loads, linear_flow_sums
+from wing_model.physics.blade_element import linear_flow_loads
 from wing_model.physics.inertia import (
     DEFAULT_PITCH_AXIS,
     added_mass_inertia,
@@ -72,13 +72,19 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
                          gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS):
     """Component-wise core of :func:`wing_core` (no (..., 3) stacking), for batched sweeps.
 
+    Every argument broadcasts against every other one, so the caller chooses the layout: design
+    parameters of shape (..., 1) against samples (..., T) (as :func:`wing_core` does), or designs (N,)
+    against time-major samples (T, N) (as :func:`~wing_model.physics.performance.cycle_performance`
+    does, so that every pass runs over long contiguous rows).
+
     Args:
-        st, ct, sb, cb: sin θ, cos θ, sin β, cos β, broadcastable to (..., T).
-        rate, accel: joint rate (rad/s) and accel (rad/s^2) triples, each broadcastable to (..., T).
-        semi_span ... pitch_axis: design parameters as in :func:`evaluate_wing`, shape (...).
+        st, ct, sb, cb: sin θ, cos θ, sin β, cos β.
+        rate, accel: joint rate (rad/s) and accel (rad/s^2) triples; β̇, β̈ may be None (constant β).
+        semi_span ... pitch_axis: design parameters as in :func:`evaluate_wing`.
 
     Returns:
-        (roll_axis, force, moment, torque): four triples of (..., T) arrays (wing axes; N, N m, N m).
+        (roll_axis, force, moment, torque): four triples of arrays of the broadcast shape (wing axes;
+        N, N m, N m). The spanwise force is 0.0 (scalar).
     """
     n_elements = _check_elements(n_elements)
     (ox, oy, oz), (ax, ay, az) = angular_components(st, ct, sb, cb, rate, accel)
@@ -86,26 +92,27 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
     s = np.asarray(semi_span, dtype=float)
     c = np.asarray(chord, dtype=float)
     a = np.asarray(pitch_axis, dtype=float)
+    U = np.asarray(forward_speed, dtype=float)
     x_cp = (a - 0.25) * c
     xi = (np.arange(n_elements) + 0.5) / n_elements
-    U = np.asarray(forward_speed, dtype=float)[..., None]
-    sc = s[..., None]
-    sums = linear_flow_sums(-U * ex, oz * sc, oy * x_cp[..., None] - U * ez, -ox * sc, xi)
-    (fx, fy, fz), (mx, my, mz) = blade_loads(sums, s, c, x_cp, fluid_density, cl_max, cd_max, n_elements)
+    a_z = U * st if not np.any(x_cp) else oy * x_cp + U * st  # −U e_z + ω_y x_cp
+    force, moment = linear_flow_loads(-U * ex, oz * s, a_z, -ox * s, xi, s, c, x_cp, fluid_density, cl_max, cd_max)
+    mx, my, mz = moment
 
     inertia = wing_inertia(s, c, fluid_density, wing_thickness=wing_thickness, wing_density=wing_density,
                            n_elements=n_elements, added_mass=added_mass, pitch_axis=a)
-    ixx, ixy, iyy, izz = (inertia[..., i, j, None] for i, j in ((0, 0), (0, 1), (1, 1), (2, 2)))
+    ixx, ixy, iyy, izz = (inertia[..., i, j] for i, j in ((0, 0), (0, 1), (1, 1), (2, 2)))
     hx = ixx * ax + ixy * ay - mx
     hy = ixy * ax + iyy * ay - my
     hz = izz * az - mz
     if gyroscopic:  # + ω × (I ω)
         lx, ly, lz = ixx * ox + ixy * oy, ixy * ox + iyy * oy, izz * oz
-        hx = hx + oy * lz - oz * ly
-        hy = hy + oz * lx - ox * lz
-        hz = hz + ox * ly - oy * lx
-    torque = (hx * ex + hy * ey + hz * ez, -sb * hx - cb * hy, hz)
-    return (ex, ey, ez), (fx, fy, fz), (mx, my, mz), torque
+        hx += oy * lz - oz * ly
+        hy += oz * lx - ox * lz
+        hz += ox * ly - oy * lx
+    # τ_roll = h · e_φ with e_φ = (cθ cβ, −cθ sβ, −sθ); τ_pitch = h · (−sβ, −cβ, 0)
+    torque = (ct * (cb * hx - sb * hy) - st * hz, -(sb * hx + cb * hy), hz)
+    return (ex, ey, ez), force, moment, torque
 
 
 def wing_core(kin: JointKinematics, semi_span, chord, forward_speed, fluid_density, *, cl_max, cd_max,
@@ -115,10 +122,14 @@ def wing_core(kin: JointKinematics, semi_span, chord, forward_speed, fluid_densi
     theta, beta = kin.angle[..., 1], kin.angle[..., 2]
     rate = tuple(kin.rate[..., i] for i in range(3))
     accel = tuple(kin.accel[..., i] for i in range(3))
+    def col(v):
+        return np.asarray(v, dtype=float)[..., None]
+
     parts = wing_core_components(
-        np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta), rate, accel, semi_span, chord, forward_speed,
-        fluid_density, cl_max=cl_max, cd_max=cd_max, wing_thickness=wing_thickness, wing_density=wing_density,
-        n_elements=n_elements, added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=pitch_axis)
+        np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta), rate, accel, col(semi_span), col(chord),
+        col(forward_speed), col(fluid_density), cl_max=col(cl_max), cd_max=col(cd_max),
+        wing_thickness=col(wing_thickness), wing_density=col(wing_density), n_elements=n_elements,
+        added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=col(pitch_axis))
     return CoreLoads(*(np.stack(np.broadcast_arrays(*p), axis=-1) for p in parts))
 
 
