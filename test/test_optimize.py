@@ -182,3 +182,15 @@ def test_cli_power_mode_and_geometry_bounds(capsys, tmp_path):
         assert main(["optimize", str(path), *bad]) == 2
         err = capsys.readouterr().err
         assert flag in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_cli_fix_gait_pins_the_configured_water_gait(capsys, tmp_path):
+    path = tmp_path / "m.yaml"
+    path.write_text("mission: {name: s, phases: [{name: fly, medium: air, speed: 15.0, duration: 10.0},"
+                    " {name: swim, medium: water, speed: 1.0, duration: 10.0}]}\n")
+    assert main(["optimize", str(path), "--json", "--seed", "0", "--maxiter", "20", "--fix-gait"]) == 0
+    d = json.loads(capsys.readouterr().out)["design"]
+    g = C.gait_water
+    assert d["roll_amplitude_deg"] == pytest.approx(math.degrees(g.roll_amplitude))
+    assert d["pitch_amplitude_deg"] == pytest.approx(math.degrees(g.pitch_amplitude))
+    assert d["frequency_hz"] == pytest.approx(g.frequency)

@@ -36,6 +36,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                         help="semi-span bounds in m, 0 < LO <= HI (default 0.15 0.60)")
     parser.add_argument("--chord", metavar=("LO", "HI"), nargs=2, default=None,
                         help="chord bounds in m, 0 < LO <= HI (default 0.04 0.15)")
+    parser.add_argument("--fix-gait", action="store_true",
+                        help="pin roll amplitude, pitch amplitude and frequency to gait_water of the config "
+                        "(geometry and retraction stay free)")
     parser.add_argument("--params", metavar="FILE", help="defaults file (default config/guillemot.yaml)")
     parser.add_argument("--n-steps", metavar="N", help="samples per wingbeat cycle, integers >= 64")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
@@ -100,6 +103,10 @@ def run(args) -> int:
                                  chord=parse_interval("--chord", args.chord, base.chord))
     mission, constants = load(args.mission, args.params)
     constants = with_power_mode(constants, power_mode)
+    if args.fix_gait:
+        g = constants.gait_water
+        bounds = dataclasses.replace(bounds, roll_amplitude=(g.roll_amplitude,) * 2,
+                                     pitch_amplitude=(g.pitch_amplitude,) * 2, frequency=(g.frequency,) * 2)
     if args.pareto:
         gens = maxiter or 80
         progress = Progress(f"optimize {mission.name} --pareto", gens)
