@@ -22,7 +22,6 @@ SUBCOMMAND_MODULES = [
     "wing_model.cli.mission_energy",
     "wing_model.cli.optimize",
     "wing_model.cli.bag",
-    "wing_model.cli.mission",
     "wing_model.cli.launch",
     "wing_model.cli.mission",
     "wing_model.cli.view",
