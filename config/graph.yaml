@@ -14,7 +14,7 @@
     phase_deg: 90.0
     retraction_deg: 0.0
     ramp_time: 0.5             # s, amplitude / phase / retraction ramps
-    max_chunks_in_flight: 4    # lock-step window (< QoS depth 64 of the chunk topics)
+    max_chunks_in_flight: 8    # lock-step window (< QoS depth 64 of the chunk topics)
     speed_factor: 1.0          # sim s per wall s; 0 = as fast as possible (launcher --speed)
     duration: 0.0              # s of simulated time, 0 = forever (launcher --duration)
     wait_for_odometry: false   # true when a mission planner publishes odom

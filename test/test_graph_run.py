@@ -171,7 +171,7 @@ def test_torques_and_power_equal_the_physics(graph_run):
 
 
 def test_same_numbers_with_other_flow_control(graph_run, ros_env, tmp_path):
-    """Window 1 instead of 4: lock-step scheduling changes, the torques and energies must not."""
+    """Window 1 instead of graph.yaml's 8: lock-step scheduling changes, the torques and energies must not."""
     first, _ = graph_run
     extra = WAIT_FOR_ODOM.replace("wait_for_odometry: true\n", "wait_for_odometry: true\n    max_chunks_in_flight: 1\n", 1)
     second, output = _run_graph(ros_env, tmp_path, extra)
