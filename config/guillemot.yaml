@@ -1,6 +1,6 @@
 # Common guillemot (Uria aalge) defaults for the wing model, ROS 2 parameter-file format.
 # SI units; angles in degrees only in *_deg keys. Every value's source or assumption:
-# docs/model_aerial_defaults.md.
+# docs/model.md §13.
 /**:
   ros__parameters:
     vehicle:

@@ -12,7 +12,7 @@ from wing_model.physics import (
 )
 
 D = np.deg2rad
-# project defaults (docs/model_aerial_defaults.md): C_Lmax = C_Dmax = 1.2, 3 mm neutrally buoyant plate
+# project defaults (docs/model.md §13): C_Lmax = C_Dmax = 1.2, 3 mm neutrally buoyant plate
 WATER = dict(fluid_density=1025.0, cl_max=1.2, cd_max=1.2, wing_thickness=0.003, wing_density=1025.0)
 
 
