@@ -73,19 +73,39 @@ def test_one_row_per_sample_with_topic_values(converted):
 
 
 def test_wing_tip_matches_kinematics(converted):
-    """At t = 0.1 s: ωt = π/2, so φ = φ0, θ = θ0 cos(π/2) = 0; with retraction β the starboard tip is at
-    root + b (−sin β, cos β cos φ, cos β sin φ) (roll about X then sweep about the rolled z)."""
+    """At t = 0.1 s: ωt = π/2, so φ = φ0, θ = θ0 cos(π/2) = 0, retraction β. The leading-edge tip is at
+    wing-axis point p = (a c, b, 0) (pitch axis a = 1/4 chord aft of the leading edge, docs/model.md §2).
+    Body position = root + Rᵀ p with R = Rβ Rφ at θ = 0: Rβᵀ p = (cβ ac − sβ b, sβ ac + cβ b, 0) =: (u, v, 0),
+    then Rφᵀ (u, v, 0) = (u, cφ v, sφ v)."""
     g = default_geometry()
     t, tips = read_component(converted[0], ent.TIPS, "Points3D:positions")
     tip = np.asarray(tips[list(t).index(100_000_000)]).reshape(2, 3)
-    b, d = g.semi_span, g.hull_diameter
-    starboard = np.array([-b * math.sin(BETA), d / 2 + b * math.cos(BETA) * math.cos(PHI0),
-                          b * math.cos(BETA) * math.sin(PHI0)])
+    b, d, ac = g.semi_span, g.hull_diameter, 0.25 * g.chord
+    u = math.cos(BETA) * ac - math.sin(BETA) * b
+    v = math.sin(BETA) * ac + math.cos(BETA) * b
+    starboard = np.array([u, d / 2 + math.cos(PHI0) * v, math.sin(PHI0) * v])
     np.testing.assert_allclose(tip[0], starboard, atol=1e-6)  # float32 in the rrd
     np.testing.assert_allclose(tip[1], starboard * [1, -1, 1], atol=1e-6)  # port: mirror image
     # 3D pose decimated to 30 Hz of sim time: one row per 1/30 s bin that holds a sample
     bins = np.unique((np.arange(int(DURATION * RATE)) * 5_000_000) // round(1e9 / 30))
     assert len(t) == len(bins)
+
+
+def test_positive_pitch_puts_the_leading_edge_down(converted):
+    """At t = 0: φ = 0, θ = θ0 > 0, β. The plate's root leading edge (a c, 0, 0) maps through the logged
+    wing transform (Rᵀ = Rθᵀ Rβᵀ) to (cθ cβ ac, sβ ac, sθ cβ ac): below the root (+Z down), and the root
+    trailing edge ((a − 1) c, 0, 0) above it, z = sθ cβ (a − 1) c (docs/model.md §1: θ > 0 is nose down)."""
+    g = default_geometry()
+    t, mats = read_component(converted[0], ent.WING["starboard"], "Transform3D:mat3x3")
+    m = np.asarray(mats[list(t).index(0)]).reshape(3, 3, order="F")  # Rerun stores column-major
+    ac, c = 0.25 * g.chord, g.chord
+    le, te = m @ np.array([ac, 0.0, 0.0]), m @ np.array([ac - c, 0.0, 0.0])
+    np.testing.assert_allclose(le, [math.cos(TH0) * math.cos(BETA) * ac, math.sin(BETA) * ac,
+                                    math.sin(TH0) * math.cos(BETA) * ac], atol=1e-6)
+    assert le[2] > 0 > te[2]
+    np.testing.assert_allclose(te[2], math.sin(TH0) * math.cos(BETA) * (ac - c), atol=1e-6)
+    plate = g.plate_vertices("starboard")
+    np.testing.assert_allclose(plate[:, 0], [ac, ac, ac - c, ac - c])  # leading edge a c, trailing (a − 1) c
 
 
 def test_force_arrows_start_on_the_wing(converted):

@@ -1,7 +1,9 @@
 """rerun_bridge: the graph's topics shown live in Rerun (vehicle and wings in 3D, forces, design series).
 
-Subscribes every topic of :data:`wing_model.viz.topics.ROUTES` and hands each decoded message to the
-same :class:`wing_model.viz.logger.RunLogger` that ``wing-model view`` uses offline. Writes an ``.rrd``
+Subscribes every topic of :data:`wing_model.viz.topics.ROUTES` with ``raw=True`` (the callback only
+keeps the serialized bytes) and every ``batch_period`` wall seconds hands what arrived to the same
+:class:`wing_model.viz.logger.RunLogger` that ``wing-model view`` uses offline, which decodes each
+topic's batch at once and sends the rows to Rerun (so the view lags the graph by about that period). Writes an ``.rrd``
 file by default (parameter ``mode: file``); ``spawn`` starts a native viewer, ``connect`` streams to
 ``connect_url``, ``web`` serves the web viewer on 127.0.0.1 only (``output`` is written as well when set).
 """
@@ -12,6 +14,7 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 # isort: split
 
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -70,6 +73,9 @@ PARAMETERS = [
       common.positive),
     P("force_scale", Parameter.Type.DOUBLE, common.float_descriptor(
         "Force arrow length per newton, m/N", 0.0001, 10.0), common.positive),
+    P("batch_period", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Wall seconds between decoding the received messages and sending them to Rerun (view latency)",
+        0.01, 10.0, read_only=True), common.positive),
     P("vehicle.semi_span", Parameter.Type.DOUBLE, common.float_descriptor(
         "Wing semi-span, m (default config/guillemot.yaml)", 0.001, 10.0, read_only=True), common.positive),
     P("vehicle.chord", Parameter.Type.DOUBLE, common.float_descriptor(
@@ -78,7 +84,7 @@ PARAMETERS = [
         "Hull diameter, m (default config/guillemot.yaml)", 0.0, 5.0, read_only=True), common.non_negative),
 ]
 DEFAULTS = {"mode": "file", "output": "wing_model.rrd", "connect_url": "", "web_port": 9090, "grpc_port": 9876,
-            "recording_id": "", "mesh_rate_hz": 30.0, "force_scale": 0.02}
+            "recording_id": "", "mesh_rate_hz": 30.0, "force_scale": 0.02, "batch_period": 0.25}
 
 
 class RerunBridge(Node):
@@ -105,10 +111,13 @@ class RerunBridge(Node):
         geometry = WingGeometry(v["vehicle.semi_span"], v["vehicle.chord"], v["vehicle.hull_diameter"])
         self.logger_ = RunLogger(self.target.recording, geometry, mesh_rate_hz=v["mesh_rate_hz"],
                                  force_scale=v["force_scale"], routes=ROUTES)
+        self._received: dict[str, list[bytes]] = {}
         for route in ROUTES:
             self.create_subscription(message_class(route.type_name), route.topic,
-                                     lambda msg, topic=route.topic: self.logger_.log_message(topic, msg),
-                                     QOS[route.qos])
+                                     lambda data, topic=route.topic: self._received.setdefault(topic, []).append(data),
+                                     QOS[route.qos], raw=True)
+        # steady clock: batches keep flowing whatever /clock does (use_sim_time may be set by shared files)
+        self.create_timer(v["batch_period"], self._log_received, clock=Clock(clock_type=ClockType.STEADY_TIME))
         where = self.target.url or v["output"] or v["connect_url"] or v["mode"]
         self.get_logger().info(f"logging {len(ROUTES)} topics to Rerun ({v['mode']}): {where}")
 
@@ -119,8 +128,16 @@ class RerunBridge(Node):
             elif p.name == "force_scale":
                 self.logger_.force_scale = float(p.value)
 
+    def _log_received(self) -> None:
+        """Decode and log what arrived since the last tick; send it to Rerun."""
+        received, self._received = self._received, {}
+        if received:
+            self.logger_.log_batches(received)
+            self.logger_.flush()
+
     def on_shutdown(self) -> None:
         """Called by common.run_node: log what is pending, finish the .rrd, stop the web server."""
+        self._log_received()
         self.logger_.close()
         self.target.close()
 

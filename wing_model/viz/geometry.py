@@ -3,7 +3,8 @@
 Body axes FRD (X forward, Y starboard, Z down). Each wing rotates about its root joint, which sits on
 the hull side at ``(0, ±hull_diameter/2, 0)``; tip-to-tip span is ``2 semi_span + hull_diameter`` as in
 :class:`wing_model.config.Vehicle`. In wing axes the starboard plate spans ``y`` from 0 to
-``semi_span`` with the chord aft (−x) from the leading edge at ``x = 0``. A point ``p`` in wing axes is
+``semi_span``; the pitch axis (wing y) lies ``pitch_axis`` chords aft of the leading edge, so the
+chord covers ``x`` from ``(a − 1) c`` (trailing edge) to ``a c`` (leading edge), docs/model.md §2. A point ``p`` in wing axes is
 at ``root + Rᵀ p`` in body axes, ``R = Rβ Rθ Rφ`` from :func:`wing_model.physics.kinematics.rotation_matrix`.
 The port wing is the mirror image (Y → −Y) with the same joint values: with ``M = diag(1, −1, 1)`` a
 port point is at ``M (root_s + Rᵀ p) = root_p + (M Rᵀ M)(M p)``, so the port plate is logged mirrored
@@ -16,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wing_model.physics.kinematics import rotation_matrix
+from wing_model.physics import DEFAULT_PITCH_AXIS, rotation_matrix
 
 MIRROR = np.diag([1.0, -1.0, 1.0])
 SIDES = ("starboard", "port")
@@ -30,6 +31,7 @@ class WingGeometry:
     chord: float
     hull_diameter: float
     hull_length: float = 0.40  # guillemot body length (mean 0.403 m), display only
+    pitch_axis: float = DEFAULT_PITCH_AXIS  # chords aft of the leading edge (physics default: quarter chord)
 
     @classmethod
     def from_vehicle(cls, vehicle, hull_length: float = 0.40) -> WingGeometry:
@@ -46,8 +48,8 @@ class WingGeometry:
         Order: root leading edge, tip leading edge, tip trailing edge, root trailing edge.
         """
         y = self.semi_span if side == "starboard" else -self.semi_span
-        c = self.chord
-        return np.array([[0.0, 0.0, 0.0], [0.0, y, 0.0], [-c, y, 0.0], [-c, 0.0, 0.0]])
+        le, te = self.pitch_axis * self.chord, (self.pitch_axis - 1.0) * self.chord
+        return np.array([[le, 0.0, 0.0], [le, y, 0.0], [te, y, 0.0], [te, 0.0, 0.0]])
 
     def tip(self, side: str) -> np.ndarray:
         """Leading-edge tip in the side's wing axes, m, shape (3,)."""

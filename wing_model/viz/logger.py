@@ -1,40 +1,37 @@
-"""RunLogger: decoded graph messages -> Rerun entities, the ONE code path for live and offline views.
+"""RunLogger: serialized graph messages -> Rerun entities, the ONE code path for live and offline views.
 
-Fed with ``(topic, message object)`` pairs by the live bridge node and by the bag converter; reads
-message fields only (no ROS import). Everything is logged on the ``sim_time`` timeline (duration)
-taken from message stamps (+ ``time_from_start`` per trajectory point), so live and replayed views
-line up. Time series of a whole chunk go in one ``send_columns`` call per entity; the 3D wing pose
-is decimated to ``mesh_rate_hz`` of simulated time.
+Fed with ``(topic, [serialized messages])`` batches by the live bridge node (what arrived since its last
+tick) and by the bag converter (windows of the bag). Each batch is decoded into numpy columns at once
+(:mod:`wing_model.viz.decode`) and its rows are queued per entity in a :class:`ColumnBuffer`, which sends
+them in few large ``send_columns`` calls. Everything is logged on the ``sim_time`` timeline (duration)
+taken from message stamps (+ ``time_from_start`` per trajectory point), so live and replayed views line
+up; results do not depend on how messages are split into batches. The 3D wing pose, force arrows and
+water surface are decimated to ``mesh_rate_hz`` of simulated time; static geometry is logged once.
 
 Entity layout (units SI, angles rad): see docs/visualisation.md.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 import rerun as rr
 
 from wing_model.viz import entities as ent
+from wing_model.viz.buffer import TIMELINE, ColumnBuffer
+from wing_model.viz.decode import Columns, decode_batch
 from wing_model.viz.entities import DOFS, JOINT_INDEX
-from wing_model.viz.geometry import SIDES, WingGeometry, point_in_body, wing_to_body
+from wing_model.viz.geometry import PLATE_TRIANGLES, SIDES, WingGeometry, point_in_body, wing_to_body
 from wing_model.viz.topics import ROUTES, Route, route_for
 
-TIMELINE = "sim_time"
-POSE_HISTORY_NS = 2_000_000_000  # joint-angle samples kept for placing force arrows
-
-
-def stamp_ns(stamp) -> int:
-    """builtin_interfaces/Time or Duration -> int ns."""
-    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+__all__ = ["TIMELINE", "RunLogger"]
+POSE_HISTORY_NS = 2_000_000_000  # joint-angle samples kept before a setpoint batch, for force arrows
 
 
 def _level(status) -> int:
     """DiagnosticStatus level as int (rclpy gives a 1-byte ``bytes``)."""
     return int.from_bytes(status.level, "little") if isinstance(status.level, bytes) else int(status.level)
-
-
-def _time_column(t_ns) -> rr.TimeColumn:
-    return rr.TimeColumn(TIMELINE, duration=np.asarray(t_ns, dtype=np.int64).astype("timedelta64[ns]"))
 
 
 class RunLogger:
@@ -46,40 +43,58 @@ class RunLogger:
         mesh_rate_hz: 3D animation rate in simulated time, Hz (> 0).
         force_scale: arrow length per newton, m/N.
         routes: topic table (default :data:`wing_model.viz.topics.ROUTES`).
+        flush_sim_s: rows are sent to Rerun once they span this much simulated time, s (> 0); also on
+            :meth:`flush` / :meth:`close`.
+        max_rows: rows per entity that trigger a send regardless of time.
     """
 
     def __init__(self, recording: rr.RecordingStream, geometry: WingGeometry, *, mesh_rate_hz: float = 30.0,
-                 force_scale: float = 0.02, routes: tuple[Route, ...] = ROUTES):
+                 force_scale: float = 0.02, routes: tuple[Route, ...] = ROUTES, flush_sim_s: float = 10.0,
+                 max_rows: int = 8192):
         self.rec = recording
         self.geometry = geometry
         self.mesh_period_ns = max(1, int(round(1e9 / mesh_rate_hz)))
         self.force_scale = float(force_scale)
         self.routes = routes
+        self.buffer = ColumnBuffer(recording, int(round(flush_sim_s * 1e9)), max_rows)
         self.counts: dict[str, int] = {}
         self._last_bin: dict[str, int] = {}
         self._pose_t = np.zeros(0, dtype=np.int64)
         self._pose_q = np.zeros((0, 2, 3))
-        self._pending_wrenches: list[tuple[int, np.ndarray, str, str]] = []
+        self._pending: list[tuple[np.ndarray, np.ndarray, str, str]] = []  # arrows waiting for a pose
         self._medium: str | None = None
         self._phase: tuple[str, str, str] | None = None
         self._diag_levels: dict[str, int] = {}
         self._log_static()
 
     # ------------------------------------------------------------------ dispatch
-    def log_message(self, topic: str, msg) -> bool:
-        """Log one decoded message; False when the topic is not in the table."""
+    def log_serialized(self, topic: str, blobs: Sequence[bytes]) -> bool:
+        """Log serialized messages (CDR bytes, in publication order) of one topic; False if not routed."""
         route = route_for(topic, self.routes)
         if route is None:
             return False
-        getattr(self, route.handler)(msg, **route.options)
-        self.counts[route.topic] = self.counts.get(route.topic, 0) + 1
+        if blobs:
+            getattr(self, route.handler)(decode_batch(route.type_name, blobs), **route.options)
+            self.counts[route.topic] = self.counts.get(route.topic, 0) + len(blobs)
         return True
+
+    def log_batches(self, batches: dict[str, Sequence[bytes]]) -> None:
+        """Several topics' messages of one stretch of the run, logged in route-table order (setpoints
+        before the wrenches whose arrows they place)."""
+        bare = {t.lstrip("/"): blobs for t, blobs in batches.items()}
+        for route in self.routes:
+            blobs = bare.get(route.topic.lstrip("/"))
+            if blobs:
+                self.log_serialized(route.topic, blobs)
+
+    def flush(self) -> None:
+        """Send the buffered rows now (a live viewer shows them)."""
+        self.buffer.flush()
 
     def close(self) -> None:
         """Log what still waits for a pose (force arrows past the last setpoint) and flush."""
-        for item in self._pending_wrenches:
-            self._log_arrow(*item, force=True)
-        self._pending_wrenches.clear()
+        self._resolve_arrows(force=True)
+        self.buffer.flush()
         self.rec.flush()
 
     # ------------------------------------------------------------------ static scene
@@ -91,7 +106,7 @@ class RunLogger:
         for side in SIDES:
             rec.log(ent.WING[side], rr.Transform3D(translation=g.root(side)), static=True)
             rec.log(ent.PLATE[side], rr.Mesh3D(vertex_positions=g.plate_vertices(side),
-                                               triangle_indices=[[0, 1, 2], [0, 2, 3]],
+                                               triangle_indices=PLATE_TRIANGLES,
                                                albedo_factor=ent.WING_COLOR[side]), static=True)
         for path, names in ent.SERIES_NAMES.items():
             rec.log(path, rr.SeriesLines(names=names, colors=ent.SIDE_COLORS), static=True)
@@ -101,10 +116,10 @@ class RunLogger:
     # ------------------------------------------------------------------ helpers
     def _scalars(self, path: str, t_ns, values) -> None:
         """One row per time with ``values`` (n,) or (n, k) on ``path``."""
-        self.rec.send_columns(path, indexes=[_time_column(t_ns)], columns=rr.Scalars.columns(scalars=values))
+        self.buffer.append(path, rr.Scalars, t_ns, scalars=np.asarray(values, dtype=float))
 
     def _decimate(self, key: str, t_ns: np.ndarray) -> np.ndarray:
-        """Indices of the first sample in each new mesh period (independent of chunking and order)."""
+        """Indices of the first sample in each new mesh period (independent of batching)."""
         bins = t_ns // self.mesh_period_ns
         keep = np.ones(len(bins), dtype=bool)
         keep[1:] = bins[1:] != bins[:-1]
@@ -116,155 +131,164 @@ class RunLogger:
     def _set_time(self, t_ns: int) -> None:
         self.rec.set_time(TIMELINE, duration=np.timedelta64(int(t_ns), "ns"))
 
-    # ------------------------------------------------------------------ handlers
-    def _trajectory(self, msg, field: str) -> tuple[np.ndarray, np.ndarray]:
-        """Times (n,) int ns and values (n, 2, 3) of one field, reordered [side, dof]."""
-        t0 = stamp_ns(msg.header.stamp)
-        t = np.array([t0 + stamp_ns(p.time_from_start) for p in msg.points], dtype=np.int64)
-        values = np.array([getattr(p, field) for p in msg.points], dtype=float).reshape(len(t), -1)
-        return t, values[:, np.array(JOINT_INDEX)]
+    @staticmethod
+    def _sides(values: np.ndarray) -> np.ndarray:
+        """(n, 6) in joint order -> (n, 2, 3) [side (starboard, port), dof]."""
+        return values[:, np.array(JOINT_INDEX)]
 
-    def joint_setpoints(self, msg) -> None:
+    # ------------------------------------------------------------------ handlers
+    def joint_setpoints(self, cols: Columns) -> None:
         """Joint angle series and the decimated 3D wing pose; resolves waiting force arrows."""
-        if not msg.points:
+        t = cols.t
+        if not len(t) or cols.positions is None:
             return
-        t, q = self._trajectory(msg, "positions")
+        q = self._sides(cols.positions)
         for k, dof in enumerate(DOFS):
             self._scalars(ent.ANGLE[dof], t, q[:, :, k])
         idx = self._decimate("pose", t)
         if len(idx):
-            cols = [_time_column(t[idx])]
             tips = []
             for s, side in enumerate(SIDES):
                 mats = wing_to_body(q[idx, s], side)
-                self.rec.send_columns(ent.WING[side], indexes=cols,
-                                      columns=rr.Transform3D.columns(mat3x3=mats.reshape(-1, 9)))
+                self.buffer.append(ent.WING[side], rr.Transform3D, t[idx], mat3x3=mats.reshape(-1, 9))
                 tips.append(point_in_body(self.geometry, q[idx, s], side, self.geometry.tip(side)))
-            tips = np.stack(tips, axis=1)  # (n, 2, 3)
-            self.rec.send_columns(ent.TIPS, indexes=cols, columns=rr.Points3D.columns(
-                positions=tips.reshape(-1, 3)).partition([2] * len(idx)))
-        keep = self._pose_t >= t[-1] - POSE_HISTORY_NS
+            self.buffer.append(ent.TIPS, rr.Points3D, t[idx], per_row=2,
+                               positions=np.stack(tips, axis=1).reshape(-1, 3))
+        keep = self._pose_t >= t[0] - POSE_HISTORY_NS
         self._pose_t = np.concatenate([self._pose_t[keep], t])
         self._pose_q = np.concatenate([self._pose_q[keep], q])
         order = np.argsort(self._pose_t, kind="stable")
         self._pose_t, self._pose_q = self._pose_t[order], self._pose_q[order]
-        waiting, self._pending_wrenches = self._pending_wrenches, []
-        for item in waiting:
-            self._log_arrow(*item)
+        self._resolve_arrows()
 
-    def joint_torques(self, msg) -> None:
+    def joint_torques(self, cols: Columns) -> None:
         """Motor torque series (effort), N·m."""
-        if not msg.points:
-            return
-        t, tau = self._trajectory(msg, "effort")
-        for k, dof in enumerate(DOFS):
-            self._scalars(ent.TORQUE[dof], t, tau[:, :, k])
+        if len(cols.t) and cols.effort is not None:
+            tau = self._sides(cols.effort)
+            for k, dof in enumerate(DOFS):
+                self._scalars(ent.TORQUE[dof], cols.t, tau[:, :, k])
 
-    def fluid_wrench(self, msg, name: str, anchor: str | None = None) -> None:
+    def fluid_wrench(self, cols: Columns, name: str, anchor: str | None = None) -> None:
         """Force [x, y, z] N and thrust (= force x) series; a 3D arrow at ``anchor`` once per mesh period.
 
         ``anchor``: 'starboard' | 'port' (arrow from that wing's plate centre, posed by the setpoints
         at or before the stamp), 'origin', or None (series only).
         """
-        t = stamp_ns(msg.header.stamp)
-        f = np.array([msg.wrench.force.x, msg.wrench.force.y, msg.wrench.force.z])
-        self._scalars(f"{ent.FLUID_FORCE}/{name}", [t], f[None, :])
-        self._scalars(f"{ent.THRUST}/{name}", [t], f[:1])
-        if anchor is not None and len(self._decimate(f"wrench/{name}", np.array([t]))):
-            self._log_arrow(t, f, name, anchor)
+        t, f = cols.t, cols.force
+        self._scalars(f"{ent.FLUID_FORCE}/{name}", t, f)
+        self._scalars(f"{ent.THRUST}/{name}", t, f[:, 0])
+        if anchor is not None:
+            idx = self._decimate(f"wrench/{name}", t)
+            if len(idx):
+                self._pending.append((t[idx], f[idx], name, anchor))
+                self._resolve_arrows()
 
-    def _log_arrow(self, t: int, f: np.ndarray, name: str, anchor: str, force: bool = False) -> None:
-        origin = np.zeros(3)
+    def _resolve_arrows(self, force: bool = False) -> None:
+        """Log the waiting arrows whose pose is known (all of them with ``force``)."""
+        waiting, self._pending = self._pending, []
+        latest = self._pose_t[-1] if len(self._pose_t) else None
+        for t, f, name, anchor in waiting:
+            ready = np.ones(len(t), dtype=bool) if force or anchor == "origin" else (
+                np.zeros(len(t), dtype=bool) if latest is None else t <= latest)
+            if not ready.all():
+                self._pending.append((t[~ready], f[~ready], name, anchor))
+            if ready.any():
+                self._log_arrows(t[ready], f[ready], name, anchor)
+
+    def _log_arrows(self, t: np.ndarray, f: np.ndarray, name: str, anchor: str) -> None:
+        origin = np.zeros((len(t), 3))
         if anchor != "origin":
-            if not force and (len(self._pose_t) == 0 or self._pose_t[-1] < t):
-                self._pending_wrenches.append((t, f, name, anchor))  # wait for the setpoints of time t
-                return
-            i = max(0, int(np.searchsorted(self._pose_t, t, side="right")) - 1)
-            q = self._pose_q[i, SIDES.index(anchor)] if len(self._pose_t) else np.zeros(3)
+            q = np.zeros((len(t), 3))
+            if len(self._pose_t):
+                i = np.maximum(np.searchsorted(self._pose_t, t, side="right") - 1, 0)
+                q = self._pose_q[i, SIDES.index(anchor)]
             origin = point_in_body(self.geometry, q, anchor, self.geometry.centroid(anchor))
-        self._set_time(t)
-        self.rec.log(f"{ent.FORCES}/{name}", rr.Arrows3D(origins=[origin], vectors=[f * self.force_scale],
-                                                         colors=[ent.FORCE_COLOR]))
+        self.buffer.append(f"{ent.FORCES}/{name}", rr.Arrows3D, t, origins=origin, vectors=f * self.force_scale,
+                           colors=np.tile(np.array(ent.FORCE_COLOR, dtype=np.uint8), (len(t), 1)))
 
-    def joint_power(self, msg) -> None:
+    def joint_power(self, cols: Columns) -> None:
         """Per-sample power (velocities, W) and energy used (positions, J); joints 0-5 then 'total'."""
-        if not msg.points:
+        t = cols.t
+        if not len(t) or cols.velocities is None or cols.positions is None:
             return
-        t, p = self._trajectory(msg, "velocities")
+        p = self._sides(cols.velocities)
         for k, dof in enumerate(DOFS):
             self._scalars(ent.JOINT_POWER[dof], t, p[:, :, k])
-        power = np.array([pt.velocities[6] for pt in msg.points], dtype=float)
-        energy = np.array([pt.positions[6] for pt in msg.points], dtype=float)
-        self._scalars(f"{ent.POWER}/instantaneous", t, power)
-        self._scalars(f"{ent.ENERGY}/used", t, energy)
+        self._scalars(f"{ent.POWER}/instantaneous", t, cols.velocities[:, 6])
+        self._scalars(f"{ent.ENERGY}/used", t, cols.positions[:, 6])
 
-    def power_summary(self, msg) -> None:
+    def power_summary(self, cols: Columns) -> None:
         """Per-chunk summary (sensor_msgs/JointState): cycle-mean power of 'total' (velocity, W)."""
-        names = list(msg.name)
-        k = names.index("total") if "total" in names else len(names) - 1
-        self._scalars(f"{ent.POWER}/cycle_mean", [stamp_ns(msg.header.stamp)], [msg.velocity[k]])
+        if cols.velocity is not None:
+            names = list(cols.names)
+            k = names.index("total") if "total" in names else len(names) - 1
+            self._scalars(f"{ent.POWER}/cycle_mean", cols.t, cols.velocity[:, k])
+            return
+        for t, msg in zip(cols.t, cols.messages, strict=True):  # joint names changed within the batch
+            names = list(msg.name)
+            if msg.velocity:
+                k = names.index("total") if "total" in names else len(names) - 1
+                self._scalars(f"{ent.POWER}/cycle_mean", [t], [msg.velocity[k]])
 
-    def battery(self, msg) -> None:
+    def battery(self, cols: Columns) -> None:
         """State of charge (0..1), voltage V, current A, remaining charge Ah."""
-        t = [stamp_ns(msg.header.stamp)]
         for name in ("percentage", "voltage", "current", "charge"):
-            self._scalars(f"{ent.BATTERY}/{name}", t, [getattr(msg, name)])
+            self._scalars(f"{ent.BATTERY}/{name}", cols.t, cols[name])
 
-    def odometry(self, msg) -> None:
+    def odometry(self, cols: Columns) -> None:
         """Forward speed m/s, depth m (= −altitude), the water surface in the body view, medium events."""
-        t = stamp_ns(msg.header.stamp)
-        z = float(msg.pose.pose.position.z)
-        self._scalars(ent.SPEED, [t], [msg.twist.twist.linear.x])
-        self._scalars(ent.DEPTH, [t], [-z])
-        if len(self._decimate("surface", np.array([t]))):
+        t, z = cols.t, cols.z
+        self._scalars(ent.SPEED, t, cols.vx)
+        self._scalars(ent.DEPTH, t, -z)
+        idx = self._decimate("surface", t)
+        if len(idx):
             # altitude z above the surface -> the surface is z below the body origin (+Z is down)
-            self.rec.send_columns(ent.SURFACE, indexes=[_time_column([t])],
-                                  columns=rr.Transform3D.columns(translation=[[0.0, 0.0, z]]))
-        medium = "water" if z < 0.0 else "air"
-        if medium != self._medium:
+            translation = np.stack([np.zeros(len(idx)), np.zeros(len(idx)), z[idx]], axis=1)
+            self.buffer.append(ent.SURFACE, rr.Transform3D, t[idx], translation=translation)
+        water = z < 0.0
+        for i in np.flatnonzero(np.diff(water.astype(np.int8), prepend=np.int8(-1))):
+            medium = "water" if water[i] else "air"
+            if medium == self._medium:
+                continue
             self._medium = medium
-            self._set_time(t)
+            self._set_time(t[i])
             color = ent.WATER_HULL_COLOR if medium == "water" else ent.AIR_COLOR
             self.rec.log(ent.HULL, rr.Ellipsoids3D.from_fields(colors=[color]))
-            self.rec.log(ent.EVENTS_MEDIUM, rr.TextLog(f"medium: {medium} (altitude {z:.3f} m)", level="INFO"))
+            self.rec.log(ent.EVENTS_MEDIUM, rr.TextLog(f"medium: {medium} (altitude {z[i]:.3f} m)", level="INFO"))
 
-    def mission_state(self, msg) -> None:
+    def mission_state(self, cols: Columns) -> None:
         """Mission state (DiagnosticArray, KeyValues state / phase / medium): logged when they change."""
-        t = stamp_ns(msg.header.stamp)
-        for status in msg.status:
-            values = {kv.key: kv.value for kv in status.values}
-            key = (values.get("state", ""), values.get("phase", ""), values.get("medium", ""))
-            if key == self._phase:
-                continue
-            self._phase = key
-            self._set_time(t)
-            self.rec.log(ent.EVENTS_MISSION, rr.TextLog(
-                f"{key[0]}: phase {key[1]!r} ({key[2]})", level=ent.DIAG_LEVELS.get(_level(status), "INFO")))
-            self._log_status(t)
+        for t, msg in zip(cols.t, cols.messages, strict=True):
+            for status in msg.status:
+                values = {kv.key: kv.value for kv in status.values}
+                key = (values.get("state", ""), values.get("phase", ""), values.get("medium", ""))
+                if key == self._phase:
+                    continue
+                self._phase = key
+                self._set_time(t)
+                self.rec.log(ent.EVENTS_MISSION, rr.TextLog(
+                    f"{key[0]}: phase {key[1]!r} ({key[2]})", level=ent.DIAG_LEVELS.get(_level(status), "INFO")))
+                self.rec.log(ent.STATUS, rr.TextDocument(
+                    f"**mission:** {key[0]}  \n**phase:** {key[1]}  \n**medium:** {key[2]}",
+                    media_type="text/markdown"))
 
-    def mission_events(self, msg) -> None:
+    def mission_events(self, cols: Columns) -> None:
         """Mission events (DiagnosticArray: message = text, KeyValue kind) as marked events."""
-        t = stamp_ns(msg.header.stamp)
-        self._set_time(t)
-        for status in msg.status:
-            kind = next((kv.value for kv in status.values if kv.key == "kind"), "event")
-            self.rec.log(ent.EVENTS_MISSION, rr.TextLog(f"[{kind}] {status.message}",
-                                                        level=ent.DIAG_LEVELS.get(_level(status), "INFO")))
-
-    def diagnostics(self, msg) -> None:
-        """Diagnostic status changes (level per name) as text-log events."""
-        t = stamp_ns(msg.header.stamp)
-        for status in msg.status:
-            level = _level(status)
-            if self._diag_levels.get(status.name) == level:
-                continue
-            self._diag_levels[status.name] = level
+        for t, msg in zip(cols.t, cols.messages, strict=True):
             self._set_time(t)
-            self.rec.log(ent.EVENTS_DIAGNOSTICS, rr.TextLog(f"{status.name}: {status.message}",
-                                                            level=ent.DIAG_LEVELS.get(level, "INFO")))
+            for status in msg.status:
+                kind = next((kv.value for kv in status.values if kv.key == "kind"), "event")
+                self.rec.log(ent.EVENTS_MISSION, rr.TextLog(f"[{kind}] {status.message}",
+                                                            level=ent.DIAG_LEVELS.get(_level(status), "INFO")))
 
-    def _log_status(self, t: int) -> None:
-        self._set_time(t)
-        state, phase, planned = self._phase or ("n/a", "n/a", "n/a")
-        self.rec.log(ent.STATUS, rr.TextDocument(
-            f"**mission:** {state}  \n**phase:** {phase}  \n**medium:** {planned}", media_type="text/markdown"))
+    def diagnostics(self, cols: Columns) -> None:
+        """Diagnostic status changes (level per name) as text-log events."""
+        for t, msg in zip(cols.t, cols.messages, strict=True):
+            for status in msg.status:
+                level = _level(status)
+                if self._diag_levels.get(status.name) == level:
+                    continue
+                self._diag_levels[status.name] = level
+                self._set_time(t)
+                self.rec.log(ent.EVENTS_DIAGNOSTICS, rr.TextLog(f"{status.name}: {status.message}",
+                                                                level=ent.DIAG_LEVELS.get(level, "INFO")))

@@ -1,0 +1,248 @@
+"""Serialized messages of one topic -> numpy columns, many messages at once (for the Rerun view).
+
+The graph's numeric topics repeat one byte layout message after message (same frame id, joint names
+and point count; only stamps and values change). A batch of equally long messages whose structural
+bytes (string lengths and contents, sequence lengths, padding) equal the first message's is therefore
+read as one ``(messages, bytes)`` array with the value offsets found in the first message: a few
+numpy operations per batch instead of Python per message or per point. Batches that do not repeat one
+layout (e.g. a renamed frame) fall back to decoding message by message (``rclpy.serialization``, or
+:func:`wing_model.viz.fastcdr.decode_trajectory` for trajectories), with the same result.
+
+Decoded forms (times in int ns on the sim-time timeline, values SI):
+
+* ``trajectory_msgs/msg/JointTrajectory`` -> :class:`Columns` ``t`` (N,) = stamp + time_from_start over
+  all points of all messages, ``positions`` / ``velocities`` / ``effort`` (N, J) or None.
+* ``geometry_msgs/msg/WrenchStamped`` -> ``t`` (k,), ``force`` (k, 3) N.
+* ``sensor_msgs/msg/JointState`` -> ``t`` (k,), ``names``, ``velocity`` (k, J) (None if empty).
+* ``sensor_msgs/msg/BatteryState`` -> ``t`` (k,), ``voltage`` V, ``current`` A, ``charge`` Ah,
+  ``percentage`` (0..1), each (k,).
+* ``nav_msgs/msg/Odometry`` -> ``t`` (k,), ``z`` (k,) m (pose.position.z), ``vx`` (k,) m/s.
+* anything else -> ``messages``: list of ROS message objects (rare event topics).
+
+ROS-free except the fallback, which imports rclpy and the message packages inside.
+"""
+
+from __future__ import annotations
+
+import struct
+from collections.abc import Sequence
+
+import numpy as np
+
+from wing_model.viz.fastcdr import NS_PER_S, _align, _point, decode_trajectory
+
+_U32 = struct.Struct("<I")
+
+
+class Columns(dict):
+    """Decoded arrays of a batch; keys as attributes (``cols.t``)."""
+
+    __getattr__ = dict.__getitem__
+
+
+# ---------------------------------------------------------------------------- byte-level helpers
+def _skip_string(buf, pos: int) -> int:
+    pos = _align(pos, 4)
+    (n,) = _U32.unpack_from(buf, pos)
+    return pos + 4 + n
+
+
+def _header_end(buf) -> int:
+    """Offset just after std_msgs/Header (stamp at 4..12, then frame_id)."""
+    return _skip_string(buf, 12)
+
+
+def _stack(blobs: Sequence[bytes]) -> np.ndarray | None:
+    """(k, L) uint8 of equally long messages, else None."""
+    n = len(blobs[0])
+    if any(len(b) != n for b in blobs):
+        return None
+    return np.frombuffer(b"".join(blobs), dtype=np.uint8).reshape(len(blobs), n)
+
+
+def _uniform(arr: np.ndarray, structural: np.ndarray) -> bool:
+    """Every message has the first message's bytes where ``structural`` (bool (L,)) is set."""
+    return bool((arr[:, structural] == arr[0, structural]).all())
+
+
+def _f8(arr: np.ndarray, offset: int, n: int = 1) -> np.ndarray:
+    """(k, n) float64 read at byte ``offset`` of every row."""
+    return np.ascontiguousarray(arr[:, offset:offset + 8 * n]).view("<f8")
+
+
+def _f4(arr: np.ndarray, offset: int) -> np.ndarray:
+    return np.ascontiguousarray(arr[:, offset:offset + 4]).view("<f4")[:, 0].astype(float)
+
+
+def _times(arr: np.ndarray, offset: int) -> np.ndarray:
+    """(k,) int64 ns of builtin_interfaces Time/Duration (int32 sec, uint32 nanosec) at ``offset``."""
+    raw = np.ascontiguousarray(arr[:, offset:offset + 8])
+    return raw[:, :4].view("<i4")[:, 0].astype(np.int64) * NS_PER_S + raw[:, 4:].view("<u4")[:, 0]
+
+
+def _mask(length: int, *value_ranges: tuple[int, int]) -> np.ndarray:
+    """Structural bytes: everything from 12 (after the stamp) except the given [start, stop) ranges."""
+    m = np.zeros(length, dtype=bool)
+    m[12:] = True
+    for a, b in value_ranges:
+        m[a:b] = False
+    return m
+
+
+def _fixed(blobs, layout):
+    """Uniform-layout fast path: ``layout(first) -> (value ranges, reader(arr) -> Columns)`` or None."""
+    arr = _stack(blobs)
+    if arr is None or bytes(arr[0, :2]) != b"\x00\x01":
+        return None
+    try:
+        found = layout(memoryview(blobs[0]))
+    except (struct.error, ValueError, IndexError):
+        return None
+    if found is None:
+        return None
+    ranges, reader = found
+    if not _uniform(arr, _mask(arr.shape[1], *ranges)):
+        return None
+    cols = reader(arr)
+    cols["t"] = _times(arr, 4)
+    return cols
+
+
+# ---------------------------------------------------------------------------- per type
+def _trajectory_layout(buf):
+    pos = _header_end(buf)
+    pos = _align(pos, 4)
+    (n_names,) = _U32.unpack_from(buf, pos)
+    pos += 4
+    for _ in range(n_names):
+        pos = _skip_string(buf, pos)
+    pos = _align(pos, 4)
+    (n_points,) = _U32.unpack_from(buf, pos)
+    pos += 4
+    if n_points == 0:
+        return None
+    data = [[], [], [], []]
+    durations = []
+    for _ in range(n_points):
+        fields, d, pos = _point(buf, pos)
+        for col, (_, n, at) in zip(data, fields, strict=True):
+            col.append((at, n))
+        durations.append(d)
+    counts = {n for col in data for _, n in col}
+    if not counts <= {0, n_names}:
+        return None
+    ranges = [(d, d + 8) for d in durations] + [(at, at + 8 * n) for col in data for at, n in col if n]
+
+    def reader(arr):
+        offsets = np.stack([_times(arr, d) for d in durations], axis=1)  # (k, T)
+        cols = Columns(offsets=offsets, names=None)
+        for name, col in zip(("positions", "velocities", "accelerations", "effort"), data, strict=True):
+            if col[0][1] == 0:
+                cols[name] = None
+                continue
+            idx = (np.array([at for at, _ in col])[:, None] + np.arange(8 * n_names)).ravel()
+            cols[name] = np.ascontiguousarray(arr[:, idx]).view("<f8").reshape(-1, n_names)
+        return cols
+
+    return ranges, reader
+
+
+def decode_trajectories(blobs: Sequence[bytes]) -> Columns:
+    """JointTrajectory batch -> ``t`` (N,), ``positions`` / ``velocities`` / ``effort`` (N, J) or None."""
+    cols = _fixed(blobs, _trajectory_layout)
+    if cols is not None:
+        t = (cols.pop("t")[:, None] + cols.pop("offsets")).ravel()
+        return Columns(t=t, positions=cols["positions"], velocities=cols["velocities"], effort=cols["effort"])
+    parts = [decode_trajectory(b) for b in blobs]
+    parts = [p for p in parts if len(p.times)]
+    out = Columns(t=np.concatenate([p.times for p in parts]) if parts else np.zeros(0, dtype=np.int64))
+    for name in ("positions", "velocities", "effort"):
+        arrays = [getattr(p, name) for p in parts]
+        out[name] = None if not arrays or any(a is None for a in arrays) else np.concatenate(arrays)
+    return out
+
+
+def _wrench_layout(buf):
+    at = _align(_header_end(buf), 8)
+    return [(at, at + 48)], lambda arr: Columns(force=_f8(arr, at, 3))
+
+
+def _battery_layout(buf):
+    at = _align(_header_end(buf), 4)  # voltage, temperature, current, charge, capacity, design, percentage
+    return [(at, at + 28)], lambda arr: Columns(voltage=_f4(arr, at), current=_f4(arr, at + 8),
+                                                charge=_f4(arr, at + 12), percentage=_f4(arr, at + 24))
+
+
+def _odometry_layout(buf):
+    pos = _align(_skip_string(buf, _header_end(buf)), 8)  # child_frame_id, then pose.pose.position
+    twist = pos + 8 * (3 + 4 + 36)
+    return [(pos, twist + 8 * (6 + 36))], lambda arr: Columns(z=_f8(arr, pos + 16)[:, 0],
+                                                              vx=_f8(arr, twist)[:, 0])
+
+
+def _joint_state_layout(buf):
+    pos = _align(_header_end(buf), 4)
+    (n_names,) = _U32.unpack_from(buf, pos)
+    start = pos + 4
+    pos = start
+    names = []
+    for _ in range(n_names):
+        p = _align(pos, 4)
+        (n,) = _U32.unpack_from(buf, p)
+        names.append(bytes(buf[p + 4:p + 3 + n]).decode())
+        pos = p + 4 + n
+    ranges, arrays = [], []
+    for _ in range(3):  # position, velocity, effort
+        pos = _align(pos, 4)
+        (n,) = _U32.unpack_from(buf, pos)
+        pos += 4
+        if n:
+            pos = _align(pos, 8)
+        arrays.append((pos, n))
+        ranges.append((pos, pos + 8 * n))
+        pos += 8 * n
+    vel_at, vel_n = arrays[1]
+    return ranges, lambda arr: Columns(names=names, velocity=_f8(arr, vel_at, vel_n) if vel_n else None)
+
+
+def _from_messages(type_name: str, blobs: Sequence[bytes]) -> Columns:
+    """Fallback: rclpy deserialization, message by message."""
+    from wing_model.bag.reader import deserialize
+
+    msgs = [deserialize(type_name, b) for b in blobs]
+    t = np.array([m.header.stamp.sec * NS_PER_S + m.header.stamp.nanosec for m in msgs], dtype=np.int64)
+    if type_name == "geometry_msgs/msg/WrenchStamped":
+        f = [(m.wrench.force.x, m.wrench.force.y, m.wrench.force.z) for m in msgs]
+        return Columns(t=t, force=np.array(f, dtype=float).reshape(-1, 3))
+    if type_name == "sensor_msgs/msg/BatteryState":
+        return Columns(t=t, **{k: np.array([getattr(m, k) for m in msgs], dtype=float)
+                               for k in ("voltage", "current", "charge", "percentage")})
+    if type_name == "nav_msgs/msg/Odometry":
+        return Columns(t=t, z=np.array([m.pose.pose.position.z for m in msgs], dtype=float),
+                       vx=np.array([m.twist.twist.linear.x for m in msgs], dtype=float))
+    if type_name == "sensor_msgs/msg/JointState":
+        names = list(msgs[0].name)
+        same = all(list(m.name) == names and len(m.velocity) == len(names) for m in msgs)
+        if same and names:
+            return Columns(t=t, names=names, velocity=np.array([list(m.velocity) for m in msgs], dtype=float))
+        return Columns(t=t, names=names, velocity=None, messages=msgs)
+    return Columns(t=t, messages=msgs)
+
+
+_LAYOUTS = {
+    "geometry_msgs/msg/WrenchStamped": _wrench_layout,
+    "sensor_msgs/msg/BatteryState": _battery_layout,
+    "nav_msgs/msg/Odometry": _odometry_layout,
+    "sensor_msgs/msg/JointState": _joint_state_layout,
+}
+
+
+def decode_batch(type_name: str, blobs: Sequence[bytes]) -> Columns:
+    """Decode serialized messages of one topic (type ``pkg/msg/Type``), in order; see the module doc."""
+    if not blobs:
+        raise ValueError("decode_batch: empty batch")
+    if type_name == "trajectory_msgs/msg/JointTrajectory":
+        return decode_trajectories(blobs)
+    layout = _LAYOUTS.get(type_name)
+    cols = _fixed(blobs, layout) if layout is not None else None
+    return cols if cols is not None else _from_messages(type_name, blobs)
