@@ -39,4 +39,5 @@
     power_limit: 50.0          # W, diagnostics WARN above this cycle-mean total power
     stale_timeout: 2.0         # s wall clock without estimated_torques -> diagnostics ERROR
     diagnostics_period: 1.0    # s wall clock
+    wait_for_odometry: false   # keep equal to the generator's (in air the total is eq 26 at the odom speed)
     use_sim_time: true

@@ -58,3 +58,19 @@ def test_chunking_does_not_change_energy():
 def test_bad_mode():
     with pytest.raises(ValueError):
         PowerAccumulator("absolute")
+
+
+def test_total_power_override_counts_the_vehicle_power_and_keeps_joint_columns():
+    """Water chunk (joint sum 12 W) then an air chunk at a vehicle power of 20 W (eq 26 in the node)."""
+    acc = PowerAccumulator("net")
+    water = _feed(acc, 1, 40, rate=lambda t: np.full_like(t, 2.0))[-1]  # 2 W per joint
+    i = np.arange(40, 80)
+    air = acc.add(np.round(i / FS * 1e9).astype(np.int64), np.ones((40, 6)), np.full((40, 6), 2.0),
+                  np.sin(2 * math.pi * 9 * i / FS), total_power=20.0)
+    np.testing.assert_allclose(air.power[:, :6], 2.0)  # joint columns stay tau*qdot
+    np.testing.assert_allclose(air.power[:, 6], 20.0)
+    # the boundary interval (sample 39 -> 40) is the trapezoid of 12 W and 20 W, then 39 intervals at 20 W
+    expected = water.energy[-1, 6] + (0.5 * (12.0 + 20.0) + 39 * 20.0) / FS
+    assert air.energy[-1, 6] == pytest.approx(expected, rel=1e-6)
+    assert air.energy[-1, 0] == pytest.approx(2.0 * 79 / FS, rel=1e-6)
+    assert air.chunk_mean_total == pytest.approx(20.0)

@@ -28,6 +28,9 @@ WAIT_FOR_ODOM = """
 /**/force_estimator:
   ros__parameters:
     wait_for_odometry: true
+/**/power_monitor:
+  ros__parameters:
+    wait_for_odometry: true
 """
 
 
@@ -139,8 +142,15 @@ def test_torques_and_power_equal_the_physics(graph_run):
     inst = _points(power_msgs, "velocities")
     p_right = loads.joint_power
     np.testing.assert_allclose(inst[:, 3:6], p_right, rtol=1e-9, atol=1e-12 * np.max(np.abs(p_right)))
-    total = 2 * p_right.sum(axis=1)
-    np.testing.assert_allclose(inst[:, 6], total, rtol=1e-9, atol=1e-9 * np.max(np.abs(total)))
+    np.testing.assert_allclose(inst[:, :3], p_right, rtol=1e-9, atol=1e-12 * np.max(np.abs(p_right)))
+    # odom says air: the total (energy counter, battery) is the aerial model, eq 26, at the odom speed
+    from wing_model.config import guillemot_defaults
+    from wing_model.mission.energy import aerial_phase_power
+
+    c = guillemot_defaults()
+    total = np.full(n_samples, aerial_phase_power(ODOM_SPEED, veh["semi_span"], veh["chord"], c).total)
+    assert 5.0 < total[0] < 50.0
+    np.testing.assert_allclose(inst[:, 6], total, rtol=1e-12)
     energy = _points(power_msgs, "positions")[:, 6]
     times = _times(power_msgs) / 1e9
     assert model["power_mode"] == "net"

@@ -6,6 +6,10 @@ mode ``net`` and ``max(P, 0)`` in mode ``positive`` (negative work not recovered
 trapezoidal integral of the drawn power over the sample times, carried across chunks. The wingbeat-cycle
 mean is the energy drawn between the two latest upward zero crossings of the starboard roll angle divided
 by the time between them (before two crossings: the mean since the first sample).
+
+The total column is normally the sum over the joints. A caller with a better model of the vehicle's
+power for a chunk (the aerial model, paper eq 26, in flight) passes it as ``total_power``: the total
+column's power, energy, cycle mean and chunk mean then use it, the joint columns stay ``tau*qdot``.
 """
 
 from __future__ import annotations
@@ -43,13 +47,19 @@ class PowerAccumulator:
         self.cycle_mean_total = 0.0
         self.total_energy = 0.0
 
-    def add(self, times_ns, effort, velocity, roll) -> ChunkPower:
-        """Add a chunk: times_ns (T,) int ns; effort (T, J) N m; velocity (T, J) rad/s; roll (T,) rad."""
+    def add(self, times_ns, effort, velocity, roll, total_power=None) -> ChunkPower:
+        """Add a chunk: times_ns (T,) int ns; effort (T, J) N m; velocity (T, J) rad/s; roll (T,) rad;
+        total_power: None (total = sum of the joints) or the vehicle's drawn power, W, scalar or (T,)."""
         t = np.asarray(times_ns, dtype=np.int64).astype(float) / NS_PER_S
         power = np.asarray(effort, dtype=float) * np.asarray(velocity, dtype=float)
-        power = np.concatenate([power, power.sum(axis=1, keepdims=True)], axis=1)
-        joint_drawn = power[:, :-1] if self.power_mode == "net" else np.maximum(power[:, :-1], 0.0)
-        drawn = np.concatenate([joint_drawn, joint_drawn.sum(axis=1, keepdims=True)], axis=1)
+        joint_drawn = power if self.power_mode == "net" else np.maximum(power, 0.0)
+        if total_power is None:
+            total = power.sum(axis=1, keepdims=True)
+            total_drawn = joint_drawn.sum(axis=1, keepdims=True)
+        else:
+            total = total_drawn = np.broadcast_to(np.asarray(total_power, dtype=float), t.shape)[:, None]
+        power = np.concatenate([power, total], axis=1)
+        drawn = np.concatenate([joint_drawn, total_drawn], axis=1)
         roll = np.asarray(roll, dtype=float)
         if self._prev is None:
             self._first_t = t[0]

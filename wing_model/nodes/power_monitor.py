@@ -1,15 +1,24 @@
 """power_monitor: joint power, wingbeat-cycle mean, energy and a battery model from estimated torques.
 
-Subscribes ``estimated_torques``; publishes ``joint_power`` (per chunk; also the generator's lock-step
-acknowledgement), ``power_summary``, ``battery`` and ``/diagnostics``. See docs/interfaces.md.
+Subscribes ``estimated_torques`` and ``odom``; publishes ``joint_power`` (per chunk; also the generator's
+lock-step acknowledgement), ``power_summary``, ``battery`` and ``/diagnostics``. See docs/interfaces.md.
+
+The joint columns are always the blade-element ``tau*qdot``. The ``total`` column (energy counter,
+battery) is the vehicle's power: in a chunk whose ``odom`` says air it is the aerial model (paper eq 26,
+:func:`wing_model.mission.energy.aerial_phase_power`) at the odom speed, in water (or without odom) the
+sum of the joint powers. Odometry pairing is the force estimator's rule: the latest ``odom`` stamped at
+or before the chunk; with ``wait_for_odometry`` a chunk is held until an ``odom`` stamped at or after it
+arrived, so the numbers depend only on message contents.
 """
 
 from __future__ import annotations
 
+import bisect
 import math
 import struct
 import time
 from collections import deque
+from types import SimpleNamespace
 
 import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
@@ -17,12 +26,14 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import BatteryState, JointState
 from trajectory_msgs.msg import JointTrajectory
 
+from wing_model.mission.energy import aerial_phase_power
 from wing_model.nodes import common, trajectory_cdr, validation
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.physics import POWER_MODES
@@ -59,7 +70,39 @@ PARAMETERS = [
     P("diagnostics_period", Parameter.Type.DOUBLE, common.float_descriptor(
         "Wall-clock period of /diagnostics, s (also sent at once on a level change)", 0.0, 60.0),
       common.positive),
+    P("wait_for_odometry", Parameter.Type.BOOL, common.plain_descriptor(
+        "Hold each chunk until an odom stamped >= its stamp arrives; the medium and speed are those of the "
+        "latest odom stamped <= the chunk stamp (as the force estimator)", read_only=True)),
 ]
+
+
+def _constant(name, description, lo, hi):
+    return P(name, Parameter.Type.DOUBLE, common.float_descriptor(description, lo, hi, read_only=True),
+             common.positive)
+
+
+#: Inputs of the aerial power model (eq 26), from config/guillemot.yaml (key /**).
+AERIAL_PARAMETERS = [
+    _constant("vehicle.mass", "Vehicle mass, kg (eq 26 induced power)", 0.0, 1000.0),
+    _constant("vehicle.semi_span", "Semi-span of one wing, m (span b = 2 semi_span + hull_diameter)", 0.0, 10.0),
+    _constant("vehicle.chord", "Mean wing chord, m (wing area S = b chord)", 0.0, 5.0),
+    _constant("vehicle.hull_diameter", "Hull diameter, m (frontal area for the parasite power)", 0.0, 5.0),
+    _constant("model.k_induced", "Induced drag factor k of eq 26", 0.0, 10.0),
+    _constant("model.cd_profile", "Wing profile drag coefficient of eq 26", 0.0, 10.0),
+    _constant("model.cd_body", "Body drag coefficient on the frontal area (eq 26)", 0.0, 10.0),
+    _constant("environment.rho_air", "Air density, kg/m^3", 0.0, 10.0),
+    _constant("environment.g", "Gravitational acceleration, m/s^2", 0.0, 100.0),
+]
+PARAMETERS += AERIAL_PARAMETERS
+
+
+def aerial_constants(values: dict) -> SimpleNamespace:
+    """The ``constants`` argument of ``aerial_phase_power`` from the dotted parameter values."""
+    sections: dict[str, dict] = {"vehicle": {}, "model": {}, "environment": {}}
+    for spec in AERIAL_PARAMETERS:
+        section, key = spec.name.split(".")
+        sections[section][key] = float(values[spec.name])
+    return SimpleNamespace(**{k: SimpleNamespace(**v) for k, v in sections.items()})
 
 
 class PowerMonitor(Node):
@@ -79,8 +122,15 @@ class PowerMonitor(Node):
         self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", common.DIAGNOSTICS_QOS)
         self.create_subscription(JointTrajectory, "estimated_torques", self._on_torques, common.CHAIN_QOS,
                                  raw=True)
+        self.create_subscription(Odometry, "odom", self._on_odom, common.CHAIN_QOS)
+        self._wait_odom = bool(v["wait_for_odometry"])
+        self._aerial = aerial_constants(v)
+        self._aerial_power: dict[float, float] = {}  # speed m/s -> eq 26 total W
+        self._odom_stamps: list[int] = []  # sorted ns
+        self._odom_flow: list[tuple[str, float]] = []  # (medium, forward speed m/s)
+        self._last_in_ns = -1  # stamp of the latest accepted estimated_torques chunk
         self._measured = v["power_source"] == "measured"
-        self._pending: deque = deque()  # chunks waiting for joint_states up to their last sample
+        self._pending: deque = deque()  # chunks waiting for odom and/or joint_states up to their last sample
         self._states: list[tuple[int, np.ndarray]] = []  # (stamp ns, (3, 6) position, velocity, effort)
         self._state_names: list[str] | None = None
         self.state_check = validation.InputValidator()
@@ -113,18 +163,52 @@ class PowerMonitor(Node):
             self._set_level(DiagnosticStatus.ERROR, f"invalid input: undecodable message ({exc})")
             return
         problem = _invalid(traj)
-        if problem is None and traj.stamp < self._acc.last_time_ns:
-            problem = f"stamp {traj.stamp} ns is older than the previous chunk"
+        if problem is None and traj.stamp <= self._last_in_ns:
+            problem = f"stamp {traj.stamp} ns is not after the previous chunk's"
         if problem is not None:
             self.invalid += 1
             self.get_logger().error(f"invalid estimated_torques: {problem}; ignored")
             self._set_level(DiagnosticStatus.ERROR, f"invalid input: {problem}")
             return
-        if self._measured:
-            self._pending.append(traj)
-            self._drain()
-        else:
-            self._process(traj)
+        self._last_in_ns = traj.stamp
+        self._pending.append(traj)
+        self._drain()
+
+    def _on_odom(self, msg: Odometry) -> None:
+        stamp = common.stamp_ns(msg.header.stamp)
+        medium = "water" if msg.pose.pose.position.z < 0.0 else "air"
+        i = bisect.bisect_right(self._odom_stamps, stamp)
+        self._odom_stamps.insert(i, stamp)
+        self._odom_flow.insert(i, (medium, float(msg.twist.twist.linear.x)))
+        self._drain()
+
+    def _flow(self, stamp: int) -> tuple[str, float] | None | bool:
+        """(medium, speed) of the chunk stamped ``stamp`` ns; False = no odometry known (joint sum);
+        None = wait for odometry."""
+        if not self._odom_stamps:
+            return None if self._wait_odom else False
+        if self._wait_odom and self._odom_stamps[-1] < stamp:
+            return None
+        i = bisect.bisect_right(self._odom_stamps, stamp) - 1
+        flow = self._odom_flow[max(i, 0)]
+        if i > 0:  # older odometry is no longer needed (keep the one in use)
+            del self._odom_stamps[:i], self._odom_flow[:i]
+        return flow
+
+    def _total_power(self, flow) -> float | None:
+        """Vehicle power for a chunk in ``flow``: eq 26 in air (W), None = the sum of the joint powers."""
+        if not flow or flow[0] != "air":
+            return None
+        speed = flow[1]
+        if speed not in self._aerial_power:
+            if speed <= 0.0:
+                self.get_logger().warning(f"odom in air with forward speed {speed:g} m/s: eq 26 needs > 0; "
+                                          "counting the joint power", throttle_duration_sec=5.0)
+                return None
+            c = self._aerial
+            self._aerial_power[speed] = float(aerial_phase_power(speed, c.vehicle.semi_span, c.vehicle.chord,
+                                                                 c).total)
+        return self._aerial_power[speed]
 
     def _on_joint_state(self, msg: JointState) -> None:
         stamp = common.stamp_ns(msg.header.stamp)
@@ -143,8 +227,17 @@ class PowerMonitor(Node):
         self._drain()
 
     def _drain(self) -> None:
-        """Process pending chunks whose sample times the measured joint states cover."""
-        while self._pending and self._states and self._states[-1][0] >= self._pending[0].times[-1]:
+        """Process pending chunks in order once their odometry is known and, with measured power, once the
+        joint states cover their sample times."""
+        while self._pending:
+            flow = self._flow(self._pending[0].stamp)
+            if flow is None:
+                return
+            if not self._measured:
+                self._process(self._pending.popleft(), flow)
+                continue
+            if not (self._states and self._states[-1][0] >= self._pending[0].times[-1]):
+                return
             traj = self._pending.popleft()
             try:
                 order = [self._state_names.index(n) for n in traj.joint_names]
@@ -160,10 +253,11 @@ class PowerMonitor(Node):
             traj.positions, traj.velocities, traj.effort = at
             keep = max(int(np.searchsorted(t, traj.times[-1], side="right")) - 1, 0)
             del self._states[:keep]
-            self._process(traj)
+            self._process(traj, flow)
 
-    def _process(self, traj) -> None:
-        chunk = self._acc.add(traj.times, traj.effort, traj.velocities, roll=traj.positions[:, 3])
+    def _process(self, traj, flow) -> None:
+        chunk = self._acc.add(traj.times, traj.effort, traj.velocities, roll=traj.positions[:, 3],
+                              total_power=self._total_power(flow))
         names = [*traj.joint_names, "total"]
         end_ns = int(traj.times[-1])
         self._last_stamp = end_ns
