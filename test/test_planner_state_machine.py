@@ -172,3 +172,58 @@ def test_start_twice_is_refused():
     sm.start(0.0)
     with pytest.raises(RuntimeError, match="RUNNING"):
         sm.start(1.0)
+
+
+def test_low_battery_waits_for_its_chunk_acknowledgement():
+    """battery and joint_power are separate topics: a low battery of chunk k aborts only once chunk k is
+    acknowledged, so the report holds the energy that drained it."""
+    sm = MissionStateMachine(mission(), DT)
+    sm.start(0.0)
+    commands, _ = sm.next_commands()
+    assert len(commands) == 1
+    sm.on_power(0.0, 6.0, 0.1)
+    sm.next_commands()
+    # chunk 1's battery message (stamped with its last sample, 0.1 + 39/360 s... any time in [0.1, 0.2))
+    assert sm.on_battery(0.0, stamp=0.1 + 0.099) == [] and sm.state is State.RUNNING
+    events = sm.on_power(0.1, 12.0, 0.2)
+    assert [e.kind for e in events] == ["aborted"] and "battery exhausted" in sm.abort_reason
+    assert sm.report()["total_energy_J"] == 12.0 and sm.acknowledged_chunks == 2
+    # a battery message for an already acknowledged chunk aborts at once
+    sm2 = MissionStateMachine(mission(), DT)
+    sm2.start(0.0)
+    sm2.next_commands()
+    sm2.on_power(0.0, 6.0, 0.1)
+    assert [e.kind for e in sm2.on_battery(0.0, stamp=0.05)] == ["aborted"]
+
+
+def test_actuator_error_stale_level_and_silence_abort():
+    sm = MissionStateMachine(mission(), DT, actuator_timeout=3.0)
+    assert sm.on_actuator_status("/mock_actuator: actuator", 0, "tracking", 0.0) == []
+    sm.start(1.0)
+    sm.next_commands()
+    assert sm.on_actuator_status("/mock_actuator: actuator", 1, "hold", 2.0) == []  # WARN: carry on
+    assert sm.check_stale(4.9) == [] and sm.state is State.RUNNING
+    events = sm.check_stale(5.1)  # 3.1 s since the last report
+    assert [e.kind for e in events] == ["aborted"] and sm.abort_reason.startswith(
+        "actuator /mock_actuator: actuator stale: no diagnostics for 3.1 s")
+
+    sm = MissionStateMachine(mission(), DT)
+    sm.start(0.0)
+    sm.next_commands()
+    events = sm.on_actuator_status("/drv: actuator", 2, "e-stop", 0.5)
+    assert sm.state is State.ABORTED and sm.abort_reason == "actuator /drv: actuator reports ERROR: e-stop at t=0.000 s"
+    sm = MissionStateMachine(mission(), DT)
+    sm.start(0.0)
+    sm.on_actuator_status("/drv: actuator", 3, "no data", 0.5)
+    assert "reports STALE: no data" in sm.abort_reason
+
+
+def test_actuator_error_before_start_aborts_at_start():
+    sm = MissionStateMachine(mission(), DT)
+    assert sm.on_actuator_status("/drv: actuator", 2, "e-stop", 0.0) == [] and sm.state is State.IDLE
+    events = sm.start(1.0)
+    assert [e.kind for e in events] == ["started", "aborted"] and sm.state is State.ABORTED
+    sm = MissionStateMachine(mission(), DT)
+    sm.on_actuator_status("/drv: actuator", 2, "e-stop", 0.0)
+    sm.on_actuator_status("/drv: actuator", 0, "reset", 0.5)  # recovered before the start
+    assert [e.kind for e in sm.start(1.0)] == ["started"]

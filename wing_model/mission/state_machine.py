@@ -6,7 +6,8 @@ The planner drives the node graph chunk by chunk. Simulated time is cut into chu
 
     IDLE --start()--> RUNNING(phase i) --last chunk acknowledged--> COMPLETE
                           |
-                          +--battery <= reserve / no acknowledgement for stale_timeout / abort()--> ABORTED
+                          +--battery <= reserve / no acknowledgement for stale_timeout / actuator
+                          |  diagnostics ERROR, STALE or silent for actuator_timeout / abort()--> ABORTED
 
 * Phases switch only at chunk boundaries: a phase of nominal duration ``T`` (a distance phase has
   ``T = distance / speed``) gets ``n = round(T / dt)`` chunks (at least one), i.e. it ends at the boundary
@@ -19,7 +20,11 @@ The planner drives the node graph chunk by chunk. Simulated time is cut into chu
   chunk). A phase's energy is the counter after its last chunk minus the counter after the previous
   phase's last chunk (0 before the first chunk); mean power = energy / actual duration.
 
-Wall time enters only the stale-input check (``check_stale(now)``), passed in by the caller, so the
+* Battery: a ``battery`` message belongs to the chunk whose last sample it is stamped with. A low
+  battery aborts once that chunk is also acknowledged (``joint_power`` and ``battery`` travel on
+  separate topics, in either order), so the report always includes the chunk that drained it.
+
+Wall time enters only the stale-input checks (``check_stale(now)``), passed in by the caller, so the
 whole machine is testable with a fake clock.
 """
 
@@ -27,9 +32,21 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from enum import StrEnum
-from typing import Protocol
+
+from wing_model.mission.commands import (  # noqa: F401  (re-exported)
+    ChunkCommand,
+    Event,
+    GaitCommand,
+    GaitLike,
+    PhaseLike,
+    PhasePlan,
+    chunks_for_phase,
+)
+
+#: diagnostic_msgs/DiagnosticStatus levels (the values of the ROS message constants).
+LEVEL_ERROR, LEVEL_STALE = 2, 3
 
 
 class State(StrEnum):
@@ -39,118 +56,11 @@ class State(StrEnum):
     ABORTED = "ABORTED"
 
 
-class GaitLike(Protocol):
-    """A gait in SI: frequency Hz, angles rad (``wing_model.mission.model.Gait`` fits)."""
-
-    frequency: float
-    roll_amplitude: float
-    pitch_amplitude: float
-    phase: float
-    retraction: float
-
-
-class PhaseLike(Protocol):
-    """A mission phase (``wing_model.mission.model.Phase`` fits): speed m/s, duration s, distance m."""
-
-    name: str
-    medium: str
-    speed: float
-    duration: float
-    distance: float
-    gait: GaitLike
-    depth: float | None
-
-
-@dataclass(frozen=True)
-class GaitCommand:
-    """Gait parameters as the kinematics generator takes them: Hz and radians."""
-
-    frequency: float
-    roll_amplitude: float
-    pitch_amplitude: float
-    phase: float
-    retraction: float
-
-    @classmethod
-    def of(cls, gait: GaitLike) -> GaitCommand:
-        return cls(float(gait.frequency), float(gait.roll_amplitude), float(gait.pitch_amplitude),
-                   float(gait.phase), float(gait.retraction))
-
-    def as_parameters(self) -> dict[str, float]:
-        """The generator's parameter names and values (degrees at this edge)."""
-        return {
-            "frequency": self.frequency,
-            "roll_amplitude_deg": math.degrees(self.roll_amplitude),
-            "pitch_amplitude_deg": math.degrees(self.pitch_amplitude),
-            "phase_deg": math.degrees(self.phase),
-            "retraction_deg": math.degrees(self.retraction),
-        }
-
-    def safe_hold(self, retraction: float) -> GaitCommand:
-        """Same frequency and phase, no flapping (roll and pitch amplitudes 0), given retraction (rad)."""
-        return replace(self, roll_amplitude=0.0, pitch_amplitude=0.0, retraction=float(retraction))
-
-
-@dataclass(frozen=True)
-class ChunkCommand:
-    """What the planner tells the graph for chunk ``index``.
-
-    stamp: chunk start t_k (s). distance: along-track distance at t_k (m). speed: forward speed (m/s).
-    depth: phase depth (m) or None. gait_changed: the gait differs from the previous chunk's (or this is
-    the first chunk), so the generator's parameters must be set before this chunk's odometry is sent.
-    """
-
-    index: int
-    stamp: float
-    phase_index: int
-    phase_name: str
-    medium: str
-    speed: float
-    distance: float
-    depth: float | None
-    gait: GaitCommand
-    gait_changed: bool
-
-
-@dataclass(frozen=True)
-class Event:
-    """A mission event: kind is 'started', 'phase', 'complete' or 'aborted'. sim_time in s."""
-
-    kind: str
-    sim_time: float
-    phase_index: int
-    phase_name: str
-    text: str
-
-
-@dataclass
-class PhasePlan:
-    """One phase as run: chunks [first_chunk, first_chunk + n_chunks)."""
-
-    phase: PhaseLike
-    first_chunk: int
-    n_chunks: int
-
-
 @dataclass
 class _Progress:
     issued: int = 0  # chunks issued so far (next index to issue)
     acked: int = 0  # chunks acknowledged in order (0..acked-1 all acknowledged)
     energy_after: dict[int, float] = field(default_factory=dict)  # chunk index -> counter (J)
-
-
-def chunks_for_phase(phase: PhaseLike, chunk_duration: float) -> int:
-    """Chunks of a phase ending at the boundary nearest its exact end (at least one).
-
-    Args:
-        phase: with ``duration`` (s) > 0.
-        chunk_duration: dt (s) > 0.
-
-    Returns:
-        round(duration / dt), ties to the later boundary, at least 1.
-    """
-    ratio = float(phase.duration) / float(chunk_duration)
-    return max(1, int(math.floor(ratio + 0.5 + 1e-9)))
 
 
 class MissionStateMachine:
@@ -166,11 +76,13 @@ class MissionStateMachine:
             (<= 0 or inf disables).
         safe_retraction: retraction (rad) of the safe hold gait commanded on abort.
         mission_name: shown in the report.
+        actuator_timeout: abort when RUNNING and an actuator that has reported diagnostics has been
+            silent for this many wall seconds (<= 0 or inf disables).
     """
 
     def __init__(self, phases: Sequence[PhaseLike], chunk_duration: float, *, max_chunks_in_flight: int = 1,
                  battery_reserve: float = 0.0, stale_timeout: float = math.inf, safe_retraction: float = 0.0,
-                 mission_name: str = "mission"):
+                 mission_name: str = "mission", actuator_timeout: float = math.inf):
         if not phases:
             raise ValueError("a mission needs at least one phase")
         if not chunk_duration > 0.0:
@@ -183,6 +95,10 @@ class MissionStateMachine:
         self.stale_timeout = float(stale_timeout)
         self.safe_retraction = float(safe_retraction)
         self.mission_name = mission_name
+        self.actuator_timeout = float(actuator_timeout)
+        self._actuators: dict[str, float] = {}  # actuator status name -> wall time of its last report
+        self._actuator_fault: str | None = None  # latest ERROR/STALE report, if any
+        self._battery_low: tuple[int, float] | None = None  # (chunk index, percentage) awaiting its ack
         self.plan: list[PhasePlan] = []
         first = 0
         for phase in phases:
@@ -265,8 +181,12 @@ class MissionStateMachine:
             raise RuntimeError(f"mission is {self.state.value}, it can only start when IDLE")
         self.state = State.RUNNING
         self._last_ack_wall = now
+        self._actuators = dict.fromkeys(self._actuators, now)  # silence counts from the start
         first = self.plan[0].phase
-        return [Event("started", 0.0, 0, first.name, f"mission {self.mission_name} started: phase {first.name}")]
+        events = [Event("started", 0.0, 0, first.name, f"mission {self.mission_name} started: phase {first.name}")]
+        if self._actuator_fault is not None:
+            events += self.abort(self._actuator_fault)
+        return events
 
     def abort(self, reason: str) -> list[Event]:
         """Any non-final state -> ABORTED with ``reason``. No effect (no event) once finished."""
@@ -323,6 +243,8 @@ class MissionStateMachine:
         self._last_ack_wall = now
         while p.acked in p.energy_after:
             p.acked += 1
+        if self._battery_low is not None and self._battery_low[0] < p.acked:
+            return self._abort_battery(self._battery_low[1])
         if p.acked == self.total_chunks:
             self.state = State.COMPLETE
             last = self.plan[-1].phase
@@ -330,21 +252,55 @@ class MissionStateMachine:
                           f"mission {self.mission_name} complete at t={self.sim_time:.3f} s")]
         return []
 
-    def on_battery(self, percentage: float) -> list[Event]:
-        """Battery state of charge (0..1). Aborts a RUNNING mission at or below the reserve."""
+    def on_battery(self, percentage: float, stamp: float | None = None) -> list[Event]:
+        """Battery state of charge (0..1) after the chunk whose last sample is at ``stamp`` (s).
+
+        At or below the reserve a RUNNING mission aborts: at once when ``stamp`` is None or that chunk
+        is already acknowledged, else as soon as it is (see :meth:`on_power`).
+        """
         self.battery_percentage = float(percentage)
-        if self.state is State.RUNNING and percentage <= self.battery_reserve:
-            return self.abort(f"battery exhausted: charge {100.0 * percentage:.1f} % <= reserve "
-                              f"{100.0 * self.battery_reserve:.1f} % at t={self.sim_time:.3f} s")
+        if self.state is not State.RUNNING or percentage > self.battery_reserve:
+            return []
+        if stamp is not None:
+            k = int(math.floor(stamp / self.dt + 1e-9))
+            if k >= self._p.acked:
+                if self._battery_low is None or k < self._battery_low[0]:
+                    self._battery_low = (k, float(percentage))
+                return []
+        return self._abort_battery(percentage)
+
+    def _abort_battery(self, percentage: float) -> list[Event]:
+        return self.abort(f"battery exhausted: charge {100.0 * percentage:.1f} % <= reserve "
+                          f"{100.0 * self.battery_reserve:.1f} % at t={self.sim_time:.3f} s")
+
+    def on_actuator_status(self, name: str, level: int, message: str, now: float) -> list[Event]:
+        """A driver's /diagnostics status (``level`` as diagnostic_msgs: 2 ERROR, 3 STALE) at wall ``now``.
+
+        ERROR or STALE aborts a RUNNING mission (and, reported before the start, aborts it at start).
+        """
+        self._actuators[name] = now
+        if level >= LEVEL_ERROR:
+            kind = "STALE" if level >= LEVEL_STALE else "ERROR"
+            self._actuator_fault = f"actuator {name} reports {kind}: {message} at t={self.sim_time:.3f} s"
+            if self.state is State.RUNNING:
+                return self.abort(self._actuator_fault)
+        else:
+            self._actuator_fault = None
         return []
 
     def check_stale(self, now: float) -> list[Event]:
-        """Abort a RUNNING mission whose last acknowledgement is older than stale_timeout (wall s)."""
-        if self.state is not State.RUNNING or not (0.0 < self.stale_timeout < math.inf):
+        """Abort a RUNNING mission whose last acknowledgement is older than stale_timeout, or whose
+        actuator's last diagnostics are older than actuator_timeout (wall s)."""
+        if self.state is not State.RUNNING:
             return []
-        if now - self._last_ack_wall > self.stale_timeout:
+        if 0.0 < self.stale_timeout < math.inf and now - self._last_ack_wall > self.stale_timeout:
             return self.abort(f"stale input: no power acknowledgement for {now - self._last_ack_wall:.1f} s "
                               f"(stale_timeout {self.stale_timeout:g} s) at t={self.sim_time:.3f} s")
+        if 0.0 < self.actuator_timeout < math.inf:
+            for name, last in self._actuators.items():
+                if now - last > self.actuator_timeout:
+                    return self.abort(f"actuator {name} stale: no diagnostics for {now - last:.1f} s "
+                                      f"(actuator_timeout {self.actuator_timeout:g} s) at t={self.sim_time:.3f} s")
         return []
 
     # ------------------------------------------------------------------ report
