@@ -19,7 +19,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from wing_model.physics.scratch import fresh
+
 _TINY = np.finfo(float).tiny  # keeps w_z / V finite (= 0) where V = 0
+_SPEED_FLOOR = 1e-6  #: smallest V / (flow scale) used by inverse_speed_moments
 
 
 class ElementFlow(NamedTuple):
@@ -133,7 +136,10 @@ def inverse_speed_moments(c0, c1, c2, xi, n_max: int = 4, rows_per_chunk: int = 
 
     The element stage of :func:`linear_flow_loads`: per element only V², its clamp, √ and 1/V are
     formed, each as one pass over a (E, rows) block (V² and the moments are matrix products).
-    V² is clamped at the smallest normal float, so a vanishing flow gives a finite 1/V.
+    V² is floored at (1e-6)² (c0 + c2), i.e. V at 10⁻⁶ of the flow scale |a| + |b| (and at the smallest
+    normal float): where the flow nearly vanishes at an element, its exact contribution P/V ~ V² to the
+    sums of :func:`linear_flow_loads` is below 10⁻¹² of the total anyway, and the floor bounds the
+    rounding of the moment combination there (~10⁻¹⁶ / 10⁻⁶ relative) instead of letting 1/V explode.
 
     Args:
         c0, c1, c2: quadratic coefficients of V², m^2/s^2, broadcastable to one shape (...).
@@ -146,22 +152,33 @@ def inverse_speed_moments(c0, c1, c2, xi, n_max: int = 4, rows_per_chunk: int = 
     """
     arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (c0, c1, c2)))
     shape = arrays[0].shape
-    rows = arrays[0].size
-    coef = np.empty((3, rows))
+    coef = np.empty((3,) + shape)
     for i, v in enumerate(arrays):
-        coef[i] = v.reshape(-1)
+        coef[i] = v
+    return _moments(coef, xi, n_max, rows_per_chunk)
+
+
+def _moments(coef, xi, n_max, rows_per_chunk, take=None):
+    """:func:`inverse_speed_moments` of coef = [c0, c1, c2], shape (3, ...); ``take``: a Scratch or None."""
+    shape = coef.shape[1:]
+    coef = coef.reshape(3, -1)
+    rows = coef.shape[1]
+    # floor on V²: _SPEED_FLOOR² (c0 + c2) (for V = |a + b ξ|, c0 + c2 = |a|² + |b|²), at least tiny
+    floor = np.add(coef[0], coef[2], out=None if take is None else take(shape=(rows,)))
+    floor *= _SPEED_FLOOR**2
+    floor += _TINY
     xi = np.asarray(xi, dtype=float)
     n_e = xi.size
     quad = np.stack([np.ones_like(xi), xi, xi * xi], axis=1)  # (E, 3)
     powers = xi[None, :] ** np.arange(n_max + 1)[:, None]  # (n_max + 1, E)
-    out = np.empty((n_max + 1, rows))
     step = max(1, min(rows_per_chunk, rows))
-    buf = np.empty(n_e * step)
+    out = np.empty((n_max + 1, rows)) if take is None else take(shape=(n_max + 1, rows))
+    buf = np.empty(n_e * step) if take is None else take(shape=(n_e * step,))
     for lo in range(0, rows, step):
         hi = min(rows, lo + step)
         v = buf[:n_e * (hi - lo)].reshape(n_e, hi - lo)
         np.matmul(quad, coef[:, lo:hi], out=v)  # V²
-        np.maximum(v, _TINY, out=v)
+        np.maximum(v, floor[lo:hi], out=v)
         np.sqrt(v, out=v)
         np.divide(1.0, v, out=v)
         np.matmul(powers, v, out=out[:, lo:hi])
@@ -169,7 +186,7 @@ def inverse_speed_moments(c0, c1, c2, xi, n_max: int = 4, rows_per_chunk: int = 
 
 
 def linear_flow_loads(a_x, b_x, a_z, b_z, xi, semi_span, chord, x_cp, fluid_density, cl_max, cd_max,
-                      rows_per_chunk: int = 4096):
+                      rows_per_chunk: int = 4096, take=None):
     """Blade-element force and root moment (wing axes) for a flow linear along the span, w = a + b ξ_j.
 
     The wing-axis flow of a rigid wing is linear in r: w_x = −U e_x + ω_z r and
@@ -187,27 +204,50 @@ def linear_flow_loads(a_x, b_x, a_z, b_z, xi, semi_span, chord, x_cp, fluid_dens
         semi_span, chord, x_cp: m; fluid_density: kg/m^3; cl_max, cd_max: eq 6-7 maxima; each
             broadcastable to (...).
         rows_per_chunk: passed to :func:`inverse_speed_moments`.
+        take: optional factory of work arrays (a :class:`~wing_model.physics.scratch.Scratch` whose chunk
+            shape is (...)); None allocates.
 
     Returns:
         ((F_x, F_y, F_z), (M_x, M_y, M_z)): N and N m, wing axes, each shape (...); F_y is 0.0 (scalar).
     """
     a_x, b_x, a_z, b_z = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a_x, b_x, a_z, b_z)))
-    x0, x1, x2 = a_x * a_x, 2.0 * a_x * b_x, b_x * b_x  # w_x² = x0 + x1 ξ + x2 ξ²
-    z0, z1, z2 = a_z * a_z, 2.0 * a_z * b_z, b_z * b_z  # w_z²
-    m = inverse_speed_moments(x0 + z0, x1 + z1, x2 + z2, xi, 4, rows_per_chunk)
+    # few (...) arrays, reused in place; w_x² = x0 + 2 x1 ξ + x2 ξ², w_z² likewise, V² = c0 + c1 ξ + c2 ξ²
+    xs, zs, coef = (np.empty((9,) + a_x.shape) if take is None else take(9)).reshape((3, 3) + a_x.shape)
+    for out, (p, q) in zip((xs, zs), ((a_x, b_x), (a_z, b_z)), strict=True):
+        np.multiply(p, p, out=out[0])
+        np.multiply(p, q, out=out[1])
+        np.multiply(q, q, out=out[2])
+    np.add(xs, zs, out=coef)
+    coef[1] *= 2.0
+    m = _moments(coef, xi, 4, rows_per_chunk, take)
     cl = np.asarray(cl_max, dtype=float)
     cd = np.asarray(cd_max, dtype=float)
     # H_n = Σ ξ^n Q(ξ)/V for the quadratics Q = w_z² and C_L w_x² + C_D w_z², n = 0..2
-    h_x = z0 * m[0:3] + z1 * m[1:4] + z2 * m[2:5]
-    h_z = (cl * x0 + cd * z0) * m[0:3] + (cl * x1 + cd * z1) * m[1:4] + (cl * x2 + cd * z2) * m[2:5]
-    s_x = a_x * h_x[0:2] + b_x * h_x[1:3]  # Σ ξ^k w_x w_z²/V, k = 0, 1
-    s_z = a_z * h_z[0:2] + b_z * h_z[1:3]  # Σ ξ^k w_z (C_L w_x² + C_D w_z²)/V
+    zs[1] *= 2.0
+    h_x, tmp = coef, (np.empty_like(coef) if take is None else take(3))  # coef is free again
+    np.multiply(zs[0], m[0:3], out=h_x)
+    h_x += np.multiply(zs[1], m[1:4], out=tmp)
+    h_x += np.multiply(zs[2], m[2:5], out=tmp)
+    xs *= cl
+    xs[1] *= 2.0
+    xs += np.multiply(zs, cd, out=zs)  # zs is not needed after this
+    h_z = zs
+    np.multiply(xs[0], m[0:3], out=h_z)
+    h_z += np.multiply(xs[1], m[1:4], out=tmp)
+    h_z += np.multiply(xs[2], m[2:5], out=tmp)
+    s_x, s_z, t2 = xs[0:2], m[0:2], xs[2]  # Σ ξ^k w_x w_z²/V and Σ ξ^k w_z (C_L w_x² + C_D w_z²)/V, k = 0, 1
+    for out, h, (p, q) in ((s_x, h_x, (a_x, b_x)), (s_z, h_z, (a_z, b_z))):
+        for kk in range(2):
+            np.multiply(p, h[kk], out=out[kk])
+            out[kk] += np.multiply(q, h[kk + 1], out=t2)
     s = np.asarray(semi_span, dtype=float)
     k = np.asarray(fluid_density, dtype=float) * np.asarray(chord, dtype=float) * s / len(xi)
     kd = k * (cd - cl)
-    fx = kd * s_x[0]
-    fz = k * s_z[0]
-    return (fx, 0.0, fz), ((k * s) * s_z[1], -np.asarray(x_cp, dtype=float) * fz, -(kd * s) * s_x[1])
+    fx = np.multiply(s_x[0], kd, out=fresh(take))
+    fz = np.multiply(s_z[0], k, out=fresh(take))
+    mx = np.multiply(s_z[1], k * s, out=fresh(take))
+    mz = np.multiply(s_x[1], -(kd * s), out=fresh(take))
+    return (fx, 0.0, fz), (mx, np.multiply(fz, -np.asarray(x_cp, dtype=float), out=fresh(take)), mz)
 
 
 def blade_loads(sums, semi_span, chord, x_cp, fluid_density, cl_max, cd_max, n_elements):

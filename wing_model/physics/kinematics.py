@@ -17,6 +17,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from wing_model.physics.scratch import fresh
+
 
 class JointKinematics(NamedTuple):
     """Joint angles, rates and accelerations; last axis = joint [roll φ, pitch θ, retraction β]."""
@@ -106,28 +108,41 @@ def joint_axes_wing(angle) -> np.ndarray:
     return np.stack([np.stack(np.broadcast_arrays(*e), axis=-1) for e in (e_roll, e_pitch, e_retr)], axis=-2)
 
 
-def angular_components(st, ct, sb, cb, rate, accel=None):
+def angular_components(st, ct, sb, cb, rate, accel=None, take=None):
     """Component form of the corrected eqs 10-11 (wing axes), for callers that avoid stacking.
 
     Args:
         st, ct, sb, cb: sin θ, cos θ, sin β, cos β, broadcastable to one shape (...).
         rate: (φ̇, θ̇, β̇), rad/s, each broadcastable to (...); β̇ may be None (constant retraction).
         accel: (φ̈, θ̈, β̈), rad/s^2 (β̈ may be None), or None to skip α.
+        take: optional factory of (...) work arrays (a :class:`~wing_model.physics.scratch.Scratch`).
 
     Returns:
         ((ω_x, ω_y, ω_z), (α_x, α_y, α_z) or None).
     """
     dphi, dth, dbe = rate
-    q = dphi * ct
-    omega = (q * cb - dth * sb, -(q * sb + dth * cb), -dphi * st if dbe is None else dbe - dphi * st)
+    nsb = -sb
+    tmp = fresh(take)
+    mst = np.negative(st, out=fresh(take))
+    q = np.multiply(dphi, ct, out=fresh(take))
+    oz = np.multiply(dphi, mst, out=fresh(take))
+    ox = np.multiply(q, cb, out=fresh(take))
+    ox -= np.multiply(dth, sb, out=tmp)
+    oy = np.multiply(q, nsb, out=fresh(take))
+    oy -= np.multiply(dth, cb, out=tmp)
+    omega = (ox, oy, oz if dbe is None else oz + dbe)
     if accel is None:
         return omega, None
     ddphi, ddth, ddbe = accel
     # α = dω/dt: the ω formula with (φ̇ cθ, θ̇) -> (φ̈ cθ − φ̇ θ̇ sθ, θ̈), plus the β̇ terms
-    g = ddphi * ct - dphi * dth * st
-    ax = g * cb - ddth * sb
-    ay = -(g * sb + ddth * cb)
-    az = -(ddphi * st + dth * q)
+    g = np.multiply(ddphi, ct, out=fresh(take))
+    g += np.multiply(oz, dth, out=tmp)
+    ax = np.multiply(g, cb, out=fresh(take))
+    ax -= np.multiply(ddth, sb, out=tmp)
+    ay = np.multiply(g, nsb, out=fresh(take))
+    ay -= np.multiply(ddth, cb, out=tmp)
+    az = np.multiply(ddphi, mst, out=fresh(take))
+    az -= np.multiply(dth, q, out=tmp)
     if dbe is not None:
         ax = ax - dbe * (q * sb + dth * cb)
         ay = ay - dbe * (q * cb - dth * sb)

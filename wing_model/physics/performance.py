@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import threading
 from concurrent.futures import ThreadPoolExecutor
 from typing import NamedTuple
 
@@ -10,6 +11,7 @@ import numpy as np
 
 from wing_model.errors import UserError
 from wing_model.physics.inertia import DEFAULT_PITCH_AXIS
+from wing_model.physics.scratch import Scratch
 from wing_model.physics.wing import wing_core_components
 
 POWER_MODES = ("net", "positive")
@@ -95,29 +97,43 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
     wt = (2.0 * np.pi / n_steps) * np.arange(n_eval)[:, None]
     s_r, c_r = np.sin(wt), np.cos(wt)
 
+    local = threading.local()  # one Scratch per thread: the n-th temporary of every chunk reuses one buffer
+
     def run(lo):
         # time-major layout: samples (T, N) against designs (N,), so every pass runs over long rows
         sl = slice(lo, min(n, lo + chunk))
         (s, c, beta, phi0, th0, psi, f, U, rho, cl, cd, t_w, rho_w, a) = (p[sl] for p in flat)
+        if not hasattr(local, "scratch"):
+            local.scratch = Scratch()
+        take = local.scratch
+        take.start((n_eval, len(s)))
+        tmp = take()
         # harmonic kinematics (eqs 1-3): sin(ωt + ψ) by the angle-addition formula, β constant
         w = 2.0 * np.pi * f
         s_psi, c_psi = np.sin(psi), np.cos(psi)
-        s_p = s_r * c_psi + c_r * s_psi
-        c_p = c_r * c_psi - s_r * s_psi
-        theta = th0 * s_p
-        rate = ((phi0 * w) * c_r, (th0 * w) * c_p, None)
-        accel = (-(phi0 * w * w) * s_r, -(w * w) * theta, None)
+        theta = np.multiply(s_r, th0 * c_psi, out=take())  # θ0 sin(ωt + ψ)
+        theta += np.multiply(c_r, th0 * s_psi, out=tmp)
+        dphi = np.multiply(c_r, phi0 * w, out=take())
+        dth = np.multiply(c_r, th0 * w * c_psi, out=take())
+        dth -= np.multiply(s_r, th0 * w * s_psi, out=tmp)
+        rate = (dphi, dth, None)
+        accel = (np.multiply(s_r, -(phi0 * w * w), out=take()), np.multiply(theta, -(w * w), out=take()), None)
         (ex, _, ez), (fx, _, fz), _, torque = wing_core_components(
-            np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta), rate, accel,
+            np.sin(theta, out=take()), np.cos(theta, out=take()), np.sin(beta), np.cos(beta), rate, accel,
             s, c, U, rho, cl_max=cl, cd_max=cd, wing_thickness=t_w, wing_density=rho_w, n_elements=n_elements,
-            added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=a)
-        powers = [torque[i] * rate[i] for i in range(2)]
-        if power_mode == "positive":
-            powers = [np.maximum(p, 0.0) for p in powers]
-        roll_p, pitch_p = (2.0 * cycle_mean(p, axis=0) for p in powers)
-        thrust = 2.0 * cycle_mean(ex * fx + ez * fz, axis=0)  # body X = R X̂ · F_wing, F_y = 0
+            added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=a, take=take)
+        means = []
+        for i in range(2):
+            p = np.multiply(torque[i], rate[i], out=tmp)
+            if power_mode == "positive":
+                np.maximum(p, 0.0, out=p)
+            means.append(2.0 * cycle_mean(p, axis=0))
+        roll_p, pitch_p = means
+        np.multiply(ex, fx, out=tmp)  # body X = R X̂ · F_wing, F_y = 0
+        tmp += np.multiply(ez, fz, out=ex)
+        thrust = 2.0 * cycle_mean(tmp, axis=0)
         out[:, sl] = (thrust, roll_p + pitch_p, roll_p, pitch_p,
-                      np.abs(torque[0]).max(axis=0), np.abs(torque[1]).max(axis=0))
+                      np.abs(torque[0], out=tmp).max(axis=0), np.abs(torque[1], out=tmp).max(axis=0))
 
     starts = range(0, n, chunk)
     if workers is None:

@@ -27,6 +27,7 @@ from wing_model.physics.kinematics import (
     rotation_matrix,
     to_body,
 )
+from wing_model.physics.scratch import fresh
 
 
 class WingLoads(NamedTuple):
@@ -69,7 +70,7 @@ class CoreLoads(NamedTuple):
 
 def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_speed, fluid_density, *,
                          cl_max, cd_max, wing_thickness, wing_density, n_elements=20, added_mass=True,
-                         gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS):
+                         gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS, take=None):
     """Component-wise core of :func:`wing_core` (no (..., 3) stacking), for batched sweeps.
 
     Every argument broadcasts against every other one, so the caller chooses the layout: design
@@ -81,37 +82,70 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
         st, ct, sb, cb: sin θ, cos θ, sin β, cos β.
         rate, accel: joint rate (rad/s) and accel (rad/s^2) triples; β̇, β̈ may be None (constant β).
         semi_span ... pitch_axis: design parameters as in :func:`evaluate_wing`.
+        take: optional factory of work arrays of the broadcast shape
+            (a :class:`~wing_model.physics.scratch.Scratch`, for chunked loops); None allocates.
 
     Returns:
         (roll_axis, force, moment, torque): four triples of arrays of the broadcast shape (wing axes;
         N, N m, N m). The spanwise force is 0.0 (scalar).
     """
     n_elements = _check_elements(n_elements)
-    (ox, oy, oz), (ax, ay, az) = angular_components(st, ct, sb, cb, rate, accel)
-    ex, ey, ez = ct * cb, -ct * sb, -st  # body X̂ in wing axes
+    (ox, oy, oz), (ax, ay, az) = angular_components(st, ct, sb, cb, rate, accel, take=take)
     s = np.asarray(semi_span, dtype=float)
     c = np.asarray(chord, dtype=float)
     a = np.asarray(pitch_axis, dtype=float)
     U = np.asarray(forward_speed, dtype=float)
+    nsb = -sb
+    ex = np.multiply(ct, cb, out=fresh(take))  # body X̂ in wing axes
+    ey = np.multiply(ct, nsb, out=fresh(take))
+    ez = np.negative(st, out=fresh(take))
     x_cp = (a - 0.25) * c
     xi = (np.arange(n_elements) + 0.5) / n_elements
-    a_z = U * st if not np.any(x_cp) else oy * x_cp + U * st  # −U e_z + ω_y x_cp
-    force, moment = linear_flow_loads(-U * ex, oz * s, a_z, -ox * s, xi, s, c, x_cp, fluid_density, cl_max, cd_max)
+    tmp, tmp2 = fresh(take), fresh(take)
+    a_z = np.multiply(st, U, out=fresh(take))  # −U e_z + ω_y x_cp
+    if np.any(x_cp):
+        a_z += np.multiply(oy, x_cp, out=tmp)
+    force, moment = linear_flow_loads(np.multiply(ct, -U * cb, out=fresh(take)), np.multiply(oz, s, out=fresh(take)),
+                                      a_z, np.multiply(ox, -s, out=fresh(take)), xi, s, c, x_cp, fluid_density,
+                                      cl_max, cd_max, take=take)
     mx, my, mz = moment
 
     inertia = wing_inertia(s, c, fluid_density, wing_thickness=wing_thickness, wing_density=wing_density,
                            n_elements=n_elements, added_mass=added_mass, pitch_axis=a)
     ixx, ixy, iyy, izz = (inertia[..., i, j] for i, j in ((0, 0), (0, 1), (1, 1), (2, 2)))
-    hx = ixx * ax + ixy * ay - mx
-    hy = ixy * ax + iyy * ay - my
-    hz = izz * az - mz
-    if gyroscopic:  # + ω × (I ω)
-        lx, ly, lz = ixx * ox + ixy * oy, ixy * ox + iyy * oy, izz * oz
-        hx += oy * lz - oz * ly
-        hy += oz * lx - ox * lz
-        hz += ox * ly - oy * lx
+    hx = np.multiply(ixx, ax, out=fresh(take))
+    hx += np.multiply(ixy, ay, out=tmp)
+    hx -= mx
+    hy = np.multiply(ixy, ax, out=fresh(take))
+    hy += np.multiply(iyy, ay, out=tmp)
+    if np.any(x_cp):
+        hy -= my
+    hz = np.multiply(izz, az, out=fresh(take))
+    hz -= mz
+    if gyroscopic:  # + ω × (I ω), expanded for I with I_xz = I_yz = 0
+        u = np.multiply(izz - iyy, oy, out=tmp)
+        u -= np.multiply(ixy, ox, out=tmp2)
+        u *= oz
+        hx += u
+        u = np.multiply(ixx - izz, ox, out=tmp)
+        u += np.multiply(ixy, oy, out=tmp2)
+        u *= oz
+        hy += u
+        u = np.multiply(ox, ox, out=tmp)
+        u -= np.multiply(oy, oy, out=tmp2)
+        u *= ixy
+        hz += u
+        u = np.multiply(ox, oy, out=tmp)
+        u *= iyy - ixx
+        hz += u
     # τ_roll = h · e_φ with e_φ = (cθ cβ, −cθ sβ, −sθ); τ_pitch = h · (−sβ, −cβ, 0)
-    torque = (ct * (cb * hx - sb * hy) - st * hz, -(sb * hx + cb * hy), hz)
+    t_roll = np.multiply(cb, hx, out=fresh(take))
+    t_roll += np.multiply(nsb, hy, out=tmp)
+    t_roll *= ct
+    t_roll += np.multiply(ez, hz, out=tmp)
+    t_pitch = np.multiply(nsb, hx, out=fresh(take))
+    t_pitch -= np.multiply(cb, hy, out=tmp)
+    torque = (t_roll, t_pitch, hz)
     return (ex, ey, ez), force, moment, torque
 
 
@@ -125,11 +159,17 @@ def wing_core(kin: JointKinematics, semi_span, chord, forward_speed, fluid_densi
     def col(v):
         return np.asarray(v, dtype=float)[..., None]
 
+    design = [col(v) for v in (semi_span, chord, forward_speed, fluid_density, cl_max, cd_max, wing_thickness,
+                                wing_density, pitch_axis)]
+    # samples broadcast to the full (..., T) shape, so that the in-place passes have full-size outputs
+    full = np.broadcast_shapes(kin.angle.shape[:-1], *(d.shape for d in design))
+    st, ct, sb, cb, *motion = (np.broadcast_to(v, full) for v in (
+        np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta), *rate, *accel))
+    s, c, U, rho, cl, cd, t_w, rho_w, a = design
     parts = wing_core_components(
-        np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta), rate, accel, col(semi_span), col(chord),
-        col(forward_speed), col(fluid_density), cl_max=col(cl_max), cd_max=col(cd_max),
-        wing_thickness=col(wing_thickness), wing_density=col(wing_density), n_elements=n_elements,
-        added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=col(pitch_axis))
+        st, ct, sb, cb, tuple(motion[:3]), tuple(motion[3:]), s, c, U, rho, cl_max=cl, cd_max=cd,
+        wing_thickness=t_w, wing_density=rho_w, n_elements=n_elements, added_mass=added_mass,
+        gyroscopic=gyroscopic, pitch_axis=a)
     return CoreLoads(*(np.stack(np.broadcast_arrays(*p), axis=-1) for p in parts))
 
 
