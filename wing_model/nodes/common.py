@@ -13,6 +13,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import rclpy
 from builtin_interfaces.msg import Duration, Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
@@ -45,6 +46,11 @@ STATUS_QOS = QoSProfile(
 CLOCK_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.VOLATILE,
+)
+#: estop (std_msgs/Bool): latched, so that a node started after the e-stop still obeys it.
+ESTOP_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
 #: /diagnostics as diagnostic_updater publishes it.
 DIAGNOSTICS_QOS = QoSProfile(
@@ -157,6 +163,27 @@ def stamp_ns(stamp) -> int:
 
 
 # --------------------------------------------------------------------------------------------------
+# diagnostics
+
+
+def diagnostic_array(node: Node, what: str, level: int, message: str, values: Sequence[tuple[str, str]],
+                     stamp_ns: int | None = None) -> DiagnosticArray:
+    """A one-status DiagnosticArray named ``<fully qualified node name>: <what>`` (diagnostic_updater style).
+
+    level: DiagnosticStatus.OK / WARN / ERROR (an int). values: (key, value) string pairs. stamp_ns: header
+    stamp in ns (simulated time of the node's data; None = unset).
+    """
+    status = DiagnosticStatus(level=bytes([int(level)]) if isinstance(level, int) else level,
+                              name=f"{node.get_fully_qualified_name()}: {what}", message=message,
+                              hardware_id=f"wing_model/{node.get_name()}",
+                              values=[KeyValue(key=str(k), value=str(v)) for k, v in values])
+    msg = DiagnosticArray(status=[status])
+    if stamp_ns is not None:
+        msg.header.stamp = time_msg(int(stamp_ns))
+    return msg
+
+
+# --------------------------------------------------------------------------------------------------
 # trajectories
 
 
@@ -221,12 +248,24 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
 
     rclpy's default signal handlers cover SIGINT and SIGTERM; either ends spin() through
     ExternalShutdownException or KeyboardInterrupt, both a clean exit (code 0). A ConfigError while
-    building the node prints one line and returns 2.
+    building the node prints one line and returns 2. Signals that arrive before rclpy.init are handled by
+    :func:`wing_model.nodes.quiet_early_exit` (exit 0, no traceback); a signal that shuts the context down
+    while the node is being built makes the construction fail: that is a clean exit too.
     """
-    rclpy.init(args=args)
+    import wing_model.nodes
+
+    wing_model.nodes.restore_default_signals()  # rclpy.init installs its handlers on top of these
     node = None
     try:
-        node = node_factory()
+        rclpy.init(args=args)
+        try:
+            node = node_factory()
+        except ConfigError:
+            raise
+        except Exception:
+            if rclpy.ok():
+                raise
+            return 0  # interrupted while building (the context is already shut down)
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         done = getattr(node, "done", None)  # an rclpy Future a node completes to end by itself

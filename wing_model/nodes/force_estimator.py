@@ -2,7 +2,16 @@
 
 Subscribes ``setpoints`` and ``odom``; publishes ``estimated_torques`` (the setpoints plus ``effort`` =
 motor torque) and the fluid wrenches ``fluid_wrench/left``, ``fluid_wrench/right`` (window means) and
-``fluid_wrench/total`` (chunk mean of both wings). See docs/interfaces.md.
+``fluid_wrench/total`` (chunk mean of both wings) and ``/diagnostics`` (``<node>: inputs``). See
+docs/interfaces.md.
+
+Input validation (wing_model.nodes.validation): a ``setpoints`` chunk that does not decode, lacks six
+joints x (positions, velocities, accelerations) in every point, holds a non-finite value, carries joint
+names other than those of the first accepted chunk, has non-increasing ``time_from_start`` or does not
+start after the previous accepted chunk's last sample is rejected whole; an ``odom`` message with a
+non-finite value or a stamp not after the previous one is rejected. Rejections are counted per topic and
+kind on /diagnostics (WARN, at once and every ``DIAGNOSTICS_PERIOD`` s) and never reach the physics or
+``estimated_torques``.
 """
 
 from __future__ import annotations
@@ -15,17 +24,22 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 # isort: split
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from trajectory_msgs.msg import JointTrajectory
 
-from wing_model.nodes import common, trajectory_cdr
+from wing_model.nodes import common, trajectory_cdr, validation
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.physics import JointKinematics, evaluate_wing, mirror_to_port
 
 MEDIA = ("air", "water")
+REQUIRED = ("positions", "velocities", "accelerations")
+#: Wall-clock period of /diagnostics, s (also sent at once after a rejection).
+DIAGNOSTICS_PERIOD = 1.0
 
 
 def _medium(value) -> str | None:
@@ -88,8 +102,16 @@ class ForceEstimator(Node):
         self._odom_flow: list[tuple[str, float]] = []
         self._pending: deque[trajectory_cdr.Trajectory] = deque()
         self._last_end = None
+        self._joint_names: list[str] | None = None  # of the first accepted chunk
+        self.validator = validation.InputValidator()
+        self.chunks = 0
         self.gaps = 0
-        self.rejected = 0
+        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", common.DIAGNOSTICS_QOS)
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(DIAGNOSTICS_PERIOD, self._publish_diagnostics, clock=self._steady)
+        self.get_logger().info(
+            f"estimating loads of {v['model.n_elements']} blade elements per wing; "
+            f"{'waiting for odom' if self._wait_odom else f'{self._medium} at {self._speed:g} m/s'}")
 
     def _accept_changes(self, params) -> str | None:
         for p in params:
@@ -102,8 +124,15 @@ class ForceEstimator(Node):
         return None
 
     # ------------------------------------------------------------------ inputs
+    def _reject(self) -> None:
+        self.get_logger().error(f"invalid input ignored: {self.validator.last_problem}", throttle_duration_sec=1.0)
+        self._publish_diagnostics()
+
     def _on_odom(self, msg: Odometry) -> None:
         stamp = common.stamp_ns(msg.header.stamp)
+        if not self.validator.accept("odom", validation.odometry_problem(msg), stamp):
+            self._reject()
+            return
         medium = "water" if msg.pose.pose.position.z < 0.0 else "air"
         i = bisect.bisect_right(self._odom_stamps, stamp)
         self._odom_stamps.insert(i, stamp)
@@ -111,7 +140,19 @@ class ForceEstimator(Node):
         self._drain()
 
     def _on_setpoints(self, raw: bytes) -> None:
-        self._pending.append(trajectory_cdr.decode(raw))
+        traj, problem = validation.decode_problem(trajectory_cdr.decode, raw)
+        if problem is None:
+            problem = validation.arrays_problem(traj, expected_names=self._joint_names, n_joints=6,
+                                                required=REQUIRED)
+        first = last = None
+        if problem is None:
+            first, last = int(traj.times[0]), int(traj.times[-1])
+        if not self.validator.accept("setpoints", problem, first, last):
+            self._reject()
+            return
+        if self._joint_names is None:
+            self._joint_names = list(traj.joint_names)
+        self._pending.append(traj)
         self._drain()
 
     def _flow(self, stamp: int) -> tuple[str, float] | None:
@@ -137,12 +178,7 @@ class ForceEstimator(Node):
     # ------------------------------------------------------------------ physics
     def _process(self, traj: trajectory_cdr.Trajectory, medium: str, speed: float) -> None:
         n = len(traj.offsets)
-        if (n == 0 or len(traj.joint_names) != 6 or traj.positions is None or traj.velocities is None
-                or traj.accelerations is None):
-            self.rejected += 1
-            self.get_logger().error("setpoints message without 6 joints x (positions, velocities, "
-                                    f"accelerations) at stamp {traj.stamp} ns: ignored")
-            return
+        self.chunks += 1
         if self._last_end is not None and traj.stamp - self._last_end[0] > 1.5 * self._last_end[1]:
             self.gaps += 1
             self.get_logger().warning(f"setpoints gap before stamp {traj.stamp} ns (chunk missing)")
@@ -181,6 +217,17 @@ class ForceEstimator(Node):
         total_f = force.sum(axis=0).mean(axis=0)
         total_m = moment.sum(axis=0).mean(axis=0)
         self._wrench_pubs[2].publish(_wrench(traj.stamp, frame, total_f, total_m))
+
+
+    # ------------------------------------------------------------------ diagnostics
+    def _publish_diagnostics(self) -> None:
+        level, message = DiagnosticStatus.OK, f"{self.chunks} chunks estimated"
+        if self.validator.total_rejected:
+            level, message = DiagnosticStatus.WARN, f"{message}; {self.validator.summary()}"
+        values = [("chunks", self.chunks), ("gaps", self.gaps), ("pending", len(self._pending)),
+                  *self.validator.diagnostic_values()]
+        stamp = self._last_end[0] if self._last_end is not None else None
+        self._diag_pub.publish(common.diagnostic_array(self, "inputs", level, message, values, stamp))
 
 
 def _wrench(stamp: int, frame: str, force, moment) -> WrenchStamped:

@@ -2,7 +2,19 @@
 
 Publishes ``/clock`` and ``setpoints`` (trajectory_msgs/JointTrajectory, one chunk of
 ``samples_per_message`` samples per message) and subscribes to ``joint_power`` (the power monitor's
-per-chunk output, the lock-step acknowledgement) and ``odom``. See docs/interfaces.md.
+per-chunk output, the lock-step acknowledgement), ``odom`` and ``estop`` (std_msgs/Bool, latched).
+See docs/interfaces.md.
+
+E-stop: on ``estop: true`` the generator stops producing motion at once: from the next chunk on it
+streams the safe gait :data:`SAFE_GAIT` (frequency 0, zero amplitudes and retraction: wings level and
+unswept, held still; the mock actuator's default ``safe_pose_deg``), keeping simulated time and the
+lock-step running so the graph shows the power of the hold. Gait parameter changes are stored but not
+applied while stopped; ``estop: false`` ramps from the hold to the commanded gait over ``ramp_time``.
+
+Inputs are validated (wing_model.nodes.validation): an ``odom`` with a non-finite value or a stamp not
+after the previous one, or an undecodable ``joint_power`` acknowledgement, is rejected and counted.
+``/diagnostics`` (``<node>: generator``, every ``DIAGNOSTICS_PERIOD`` s wall clock and at once on a
+change) reports state, chunk counters, dropped chunks, e-stops and rejections.
 """
 
 from __future__ import annotations
@@ -15,18 +27,24 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 # isort: split
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
+from std_msgs.msg import Bool
 from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.gait import GaitTarget, StreamingGait
-from wing_model.nodes import common, trajectory_cdr
+from wing_model.nodes import common, trajectory_cdr, validation
 from wing_model.nodes.common import ParameterSpec as P
 
+#: Streamed while e-stopped: no flapping, wings level and unswept (rad, Hz).
+SAFE_GAIT = GaitTarget(frequency=0.0, roll_amplitude=0.0, pitch_amplitude=0.0, phase=0.0, retraction=0.0)
+#: Wall-clock period of /diagnostics, s.
+DIAGNOSTICS_PERIOD = 1.0
 GAIT_PARAMETERS = ("frequency", "roll_amplitude_deg", "pitch_amplitude_deg", "phase_deg", "retraction_deg")
 
 
@@ -98,6 +116,12 @@ class KinematicsGenerator(Node):
         self._ack_sub = self.create_subscription(JointTrajectory, "joint_power", self._on_ack, common.CHAIN_QOS,
                                                  raw=True)
         self._odom_sub = self.create_subscription(Odometry, "odom", self._on_odom, common.CHAIN_QOS)
+        self._estop_sub = self.create_subscription(Bool, "estop", self._on_estop, common.ESTOP_QOS)
+        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", common.DIAGNOSTICS_QOS)
+        self.validator = validation.InputValidator()
+        self.estopped = False
+        self.estops = 0
+        self.ignored_acks = 0
 
         self._next_chunk = 0
         self._in_flight: dict[int, int] = {}  # chunk index -> stamp ns
@@ -108,6 +132,7 @@ class KinematicsGenerator(Node):
         self._wall_start = 0.0
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._timer = self.create_timer(0.002 if self._speed > 0 else 0.02, self._try_produce, clock=self._steady)
+        self._diag_timer = self.create_timer(DIAGNOSTICS_PERIOD, self._publish_diagnostics, clock=self._steady)
         self.get_logger().info(
             f"{self._n} samples/message at {self._fs:g} Hz, window {self._window}, "
             f"speed {'max' if self._speed == 0 else f'{self._speed:g}x'}, "
@@ -136,8 +161,13 @@ class KinematicsGenerator(Node):
 
     # ---------------------------------------------------------------- flow control
     def _on_ack(self, raw: bytes) -> None:
-        index = round(trajectory_cdr.decode_stamp(raw) * self._fs / (self._n * common.NS_PER_S))
+        stamp, problem = validation.decode_problem(trajectory_cdr.decode_stamp, raw)
+        if not self.validator.accept("joint_power", problem):
+            self._reject()
+            return
+        index = round(stamp * self._fs / (self._n * common.NS_PER_S))
         if index not in self._in_flight:
+            self.ignored_acks += 1
             return  # a replayed (transient-local) or foreign acknowledgement
         for earlier in [k for k in self._in_flight if k < index]:
             self.dropped += 1
@@ -149,8 +179,33 @@ class KinematicsGenerator(Node):
         self._check_done()
 
     def _on_odom(self, msg: Odometry) -> None:
-        self._odom_stamp = max(self._odom_stamp, common.stamp_ns(msg.header.stamp))
+        stamp = common.stamp_ns(msg.header.stamp)
+        if not self.validator.accept("odom", validation.odometry_problem(msg), stamp):
+            self._reject()
+            return
+        self._odom_stamp = max(self._odom_stamp, stamp)
         self._try_produce()
+
+    def _reject(self) -> None:
+        self.get_logger().error(f"invalid input ignored: {self.validator.last_problem}", throttle_duration_sec=1.0)
+        self._publish_diagnostics()
+
+    # ---------------------------------------------------------------- e-stop
+    def _on_estop(self, msg: Bool) -> None:
+        if bool(msg.data) == self.estopped:
+            return
+        self.estopped = bool(msg.data)
+        if self.estopped:
+            self.estops += 1
+            ramp = self._gait.ramp_time
+            self._gait.set_target(SAFE_GAIT, ramp_time=0.0)  # at once, from the next chunk
+            self._gait.ramp_time = ramp
+            self.get_logger().error(f"e-stop: streaming the safe gait from t = {self._gait.next_time:.3f} s")
+        else:
+            self._gait_dirty = True  # ramp back to the commanded gait over ramp_time
+            self.get_logger().warning(f"e-stop released: ramping to the commanded gait from t = "
+                                      f"{self._gait.next_time:.3f} s")
+        self._publish_diagnostics()
 
     def _ready(self) -> bool:
         if not self._started:
@@ -171,7 +226,7 @@ class KinematicsGenerator(Node):
             self._produce()
 
     def _produce(self) -> None:
-        if self._gait_dirty:
+        if self._gait_dirty and not self.estopped:
             self._gait.set_target(self._target())
             self._gait_dirty = False
         chunk = self._gait.next_chunk(self._n)
@@ -199,8 +254,31 @@ class KinematicsGenerator(Node):
             f"finished: chunks={self._last_chunk} samples={self._last_chunk * self._n} simulated={sim:.3f} s "
             f"wall={wall:.3f} s realtime_factor={sim / wall if wall > 0 else float('inf'):.1f} "
             f"dropped={self.dropped}")
+        self._publish_diagnostics()
         if self._exit_when_done:
             self.done.set_result(True)
+
+
+    # ---------------------------------------------------------------- diagnostics
+    def _publish_diagnostics(self) -> None:
+        finished = self._last_chunk is not None and self._next_chunk >= self._last_chunk and not self._in_flight
+        state = "ESTOP" if self.estopped else "DONE" if finished else "RUNNING" if self._started else "WAITING"
+        level, message = DiagnosticStatus.OK, f"{state.lower()}: {self._next_chunk} chunks published"
+        problems = []
+        if self.estopped:
+            problems.append("e-stop: streaming the safe gait")
+        if self.dropped:
+            problems.append(f"{self.dropped} chunk(s) never acknowledged")
+        if self.validator.total_rejected:
+            problems.append(self.validator.summary())
+        if problems:
+            level, message = DiagnosticStatus.WARN, "; ".join([message, *problems])
+        values = [("state", state), ("chunks", self._next_chunk), ("acknowledged", self._acked),
+                  ("in_flight", len(self._in_flight)), ("dropped", self.dropped), ("estops", self.estops),
+                  ("ignored_acks", self.ignored_acks), ("sim_time_s", f"{self._gait.next_time:.6f}"),
+                  *self.validator.diagnostic_values()]
+        self._diag_pub.publish(common.diagnostic_array(self, "generator", level, message, values,
+                                                       common.seconds_to_ns(self._gait.next_time)))
 
 
 def main(args=None) -> int:

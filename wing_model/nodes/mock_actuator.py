@@ -44,9 +44,7 @@ from wing_model.nodes.kinematics_generator import _six_names
 #: a reliable subscriber with the ros2_control default (depth 10) is compatible.
 JOINT_STATES_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                               durability=DurabilityPolicy.VOLATILE)
-#: estop: latched, so that a node started after the e-stop still obeys it.
-ESTOP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+ESTOP_QOS = common.ESTOP_QOS
 WAITING, TRACKING, HOLD, ESTOP = "WAITING", "TRACKING", "HOLD", "ESTOP"
 LEVELS = {WAITING: DiagnosticStatus.OK, TRACKING: DiagnosticStatus.OK, HOLD: DiagnosticStatus.WARN,
           ESTOP: DiagnosticStatus.ERROR}

@@ -6,6 +6,8 @@ Checks (each returns the reason a message is refused, or None):
   every required field with one value per joint, optional fields empty or full, all values finite,
   ``time_from_start`` strictly increasing.
 * :func:`joint_state_problem` - a sensor_msgs/JointState: names, array lengths, finite values.
+* :func:`odometry_problem` - a nav_msgs/Odometry: finite pose, twist and covariances.
+* :func:`decode_problem` - run a decoder on raw bytes; a decoding error becomes a reason (kind 'other').
 * :class:`InputValidator` - per-topic stamp order (a message whose first sample is not after the previous
   accepted message's last sample is "going backwards") plus rejection counters per topic and reason kind,
   and the key/value pairs and message for a diagnostic_msgs/DiagnosticStatus.
@@ -113,6 +115,25 @@ def joint_state_problem(msg, *, expected_names: Sequence[str] | None = None,
         if not np.all(np.isfinite(values)):
             return f"{name}: non-finite value {float(values[~np.isfinite(values)][0])!r}"
     return None
+
+
+def odometry_problem(msg) -> str | None:
+    """Why a nav_msgs/Odometry must be refused (None = valid): every pose / twist value finite."""
+    p, q = msg.pose.pose.position, msg.pose.pose.orientation
+    v, w = msg.twist.twist.linear, msg.twist.twist.angular
+    values = np.array([p.x, p.y, p.z, q.x, q.y, q.z, q.w, v.x, v.y, v.z, w.x, w.y, w.z,
+                       *msg.pose.covariance, *msg.twist.covariance], dtype=float)
+    if not np.all(np.isfinite(values)):
+        return f"pose/twist: non-finite value {float(values[~np.isfinite(values)][0])!r}"
+    return None
+
+
+def decode_problem(decoder, raw) -> tuple[object | None, str | None]:
+    """``(decoder(raw), None)``, or ``(None, reason)`` when the bytes do not decode (truncated, garbage)."""
+    try:
+        return decoder(raw), None
+    except Exception as exc:  # noqa: BLE001 - struct.error, ValueError, IndexError, UnicodeDecodeError...
+        return None, f"undecodable message ({type(exc).__name__}: {exc})"
 
 
 def _kind(reason: str) -> str:

@@ -1,0 +1,84 @@
+"""SIGINT / SIGTERM to every node right after it starts (still importing numpy, scipy, rclpy) and once it
+is up: exit code 0 and no traceback, whatever the moment.
+
+"Right after start" is a condition, not a sleep: the process has installed its early quiet-exit handler,
+visible as SIGTERM (bit 15) in ``SigCgt`` of /proc/<pid>/status (Python itself never catches SIGTERM).
+"""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from wing_model.bag import recorder_command
+from wing_model.paths import config_file
+
+pytestmark = pytest.mark.timeout(90)
+NODES = ["kinematics_generator", "force_estimator", "power_monitor", "mock_actuator", "mission_planner",
+         "recorder", "rerun_bridge"]
+PARAMS = ["guillemot.yaml", "graph.yaml", "mock_actuator.yaml", "mission_planner.yaml"]
+
+
+def _command(node: str, tmp_path: Path) -> list[str]:
+    if node == "recorder":
+        return recorder_command(tmp_path / "bag")
+    cmd = [sys.executable, "-m", f"wing_model.nodes.{node}", "--ros-args"]
+    for name in PARAMS:
+        cmd += ["--params-file", str(config_file(name))]
+    return cmd
+
+
+def _catches_sigterm(pid: int) -> bool:
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("SigCgt:"):
+            return bool(int(line.split()[1], 16) & (1 << (signal.SIGTERM - 1)))
+    return False
+
+
+def _wait(cond, proc, timeout: float, what: str) -> None:
+    deadline = time.monotonic() + timeout
+    while not cond():
+        assert proc.poll() is None, f"exited early ({proc.returncode}) waiting for {what}"
+        assert time.monotonic() < deadline, f"no {what} within {timeout} s"
+        time.sleep(0.001)  # polling a condition
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+@pytest.mark.parametrize("node", NODES)
+def test_signal_while_importing_exits_zero_quietly(tmp_path, ros_env, node, sig):
+    proc = subprocess.Popen(_command(node, tmp_path), env=ros_env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        _wait(lambda: _catches_sigterm(proc.pid), proc, 30.0, "early signal handler")
+        # the modules are still importing here: import rclpy alone takes far longer than this check
+        assert "rclpy" not in Path(f"/proc/{proc.pid}/maps").read_text()
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 0, err
+    assert "Traceback" not in out + err
+
+
+@pytest.mark.parametrize("node", ["kinematics_generator", "force_estimator", "recorder"])
+def test_signal_once_running_exits_zero(tmp_path, ros_env, node):
+    proc = subprocess.Popen(_command(node, tmp_path), env=ros_env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    try:
+        first = proc.stdout.readline()  # the node's first log line: constructed and spinning
+        assert first, "no output"
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 0, first + out
+    assert "Traceback" not in first + out
