@@ -1,11 +1,16 @@
-"""Cost of the live rerun_bridge on the graph, and bag -> .rrd conversion speed.
+"""Cost of the live rerun_bridge on the graph's real-time factor, and bag -> .rrd conversion speed.
 
-1. ``wing-model mission M --speed max --record A`` (no bridge) and the same with ``--rerun R.rrd``:
-   bridge cost = wall(with bridge) / wall(without) − 1 (real-time factor = sim seconds / wall seconds).
-2. ``wing-model view A --out B.rrd`` on the recorded bag: messages per second and total time.
+1. Bridge cost: ``wing-model launch --duration D --speed max`` alone and with a ``rerun_bridge`` (mode
+   file) started first, alternating, ``--repeat`` times each. Real-time factor (RTF) = simulated seconds /
+   wall seconds as the kinematics_generator reports it (from chunk 0 to the last acknowledgement).
+   Bridge cost = 1 − median RTF(with) / median RTF(without).
+2. Conversion: the same graph run recorded by the recorder node, converted with ``wing-model view``'s
+   code path (:func:`wing_model.viz.convert.convert_bag`); messages/s, MB, and a linear extrapolation to
+   the guillemot mission's simulated length (``--mission-s``, default 3732 s).
 
-Usage: python benchmarks/bench_rerun.py [--mission guillemot] [--json]
+Usage: python benchmarks/bench_rerun.py [--duration 300] [--repeat 2] [--json]
 The last line is one JSON object with --json. Goals: bridge cost < 10 %, full-mission conversion < 10 s.
+Set ROS_DOMAIN_ID (default 37) to a free domain; the machine's load average is printed with the figures.
 """
 
 from __future__ import annotations
@@ -13,25 +18,52 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
+import signal
+import statistics
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
+RTF = re.compile(r"realtime_factor=([0-9.]+)")
 
-def _run(cmd: list[str], env: dict) -> float:
-    t0 = time.perf_counter()
-    result = subprocess.run(cmd, env=env, capture_output=True, text=True)
-    wall = time.perf_counter() - t0
-    if result.returncode != 0:
-        raise SystemExit(f"{' '.join(cmd)} failed ({result.returncode}):\n{result.stderr[-2000:]}")
-    return wall
+
+def _launch(duration: float, env: dict) -> float:
+    """Run the graph to ``duration`` at max speed; the generator's real-time factor."""
+    cmd = [sys.executable, "-m", "wing_model.cli.main", "launch", "--duration", str(duration), "--speed", "max"]
+    result = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=3600)
+    found = RTF.findall(result.stdout)
+    if result.returncode != 0 or not found:
+        raise SystemExit(f"{' '.join(cmd)} failed ({result.returncode}):\n{result.stdout[-2000:]}{result.stderr[-2000:]}")
+    return float(found[-1])
+
+
+def _start(cmd: list[str], env: dict, ready: str) -> subprocess.Popen:
+    """Start a node and wait until its log shows ``ready`` (its subscriptions exist)."""
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    for line in proc.stderr:
+        if ready in line:
+            break
+    if proc.poll() is not None:
+        raise SystemExit(f"{' '.join(cmd)} exited with {proc.returncode}")
+    time.sleep(1.0)  # let discovery announce the subscriptions before the graph starts
+    return proc
+
+
+def _stop(proc: subprocess.Popen) -> None:
+    proc.send_signal(signal.SIGINT)
+    proc.stderr.read()
+    if proc.wait(timeout=120) != 0:
+        raise SystemExit(f"node exited with {proc.returncode}")
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--mission", default="guillemot", help="shipped mission name (default guillemot)")
+    parser.add_argument("--duration", type=float, default=300.0, help="simulated seconds per graph run")
+    parser.add_argument("--repeat", type=int, default=2, help="runs with and without the bridge (each)")
+    parser.add_argument("--mission-s", type=float, default=3732.0, help="simulated length to extrapolate to")
     parser.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     args = parser.parse_args()
 
@@ -39,39 +71,65 @@ def main() -> int:
 
     env = ensure_ros_environment(dict(os.environ))
     env.setdefault("ROS_DOMAIN_ID", "37")
-    cli = [sys.executable, "-m", "wing_model.cli.main"]
+    env["PYTHONUNBUFFERED"] = "1"
+    py = [sys.executable, "-m"]
+    load_before = os.getloadavg()[0]
     with tempfile.TemporaryDirectory(prefix="bench_rerun_") as tmp:
         tmp = Path(tmp)
-        wall_plain = _run([*cli, "mission", args.mission, "--speed", "max", "--record", str(tmp / "plain")], env)
-        wall_bridge = _run([*cli, "mission", args.mission, "--speed", "max", "--record", str(tmp / "bridged"),
-                            "--rerun", str(tmp / "live.rrd")], env)
+        plain, bridged, rows = [], [], []
+        for k in range(args.repeat):
+            plain.append(_launch(args.duration, env))
+            out = tmp / f"live{k}.rrd"
+            bridge = _start([*py, "wing_model.nodes.rerun_bridge", "--ros-args", "-p", f"output:={out}"], env,
+                            "topics to Rerun")
+            bridged.append(_launch(args.duration, env))
+            _stop(bridge)
+            from wing_model.viz.readback import read_scalars
+
+            rows.append(len(read_scalars(out, "plots/joint_angle/roll")[0]))
+        live_mb = (tmp / "live0.rrd").stat().st_size / 1e6
+        from wing_model.bag.launch import recorder_command
+
+        recorder = _start(recorder_command(tmp / "bag", flush_interval=0.5, discovery_period=0.2), env,
+                          "recording into")
+        _launch(args.duration, env)
+        _stop(recorder)
         from wing_model.bag.reader import bag_info
         from wing_model.viz.convert import convert_bag
         from wing_model.viz.sinks import open_recording
 
-        info = bag_info(tmp / "plain")
-        sim_s = (info.end_ns - info.start_ns) / 1e9 if info.start_ns is not None else float("nan")
-        target = open_recording("file", tmp / "offline.rrd")
-        t0 = time.perf_counter()
-        result = convert_bag(tmp / "plain", target.recording)
-        target.close()
-        wall_convert = time.perf_counter() - t0
-        live_mb = (tmp / "live.rrd").stat().st_size / 1e6
+        info = bag_info(tmp / "bag")
+        convert_walls = []
+        for _ in range(args.repeat):
+            target = open_recording("file", tmp / "offline.rrd")
+            t0 = time.perf_counter()
+            result = convert_bag(tmp / "bag", target.recording)
+            target.close()
+            convert_walls.append(time.perf_counter() - t0)
         offline_mb = (tmp / "offline.rrd").stat().st_size / 1e6
+    wall = min(convert_walls)
+    scale = args.mission_s / args.duration
+    rtf_plain, rtf_bridge = statistics.median(plain), statistics.median(bridged)
     figures = {
-        "mission": args.mission,
-        "bag_messages": info.message_count,
-        "bag_span_s": round(sim_s, 3),
-        "graph_wall_s_without_bridge": round(wall_plain, 3),
-        "graph_wall_s_with_bridge": round(wall_bridge, 3),
-        "bridge_cost_percent": round(100.0 * (wall_bridge / wall_plain - 1.0), 1),
-        "convert_wall_s": round(wall_convert, 3),
-        "convert_messages_per_s": round((result.messages + result.skipped) / wall_convert),
+        "duration_sim_s": args.duration,
+        "load_average_1min": [round(load_before, 2), round(os.getloadavg()[0], 2)],
+        "rtf_without_bridge": plain,
+        "rtf_with_bridge": bridged,
+        "bridge_cost_percent": round(100.0 * (1.0 - rtf_bridge / rtf_plain), 1),
+        "bridge_rows_logged": rows,
+        "samples_published": int(round(args.duration * 360)),
         "live_rrd_mb": round(live_mb, 2),
+        "bag_messages": info.message_count,
+        "convert_wall_s": [round(w, 3) for w in convert_walls],
+        "convert_messages_per_s": round(info.message_count / wall),
+        "convert_send_calls": result.send_calls,
         "offline_rrd_mb": round(offline_mb, 2),
+        "extrapolated_mission_s": args.mission_s,
+        "extrapolated_convert_wall_s": round(wall * scale, 1),
+        "extrapolated_rrd_mb": round(offline_mb * scale),
     }
     for key, value in figures.items():
-        print(f"{key:32s} {value}")
+        print(f"{key:30s} {value}")
     if args.json:
         print(json.dumps(figures))
     return 0

@@ -28,9 +28,21 @@ from wing_model.viz.logger import RunLogger
 from wing_model.viz.sinks import MODES, open_recording
 from wing_model.viz.topics import ROUTES
 
+#: Reader history of the data topics. The bridge is outside the lock-step window, so while its Python
+#: thread decodes and sends a batch the DDS threads keep queueing; the publishers' depth (64 chunks, a
+#: fraction of a second at --speed max) would drop samples at the first stall. 2000 chunks = 222 s simulated.
+BRIDGE_DEPTH = 2000
+
+
+def _deep(profile: QoSProfile) -> QoSProfile:
+    """``profile`` (reliability and durability of the publisher) with the bridge's reader depth."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=BRIDGE_DEPTH, reliability=profile.reliability,
+                      durability=profile.durability)
+
+
 #: Subscription profiles matching the publishers (mission_planner: latched state, transient-local events).
 QOS = {
-    "chain": common.CHAIN_QOS, "status": common.STATUS_QOS, "diagnostics": common.DIAGNOSTICS_QOS,
+    "chain": _deep(common.CHAIN_QOS), "status": _deep(common.STATUS_QOS), "diagnostics": common.DIAGNOSTICS_QOS,
     "latched": QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL),
     "events": QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
