@@ -15,6 +15,7 @@ which gives the trigonometry-free element force in wing axes
 
 from __future__ import annotations
 
+import functools
 from typing import NamedTuple
 
 import numpy as np
@@ -158,6 +159,17 @@ def inverse_speed_moments(c0, c1, c2, xi, n_max: int = 4, rows_per_chunk: int = 
     return _moments(coef, xi, n_max, rows_per_chunk)
 
 
+@functools.lru_cache(maxsize=16)
+def _element_tables(xi_bytes: bytes, n_max: int):
+    """Read-only [1, ξ, ξ²] (E, 3) and [ξ^n] (n_max + 1, E) tables for the element midpoints ξ."""
+    xi = np.frombuffer(xi_bytes, dtype=float)
+    quad = np.stack([np.ones_like(xi), xi, xi * xi], axis=1)
+    powers = xi[None, :] ** np.arange(n_max + 1)[:, None]
+    for t in (quad, powers):
+        t.setflags(write=False)
+    return quad, powers
+
+
 def _moments(coef, xi, n_max, rows_per_chunk, take=None):
     """:func:`inverse_speed_moments` of coef = [c0, c1, c2], shape (3, ...); ``take``: a Scratch or None."""
     shape = coef.shape[1:]
@@ -169,8 +181,7 @@ def _moments(coef, xi, n_max, rows_per_chunk, take=None):
     floor += _TINY
     xi = np.asarray(xi, dtype=float)
     n_e = xi.size
-    quad = np.stack([np.ones_like(xi), xi, xi * xi], axis=1)  # (E, 3)
-    powers = xi[None, :] ** np.arange(n_max + 1)[:, None]  # (n_max + 1, E)
+    quad, powers = _element_tables(xi.tobytes(), n_max)
     step = max(1, min(rows_per_chunk, rows))
     out = np.empty((n_max + 1, rows)) if take is None else take(shape=(n_max + 1, rows))
     buf = np.empty(n_e * step) if take is None else take(shape=(n_e * step,))

@@ -11,7 +11,7 @@ import numpy as np
 
 from wing_model.errors import UserError
 from wing_model.physics.inertia import DEFAULT_PITCH_AXIS
-from wing_model.physics.scratch import Scratch
+from wing_model.physics.scratch import Scratch, fresh
 from wing_model.physics.wing import wing_core_components
 
 POWER_MODES = ("net", "positive")
@@ -98,28 +98,32 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
     s_r, c_r = np.sin(wt), np.cos(wt)
 
     local = threading.local()  # one Scratch per thread: the n-th temporary of every chunk reuses one buffer
+    multi_chunk = n > chunk
 
     def run(lo):
         # time-major layout: samples (T, N) against designs (N,), so every pass runs over long rows
         sl = slice(lo, min(n, lo + chunk))
         (s, c, beta, phi0, th0, psi, f, U, rho, cl, cd, t_w, rho_w, a) = (p[sl] for p in flat)
-        if not hasattr(local, "scratch"):
-            local.scratch = Scratch()
-        take = local.scratch
-        take.start((n_eval, len(s)))
-        tmp = take()
+        if multi_chunk:  # recycle the temporaries of the previous chunk (nothing to recycle otherwise)
+            if not hasattr(local, "scratch"):
+                local.scratch = Scratch()
+            take = local.scratch
+            take.start((n_eval, len(s)))
+        else:
+            take = None
+        tmp = fresh(take)
         # harmonic kinematics (eqs 1-3): sin(ωt + ψ) by the angle-addition formula, β constant
         w = 2.0 * np.pi * f
         s_psi, c_psi = np.sin(psi), np.cos(psi)
-        theta = np.multiply(s_r, th0 * c_psi, out=take())  # θ0 sin(ωt + ψ)
+        theta = np.multiply(s_r, th0 * c_psi, out=fresh(take))  # θ0 sin(ωt + ψ)
         theta += np.multiply(c_r, th0 * s_psi, out=tmp)
-        dphi = np.multiply(c_r, phi0 * w, out=take())
-        dth = np.multiply(c_r, th0 * w * c_psi, out=take())
+        dphi = np.multiply(c_r, phi0 * w, out=fresh(take))
+        dth = np.multiply(c_r, th0 * w * c_psi, out=fresh(take))
         dth -= np.multiply(s_r, th0 * w * s_psi, out=tmp)
         rate = (dphi, dth, None)
-        accel = (np.multiply(s_r, -(phi0 * w * w), out=take()), np.multiply(theta, -(w * w), out=take()), None)
+        accel = (np.multiply(s_r, -(phi0 * w * w), out=fresh(take)), np.multiply(theta, -(w * w), out=fresh(take)), None)
         (ex, _, ez), (fx, _, fz), _, torque = wing_core_components(
-            np.sin(theta, out=take()), np.cos(theta, out=take()), np.sin(beta), np.cos(beta), rate, accel,
+            np.sin(theta, out=fresh(take)), np.cos(theta, out=fresh(take)), np.sin(beta), np.cos(beta), rate, accel,
             s, c, U, rho, cl_max=cl, cd_max=cd, wing_thickness=t_w, wing_density=rho_w, n_elements=n_elements,
             added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=a, take=take)
         means = []
@@ -129,9 +133,9 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
                 np.maximum(p, 0.0, out=p)
             means.append(2.0 * cycle_mean(p, axis=0))
         roll_p, pitch_p = means
-        np.multiply(ex, fx, out=tmp)  # body X = R X̂ · F_wing, F_y = 0
-        tmp += np.multiply(ez, fz, out=ex)
-        thrust = 2.0 * cycle_mean(tmp, axis=0)
+        body_x = np.multiply(ex, fx, out=tmp)  # body X = R X̂ · F_wing, F_y = 0
+        body_x += np.multiply(ez, fz, out=ex)
+        thrust = 2.0 * cycle_mean(body_x, axis=0)
         out[:, sl] = (thrust, roll_p + pitch_p, roll_p, pitch_p,
                       np.abs(torque[0], out=tmp).max(axis=0), np.abs(torque[1], out=tmp).max(axis=0))
 
