@@ -61,7 +61,7 @@ def _validate(n_steps, n_elements, power_mode):
 def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplitude, phase, frequency,
                       forward_speed, *, fluid_density, cl_max, cd_max, wing_thickness, wing_density,
                       n_steps=64, n_elements=20, power_mode=DEFAULT_POWER_MODE, added_mass=True,
-                      gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS, workers=1) -> CyclePerformance:
+                      gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS, workers=None) -> CyclePerformance:
     """Thrust and power of both wings over one harmonic wingbeat, for a batch of designs.
 
     All design arguments broadcast to one batch shape (...). The wingbeat is sampled at ``n_steps``
@@ -75,12 +75,16 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
         power_mode: "net" (mean of τ q̇ per joint, the paper's; default) or "positive" (mean of
             max(τ q̇, 0) per joint, for drives that cannot regenerate).
         added_mass, gyroscopic, pitch_axis: as in :func:`~wing_model.physics.wing.evaluate_wing`.
-        workers: threads over batch chunks (default 1; None = CPU count, helps only on idle cores).
+        workers: threads over batch chunks of 2**14 design-samples (numpy releases the GIL); default None =
+            one per CPU. Batches of one chunk (up to 512 designs at 64 steps) always run in the calling
+            thread. The results do not depend on it.
 
     Returns:
         CyclePerformance, each field shape (...).
     """
     _validate(n_steps, n_elements, power_mode)
+    if workers is not None and (int(workers) != workers or workers < 1):
+        raise UserError(f"workers={workers!r} is invalid: use None (one thread per CPU) or an integer >= 1")
     params = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (
         semi_span, chord, retraction, roll_amplitude, pitch_amplitude, phase, frequency, forward_speed,
         fluid_density, cl_max, cd_max, wing_thickness, wing_density, pitch_axis)))
@@ -142,7 +146,8 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
     starts = range(0, n, chunk)
     if workers is None:
         workers = os.cpu_count() or 1
-    if workers > 1 and len(starts) > 1:
+    workers = min(int(workers), len(starts))
+    if workers > 1:
         with ThreadPoolExecutor(max_workers=workers) as pool:  # numpy releases the GIL in its loops
             list(pool.map(run, starts))
     else:
