@@ -4,13 +4,18 @@ Runs the CLI as a subprocess (the whole graph, every node its own process), read
 bag directory and compares each phase's energy with the offline `mission_energy`. Prints the figures;
 with --json the last line is one JSON object.
 
-    .venv/bin/python benchmarks/bench_mission.py [--mission guillemot] [--record] [--json]
+    .venv/bin/python benchmarks/bench_mission.py [--mission guillemot] [--record] [--rerun] [--json]
+
+Without --record the bag holds only the small mission_* topics (the report lands in the run directory);
+--rerun also writes a Rerun recording. The load average (1 min) before and after the run is printed:
+other processes on this 2-core machine slow the graph down.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -22,6 +27,11 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--mission", default="guillemot")
     parser.add_argument("--record", action="store_true", help="also record the MCAP bag (as make demo does)")
+    parser.add_argument("--rerun", action="store_true", help="also write a Rerun recording (.rrd)")
+    parser.add_argument("--mock-hardware", action="store_true", help="also run mock_actuator")
+    parser.add_argument("--samples-per-message", type=int, default=None,
+                        help="override the mission command's chunk size (through a --params file)")
+    parser.add_argument("--window", type=int, default=None, help="override max_chunks_in_flight (same way)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
 
@@ -34,13 +44,25 @@ def main() -> int:
         run_dir = Path(tmp) / "run"
         cmd = [sys.executable, "-m", "wing_model.cli.main", "mission", args.mission, "--speed", "max",
                "--record", str(run_dir)]
+        params = ""
         if not args.record:  # the report still lands in run_dir; record only the small topics
-            params = Path(tmp) / "small_bag.yaml"
-            params.write_text("/**/recorder:\n  ros__parameters:\n    regex: mission_.*\n")
-            cmd += ["--params", str(params)]
+            params += "/**/recorder:\n  ros__parameters:\n    regex: mission_.*\n"
+        generator = {"samples_per_message": args.samples_per_message, "max_chunks_in_flight": args.window}
+        if any(v is not None for v in generator.values()):
+            params += "/**/kinematics_generator:\n  ros__parameters:\n" + "".join(
+                f"    {k}: {v}\n" for k, v in generator.items() if v is not None)
+        if params:
+            (Path(tmp) / "bench.yaml").write_text(params)
+            cmd += ["--params", str(Path(tmp) / "bench.yaml")]
+        if args.rerun:
+            cmd += ["--rerun", str(Path(tmp) / "run.rrd")]
+        if args.mock_hardware:
+            cmd += ["--mock-hardware"]
+        load_before = os.getloadavg()[0]
         t0 = time.monotonic()
         result = subprocess.run(cmd, capture_output=True, text=True)
         wall = time.monotonic() - t0
+        load_after = os.getloadavg()[0]
         if result.returncode != 0:
             print(result.stderr[-4000:], file=sys.stderr)
             return 1
@@ -52,10 +74,14 @@ def main() -> int:
             worst = max(worst, abs(graph["energy_J"] - ref["energy_J"]) / abs(ref["energy_J"]))
     sim = report["total_duration_s"]
     figures = {
-        "mission": args.mission, "record": args.record, "wall_s": round(wall, 2), "simulated_s": sim,
+        "mission": args.mission, "record": args.record, "rerun": args.rerun,
+        "mock_hardware": args.mock_hardware, "chunk_duration_s": report["chunk_duration_s"], "wall_s": round(wall, 2), "simulated_s": sim,
         "realtime_factor": round(sim / wall, 1), "phases": len(report["phases"]),
         "total_energy_J": report["total_energy_J"], "offline_total_energy_J": offline["total_energy_J"],
         "worst_phase_energy_rel_error": worst,
+        "total_energy_rel_error": abs(report["total_energy_J"] / offline["total_energy_J"] - 1.0),
+        "loadavg_1min_before": round(load_before, 2), "loadavg_1min_after": round(load_after, 2),
+        "cpus": os.cpu_count(),
     }
     print(result.stdout)
     for key, value in figures.items():

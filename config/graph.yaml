@@ -33,7 +33,7 @@
 /**/power_monitor:
   ros__parameters:
     power_source: commanded    # 'measured': from joint_states (launch --mock-hardware sets it)
-    battery_capacity: 2.0      # Ah (assumption: a 2 Ah pack)
+    battery_capacity: 3.0      # Ah (assumption: a 3 Ah pack, 79.9 kJ; the guillemot mission needs 55.9 kJ)
     battery_voltage: 7.4       # V, nominal 2S lithium-polymer (assumption)
     drivetrain_efficiency: 1.0 # battery energy = joint energy / efficiency (1 = ideal)
     power_limit: 50.0          # W, diagnostics WARN above this cycle-mean total power

@@ -8,11 +8,13 @@
     report_path: ""             # write the report JSON here at the end ('' = do not write)
     sample_rate: 360.0          # Hz, = kinematics_generator sample_rate
     samples_per_message: 40     # = kinematics_generator samples_per_message
-    max_chunks_in_flight: 4     # = kinematics_generator max_chunks_in_flight
+    max_chunks_in_flight: 8     # = kinematics_generator max_chunks_in_flight
     battery_reserve: 0.0        # abort when the state of charge (0..1) is <= this (0: only when empty)
     stale_timeout: 10.0         # s wall clock without a joint_power acknowledgement while RUNNING -> abort
     safe_retraction_deg: 45.0   # retraction of the safe hold gait on abort (amplitudes 0); assumption
     air_altitude: 10.0          # m, odom position.z in air phases (display only; z >= 0 means air)
     surface_depth: 0.05         # m, depth of water phases without a depth (z < 0 means water)
     generator_node: kinematics_generator
+    actuator_status_suffix: ": actuator"  # /diagnostics statuses of a driver (mock_actuator: "<node>: actuator")
+    actuator_timeout: 5.0       # s wall clock: abort when a driver that reported goes silent on /diagnostics
     use_sim_time: true

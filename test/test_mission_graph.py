@@ -29,8 +29,9 @@ mission:
     - {name: rest, medium: water, speed: 0.0, duration: 2.0,
        gait: {roll_amplitude_deg: 0.0, pitch_amplitude_deg: 0.0}}
 """
-# No amplitude ramps: the offline model evaluates each phase's steady gait from its first sample.
-NO_RAMP = "/**/kinematics_generator:\n  ros__parameters:\n    ramp_time: 0.0\n"
+# No amplitude ramps: the offline model evaluates each phase's steady gait from its first sample. The
+# chunk size overrides the mission command's own 180 samples: a user --params file is applied last.
+NO_RAMP = "/**/kinematics_generator:\n  ros__parameters:\n    ramp_time: 0.0\n    samples_per_message: 120\n"
 TIMEOUT = 120
 
 
@@ -70,30 +71,19 @@ def test_cli_runs_mission_and_energy_matches_offline(tmp_path, ros_env):
     mission = load_mission(mission_file)
     offline = mission_energy(mission, constants=mission_constants(mission, guillemot_defaults())).as_dict()
     assert [p["name"] for p in report["phases"]] == [p["name"] for p in offline["phases"]]
-    air_counted = _power_monitor_counts_aerial_power()
+    assert report["chunk_duration_s"] == pytest.approx(1 / 3)  # the user's 120 samples at 360 Hz, not 180
     for graph, ref in zip(report["phases"], offline["phases"], strict=True):
-        if graph["medium"] == "air" and not air_counted:
-            continue  # checked below once the power monitor has the eq-26 air mode
         assert graph["duration_s"] == pytest.approx(ref["duration_s"], rel=1e-9)
         assert graph["distance_m"] == pytest.approx(ref["distance_m"], rel=1e-9)
         if ref["energy_J"] == 0.0:
             # rest: only the trapezoid from the dive's last sample to the rest's first one remains,
             # P_dive(last sample) * (1/360 s) / 2, with |P_dive| below 100 W: < 0.14 J
             assert abs(graph["energy_J"]) < 0.14, graph
-        else:
+        else:  # air: eq 26 at the phase speed; water: blade-element power through the graph
             assert graph["energy_J"] == pytest.approx(ref["energy_J"], rel=0.01), (graph, ref)
-    if not air_counted:
-        pytest.xfail("power_monitor does not yet count the aerial model (eq 26) in air phases: "
-                     "water phases agree, the air phase is blade-element power")
+    # the air phase is eq 26 (about 15.8 W at 19.1 m/s), not the blade-element joint power (about half)
+    assert report["phases"][0]["mean_power_W"] == pytest.approx(offline["phases"][0]["mean_power_W"], rel=0.01)
     assert report["total_energy_J"] == pytest.approx(offline["total_energy_J"], rel=0.01)
-
-
-def _power_monitor_counts_aerial_power() -> bool:
-    """Feature gate: the power monitor declares the eq-26 inputs it needs for air phases."""
-    from wing_model.nodes import power_monitor
-
-    names = {spec.name for spec in power_monitor.PARAMETERS}
-    return {"vehicle.mass", "model.k_induced", "environment.rho_air"} <= names
 
 
 def test_battery_exhaustion_aborts_with_exit_1(tmp_path, ros_env):
@@ -164,10 +154,7 @@ def test_start_and_abort_services(tmp_path, ros_env):
         rerun = None
 
     mission = load_mission(mission_file)
-    # build_specs puts the user's --params files before its own overrides: put ours after them
-    specs = build_specs(Args, mission, [], tmp_path)
-    for spec in specs:
-        spec.params_files = [*spec.params_files, params]
+    specs = build_specs(Args, mission, [params], tmp_path)  # user files come last: autostart false wins
     log = open(tmp_path / "nodes.log", "w")
     launcher = Launcher(specs, env=ros_env, output=log)
     rclpy.init(domain_id=int(ros_env["ROS_DOMAIN_ID"]))
@@ -204,6 +191,122 @@ def test_start_and_abort_services(tmp_path, ros_env):
         assert 0.0 < report["phases"][0]["duration_s"] < 600.0
         assert json.loads(report_path.read_text()) == report
         assert call(abort).success is False  # already final
+    finally:
+        codes = launcher.stop()
+        log.close()
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown()
+    assert all(code == 0 for code in codes.values()), (codes, (tmp_path / "nodes.log").read_text()[-3000:])
+
+
+def _effective(spec, node: str) -> dict:
+    """What ROS would set for ``node`` from the spec's parameter files (later files win), flattened."""
+    from wing_model.cli.mission import _node_entries
+    from wing_model.config import flatten_parameters
+
+    values: dict = {}
+    for f in spec.params_files:
+        for entry in _node_entries(Path(f), node):
+            values.update(flatten_parameters(entry))
+    return values
+
+
+def test_user_params_override_the_mission_settings_and_speed_flag_wins(tmp_path):
+    from wing_model.cli.mission import MISSION_SAMPLES_PER_MESSAGE, build_specs
+    from wing_model.mission.model import load_mission
+
+    user = _write(tmp_path, "user.yaml", "/**/kinematics_generator:\n  ros__parameters:\n"
+                  "    samples_per_message: 90\n    speed_factor: 3.0\n    wait_for_odometry: false\n"
+                  "/**/mission_planner:\n  ros__parameters:\n    autostart: false\n")
+
+    class Args:
+        speed, record, rerun, mock_hardware = "7", None, None, False
+
+    specs = {s.name: s for s in build_specs(Args, load_mission("guillemot"), [user], tmp_path)}
+    gen = _effective(specs["kinematics_generator"], "kinematics_generator")
+    assert MISSION_SAMPLES_PER_MESSAGE != 90
+    assert gen["samples_per_message"] == 90 and gen["wait_for_odometry"] is False  # the user's file wins
+    assert gen["speed_factor"] == 7.0  # ... but not over an explicit flag
+    planner = _effective(specs["mission_planner"], "mission_planner")
+    assert planner["samples_per_message"] == 90 and planner["autostart"] is False
+    assert planner["max_chunks_in_flight"] == gen["max_chunks_in_flight"]
+    assert _effective(specs["power_monitor"], "power_monitor")["wait_for_odometry"] is True
+    assert "mock_actuator" not in specs
+
+    Args.speed, Args.mock_hardware = None, True
+    specs = {s.name: s for s in build_specs(Args, load_mission("guillemot"), [], tmp_path)}
+    assert specs["mock_actuator"].remaps == {"setpoints": "estimated_torques"}
+    assert _effective(specs["mock_actuator"], "mock_actuator")["bandwidth_hz"] == [40.0, 40.0, 10.0]
+    assert _effective(specs["power_monitor"], "power_monitor")["power_source"] == "measured"
+    gen = _effective(specs["kinematics_generator"], "kinematics_generator")
+    assert gen["samples_per_message"] == MISSION_SAMPLES_PER_MESSAGE and gen["speed_factor"] == 1.0  # graph.yaml
+
+
+def test_actuator_error_on_diagnostics_aborts_into_the_safe_hold(tmp_path, ros_env):
+    """A fake driver publishes /diagnostics: OK while the mission runs, then ERROR (e-stop)."""
+    import wing_model.nodes  # noqa: F401
+
+    # isort: split
+
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    from rcl_interfaces.srv import GetParameters
+    from rclpy.executors import SingleThreadedExecutor
+    from std_msgs.msg import String
+
+    from wing_model.cli.mission import build_specs
+    from wing_model.launcher import Launcher
+    from wing_model.mission.model import load_mission
+    from wing_model.nodes.common import DIAGNOSTICS_QOS
+    from wing_model.nodes.mission_planner import LATCHED_QOS
+
+    mission_file = _write(tmp_path, "long.yaml", MISSION_YAML.replace("duration: 2.0}", "duration: 600.0}", 1))
+    params = _write(tmp_path, "paced.yaml", "/**/kinematics_generator:\n  ros__parameters:\n    speed_factor: 20.0\n")
+
+    class Args:
+        speed, record, rerun, mock_hardware = None, None, None, False
+
+    specs = build_specs(Args, load_mission(mission_file), [params], tmp_path)
+    log = open(tmp_path / "nodes.log", "w")
+    launcher = Launcher(specs, env=ros_env, output=log)
+    rclpy.init(domain_id=int(ros_env["ROS_DOMAIN_ID"]))
+    node = rclpy.create_node("fake_driver")
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    state: dict = {}
+    reports: list = []
+    node.create_subscription(DiagnosticArray, "mission_state",
+                             lambda m: state.update({kv.key: kv.value for kv in m.status[0].values}), LATCHED_QOS)
+    node.create_subscription(String, "mission_report", lambda m: reports.append(json.loads(m.data)), LATCHED_QOS)
+    diagnostics = node.create_publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
+    get_params = node.create_client(GetParameters, "kinematics_generator/get_parameters")
+
+    def report(level, message):
+        diagnostics.publish(DiagnosticArray(status=[DiagnosticStatus(level=level, name="/fake_driver: actuator",
+                                                                     message=message)]))
+        return True
+
+    try:
+        launcher.start()
+        assert _spin_until(executor, lambda: report(DiagnosticStatus.OK, "tracking") and state.get("state") ==
+                           "RUNNING" and float(state["sim_time"]) > 0.5, 60.0), state
+        # other nodes' ERROR statuses (the power monitor's) are not an actuator's: published first on the
+        # same topic, they reach the planner first, and the abort reason must still be the actuator's
+        diagnostics.publish(DiagnosticArray(status=[DiagnosticStatus(level=DiagnosticStatus.ERROR,
+                                                                     name="/power_monitor: power", message="x")]))
+        report(DiagnosticStatus.ERROR, "e-stop pressed")
+        assert _spin_until(executor, lambda: state.get("state") == "ABORTED" and reports, 20.0), state
+        assert state["reason"].startswith("actuator /fake_driver: actuator reports ERROR: e-stop pressed")
+        assert reports[-1]["aborted"] == state["reason"] and reports[-1]["phases"][0]["name"] == "cruise"
+
+        def hold_gait():
+            future = get_params.call_async(GetParameters.Request(
+                names=["roll_amplitude_deg", "pitch_amplitude_deg", "retraction_deg"]))
+            assert _spin_until(executor, future.done, 10.0)
+            return [v.double_value for v in future.result().values]
+
+        assert _spin_until(executor, lambda: hold_gait() == [0.0, 0.0, 45.0], 10.0)  # safe_retraction_deg
     finally:
         codes = launcher.stop()
         log.close()

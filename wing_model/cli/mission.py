@@ -24,6 +24,14 @@ from wing_model.errors import UserError
 GENERATOR = "kinematics_generator"
 SHARED_WITH_GENERATOR = ("sample_rate", "samples_per_message", "max_chunks_in_flight")
 NODE_LOG_TAIL = 20
+#: Mission settings a user --params file may change. Chunks of 360 samples at 360 Hz = 1 s: every shipped
+#: phase but the distance phases and the 62.9 s dives is a whole number of seconds, those end within half
+#: a chunk of their nominal end (<= 0.3 % of their duration); the cross-process wake-ups per chunk, not the
+#: physics, limit the speed (docs/benchmarks.md). No gait ramps: the offline mission energy switches gaits
+#: at phase ends, and a 0.5 s ramp from the aerial gait adds 23 % to the 5 s plunge of the guillemot mission.
+MISSION_SAMPLES_PER_MESSAGE = 360
+MISSION_WINDOW = 16
+MISSION_RAMP_TIME = 0.0
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
@@ -39,7 +47,11 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                         "DIR/mission_report.json")
     p.add_argument("--rerun", metavar="FILE", default=None, help="write a Rerun recording FILE (.rrd, must not exist)")
     p.add_argument("--params", metavar="FILE", action="append", default=[],
-                   help="extra ROS 2 parameter file applied after the defaults (repeatable)")
+                   help="extra ROS 2 parameter file applied after the defaults and the mission settings "
+                        "(repeatable; only --speed beats it)")
+    p.add_argument("--mock-hardware", action=argparse.BooleanOptionalAction, default=False,
+                   help="also run mock_actuator (servo models) and count power from its measured joint_states; "
+                        "its /diagnostics ERROR aborts the mission (default: no mock)")
     p.add_argument("--verbose", action="store_true", help="print the nodes' log lines (default: only on failure)")
     p.set_defaults(func=run)
     return p
@@ -111,30 +123,46 @@ def _mission_overrides(mission) -> dict:
     return out
 
 
+def _write_params(path: Path, entries: dict) -> Path:
+    path.write_text(yaml.safe_dump({node: {"ros__parameters": values} for node, values in entries.items() if values}))
+    return path
+
+
 def build_specs(args, mission, extra: list[Path], workdir: Path) -> list:
-    """NodeSpecs of the mission graph. Overrides go in a parameter file keyed by node name, applied last:
-    a node-specific entry in a file wins over a plain ``-p`` (which ROS applies as ``/**``)."""
+    """NodeSpecs of the mission graph.
+
+    Parameter files in order (later wins): config/guillemot.yaml, config/graph.yaml (and
+    config/mission_planner.yaml for the planner), the mission command's own settings
+    (``mission_settings.yaml``: odometry waits, chunking, the mission's ``vehicle:`` overrides, the
+    planner's mission), the user's ``--params`` files, then ``--speed`` (a flag beats a file). Keys are
+    node names (``/**/<node>``): a node-specific entry wins over a plain ``-p`` (which ROS applies as
+    ``/**``). The planner's chunk parameters are copied from the generator's effective values.
+    """
     from wing_model.cli.launch import parse_speed
     from wing_model.launcher import NodeSpec, default_params_files
     from wing_model.paths import config_file
 
-    files = [*default_params_files(), *extra]
-    generator = {"wait_for_odometry": True, "duration": 0.0, "exit_when_done": False}
-    if args.speed is not None:
-        generator["speed_factor"] = parse_speed(args.speed)
-    planner = {"mission": str(Path(mission.source).resolve()), "autostart": True, "report_path": "",
-               **_generator_values(files)}
-    overrides = {
+    generator = {"wait_for_odometry": True, "duration": 0.0, "exit_when_done": False,
+                 "samples_per_message": MISSION_SAMPLES_PER_MESSAGE, "max_chunks_in_flight": MISSION_WINDOW,
+                 "ramp_time": MISSION_RAMP_TIME}
+    settings = {
         "/**": _mission_overrides(mission),
         f"/**/{GENERATOR}": generator,
         "/**/force_estimator": {"wait_for_odometry": True},
-        "/**/mission_planner": planner,
+        "/**/power_monitor": {"wait_for_odometry": True,
+                              **({"power_source": "measured"} if getattr(args, "mock_hardware", False) else {})},
+        "/**/mission_planner": {"mission": str(Path(mission.source).resolve()), "autostart": True,
+                                "report_path": ""},
     }
-    override_file = workdir / "mission_overrides.yaml"
-    override_file.write_text(yaml.safe_dump(
-        {node: {"ros__parameters": values} for node, values in overrides.items() if values}))
-    planner_files = [*default_params_files(), config_file("mission_planner.yaml"), *extra, override_file]
-    common_files = [*files, override_file]
+    settings_file = _write_params(workdir / "mission_settings.yaml", settings)
+    after = list(extra)
+    if args.speed is not None:
+        after.append(_write_params(workdir / "mission_flags.yaml",
+                                   {f"/**/{GENERATOR}": {"speed_factor": parse_speed(args.speed)}}))
+    common_files = [*default_params_files(), settings_file, *after]
+    chunking = _write_params(workdir / "mission_chunking.yaml",
+                             {"/**/mission_planner": _generator_values(common_files)})
+    planner_files = [*default_params_files(), config_file("mission_planner.yaml"), settings_file, *after, chunking]
     specs = []
     if args.record is not None:  # first, so it is subscribed before the first chunk
         specs.append(NodeSpec("recorder", "recorder", list(extra), {"output": str(Path(args.record).resolve()),
@@ -142,6 +170,10 @@ def build_specs(args, mission, extra: list[Path], workdir: Path) -> list:
     if args.rerun is not None:
         specs.append(NodeSpec("rerun_bridge", "rerun_bridge", common_files,
                               {"mode": "file", "output": str(Path(args.rerun).resolve())}))
+    if getattr(args, "mock_hardware", False):  # follows estimated_torques (setpoints + feed-forward effort)
+        specs.append(NodeSpec("mock_actuator", "mock_actuator",
+                              [*default_params_files(), config_file("mock_actuator.yaml"), settings_file, *after],
+                              remaps={"setpoints": "estimated_torques"}))
     specs += [
         NodeSpec("power_monitor", "power_monitor", common_files),
         NodeSpec("force_estimator", "force_estimator", common_files),

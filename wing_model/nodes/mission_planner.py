@@ -4,7 +4,10 @@ A thin shell over :class:`wing_model.mission.state_machine.MissionStateMachine`.
 sets the generator's gait parameters (asynchronously, only when they change) and then publishes
 ``odom`` stamped ``t_k`` with the phase's forward speed and altitude (negative under water), which lets
 the generator produce, and the force estimator process, chunk *k*. The power monitor's ``joint_power``
-messages acknowledge chunks and carry the energy counter; ``battery`` gives the state of charge.
+messages acknowledge chunks and carry the energy counter (read from the raw CDR bytes: only the stamp
+and the last point's total are needed); ``battery`` gives the state of charge; ``/diagnostics`` statuses
+of an actuator driver (name ending in ``actuator_status_suffix``) at ERROR or STALE, or silent for
+``actuator_timeout``, abort the mission.
 
 Publishes ``mission_state`` (latched), ``mission_events`` and ``mission_report`` (latched JSON); offers
 ``~/start`` and ``~/abort`` (std_srvs/Trigger). See docs/mission_planner.md and docs/interfaces.md.
@@ -37,7 +40,7 @@ from trajectory_msgs.msg import JointTrajectory
 from wing_model.errors import ConfigError
 from wing_model.mission.model import load_mission
 from wing_model.mission.state_machine import ChunkCommand, Event, GaitCommand, MissionStateMachine, State
-from wing_model.nodes import common
+from wing_model.nodes import common, trajectory_cdr
 from wing_model.nodes.common import ParameterSpec as P
 
 #: mission_state and mission_report: the latest value for late joiners (latched).
@@ -88,6 +91,12 @@ PARAMETERS = [
     P("generator_node", Parameter.Type.STRING, common.plain_descriptor(
         "Name of the kinematics generator whose gait parameters are set (relative to the namespace)",
         read_only=True), lambda v: None if v else "must not be empty"),
+    P("actuator_status_suffix", Parameter.Type.STRING, common.plain_descriptor(
+        "/diagnostics statuses whose name ends with this come from an actuator driver (docs/hardware_interface"
+        ".md): ERROR or STALE aborts", read_only=True), lambda v: None if v else "must not be empty"),
+    P("actuator_timeout", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Abort when RUNNING and an actuator that has reported is silent on /diagnostics this long (wall), s",
+        0.0, 3600.0), common.positive),
 ]
 
 
@@ -104,15 +113,17 @@ class MissionPlanner(Node):
         self.sm = MissionStateMachine(
             self.mission.phases, dt, max_chunks_in_flight=v["max_chunks_in_flight"],
             battery_reserve=v["battery_reserve"], stale_timeout=v["stale_timeout"],
-            safe_retraction=math.radians(v["safe_retraction_deg"]), mission_name=self.mission.name)
+            safe_retraction=math.radians(v["safe_retraction_deg"]), mission_name=self.mission.name,
+            actuator_timeout=v["actuator_timeout"])
         self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
 
         self._odom_pub = self.create_publisher(Odometry, "odom", common.CHAIN_QOS)
         self._state_pub = self.create_publisher(DiagnosticArray, "mission_state", LATCHED_QOS)
         self._events_pub = self.create_publisher(DiagnosticArray, "mission_events", EVENTS_QOS)
         self._report_pub = self.create_publisher(String, "mission_report", LATCHED_QOS)
-        self.create_subscription(JointTrajectory, "joint_power", self._on_power, common.CHAIN_QOS)
+        self.create_subscription(JointTrajectory, "joint_power", self._on_power, common.CHAIN_QOS, raw=True)
         self.create_subscription(BatteryState, "battery", self._on_battery, common.STATUS_QOS)
+        self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, common.DIAGNOSTICS_QOS)
         self.create_service(Trigger, "~/start", self._srv_start)
         self.create_service(Trigger, "~/abort", self._srv_abort)
         self._param_client = self.create_client(SetParameters, f"{v['generator_node']}/set_parameters")
@@ -137,6 +148,8 @@ class MissionPlanner(Node):
                 self.sm.stale_timeout = float(p.value)
             elif p.name == "safe_retraction_deg":
                 self.sm.safe_retraction = math.radians(p.value)
+            elif p.name == "actuator_timeout":
+                self.sm.actuator_timeout = float(p.value)
             if p.name in self._v:
                 self._v[p.name] = p.value
         return None
@@ -173,19 +186,31 @@ class MissionPlanner(Node):
         if now - self._last_state_publish > 0.2:  # progress for watchers; transitions publish at once
             self._publish_state()
 
-    def _on_power(self, msg: JointTrajectory) -> None:
-        if not msg.points:
+    def _on_power(self, raw: bytes) -> None:
+        try:
+            traj = trajectory_cdr.decode(raw)
+        except (ValueError, IndexError, UnicodeDecodeError) as exc:
+            self.get_logger().error(f"undecodable joint_power ignored: {exc}", throttle_duration_sec=5.0)
             return
-        names = list(msg.joint_names)
+        if traj.positions is None or len(traj.offsets) == 0:
+            return
+        names = traj.joint_names
         column = names.index("total") if "total" in names else len(names) - 1
-        energy = float(msg.points[-1].positions[column])
-        self._handle(self.sm.on_power(common.stamp_ns(msg.header.stamp) / common.NS_PER_S, energy,
-                                      time.monotonic()))
+        energy = float(traj.positions[-1, column])
+        self._handle(self.sm.on_power(traj.stamp / common.NS_PER_S, energy, time.monotonic()))
         self._pump()
 
     def _on_battery(self, msg: BatteryState) -> None:
         if math.isfinite(msg.percentage):
-            self._handle(self.sm.on_battery(float(msg.percentage)))
+            stamp = common.stamp_ns(msg.header.stamp) / common.NS_PER_S
+            self._handle(self.sm.on_battery(float(msg.percentage), stamp))
+
+    def _on_diagnostics(self, msg: DiagnosticArray) -> None:
+        suffix = self._v["actuator_status_suffix"]
+        now = time.monotonic()
+        for status in msg.status:
+            if status.name.endswith(suffix):
+                self._handle(self.sm.on_actuator_status(status.name, _level(status), status.message, now))
 
     def _pump(self) -> None:
         """Take the chunks the state machine allows and send them in order (gait first when it changes)."""
@@ -310,6 +335,12 @@ class MissionPlanner(Node):
         msg = DiagnosticArray(status=[status])
         msg.header.stamp = common.time_msg(common.seconds_to_ns(event.sim_time))
         self._events_pub.publish(msg)
+
+
+def _level(status: DiagnosticStatus) -> int:
+    """DiagnosticStatus.level as an int (rclpy gives the byte field as a one-byte bytes object)."""
+    level = status.level
+    return level[0] if isinstance(level, bytes | bytearray) else int(level)
 
 
 def _make() -> MissionPlanner:
