@@ -74,7 +74,7 @@ def heave_velocity(flow: ElementFlow, omega_wing, roll_axis_wing, forward_speed)
 def element_forces(flow: ElementFlow, chord, dr, fluid_density, cl_max, cd_max):
     """Hydrodynamic force on every element in wing axes (x and z; y is zero), N, each (..., T, E).
 
-    Reference implementation of the module formula (the batched path uses :func:`blade_sums`).
+    Reference implementation of the module formula (the batched path uses :func:`linear_flow_loads`).
 
     Args:
         flow: relative flow from :func:`element_flow`.
