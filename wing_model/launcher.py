@@ -108,6 +108,8 @@ class Launcher:
         self._lock = threading.Lock()
         self._signal: int | None = None
         self._tmp: tempfile.TemporaryDirectory | None = None
+        #: first ``error: ...`` line (a node's one-line configuration error) per node name
+        self.errors: dict[str, str] = {}
 
     # ------------------------------------------------------------------ output
     def say(self, text: str, prefix: str = "launcher") -> None:
@@ -117,6 +119,8 @@ class Launcher:
 
     def _pump(self, name: str, stream) -> None:
         for line in stream:
+            if line.startswith("error: ") and name not in self.errors:
+                self.errors[name] = line[len("error: "):].strip()
             self.say(line.rstrip("\n"), prefix=name)
         stream.close()
 

@@ -44,10 +44,7 @@ def run(args: argparse.Namespace) -> int:
 
     files = default_params_files()
     for name in args.params:
-        path = Path(name)
-        if not path.is_file():
-            raise UserError(f"--params {name!r}: no such file (give a ROS 2 parameter YAML file)")
-        files.append(path.resolve())
+        files.append(check_params_file(name))
     overrides: dict = {}
     if args.duration is not None:
         if not args.duration > 0:
@@ -55,6 +52,33 @@ def run(args: argparse.Namespace) -> int:
         overrides.update(duration=args.duration, exit_when_done=True)
     if args.speed is not None:
         overrides["speed_factor"] = parse_speed(args.speed)
-    launcher = Launcher(graph_specs(files, overrides, mock_hardware=args.mock_hardware), namespace=args.namespace)
+    specs = graph_specs(files, overrides, mock_hardware=args.mock_hardware)
+    launcher = Launcher(specs, namespace=args.namespace)
     # the generator exits 0 only once its last chunk is acknowledged (duration reached)
-    return launcher.run(stop_when_exited("kinematics_generator"))
+    code = launcher.run(stop_when_exited("kinematics_generator"))
+    raise_config_error(launcher)
+    return code
+
+
+def check_params_file(name: str) -> Path:
+    """The resolved path of a ``--params`` file that exists, parses as YAML and has the ROS 2 parameter-file
+    structure (``<node>: {ros__parameters: {...}}``); UserError (one line) otherwise. Values are checked by
+    the nodes themselves."""
+    from wing_model.config import load_parameter_file
+
+    path = Path(name)
+    if not path.is_file():
+        raise UserError(f"--params {name!r}: no such file (give a ROS 2 parameter YAML file)")
+    try:
+        load_parameter_file(path, node="kinematics_generator")
+    except UserError as exc:
+        if "no entry for node" not in str(exc):
+            raise UserError(f"--params {name!r}: {exc}") from None
+    return path.resolve()
+
+
+def raise_config_error(launcher) -> None:
+    """A node that exited 2 refused its configuration: re-raise its one-line error (the CLI exits 2)."""
+    for name, error in launcher.errors.items():
+        if launcher.returncode(name) == 2:
+            raise UserError(error)

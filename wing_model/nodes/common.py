@@ -243,6 +243,22 @@ class TrajectoryArrays:
 # main()
 
 
+def check_params_files(argv: Sequence[str]) -> None:
+    """ConfigError (one line) for a ``--params-file F`` in ``argv`` that is missing, is not valid YAML or is
+    not a ROS 2 parameter file (``<node>: {ros__parameters: {...}}``); rcl's own error is a C backtrace."""
+    from wing_model.config import load_parameter_file
+
+    argv = list(argv)
+    for i, arg in enumerate(argv[:-1]):
+        if arg != "--params-file":
+            continue
+        try:
+            load_parameter_file(argv[i + 1], node="__structure_only__")
+        except ConfigError as exc:
+            if "no entry for node" not in str(exc):
+                raise ConfigError(f"--params-file {argv[i + 1]!r}: {exc}") from None
+
+
 def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) -> int:
     """rclpy.init, build the node, spin one SingleThreadedExecutor until SIGINT/SIGTERM; return 0.
 
@@ -257,7 +273,15 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
     wing_model.nodes.restore_default_signals()  # rclpy.init installs its handlers on top of these
     node = None
     try:
-        rclpy.init(args=args)
+        try:
+            check_params_files(sys.argv if args is None else args)
+            rclpy.init(args=args)
+        except ConfigError as exc:
+            print(f"error: {exc}", file=sys.stderr, flush=True)
+            return 2
+        except RuntimeError as exc:  # rclpy's RCLError: bad --ros-args (e.g. a parameter file rcl cannot parse)
+            print(f"error: {str(exc).splitlines()[0]}", file=sys.stderr, flush=True)
+            return 2
         try:
             node = node_factory()
         except ConfigError:
