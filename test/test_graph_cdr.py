@@ -68,3 +68,40 @@ def test_decode_points_with_differing_lengths():
     np.testing.assert_array_equal(t.positions, pos)
     np.testing.assert_array_equal(t.effort, eff)
     assert t.velocities is None
+
+
+def _layout_point_by_point(n_points, sizes, start):
+    """Reference: the CDR layout walked point by point (what _layout computes without a loop)."""
+    lengths, data, stamps, pos = [], [], [], start
+    for _ in range(n_points):
+        row_l, row_d = [], []
+        for n in sizes:
+            pos += -pos % 4
+            row_l.append(pos)
+            pos += 4
+            if n:
+                pos += -pos % 8
+                row_d.append(pos)
+                pos += 8 * n
+            else:
+                row_d.append(-1)
+        pos += -pos % 4
+        stamps.append(pos)
+        pos += 8
+        lengths.append(row_l)
+        data.append(row_d)
+    return lengths, data, stamps, pos
+
+
+def test_periodic_layout_equals_point_by_point_walk():
+    import itertools
+
+    from wing_model.nodes.trajectory_cdr import _layout
+
+    for sizes in itertools.product([0, 1, 6, 7], [0, 6], [0, 5], [0, 3, 6]):
+        for start in range(8):
+            for n in (0, 1, 2, 3, 41):
+                lengths, data, stamps, end = _layout(n, sizes, start)
+                ref = _layout_point_by_point(n, sizes, start)
+                assert (lengths.tolist(), data.tolist(), stamps.tolist(), end) == (
+                    [list(r) for r in ref[0]], [list(r) for r in ref[1]], ref[2], ref[3]), (sizes, start, n)

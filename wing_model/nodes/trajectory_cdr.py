@@ -50,26 +50,56 @@ def _pad(out: bytearray, align: int) -> None:
         out += b"\x00" * (align - rem)
 
 
+def _point_layout(sizes: Sequence[int], pos: int) -> tuple[list[int], list[int], int, int]:
+    """One point starting at payload offset ``pos``: its sequence-length offsets (4), first-double
+    offsets (4; -1 when empty), time_from_start offset and the end offset."""
+    lengths, data = [], []
+    for n in sizes:
+        pos += -pos % 4
+        lengths.append(pos)
+        pos += 4
+        if n:
+            pos += -pos % 8
+            data.append(pos)
+            pos += 8 * n
+        else:
+            data.append(-1)
+    pos += -pos % 4
+    return lengths, data, pos, pos + 8
+
+
 def _layout(n_points: int, sizes: Sequence[int], start: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """Payload offsets (bytes after the encapsulation header) of each point's sequence lengths (T, 4),
-    first doubles (T, 4; -1 when empty) and time_from_start (T,), and the end offset."""
+    first doubles (T, 4; -1 when empty) and time_from_start (T,), and the end offset.
+
+    Every point has the same sequence sizes, so the layout repeats once a point starts at the same
+    offset modulo 8 as the first one (after one or two points): no per-point Python loop.
+    """
     lengths = np.empty((n_points, 4), dtype=np.int64)
     data = np.full((n_points, 4), -1, dtype=np.int64)
     stamps = np.empty(n_points, dtype=np.int64)
-    pos = start
-    for i in range(n_points):
-        for f, n in enumerate(sizes):
-            pos += -pos % 4
-            lengths[i, f] = pos
-            pos += 4
-            if n:
-                pos += -pos % 8
-                data[i, f] = pos
-                pos += 8 * n
-        pos += -pos % 4
-        stamps[i] = pos
-        pos += 8
-    return lengths, data, stamps, pos
+    if n_points == 0:
+        return lengths, data, stamps, start
+    period, pos = [], start
+    while len(period) < n_points:
+        point = _point_layout(sizes, pos)
+        period.append(point)
+        pos = point[3]
+        if pos % 8 == start % 8:
+            break
+    m = len(period)
+    stride = pos - start  # bytes per period of m points
+    rep = np.arange(n_points) // m
+    phase = np.arange(n_points) % m
+    base_len = np.array([p[0] for p in period], dtype=np.int64)
+    base_data = np.array([p[1] for p in period], dtype=np.int64)
+    base_stamp = np.array([p[2] for p in period], dtype=np.int64)
+    shift = rep * stride
+    lengths[:] = base_len[phase] + shift[:, None]
+    data[:] = np.where(base_data[phase] >= 0, base_data[phase] + shift[:, None], -1)
+    stamps[:] = base_stamp[phase] + shift
+    end = int(stamps[-1]) + 8
+    return lengths, data, stamps, end
 
 
 def encode(stamp: int, joint_names: Sequence[str], offsets_ns: Sequence[int],
