@@ -1,19 +1,28 @@
-"""Recorder benchmark: zero-loss message rate, bytes per message on disk, recorder CPU share.
+"""Recorder benchmark: cost on the graph's real-time factor, zero-loss message rate, bytes per message.
 
-For each target rate, a publisher process sends sensor_msgs/JointState (6 joints) on 4 topics for
-``--seconds`` s; the recorder (separate process, like in a mission) records them. Reported per rate:
-sent, stored, loss, bytes/message of the .mcap, and the recorder's CPU time per wall second (its
-share of one core, which on this 2-core machine is the upper bound of what recording takes from the
-graph). Last line with ``--json``: one JSON object.
+Part 1 (graph): kinematics_generator, force_estimator and power_monitor (one process each, like
+``wing-model launch --speed max``) for ``--graph-duration`` simulated seconds, alternately without (A)
+and with (B) the recorder recording every topic (as ``wing-model mission --record`` does), A/B/A/B...
+Both variants start the same way: the graph waits for odometry, and this process publishes it once
+the graph (and in B the recorder) is subscribed. Reported: the generator's realtime factor per run,
+the mean ratio B/A, the recorder's CPU share, whether the bag holds every chunk, the load average.
 
-    .venv/bin/python benchmarks/bench_recorder.py --rates 500 1000 2000 4000 --json
+Part 2 (rates): for each target rate, a publisher process sends sensor_msgs/JointState (6 joints) on
+4 topics for ``--seconds`` s while the recorder records them. Reported per rate: sent, achieved rate,
+stored, loss, bytes/message of the .mcap, and the recorder's CPU time per wall second.
+
+Last line with ``--json``: one JSON object.
+
+    .venv/bin/python benchmarks/bench_recorder.py --graph-duration 300 --pairs 2 --rates 4000 8000 16000 --json
 """
 
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -21,8 +30,16 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 from wing_model.bag import bag_info, recorder_command
+from wing_model.launcher import Launcher, NodeSpec, default_params_files, graph_specs
 from wing_model.ros_env import ensure_ros_environment
+
+GRAPH_TOPICS = ["/setpoints", "/estimated_torques", "/joint_power", "/power_summary", "/battery", "/fluid_wrench/left",
+                "/fluid_wrench/right", "/fluid_wrench/total", "/diagnostics", "/clock", "/odom"]
+CHAIN_TOPICS = ["/setpoints", "/estimated_torques", "/joint_power"]
+FINISHED = re.compile(r"finished: chunks=(\d+) .*realtime_factor=([\d.inf]+) dropped=(\d+)")
 
 PUBLISHER = r"""
 import sys, time
@@ -43,9 +60,10 @@ for k in range(n):
     for p in pubs:
         p.publish(msg)
     time.sleep(max(0.0, start + (k + 1) * 4 / rate - time.monotonic()))
+elapsed = time.monotonic() - start
 for p in pubs:
     p.wait_for_all_acked(Duration(seconds=30))
-print(n * 4)
+print(n * 4, elapsed)
 """
 
 
@@ -65,32 +83,175 @@ def run_rate(rate: float, seconds: float, env: dict, workdir: Path) -> dict:
     cpu = cpu_seconds(rec.pid)
     rec.send_signal(signal.SIGINT)
     rec.wait(timeout=60)
-    sent = int(pub.stdout.strip().splitlines()[-1])
+    sent, elapsed = pub.stdout.strip().splitlines()[-1].split()
+    sent = int(sent)
     info = bag_info(out)
     size = info.size_bytes
-    return {"rate_hz": rate, "sent": sent, "stored": info.message_count, "lost": sent - info.message_count,
+    return {"rate_hz": rate, "sent": sent, "achieved_hz": round(sent / float(elapsed)), "stored": info.message_count,
+            "lost": sent - info.message_count,
             "bytes_per_msg": round(size / max(1, info.message_count), 1),
             "recorder_cpu_share": round(cpu / wall, 3)}
 
 
+class OdomGate:
+    """An rclpy node in this process that starts the graph: publishes odom at t = 0 and t = duration
+    once the generator and estimator (and, if ``recorder``, the recorder on every graph topic) subscribe."""
+
+    def __init__(self, domain_id: int):
+        ensure_ros_environment()  # before rclpy
+        import rclpy
+        from nav_msgs.msg import Odometry
+        from rclpy.context import Context
+        from rclpy.executors import SingleThreadedExecutor
+
+        from wing_model.nodes import common
+
+        self._common, self._odometry, self._rclpy = common, Odometry, rclpy
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = rclpy.create_node("bench_recorder_gate", context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.pub = self.node.create_publisher(Odometry, "odom", common.CHAIN_QOS)
+
+    def spin_until(self, condition, timeout: float, what, abort=lambda: False) -> None:
+        deadline = time.monotonic() + timeout
+        while not condition():
+            if abort():
+                raise RuntimeError(f"a node exited while waiting for {what() if callable(what) else what}")
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"timed out after {timeout} s waiting for {what() if callable(what) else what}")
+            self.executor.spin_once(timeout_sec=0.02)
+
+    def recorder_missing(self) -> list[str]:
+        """Graph topics the recorder has not subscribed to yet (as this node sees the graph)."""
+        return [t for t in GRAPH_TOPICS
+                if not any(i.node_name == "recorder" for i in self.node.get_subscriptions_info_by_topic(t))]
+
+    def start_graph(self, duration: float, recorder: bool, abort) -> None:
+        self.spin_until(lambda: self.pub.get_subscription_count() >= 2 + int(recorder), 120.0, "odom subscribers",
+                        abort)
+        if recorder:
+            self.spin_until(lambda: not self.recorder_missing(), 60.0,
+                            lambda: f"the recorder to subscribe to {self.recorder_missing()}", abort)
+        for t in (0.0, duration):
+            msg = self._odometry()
+            msg.header.stamp = self._common.time_msg(self._common.seconds_to_ns(t))
+            msg.pose.pose.position.z = 25.0
+            msg.twist.twist.linear.x = 19.1
+            self.pub.publish(msg)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self._rclpy.shutdown(context=self.context)
+
+
+def run_graph(duration: float, record: Path | None, env: dict, gate: OdomGate, recorder_params: dict) -> dict:
+    """One graph run at --speed max; with ``record`` the recorder records every topic into it."""
+    specs = []
+    if record is not None:
+        specs.append(NodeSpec("recorder", "recorder", [], {"output": str(record), "use_sim_time": True,
+                                                          **recorder_params}))
+    specs += graph_specs(default_params_files(), {"duration": float(duration), "speed_factor": 0.0, "exit_when_done": True,
+                                                  "wait_for_odometry": True})
+    next(s for s in specs if s.name == "force_estimator").parameters["wait_for_odometry"] = True
+    log = io.StringIO()
+    launcher = Launcher(specs, env=env, output=log)
+    load = os.getloadavg()[0]
+    recorder_cpu = None
+    try:
+        launcher.start()
+        try:
+            gate.start_graph(duration, record is not None,
+                             lambda: any(p.poll() is not None for p in launcher.procs.values()))
+        except RuntimeError as exc:
+            raise RuntimeError(f"{exc}; node output:\n{log.getvalue()}") from None
+        t0 = time.monotonic()
+        cpu0 = cpu_seconds(launcher.procs["recorder"].pid) if record is not None else 0.0
+        gate.spin_until(lambda: launcher.returncode("kinematics_generator") is not None, duration + 600,
+                        "the generator to finish")
+        if record is not None:
+            recorder_cpu = (cpu_seconds(launcher.procs["recorder"].pid) - cpu0) / (time.monotonic() - t0)
+    finally:
+        codes = launcher.stop()
+    found = FINISHED.search(log.getvalue())
+    if found is None or any(codes.values()):
+        raise RuntimeError(f"graph run failed ({codes}):\n{log.getvalue()}")
+    result = {"recorder": record is not None, "realtime_factor": float(found.group(2)), "chunks": int(found.group(1)),
+              "dropped": int(found.group(3)), "load_avg_1min": round(load, 2)}
+    if record is not None:
+        counts = {t: i.count for t, i in bag_info(record).topics.items()}
+        result["recorder_cpu_share"] = round(recorder_cpu, 3)
+        result["chunk_topics_complete"] = all(counts.get(t) == result["chunks"] for t in CHAIN_TOPICS)
+        result["chunk_topic_counts"] = {t: counts.get(t, 0) for t in CHAIN_TOPICS}
+        result["messages"] = sum(counts.values())
+        result["bag_bytes"] = bag_info(record).size_bytes
+    return result
+
+
+def graph_ab(duration: float, pairs: int, env: dict, workdir: Path, recorder_params: dict) -> dict:
+    """A/B/A/B... runs; returns the runs and the mean realtime factors and their ratio."""
+    gate = OdomGate(int(env["ROS_DOMAIN_ID"]))
+    runs = []
+    try:
+        for k in range(pairs):
+            for record in (None, workdir / f"graph_{k}"):
+                r = run_graph(duration, record, env, gate, recorder_params)
+                runs.append(r)
+                extra = (f", recorder CPU {100 * r['recorder_cpu_share']:.1f}% of a core, {r['messages']} msgs, "
+                         f"chunk topics complete: {r['chunk_topics_complete']}") if record else ""
+                print(f"graph {'B (recorder)' if record else 'A (no recorder)'}: realtime factor "
+                      f"{r['realtime_factor']:.1f}x, {r['chunks']} chunks, dropped {r['dropped']}, "
+                      f"load {r['load_avg_1min']:.2f}{extra}", flush=True)
+    finally:
+        gate.close()
+    a = [r["realtime_factor"] for r in runs if not r["recorder"]]
+    b = [r["realtime_factor"] for r in runs if r["recorder"]]
+    summary = {"rtf_without": round(float(np.mean(a)), 2), "rtf_with": round(float(np.mean(b)), 2),
+               "ratio_with_over_without": round(float(np.mean(b) / np.mean(a)), 3), "simulated_s": duration,
+               "runs": runs}
+    print(f"graph: realtime factor without recorder {summary['rtf_without']:.1f}x, with {summary['rtf_with']:.1f}x, "
+          f"ratio {summary['ratio_with_over_without']:.3f} (recording cost "
+          f"{100 * (1 - summary['ratio_with_over_without']):.1f} %)", flush=True)
+    return summary
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rates", type=float, nargs="+", default=[500, 1000, 2000, 4000], help="total msg/s")
+    parser.add_argument("--graph-duration", type=float, default=300.0, metavar="S",
+                        help="simulated seconds per graph run (default 300; 0 = skip the graph part)")
+    parser.add_argument("--pairs", type=int, default=2, help="A/B pairs of graph runs (default 2)")
+    parser.add_argument("--recorder-param", action="append", default=[], metavar="NAME:=VALUE",
+                        help="extra recorder parameter for the graph runs (repeatable), e.g. flush_interval:=2.0")
+    parser.add_argument("--rates", type=float, nargs="*", default=[4000, 8000, 16000], help="total msg/s (none = skip)")
     parser.add_argument("--seconds", type=float, default=3.0, help="publishing time per rate")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
     env = ensure_ros_environment(dict(os.environ))
     env.setdefault("ROS_DOMAIN_ID", "59")
-    results = []
+    env.setdefault("PYTHONUNBUFFERED", "1")
+    recorder_params = {}
+    for item in args.recorder_param:
+        name, _, value = item.partition(":=")
+        recorder_params[name] = float(value) if name in ("flush_interval", "discovery_period") else value
+    summary: dict = {}
     with tempfile.TemporaryDirectory() as tmp:
+        if args.graph_duration > 0:
+            summary["graph"] = graph_ab(args.graph_duration, args.pairs, env, Path(tmp), recorder_params)
+        results = []
         for rate in args.rates:
             r = run_rate(rate, args.seconds, env, Path(tmp))
             results.append(r)
-            print(f"{r['rate_hz']:7.0f} msg/s: sent {r['sent']}, stored {r['stored']}, lost {r['lost']}, "
-                  f"{r['bytes_per_msg']} B/msg, recorder CPU {100 * r['recorder_cpu_share']:.1f}% of a core")
-    lossless = [r["rate_hz"] for r in results if r["lost"] == 0]
-    summary = {"max_zero_loss_rate_hz": max(lossless) if lossless else 0, "results": results}
-    print(f"highest zero-loss rate tested: {summary['max_zero_loss_rate_hz']:.0f} msg/s")
+            print(f"{r['rate_hz']:7.0f} msg/s: sent {r['sent']} (achieved {r['achieved_hz']} msg/s), stored "
+                  f"{r['stored']}, lost {r['lost']}, {r['bytes_per_msg']} B/msg, "
+                  f"recorder CPU {100 * r['recorder_cpu_share']:.1f}% of a core", flush=True)
+    if results:
+        lossless = [r["achieved_hz"] for r in results if r["lost"] == 0]
+        summary["max_zero_loss_rate_hz"] = max(lossless) if lossless else 0
+        summary["results"] = results
+        print(f"highest zero-loss rate achieved: {summary['max_zero_loss_rate_hz']:.0f} msg/s")
+    summary["load_avg"] = [round(x, 2) for x in os.getloadavg()]
     if args.json:
         print(json.dumps(summary))
     return 0

@@ -190,6 +190,21 @@ class Recorder(Node):
             self.get_logger().info(f"subscribed to {topic} [{type_name}]")
 
     def _on_message(self, topic: str, data: bytes, info: dict) -> None:
+        """Store the delivered message, then take what else is already queued on that subscription.
+
+        Taking the backlog here costs a few microseconds per message instead of one executor pass
+        (wait set, task, callback: about 70 us in rclpy) each, which is what limits a Python recorder.
+        """
+        self._store(topic, data, info)
+        sub = self._subs[topic]
+        with sub.handle:
+            for _ in range(self._depth):
+                taken = sub.handle.take_message(sub.msg_type, True)
+                if taken is None:
+                    break
+                self._store(topic, *taken)
+
+    def _store(self, topic: str, data: bytes, info: dict) -> None:
         log_ns = self.get_clock().now().nanoseconds
         source, received = info.get("source_timestamp", 0), info.get("received_timestamp", 0)
         if self._sim:
