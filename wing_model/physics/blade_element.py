@@ -219,7 +219,8 @@ def linear_flow_loads(a_x, b_x, a_z, b_z, xi, semi_span, chord, x_cp, fluid_dens
             shape is (...)); None allocates.
 
     Returns:
-        ((F_x, F_y, F_z), (M_x, M_y, M_z)): N and N m, wing axes, each shape (...); F_y is 0.0 (scalar).
+        ((F_x, F_y, F_z), (M_x, M_y, M_z)): N and N m, wing axes, each shape (...); F_y is 0.0 (scalar),
+        and so is M_y when x_cp is 0 everywhere.
     """
     a_x, b_x, a_z, b_z = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a_x, b_x, a_z, b_z)))
     # few (...) arrays, reused in place; w_x² = x0 + 2 x1 ξ + x2 ξ², w_z² likewise, V² = c0 + c1 ξ + c2 ξ²
@@ -258,7 +259,9 @@ def linear_flow_loads(a_x, b_x, a_z, b_z, xi, semi_span, chord, x_cp, fluid_dens
     fz = np.multiply(s_z[0], k, out=fresh(take))
     mx = np.multiply(s_z[1], k * s, out=fresh(take))
     mz = np.multiply(s_x[1], -(kd * s), out=fresh(take))
-    return (fx, 0.0, fz), (mx, np.multiply(fz, -np.asarray(x_cp, dtype=float), out=fresh(take)), mz)
+    x_cp = np.asarray(x_cp, dtype=float)
+    my = np.multiply(fz, -x_cp, out=fresh(take)) if np.any(x_cp) else 0.0
+    return (fx, 0.0, fz), (mx, my, mz)
 
 
 def blade_loads(sums, semi_span, chord, x_cp, fluid_density, cl_max, cd_max, n_elements):

@@ -57,6 +57,11 @@ def flat_plate_inertia(semi_span, chord, thickness, density, pitch_axis=DEFAULT_
     Returns:
         kg m^2, shape (..., 3, 3).
     """
+    return _tensor_from_moments(*flat_plate_moments(semi_span, chord, thickness, density, pitch_axis))
+
+
+def flat_plate_moments(semi_span, chord, thickness, density, pitch_axis=DEFAULT_PITCH_AXIS):
+    """Second moments (∫x², ∫y², ∫z², ∫xy) dm of the plate, kg m^2, each shape (...) (see flat_plate_inertia)."""
     s, c, t, rho, a = (np.asarray(v, dtype=float) for v in (semi_span, chord, thickness, density, pitch_axis))
     m = rho * s * c * t
     x0, x1 = (a - 1.0) * c, a * c
@@ -64,7 +69,7 @@ def flat_plate_inertia(semi_span, chord, thickness, density, pitch_axis=DEFAULT_
     syy = m * s**2 / 3.0
     szz = m * t**2 / 12.0
     sxy = m * (a - 0.5) * c * s / 2.0
-    return _tensor_from_moments(sxx, syy, szz, sxy)
+    return sxx, syy, szz, sxy
 
 
 def strip_midpoints(semi_span, n_elements: int) -> np.ndarray:
@@ -91,11 +96,21 @@ def added_mass_inertia(semi_span, chord, fluid_density, n_elements: int = 20,
     Returns:
         kg m^2, shape (..., 3, 3).
     """
+    return _tensor_from_moments(*added_mass_moments(semi_span, chord, fluid_density, n_elements, pitch_axis))
+
+
+def added_mass_moments(semi_span, chord, fluid_density, n_elements: int = 20, pitch_axis=DEFAULT_PITCH_AXIS):
+    """Second moments (Σx², Σy², Σz², Σxy) m of the added-mass strips, kg m^2, each (...) (see added_mass_inertia)."""
     s, c, rho, a = (np.asarray(v, dtype=float) for v in (semi_span, chord, fluid_density, pitch_axis))
     m_total = 0.25 * rho * np.pi * c**2 * s
     x_h = (a - 0.5) * c
     mean_r2 = s**2 * (1.0 / 3.0 - 1.0 / (12.0 * n_elements**2))
-    return _tensor_from_moments(m_total * x_h**2, m_total * mean_r2, 0.0 * m_total, m_total * x_h * s / 2.0)
+    return m_total * x_h**2, m_total * mean_r2, 0.0 * m_total, m_total * x_h * s / 2.0
+
+
+def tensor_components(sxx, syy, szz, sxy):
+    """(I_xx, I_xy, I_yy, I_zz) of the tensor built from these second moments (I_xz = I_yz = 0)."""
+    return syy + szz, -sxy, sxx + szz, sxx + syy
 
 
 def body_inertia(I_wing, R) -> np.ndarray:

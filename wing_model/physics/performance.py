@@ -11,6 +11,7 @@ import numpy as np
 
 from wing_model.errors import UserError
 from wing_model.physics.inertia import DEFAULT_PITCH_AXIS
+from wing_model.physics.kinematics import sin_cos
 from wing_model.physics.scratch import Scratch, fresh
 from wing_model.physics.wing import wing_core_components
 
@@ -127,7 +128,7 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
         rate = (dphi, dth, None)
         accel = (np.multiply(s_r, -(phi0 * w * w), out=fresh(take)), np.multiply(theta, -(w * w), out=fresh(take)), None)
         (ex, _, ez), (fx, _, fz), _, torque = wing_core_components(
-            np.sin(theta, out=fresh(take)), np.cos(theta, out=fresh(take)), np.sin(beta), np.cos(beta), rate, accel,
+            *sin_cos(theta, take), np.sin(beta), np.cos(beta), rate, accel,
             s, c, U, rho, cl_max=cl, cd_max=cd, wing_thickness=t_w, wing_density=rho_w, n_elements=n_elements,
             added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=a, take=take)
         means = []

@@ -19,7 +19,10 @@ from wing_model.physics.blade_element import linear_flow_loads
 from wing_model.physics.inertia import (
     DEFAULT_PITCH_AXIS,
     added_mass_inertia,
+    added_mass_moments,
     flat_plate_inertia,
+    flat_plate_moments,
+    tensor_components,
 )
 from wing_model.physics.kinematics import (
     JointKinematics,
@@ -110,9 +113,11 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
                                       cl_max, cd_max, take=take)
     mx, my, mz = moment
 
-    inertia = wing_inertia(s, c, fluid_density, wing_thickness=wing_thickness, wing_density=wing_density,
-                           n_elements=n_elements, added_mass=added_mass, pitch_axis=a)
-    ixx, ixy, iyy, izz = (inertia[..., i, j] for i, j in ((0, 0), (0, 1), (1, 1), (2, 2)))
+    # the four nonzero components of wing_inertia (same sums, without building the tensors)
+    ixx, ixy, iyy, izz = tensor_components(*flat_plate_moments(s, c, wing_thickness, wing_density, a))
+    if added_mass:
+        am = tensor_components(*added_mass_moments(s, c, fluid_density, n_elements, a))
+        ixx, ixy, iyy, izz = ixx + am[0], ixy + am[1], iyy + am[2], izz + am[3]
     hx = np.multiply(ixx, ax, out=fresh(take))
     hx += np.multiply(ixy, ay, out=tmp)
     hx -= mx
