@@ -70,6 +70,26 @@ class NodeSpec:
         return yaml.safe_dump({f"/**/{self.name}": {"ros__parameters": dict(self.parameters)}})
 
 
+#: Longest wait (s) in :meth:`Launcher.stop` for a node to leave the interpreter start-up before SIGINT.
+STARTUP_WAIT = 5.0
+
+
+def _catches_sigterm(pid: int) -> bool:
+    """Whether the process has a SIGTERM handler installed (``SigCgt`` in /proc/<pid>/status).
+
+    wing_model nodes install one first thing (:func:`wing_model.nodes.quiet_early_exit`), rclpy later;
+    before that the interpreter is still starting and a SIGINT would end it with a traceback. True where
+    /proc is not available (nothing to wait for)."""
+    try:
+        text = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return True
+    for line in text.splitlines():
+        if line.startswith("SigCgt:"):
+            return bool(int(line.split()[1], 16) & (1 << (signal.SIGTERM - 1)))
+    return True
+
+
 def stop_when_exited(name: str) -> Callable[[Launcher], bool]:
     """Stop condition: the node ``name`` has exited with code 0 (e.g. a generator whose duration ended)."""
 
@@ -148,6 +168,11 @@ class Launcher:
     def stop(self, skip: str | None = None) -> dict[str, int]:
         """SIGINT every running node in reverse start order; escalate to SIGTERM, SIGKILL after grace."""
         running = [n for n in reversed(list(self.procs)) if self.procs[n].poll() is None and n != skip]
+        deadline = time.monotonic() + min(self.grace, STARTUP_WAIT)
+        for name in running:  # a SIGINT inside the interpreter's own start-up would print a traceback
+            while not _catches_sigterm(self.procs[name].pid) and self.procs[name].poll() is None \
+                    and time.monotonic() < deadline:
+                time.sleep(0.005)
         for escalation in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
             for name in running:
                 if self.procs[name].poll() is None:
