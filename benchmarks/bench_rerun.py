@@ -4,9 +4,9 @@
    file) started first, alternating, ``--repeat`` times each. Real-time factor (RTF) = simulated seconds /
    wall seconds as the kinematics_generator reports it (from chunk 0 to the last acknowledgement).
    Bridge cost = 1 − median RTF(with) / median RTF(without).
-2. Conversion: the same graph run recorded by the recorder node, converted with ``wing-model view``'s
-   code path (:func:`wing_model.viz.convert.convert_bag`); messages/s, MB, and a linear extrapolation to
-   the guillemot mission's simulated length (``--mission-s``, default 3732 s).
+2. Conversion: the graph run at --speed 20 recorded by the recorder node, converted with ``wing-model view``'s
+   code path (:func:`wing_model.viz.convert.convert_bag`); messages/s, MB, and a linear extrapolation
+   (by the bag's simulated span) to the guillemot mission's simulated length (``--mission-s``, default 3732 s).
 
 Usage: python benchmarks/bench_rerun.py [--duration 300] [--repeat 2] [--json]
 The last line is one JSON object with --json. Goals: bridge cost < 10 %, full-mission conversion < 10 s.
@@ -30,9 +30,9 @@ from pathlib import Path
 RTF = re.compile(r"realtime_factor=([0-9.]+)")
 
 
-def _launch(duration: float, env: dict) -> float:
-    """Run the graph to ``duration`` at max speed; the generator's real-time factor."""
-    cmd = [sys.executable, "-m", "wing_model.cli.main", "launch", "--duration", str(duration), "--speed", "max"]
+def _launch(duration: float, env: dict, speed: str = "max") -> float:
+    """Run the graph to ``duration`` at ``speed``; the generator's real-time factor."""
+    cmd = [sys.executable, "-m", "wing_model.cli.main", "launch", "--duration", str(duration), "--speed", speed]
     result = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=3600)
     found = RTF.findall(result.stdout)
     if result.returncode != 0 or not found:
@@ -92,13 +92,14 @@ def main() -> int:
 
         recorder = _start(recorder_command(tmp / "bag", flush_interval=0.5, discovery_period=0.2), env,
                           "recording into")
-        _launch(args.duration, env)
+        _launch(args.duration, env, speed="20")  # throttled: the recorder discovers every topic in time
         _stop(recorder)
         from wing_model.bag.reader import bag_info
         from wing_model.viz.convert import convert_bag
         from wing_model.viz.sinks import open_recording
 
         info = bag_info(tmp / "bag")
+        bag_sim_s = info.topics["/setpoints"].count * 40 / 360.0  # graph.yaml: 40 samples at 360 Hz per chunk
         convert_walls = []
         for _ in range(args.repeat):
             target = open_recording("file", tmp / "offline.rrd")
@@ -108,7 +109,7 @@ def main() -> int:
             convert_walls.append(time.perf_counter() - t0)
         offline_mb = (tmp / "offline.rrd").stat().st_size / 1e6
     wall = min(convert_walls)
-    scale = args.mission_s / args.duration
+    scale = args.mission_s / bag_sim_s
     rtf_plain, rtf_bridge = statistics.median(plain), statistics.median(bridged)
     figures = {
         "duration_sim_s": args.duration,
@@ -120,6 +121,7 @@ def main() -> int:
         "samples_published": int(round(args.duration * 360)),
         "live_rrd_mb": round(live_mb, 2),
         "bag_messages": info.message_count,
+        "bag_sim_s": round(bag_sim_s, 1),
         "convert_wall_s": [round(w, 3) for w in convert_walls],
         "convert_messages_per_s": round(info.message_count / wall),
         "convert_send_calls": result.send_calls,
