@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -59,10 +60,15 @@ def main() -> int:
         if args.mock_hardware:
             cmd += ["--mock-hardware"]
         load_before = os.getloadavg()[0]
+        cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.monotonic()
         result = subprocess.run(cmd, capture_output=True, text=True)
         wall = time.monotonic() - t0
         load_after = os.getloadavg()[0]
+        cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        # CPU of every process of the run (the launcher waits for its nodes, so they count): unlike the
+        # wall time it hardly depends on the other load; cpu_s / cores bounds the wall time on an idle machine
+        cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
         if result.returncode != 0:
             print(result.stderr[-4000:], file=sys.stderr)
             return 1
@@ -76,7 +82,7 @@ def main() -> int:
     figures = {
         "mission": args.mission, "record": args.record, "rerun": args.rerun,
         "mock_hardware": args.mock_hardware, "chunk_duration_s": report["chunk_duration_s"], "wall_s": round(wall, 2), "simulated_s": sim,
-        "realtime_factor": round(sim / wall, 1), "phases": len(report["phases"]),
+        "realtime_factor": round(sim / wall, 1), "cpu_s": round(cpu, 1), "phases": len(report["phases"]),
         "total_energy_J": report["total_energy_J"], "offline_total_energy_J": offline["total_energy_J"],
         "worst_phase_energy_rel_error": worst,
         "total_energy_rel_error": abs(report["total_energy_J"] / offline["total_energy_J"] - 1.0),

@@ -148,7 +148,8 @@ def build_specs(args, mission, extra: list[Path], workdir: Path) -> list:
     settings = {
         "/**": _mission_overrides(mission),
         f"/**/{GENERATOR}": generator,
-        "/**/force_estimator": {"wait_for_odometry": True},
+        # one wrench per chunk and wing (graph.yaml's 40 would be 9 messages per wing and 1 s chunk)
+        "/**/force_estimator": {"wait_for_odometry": True, "wrench_decimation": MISSION_SAMPLES_PER_MESSAGE},
         "/**/power_monitor": {"wait_for_odometry": True,
                               **({"power_source": "measured"} if getattr(args, "mock_hardware", False) else {})},
         "/**/mission_planner": {"mission": str(Path(mission.source).resolve()), "autostart": True,
