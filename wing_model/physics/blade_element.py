@@ -20,7 +20,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from wing_model.physics.scratch import fresh
+from wing_model.physics.scratch import fresh, give
 
 _TINY = np.finfo(float).tiny  # keeps w_z / V finite (= 0) where V = 0
 _SPEED_FLOOR = 1e-6  #: smallest V / (flow scale) used by inverse_speed_moments
@@ -193,6 +193,7 @@ def _moments(coef, xi, n_max, rows_per_chunk, take=None):
         np.sqrt(v, out=v)
         np.divide(1.0, v, out=v)
         np.matmul(powers, v, out=out[:, lo:hi])
+    give(take, floor, buf)
     return out.reshape((n_max + 1,) + shape)
 
 
@@ -259,6 +260,7 @@ def linear_flow_loads(a_x, b_x, a_z, b_z, xi, semi_span, chord, x_cp, fluid_dens
     fz = np.multiply(s_z[0], k, out=fresh(take))
     mx = np.multiply(s_z[1], k * s, out=fresh(take))
     mz = np.multiply(s_x[1], -(kd * s), out=fresh(take))
+    give(take, xs, m, tmp)  # xs: the (3, 3, ...) block
     x_cp = np.asarray(x_cp, dtype=float)
     my = np.multiply(fz, -x_cp, out=fresh(take)) if np.any(x_cp) else 0.0
     return (fx, 0.0, fz), (mx, my, mz)

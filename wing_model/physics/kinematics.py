@@ -17,7 +17,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from wing_model.physics.scratch import fresh
+from wing_model.physics.scratch import fresh, give
 
 
 class JointKinematics(NamedTuple):
@@ -165,6 +165,7 @@ def angular_components(st, ct, sb, cb, rate, accel=None, take=None):
     ay -= np.multiply(ddth, cb, out=tmp)
     az = np.multiply(ddphi, mst, out=fresh(take))
     az -= np.multiply(dth, q, out=tmp)
+    give(take, tmp, g, q, mst)
     if dbe is not None:
         ax = ax - dbe * (q * sb + dth * cb)
         ay = ay - dbe * (q * cb - dth * sb)

@@ -30,7 +30,7 @@ from wing_model.physics.kinematics import (
     rotation_matrix,
     to_body,
 )
-from wing_model.physics.scratch import fresh
+from wing_model.physics.scratch import fresh, give
 
 
 class WingLoads(NamedTuple):
@@ -108,9 +108,10 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
     a_z = np.multiply(st, U, out=fresh(take))  # −U e_z + ω_y x_cp
     if np.any(x_cp):
         a_z += np.multiply(oy, x_cp, out=tmp)
-    force, moment = linear_flow_loads(np.multiply(ct, -U * cb, out=fresh(take)), np.multiply(oz, s, out=fresh(take)),
-                                      a_z, np.multiply(ox, -s, out=fresh(take)), xi, s, c, x_cp, fluid_density,
-                                      cl_max, cd_max, take=take)
+    flow = (np.multiply(ct, -U * cb, out=fresh(take)), np.multiply(oz, s, out=fresh(take)), a_z,
+            np.multiply(ox, -s, out=fresh(take)))
+    force, moment = linear_flow_loads(*flow, xi, s, c, x_cp, fluid_density, cl_max, cd_max, take=take)
+    give(take, *flow)
     mx, my, mz = moment
 
     # the four nonzero components of wing_inertia (same sums, without building the tensors)
@@ -151,6 +152,7 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
     t_pitch = np.multiply(nsb, hx, out=fresh(take))
     t_pitch -= np.multiply(cb, hy, out=tmp)
     torque = (t_roll, t_pitch, hz)
+    give(take, tmp, tmp2, ox, oy, oz, ax, ay, az)
     return (ex, ey, ez), force, moment, torque
 
 
