@@ -162,7 +162,8 @@ def test_watchdog_holds_after_the_timeout(rig):
     h.pub.publish(chunk(4))
     sent = time.monotonic()
     h.spin_until(lambda: h.last_diag().get("state") == "HOLD", what="HOLD on /diagnostics")
-    reaction = next(t for t, d in h.diags if d.get("state") == "HOLD") - sent
+    reaction = next(t for t, d in h.diags if t > sent and d.get("state") == "HOLD") - sent
+    print(f"watchdog reaction {reaction * 1000:.0f} ms (timeout {TIMEOUT * 1000:.0f} ms)")
     assert reaction >= TIMEOUT  # never trips early (the upper bound is reported in docs/reliability.md)
     assert h.last_diag()["_level"] == b"\x01"  # WARN
     last_tracked = common.stamp_ns(h.states[-1][1].header.stamp)
