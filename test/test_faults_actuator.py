@@ -161,8 +161,12 @@ def test_watchdog_holds_after_the_timeout(rig):
     h, _ = rig
     h.pub.publish(chunk(4))
     sent = time.monotonic()
-    h.spin_until(lambda: h.last_diag().get("state") == "HOLD", what="HOLD on /diagnostics")
-    reaction = next(t for t, d in h.diags if t > sent and d.get("state") == "HOLD") - sent
+    # A HOLD left over from an earlier test may still be in flight: measure from the first HOLD that
+    # follows a report of the actuator tracking this chunk.
+    h.spin_until(lambda: any(t > sent and d.get("state") != "HOLD" for t, d in h.diags), what="tracking")
+    tracking = next(i for i, (t, d) in enumerate(h.diags) if t > sent and d.get("state") != "HOLD")
+    h.spin_until(lambda: any(d.get("state") == "HOLD" for _, d in h.diags[tracking:]), what="HOLD on /diagnostics")
+    reaction = next(t for t, d in h.diags[tracking:] if d.get("state") == "HOLD") - sent
     print(f"watchdog reaction {reaction * 1000:.0f} ms (timeout {TIMEOUT * 1000:.0f} ms)")
     assert reaction >= TIMEOUT  # never trips early (the upper bound is reported in docs/reliability.md)
     assert h.last_diag()["_level"] == b"\x01"  # WARN
