@@ -13,7 +13,7 @@ stored, loss, bytes/message of the .mcap, and the recorder's CPU time per wall s
 
 Last line with ``--json``: one JSON object.
 
-    .venv/bin/python benchmarks/bench_recorder.py --graph-duration 300 --pairs 2 --rates 4000 8000 16000 --json
+    .venv/bin/python benchmarks/bench_recorder.py --graph-duration 300 --pairs 3 --rates 4000 8000 12000 16000 --json
 """
 
 from __future__ import annotations
@@ -112,7 +112,7 @@ class OdomGate:
         self.node = rclpy.create_node("bench_recorder_gate", context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
-        self.pub = self.node.create_publisher(Odometry, "odom", common.CHAIN_QOS)
+        self.pub = None
 
     def spin_until(self, condition, timeout: float, what, abort=lambda: False) -> None:
         deadline = time.monotonic() + timeout
@@ -129,6 +129,9 @@ class OdomGate:
                 if not any(i.node_name == "recorder" for i in self.node.get_subscriptions_info_by_topic(t))]
 
     def start_graph(self, duration: float, recorder: bool, abort) -> None:
+        if self.pub is not None:  # a fresh transient-local publisher: no odom of an earlier run is replayed
+            self.node.destroy_publisher(self.pub)
+        self.pub = self.node.create_publisher(self._odometry, "odom", self._common.CHAIN_QOS)
         self.spin_until(lambda: self.pub.get_subscription_count() >= 2 + int(recorder), 120.0, "odom subscribers",
                         abort)
         if recorder:
@@ -168,21 +171,25 @@ def run_graph(duration: float, record: Path | None, env: dict, gate: OdomGate, r
         except RuntimeError as exc:
             raise RuntimeError(f"{exc}; node output:\n{log.getvalue()}") from None
         t0 = time.monotonic()
-        cpu0 = cpu_seconds(launcher.procs["recorder"].pid) if record is not None else 0.0
+        watched = [n for n in ("recorder", "force_estimator", "power_monitor") if n in launcher.procs]
+        cpu0 = {n: cpu_seconds(launcher.procs[n].pid) for n in watched}
         gate.spin_until(lambda: launcher.returncode("kinematics_generator") is not None, duration + 600,
                         "the generator to finish")
+        cpu = {n: cpu_seconds(launcher.procs[n].pid) - cpu0[n] for n in watched}  # still running here
         if record is not None:
-            recorder_cpu = (cpu_seconds(launcher.procs["recorder"].pid) - cpu0) / (time.monotonic() - t0)
+            recorder_cpu = cpu["recorder"] / (time.monotonic() - t0)
     finally:
         codes = launcher.stop()
     found = FINISHED.search(log.getvalue())
     if found is None or any(codes.values()):
         raise RuntimeError(f"graph run failed ({codes}):\n{log.getvalue()}")
     result = {"recorder": record is not None, "realtime_factor": float(found.group(2)), "chunks": int(found.group(1)),
-              "dropped": int(found.group(3)), "load_avg_1min": round(load, 2)}
+              "dropped": int(found.group(3)), "load_avg_1min": round(load, 2),
+              "estimator_monitor_cpu_s": round(cpu["force_estimator"] + cpu["power_monitor"], 2)}
     if record is not None:
         counts = {t: i.count for t, i in bag_info(record).topics.items()}
         result["recorder_cpu_share"] = round(recorder_cpu, 3)
+        result["recorder_cpu_s"] = round(cpu["recorder"], 2)
         result["chunk_topics_complete"] = all(counts.get(t) == result["chunks"] for t in CHAIN_TOPICS)
         result["chunk_topic_counts"] = {t: counts.get(t, 0) for t in CHAIN_TOPICS}
         result["messages"] = sum(counts.values())
@@ -206,14 +213,22 @@ def graph_ab(duration: float, pairs: int, env: dict, workdir: Path, recorder_par
                       f"load {r['load_avg_1min']:.2f}{extra}", flush=True)
     finally:
         gate.close()
-    a = [r["realtime_factor"] for r in runs if not r["recorder"]]
-    b = [r["realtime_factor"] for r in runs if r["recorder"]]
-    summary = {"rtf_without": round(float(np.mean(a)), 2), "rtf_with": round(float(np.mean(b)), 2),
-               "ratio_with_over_without": round(float(np.mean(b) / np.mean(a)), 3), "simulated_s": duration,
+    a = np.array([r["realtime_factor"] for r in runs if not r["recorder"]])
+    b = np.array([r["realtime_factor"] for r in runs if r["recorder"]])
+    pair_ratios = b / a  # each B against the A run just before it (same machine load, roughly)
+    with_rec = [r for r in runs if r["recorder"]]
+    cpu_ratio = sum(r["recorder_cpu_s"] for r in with_rec) / sum(r["estimator_monitor_cpu_s"] for r in with_rec)
+    summary = {"recorder_cpu_over_estimator_monitor_cpu": round(cpu_ratio, 3), "rtf_without": round(float(np.mean(a)), 2), "rtf_with": round(float(np.mean(b)), 2),
+               "ratio_with_over_without": round(float(np.mean(b) / np.mean(a)), 3),
+               "pair_ratios": [round(float(x), 3) for x in pair_ratios],
+               "median_pair_ratio": round(float(np.median(pair_ratios)), 3), "simulated_s": duration,
+               "chunk_topics_complete_runs": f"{sum(r['chunk_topics_complete'] for r in runs if r['recorder'])}/{len(b)}",
                "runs": runs}
     print(f"graph: realtime factor without recorder {summary['rtf_without']:.1f}x, with {summary['rtf_with']:.1f}x, "
-          f"ratio {summary['ratio_with_over_without']:.3f} (recording cost "
-          f"{100 * (1 - summary['ratio_with_over_without']):.1f} %)", flush=True)
+          f"ratio of means {summary['ratio_with_over_without']:.3f}, per-pair ratios {summary['pair_ratios']} "
+          f"(median {summary['median_pair_ratio']:.3f}); bags with every chunk: "
+          f"{summary['chunk_topics_complete_runs']}; recorder CPU = {100 * cpu_ratio:.0f} % of estimator + monitor CPU",
+          flush=True)
     return summary
 
 
@@ -221,10 +236,11 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--graph-duration", type=float, default=300.0, metavar="S",
                         help="simulated seconds per graph run (default 300; 0 = skip the graph part)")
-    parser.add_argument("--pairs", type=int, default=2, help="A/B pairs of graph runs (default 2)")
+    parser.add_argument("--pairs", type=int, default=3, help="A/B pairs of graph runs (default 3)")
     parser.add_argument("--recorder-param", action="append", default=[], metavar="NAME:=VALUE",
                         help="extra recorder parameter for the graph runs (repeatable), e.g. flush_interval:=2.0")
-    parser.add_argument("--rates", type=float, nargs="*", default=[4000, 8000, 16000], help="total msg/s (none = skip)")
+    parser.add_argument("--rates", type=float, nargs="*", default=[4000, 8000, 12000, 16000],
+                        help="total msg/s (none = skip)")
     parser.add_argument("--seconds", type=float, default=3.0, help="publishing time per rate")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
