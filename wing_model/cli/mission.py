@@ -1,7 +1,8 @@
 """``wing-model mission``: run a mission through the whole node graph, one process per node.
 
 Starts power_monitor, force_estimator, kinematics_generator (waiting for odometry), mission_planner and,
-when asked, recorder (``--record DIR``) and rerun_bridge (``--rerun FILE``) through
+when asked, recorder (``--record DIR``), rerun_bridge (``--rerun FILE``) and mock_actuator
+(``--mock-hardware``) through
 :class:`wing_model.launcher.Launcher`; a small rclpy node in this process follows ``mission_state`` to
 draw the progress bar and takes the report from ``mission_report``. Exit code 0 when the mission
 completes, 1 (one line on stderr) when it aborts or a node fails, 2 for bad input before anything starts.

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import math
+import struct
 import time
 from collections import deque
 from pathlib import Path
@@ -189,7 +190,7 @@ class MissionPlanner(Node):
     def _on_power(self, raw: bytes) -> None:
         try:
             traj = trajectory_cdr.decode(raw)
-        except (ValueError, IndexError, UnicodeDecodeError) as exc:
+        except (ValueError, IndexError, UnicodeDecodeError, struct.error) as exc:
             self.get_logger().error(f"undecodable joint_power ignored: {exc}", throttle_duration_sec=5.0)
             return
         if traj.positions is None or len(traj.offsets) == 0:
