@@ -3,9 +3,13 @@
 * `wing-model mission` on a short custom mission exits 0, prints the report table, writes the bag and
   DIR/mission_report.json, and each phase's energy agrees within 1 % with the offline evaluation of
   the same mission through the physics layer alone (`mission_energy`).
-* A battery too small for the mission aborts it: exit 1 with one line, report with the phases so far.
+  (air phases: eq 26 at the phase speed); the user's --params file overrides the command's chunking.
+* A battery too small for the mission aborts it: exit 1 with one line, report with the phases so far
+  including the chunk that drained it.
 * `~/start` and `~/abort` services with autostart off.
 * A bad mission name is refused (exit 2) before anything starts.
+* Parameter-file order: user files beat the mission settings, --speed beats user files; --mock-hardware.
+* A fake driver's /diagnostics ERROR aborts into the safe hold gait.
 """
 
 from __future__ import annotations
