@@ -176,6 +176,13 @@ class PowerMonitor(Node):
 
     def _on_odom(self, msg: Odometry) -> None:
         stamp = common.stamp_ns(msg.header.stamp)
+        # Same checks as the force estimator: a bad flow condition must never reach the energy counter.
+        if not self.state_check.accept("odom", validation.odometry_problem(msg), stamp):
+            self.invalid += 1
+            self.get_logger().error(f"invalid odom ignored: {self.state_check.last_problem}",
+                                    throttle_duration_sec=1.0)
+            self._set_level(DiagnosticStatus.ERROR, f"invalid input: {self.state_check.last_problem}")
+            return
         medium = "water" if msg.pose.pose.position.z < 0.0 else "air"
         i = bisect.bisect_right(self._odom_stamps, stamp)
         self._odom_stamps.insert(i, stamp)
