@@ -190,19 +190,21 @@ class Recorder(Node):
             self.get_logger().info(f"subscribed to {topic} [{type_name}]")
 
     def _on_message(self, topic: str, data: bytes, info: dict) -> None:
-        """Store the delivered message, then take what else is already queued on that subscription.
+        """Store the delivered message, then take what else is already queued on every subscription.
 
         Taking the backlog here costs a few microseconds per message instead of one executor pass
-        (wait set, task, callback: about 70 us in rclpy) each, which is what limits a Python recorder.
+        each (wait set rebuilt over every subscription, event handler, timer and parameter service:
+        0.2-0.7 ms in rclpy), which is what limits a Python recorder. The graph publishes a burst of
+        about nine messages on different topics per chunk: one pass now takes the whole burst.
         """
         self._store(topic, data, info)
-        sub = self._subs[topic]
-        with sub.handle:
-            for _ in range(self._depth):
-                taken = sub.handle.take_message(sub.msg_type, True)
-                if taken is None:
-                    break
-                self._store(topic, *taken)
+        for name, sub in self._subs.items():
+            with sub.handle:
+                for _ in range(self._depth):
+                    taken = sub.handle.take_message(sub.msg_type, True)
+                    if taken is None:
+                        break
+                    self._store(name, *taken)
 
     def _store(self, topic: str, data: bytes, info: dict) -> None:
         log_ns = self.get_clock().now().nanoseconds
