@@ -32,7 +32,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from trajectory_msgs.msg import JointTrajectory
 
-from wing_model.nodes import common, trajectory_cdr, validation
+from wing_model.nodes import common, trajectory_cdr, validation, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.physics import JointKinematics, evaluate_wing, mirror_to_port
 
@@ -50,17 +50,10 @@ def _f(name, description, lo, hi, read_only=True, check=common.positive):
     return P(name, Parameter.Type.DOUBLE, common.float_descriptor(description, lo, hi, read_only=read_only), check)
 
 
-PARAMETERS = [
-    _f("vehicle.semi_span", "Semi-span of one wing, m", 0.0, 10.0),
-    _f("vehicle.chord", "Mean wing chord, m", 0.0, 5.0),
-    _f("vehicle.wing_thickness", "Flat-plate wing thickness, m", 0.0, 1.0),
-    _f("vehicle.wing_density", "Flat-plate wing density, kg/m^3", 0.0, 30000.0),
-    _f("model.cl_max", "Harmonic lift maximum C_Lmax (eq 6)", 0.0, 10.0),
-    _f("model.cd_max", "Harmonic drag maximum C_Dmax (eq 7)", 0.0, 10.0),
-    P("model.n_elements", Parameter.Type.INTEGER, common.int_descriptor(
-        "Blade elements per wing", 1, 1000, read_only=True)),
-    _f("environment.rho_water", "Water density, kg/m^3", 0.0, 2000.0),
-    _f("environment.rho_air", "Air density, kg/m^3", 0.0, 10.0),
+PARAMETERS = vehicle_parameters.constants(
+    "vehicle.semi_span", "vehicle.chord", "vehicle.wing_thickness", "vehicle.wing_density", "model.cl_max",
+    "model.cd_max", "model.n_elements", "environment.rho_water", "environment.rho_air",
+) + [
     P("medium", Parameter.Type.STRING, common.plain_descriptor(
         "Fluid when no odom is used: 'air' or 'water'", choices=MEDIA), _medium),
     _f("forward_speed", "Forward speed through the fluid when no odom is used, m/s", -100.0, 100.0,

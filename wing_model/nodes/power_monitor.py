@@ -34,7 +34,7 @@ from sensor_msgs.msg import BatteryState, JointState
 from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.mission.energy import aerial_phase_power
-from wing_model.nodes import common, trajectory_cdr, validation
+from wing_model.nodes import common, trajectory_cdr, validation, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.physics import POWER_MODES
 from wing_model.power_stream import PowerAccumulator
@@ -76,23 +76,11 @@ PARAMETERS = [
 ]
 
 
-def _constant(name, description, lo, hi):
-    return P(name, Parameter.Type.DOUBLE, common.float_descriptor(description, lo, hi, read_only=True),
-             common.positive)
-
-
 #: Inputs of the aerial power model (eq 26), from config/guillemot.yaml (key /**).
-AERIAL_PARAMETERS = [
-    _constant("vehicle.mass", "Vehicle mass, kg (eq 26 induced power)", 0.0, 1000.0),
-    _constant("vehicle.semi_span", "Semi-span of one wing, m (span b = 2 semi_span + hull_diameter)", 0.0, 10.0),
-    _constant("vehicle.chord", "Mean wing chord, m (wing area S = b chord)", 0.0, 5.0),
-    _constant("vehicle.hull_diameter", "Hull diameter, m (frontal area for the parasite power)", 0.0, 5.0),
-    _constant("model.k_induced", "Induced drag factor k of eq 26", 0.0, 10.0),
-    _constant("model.cd_profile", "Wing profile drag coefficient of eq 26", 0.0, 10.0),
-    _constant("model.cd_body", "Body drag coefficient on the frontal area (eq 26)", 0.0, 10.0),
-    _constant("environment.rho_air", "Air density, kg/m^3", 0.0, 10.0),
-    _constant("environment.g", "Gravitational acceleration, m/s^2", 0.0, 100.0),
-]
+AERIAL_PARAMETERS = vehicle_parameters.constants(
+    "vehicle.mass", "vehicle.semi_span", "vehicle.chord", "vehicle.hull_diameter", "model.k_induced",
+    "model.cd_profile", "model.cd_body", "environment.rho_air", "environment.g",
+)
 PARAMETERS += AERIAL_PARAMETERS
 
 

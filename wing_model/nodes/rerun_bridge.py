@@ -21,7 +21,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from wing_model.bag.reader import message_class
 from wing_model.errors import ConfigError, UserError
-from wing_model.nodes import common
+from wing_model.nodes import common, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.viz.geometry import WingGeometry
 from wing_model.viz.logger import RunLogger
@@ -88,13 +88,7 @@ PARAMETERS = [
     P("batch_period", Parameter.Type.DOUBLE, common.float_descriptor(
         "Wall seconds between decoding the received messages and sending them to Rerun (view latency)",
         0.01, 10.0, read_only=True), common.positive),
-    P("vehicle.semi_span", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Wing semi-span, m (default config/guillemot.yaml)", 0.001, 10.0, read_only=True), common.positive),
-    P("vehicle.chord", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Wing chord, m (default config/guillemot.yaml)", 0.001, 10.0, read_only=True), common.positive),
-    P("vehicle.hull_diameter", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Hull diameter, m (default config/guillemot.yaml)", 0.0, 5.0, read_only=True), common.non_negative),
-]
+] + vehicle_parameters.constants("vehicle.semi_span", "vehicle.chord", "vehicle.hull_diameter")
 DEFAULTS = {"mode": "file", "output": "wing_model.rrd", "connect_url": "", "web_port": 9090, "grpc_port": 9876,
             "recording_id": "", "mesh_rate_hz": 30.0, "force_scale": 0.02, "batch_period": 0.25}
 
