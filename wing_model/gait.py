@@ -39,6 +39,11 @@ class GaitTarget:
     phase: float
     retraction: float
 
+    @property
+    def is_still(self) -> bool:
+        """True when the wing does not move (zero frequency or both amplitudes zero)."""
+        return self.frequency == 0.0 or (self.roll_amplitude == 0.0 and self.pitch_amplitude == 0.0)
+
     @classmethod
     def from_degrees(cls, frequency, roll_amplitude_deg, pitch_amplitude_deg, phase_deg, retraction_deg):
         """Build from the degree-valued parameters used at the edges (YAML, CLI)."""

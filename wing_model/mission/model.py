@@ -30,6 +30,7 @@ import yaml
 
 from wing_model.config import LIMITS, POWER_MODES, Limit, require_choice
 from wing_model.errors import ConfigError
+from wing_model.gait import GaitTarget
 from wing_model.paths import config_file
 
 MEDIA = ("air", "water")
@@ -48,20 +49,8 @@ _GAIT_LIMITS = {k: LIMITS[k] for k in GAIT_KEYS}
 _GAIT_LIMITS["frequency"] = Limit(0.0, 100.0, unit="Hz")  # 0 Hz: wings held still
 
 
-@dataclass(frozen=True)
-class Gait:
-    """Flapping gait of one phase (SI): frequency in Hz, angles in rad."""
-
-    frequency: float
-    roll_amplitude: float
-    pitch_amplitude: float
-    phase: float
-    retraction: float
-
-    @property
-    def is_still(self) -> bool:
-        """True when the wing does not move (zero frequency or both amplitudes zero)."""
-        return self.frequency == 0.0 or (self.roll_amplitude == 0.0 and self.pitch_amplitude == 0.0)
+#: The gait of a phase (SI: Hz, rad): the kinematics generator's own gait type, one definition for both.
+Gait = GaitTarget
 
 
 @dataclass(frozen=True)
