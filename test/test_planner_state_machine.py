@@ -7,7 +7,17 @@ import math
 import pytest
 
 from wing_model.mission.model import Gait, Phase
-from wing_model.mission.state_machine import MissionStateMachine, State, chunks_for_phase
+from wing_model.mission.state_machine import (
+    AT,
+    BEFORE,
+    MissionStateMachine,
+    PhasePlan,
+    State,
+    chunks_for_phase,
+    gait_switch_chunks,
+    lead_chunks,
+    ramp_placement,
+)
 
 AIR = Gait(9.0, math.radians(31.0), math.radians(10.0), math.radians(90.0), 0.0)
 WATER = Gait(2.5, math.radians(10.7), math.radians(23.6), math.radians(90.0), math.radians(20.0))
@@ -227,3 +237,90 @@ def test_actuator_error_before_start_aborts_at_start():
     sm.on_actuator_status("/drv: actuator", 2, "e-stop", 0.0)
     sm.on_actuator_status("/drv: actuator", 0, "reset", 0.5)  # recovered before the start
     assert [e.kind for e in sm.start(1.0)] == ["started"]
+
+
+# ---------------------------------------------------------------------------------------- gait ramps
+
+P_CRUISE, P_PLUNGE, P_DIVE, P_REST = mission()
+STILL_FREQ = Gait(0.0, math.radians(10.0), math.radians(20.0), math.radians(90.0), math.radians(20.0))
+
+
+def test_ramp_placement_for_each_kind_of_boundary():
+    swim = phase("swim", "water", 1.0, 1.0, Gait(2.0, 0.2, 0.3, 1.0, 0.1))
+    # an air side takes the ramp: air -> water before the boundary, water -> air at it
+    assert ramp_placement(P_CRUISE, P_PLUNGE) == BEFORE
+    assert ramp_placement(P_CRUISE, P_REST) == BEFORE  # air -> still water: still the air phase's ramp
+    assert ramp_placement(P_DIVE, P_CRUISE) == AT
+    assert ramp_placement(P_REST, P_CRUISE) == AT
+    assert ramp_placement(P_CRUISE, phase("land", "air", 12.0, 1.0, REST)) == AT  # air -> air: incoming
+    # else a still side gives it to the moving side: moving -> still before, still -> moving at
+    assert ramp_placement(P_DIVE, P_REST) == BEFORE
+    assert ramp_placement(P_DIVE, phase("hover", "water", 0.0, 1.0, STILL_FREQ)) == BEFORE  # 0 Hz is still
+    assert ramp_placement(P_REST, P_DIVE) == AT
+    # both moving (or both still): at the boundary, the ramp starts the incoming phase
+    assert ramp_placement(P_DIVE, swim) == AT
+    assert ramp_placement(P_REST, phase("rest2", "water", 0.0, 1.0, STILL_FREQ)) == AT
+
+
+def test_lead_chunks_is_the_ramp_in_whole_chunks():
+    assert lead_chunks(0.0, 0.5) == 0  # no ramp: gait changes exactly at the boundary
+    assert lead_chunks(0.5, 0.5) == 1
+    assert lead_chunks(0.5, 1.0) == 1
+    assert lead_chunks(0.5, 0.25) == 2
+    assert lead_chunks(0.5, 0.2) == 3  # 2.5 chunks -> 3
+    assert lead_chunks(0.3 * 3, 0.3) == 3  # float round-off does not add a chunk
+
+
+def plan_of(*spec):
+    """PhasePlans from (phase, n_chunks) pairs, back to back from chunk 0."""
+    plans, first = [], 0
+    for ph, n in spec:
+        plans.append(PhasePlan(ph, first, n))
+        first += n
+    return plans
+
+
+def test_gait_switch_chunks_moves_before_boundaries_by_the_lead():
+    swim = phase("swim", "water", 1.5, 1.0, Gait(2.0, 0.2, 0.3, 1.0, 0.1))
+    # chunks: cruise 0-4, plunge 5-6, dive 7-14, rest 15-17, dive 18-21, swim 22-23, cruise 24-25
+    plan = plan_of((P_CRUISE, 5), (P_PLUNGE, 2), (P_DIVE, 8), (P_REST, 3), (P_DIVE, 4), (swim, 2), (P_CRUISE, 2))
+    assert gait_switch_chunks(plan, 2) == [0, 3, 7, 13, 18, 22, 24]
+    #                                       air->water 5-2 | plunge->dive same gait: boundary (no ramp)
+    #                                       dive->rest 15-2 | rest->dive, dive->swim, swim->air: boundary
+    assert gait_switch_chunks(plan, 0) == [p.first_chunk for p in plan]
+
+
+def test_gait_switch_never_reaches_before_the_outgoing_phase():
+    # a 1-chunk air phase before water with a 3-chunk lead: the switch stops at the air phase's start,
+    # so that phase never gets its own gait (its energy is eq 26, independent of the gait)
+    plan = plan_of((P_DIVE, 4), (P_CRUISE, 1), (P_PLUNGE, 4), (P_REST, 1))
+    assert gait_switch_chunks(plan, 3) == [0, 4, 4, 6]
+
+
+def test_state_machine_commands_gaits_ahead_but_odometry_at_the_boundary():
+    # DT 0.1 s, ramp 0.15 s -> lead 2 chunks. cruise 0-2, plunge 3-4, dive 5-9, rest 10
+    sm = MissionStateMachine(mission(), DT, ramp_time=0.15)
+    assert sm.lead_chunks == 2
+    issued, events = run_lockstep(sm, [0.0])
+    assert sm.state is State.COMPLETE
+    # the medium, speed and phase change exactly at the phase boundaries ...
+    assert [c.medium for c in issued] == ["air"] * 3 + ["water"] * 8
+    assert [c.phase_name for c in issued] == ["cruise"] * 3 + ["plunge"] * 2 + ["dive"] * 5 + ["rest"]
+    assert [round(e.sim_time, 9) for e in events if e.kind == "phase"] == [0.3, 0.5, 1.0]
+    # ... the gait two chunks earlier where the ramp belongs to the outgoing phase (air -> water,
+    # moving -> still)
+    assert [c.index for c in issued if c.gait_changed] == [0, 1, 8]
+    assert [c.gait.frequency for c in issued] == [9.0] + [2.5] * 10
+    assert [c.gait.roll_amplitude for c in issued[7:]] == [WATER.roll_amplitude] + [0.0] * 3
+    assert sm.gait_phase_of_chunk(1) == 1 and sm.phase_of_chunk(1) == 0
+    # per-phase energy still counts by phase (odom) boundaries
+    rows = {p["name"]: p for p in sm.report()["phases"]}
+    assert rows["cruise"]["energy_J"] == pytest.approx(60.0 * 0.3)
+
+
+def test_ramp_time_zero_changes_gaits_at_the_boundaries():
+    sm = MissionStateMachine(mission(), DT, ramp_time=0.0)
+    issued, _ = run_lockstep(sm, [0.0])
+    assert [c.index for c in issued if c.gait_changed] == [0, 3, 10]
+    with pytest.raises(ValueError, match="ramp_time"):
+        MissionStateMachine(mission(), DT, ramp_time=-1.0)

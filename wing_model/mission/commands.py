@@ -1,4 +1,5 @@
-"""Plain data of the mission planner: gaits as commanded, chunk commands, events, the phase plan. No ROS.
+"""Plain data of the mission planner: gaits as commanded, chunk commands, events, the phase plan, and the
+pure planning rules (chunks per phase, where gait ramps go). No ROS.
 
 Split from :mod:`wing_model.mission.state_machine`, which re-exports every name here.
 """
@@ -6,6 +7,7 @@ Split from :mod:`wing_model.mission.state_machine`, which re-exports every name 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from typing import Protocol
 
@@ -115,3 +117,63 @@ def chunks_for_phase(phase: PhaseLike, chunk_duration: float) -> int:
     """
     ratio = float(phase.duration) / float(chunk_duration)
     return max(1, int(math.floor(ratio + 0.5 + 1e-9)))
+
+
+#: :func:`ramp_placement` results: command the incoming gait before the phase boundary, or at it.
+BEFORE, AT = "before", "at"
+
+
+def _still(gait: GaitLike) -> bool:
+    """The wing does not flap: zero frequency or zero roll and pitch amplitude."""
+    return gait.frequency == 0.0 or (gait.roll_amplitude == 0.0 and gait.pitch_amplitude == 0.0)
+
+
+def ramp_placement(previous: PhaseLike, following: PhaseLike) -> str:
+    """Where the gait ramp between two consecutive phases goes: :data:`BEFORE` or :data:`AT` the boundary.
+
+    The ramp goes where it does not change the per-phase energy of the offline model:
+
+    * an air side takes it (air energy is the eq-26 aerial model, independent of the gait):
+      air -> water BEFORE the boundary, water -> air AT it (ramp at the start of the air phase);
+    * else a still side (zero roll and pitch amplitude, or 0 Hz) gives it to the moving side:
+      moving -> still BEFORE, still -> moving AT;
+    * else (both moving, both still, air -> air) AT the boundary: the ramp is in the incoming phase.
+
+    Args:
+        previous, following: the phases before and after the boundary (``medium``, ``gait``).
+    """
+    if previous.medium == "air" or following.medium == "air":
+        return BEFORE if previous.medium == "air" and following.medium != "air" else AT
+    if _still(following.gait) and not _still(previous.gait):
+        return BEFORE
+    return AT
+
+
+def lead_chunks(ramp_time: float, chunk_duration: float) -> int:
+    """Chunks a BEFORE gait change precedes its boundary: ``ceil(ramp_time / dt)`` (0 without ramps).
+
+    Args:
+        ramp_time: generator ramp duration (s, >= 0). chunk_duration: dt (s, > 0).
+    """
+    return max(0, math.ceil(float(ramp_time) / float(chunk_duration) - 1e-9))
+
+
+def gait_switch_chunks(plan: Sequence[PhasePlan], lead: int) -> list[int]:
+    """First chunk commanded with each phase's gait (non-decreasing; phase 0 from chunk 0).
+
+    A boundary whose :func:`ramp_placement` is BEFORE moves the switch ``lead`` chunks earlier, but never
+    before the start of the outgoing phase nor before the previous switch (a phase shorter than the lead
+    may then never have its own gait commanded: it is an air or moving phase, whose offline energy does
+    not depend on it or which is dominated by the ramp anyway).
+
+    Args:
+        plan: the phases as run (``first_chunk``, ``phase``). lead: chunks, >= 0.
+    """
+    switches = [0]
+    for i in range(1, len(plan)):
+        boundary = plan[i].first_chunk
+        same = GaitCommand.of(plan[i].phase.gait) == GaitCommand.of(plan[i - 1].phase.gait)
+        if not same and ramp_placement(plan[i - 1].phase, plan[i].phase) == BEFORE:
+            boundary -= lead
+        switches.append(max(boundary, plan[i - 1].first_chunk, switches[-1]))
+    return switches

@@ -12,6 +12,12 @@ The planner drives the node graph chunk by chunk. Simulated time is cut into chu
 * Phases switch only at chunk boundaries: a phase of nominal duration ``T`` (a distance phase has
   ``T = distance / speed``) gets ``n = round(T / dt)`` chunks (at least one), i.e. it ends at the boundary
   nearest its exact end. The report gives the ACTUAL simulated duration ``n dt`` and distance ``n dt U``.
+* Gait changes (the generator ramps amplitudes, phase offset and retraction over ``ramp_time`` from the
+  chunk it is commanded on) are PLACED so the ramp does not distort the per-phase energy:
+  :func:`ramp_placement` says, per phase boundary, whether the new gait is commanded ``lead`` chunks
+  (``ceil(ramp_time / dt)``) BEFORE the boundary (ramp at the end of the outgoing phase) or AT it; the
+  medium and speed (odom) always change exactly at the boundary. :func:`gait_switch_chunks` turns that
+  into the first chunk of each phase's gait.
 * Window: chunk *k* may be issued once chunk ``k - W`` is acknowledged by the power monitor
   (``W = max_chunks_in_flight``). A chunk whose gait differs from the previous chunk's waits until chunk
   ``k - 1`` is acknowledged, so the generator has produced every earlier chunk before its gait parameters
@@ -30,12 +36,15 @@ whole machine is testable with a fake clock.
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
 
 from wing_model.mission.commands import (  # noqa: F401  (re-exported)
+    AT,
+    BEFORE,
     ChunkCommand,
     Event,
     GaitCommand,
@@ -43,6 +52,9 @@ from wing_model.mission.commands import (  # noqa: F401  (re-exported)
     PhaseLike,
     PhasePlan,
     chunks_for_phase,
+    gait_switch_chunks,
+    lead_chunks,
+    ramp_placement,
 )
 
 #: diagnostic_msgs/DiagnosticStatus levels (the values of the ROS message constants).
@@ -78,11 +90,13 @@ class MissionStateMachine:
         mission_name: shown in the report.
         actuator_timeout: abort when RUNNING and an actuator that has reported diagnostics has been
             silent for this many wall seconds (<= 0 or inf disables).
+        ramp_time: the generator's gait ramp (s, >= 0); sets where gait changes are placed
+            (:func:`gait_switch_chunks`). May be changed until :meth:`start`.
     """
 
     def __init__(self, phases: Sequence[PhaseLike], chunk_duration: float, *, max_chunks_in_flight: int = 1,
                  battery_reserve: float = 0.0, stale_timeout: float = math.inf, safe_retraction: float = 0.0,
-                 mission_name: str = "mission", actuator_timeout: float = math.inf):
+                 mission_name: str = "mission", actuator_timeout: float = math.inf, ramp_time: float = 0.0):
         if not phases:
             raise ValueError("a mission needs at least one phase")
         if not chunk_duration > 0.0:
@@ -96,6 +110,10 @@ class MissionStateMachine:
         self.safe_retraction = float(safe_retraction)
         self.mission_name = mission_name
         self.actuator_timeout = float(actuator_timeout)
+        if not ramp_time >= 0.0:
+            raise ValueError(f"ramp_time must be >= 0 s, got {ramp_time}")
+        self.ramp_time = float(ramp_time)
+        self._switches: list[int] = []  # gait_switch_chunks, fixed at start()
         self._actuators: dict[str, float] = {}  # actuator status name -> wall time of its last report
         self._actuator_fault: str | None = None  # latest ERROR/STALE report, if any
         self._battery_low: tuple[int, float] | None = None  # (chunk index, percentage) awaiting its ack
@@ -106,6 +124,7 @@ class MissionStateMachine:
             self.plan.append(PhasePlan(phase, first, n))
             first += n
         self.total_chunks = first
+        self._firsts = [pl.first_chunk for pl in self.plan]
         self.state = State.IDLE
         self.abort_reason: str | None = None
         self._p = _Progress()
@@ -120,6 +139,11 @@ class MissionStateMachine:
     def total_duration(self) -> float:
         """Planned simulated duration (s), whole chunks."""
         return self.total_chunks * self.dt
+
+    @property
+    def lead_chunks(self) -> int:
+        """Chunks a BEFORE gait change precedes its phase boundary (:func:`lead_chunks`)."""
+        return lead_chunks(self.ramp_time, self.dt)
 
     @property
     def acknowledged_chunks(self) -> int:
@@ -159,15 +183,12 @@ class MissionStateMachine:
         return base.safe_hold(self.safe_retraction)
 
     def phase_of_chunk(self, index: int) -> int:
-        """Index of the phase chunk ``index`` belongs to."""
-        lo, hi = 0, len(self.plan) - 1
-        while lo < hi:  # last phase whose first chunk <= index
-            mid = (lo + hi + 1) // 2
-            if self.plan[mid].first_chunk <= index:
-                lo = mid
-            else:
-                hi = mid - 1
-        return lo
+        """Index of the phase chunk ``index`` belongs to (its medium, speed and energy)."""
+        return max(0, bisect.bisect_right(self._firsts, index) - 1)
+
+    def gait_phase_of_chunk(self, index: int) -> int:
+        """Index of the phase whose gait chunk ``index`` is commanded with (after :meth:`start`)."""
+        return max(0, bisect.bisect_right(self._switches or self._firsts, index) - 1)
 
     def chunk_index(self, stamp: float) -> int:
         """Chunk index of a chunk stamp t_k (s)."""
@@ -180,6 +201,7 @@ class MissionStateMachine:
         if self.state is not State.IDLE:
             raise RuntimeError(f"mission is {self.state.value}, it can only start when IDLE")
         self.state = State.RUNNING
+        self._switches = gait_switch_chunks(self.plan, self.lead_chunks)
         self._last_ack_wall = now
         self._actuators = dict.fromkeys(self._actuators, now)  # silence counts from the start
         first = self.plan[0].phase
@@ -210,7 +232,7 @@ class MissionStateMachine:
             k = p.issued
             phase_index = self.phase_of_chunk(k)
             plan = self.plan[phase_index]
-            gait = GaitCommand.of(plan.phase.gait)
+            gait = GaitCommand.of(self.plan[self.gait_phase_of_chunk(k)].phase.gait)
             changed = gait != self._last_gait
             if changed and p.acked < k:
                 break  # drain: the generator must have produced chunk k-1 before its gait changes
