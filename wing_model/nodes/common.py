@@ -26,10 +26,9 @@ from wing_model.errors import ConfigError
 NS_PER_S = 1_000_000_000
 
 #: Per-chunk data chain (setpoints, estimated_torques, joint_power, odom): nothing may be lost.
-#: Transient-local so that a subscriber matched slightly late still gets the first chunks. The depth
-#: bounds that replay and gives readers outside the lock-step (recorder, Rerun bridge, a driver) 256
-#: chunks of slack before a reliable writer overwrites a sample they have not acknowledged.
-CHAIN_DEPTH = 256
+#: Transient-local so that a subscriber matched slightly late still gets the first chunks; the depth
+#: bounds that replay and is far above any useful max_chunks_in_flight.
+CHAIN_DEPTH = 64
 CHAIN_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
     depth=CHAIN_DEPTH,

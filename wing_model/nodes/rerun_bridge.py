@@ -29,7 +29,7 @@ from wing_model.viz.sinks import MODES, open_recording
 from wing_model.viz.topics import ROUTES
 
 #: Reader history of the data topics. The bridge is outside the lock-step window, so while its Python
-#: thread decodes and sends a batch the DDS threads keep queueing; the publishers' depth (256 chunks, a
+#: thread decodes and sends a batch the DDS threads keep queueing; the publishers' depth (64 chunks, a
 #: fraction of a second at --speed max) would drop samples at the first stall. 2000 chunks = 222 s simulated.
 BRIDGE_DEPTH = 2000
 
