@@ -2,8 +2,10 @@
 
 * `wing-model mission` on a short custom mission exits 0, prints the report table, writes the bag and
   DIR/mission_report.json, and each phase's energy agrees within 1 % with the offline evaluation of
-  the same mission through the physics layer alone (`mission_energy`).
-  (air phases: eq 26 at the phase speed); the user's --params file overrides the command's chunking.
+  the same mission through the physics layer alone (`mission_energy`; air phases: eq 26 at the phase
+  speed) WITH the configured 0.5 s gait ramps; the recorded setpoint angles never jump across any gait
+  change (air -> water, water -> still, still -> water, water -> air) and each ramp lies where the
+  planner placed it; the user's --params file overrides the command's chunking.
 * A battery too small for the mission aborts it: exit 1 with one line, report with the phases so far
   including the chunk that drained it.
 * `~/start` and `~/abort` services with autostart off.
@@ -15,6 +17,7 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 import time
@@ -25,18 +28,21 @@ import pytest
 MISSION_YAML = """\
 mission:
   name: short_test
-  description: one chunk-aligned phase of each kind (durations multiples of 1/9 s and of 0.4 s)
+  description: every kind of gait change (durations multiples of the 0.25 s chunk and of 0.4 s strokes)
   phases:
     - {name: cruise, medium: air, speed: 19.1, duration: 2.0}
-    - {name: plunge, medium: water, speed: 3.0, duration: 2.0, depth: 1.0}
-    - {name: dive, medium: water, speed: 1.5, duration: 2.0, depth: 20.0}
+    - {name: plunge, medium: water, speed: 3.0, duration: 2.0, depth: 1.0, gait: {retraction_deg: 20.0}}
+    - {name: dive, medium: water, speed: 1.5, duration: 60.0, depth: 20.0, gait: {retraction_deg: 20.0}}
     - {name: rest, medium: water, speed: 0.0, duration: 2.0,
-       gait: {roll_amplitude_deg: 0.0, pitch_amplitude_deg: 0.0}}
+       gait: {roll_amplitude_deg: 0.0, pitch_amplitude_deg: 0.0, retraction_deg: 20.0}}
+    - {name: swim, medium: water, speed: 1.5, duration: 60.0, depth: 2.0, gait: {retraction_deg: 20.0}}
+    - {name: take_off, medium: air, speed: 10.0, duration: 2.0}
 """
-# No amplitude ramps: the offline model evaluates each phase's steady gait from its first sample. The
-# chunk size overrides the mission command's own 180 samples: a user --params file is applied last.
-NO_RAMP = "/**/kinematics_generator:\n  ros__parameters:\n    ramp_time: 0.0\n    samples_per_message: 120\n"
-TIMEOUT = 120
+# The chunk size overrides the mission command's own 180 samples (a user --params file is applied last):
+# 90 samples = 0.25 s, so graph.yaml's 0.5 s ramp is 2 chunks. The gait ramp stays as configured.
+CHUNKING = "/**/kinematics_generator:\n  ros__parameters:\n    samples_per_message: 90\n"
+SAMPLE_RATE = 360.0
+TIMEOUT = 180
 
 
 def _write(tmp_path: Path, name: str, text: str) -> Path:
@@ -56,7 +62,7 @@ def test_cli_runs_mission_and_energy_matches_offline(tmp_path, ros_env):
     from wing_model.mission.model import load_mission
 
     mission_file = _write(tmp_path, "short.yaml", MISSION_YAML)
-    params = _write(tmp_path, "no_ramp.yaml", NO_RAMP)
+    params = _write(tmp_path, "chunking.yaml", CHUNKING)
     record = tmp_path / "run"
     result = _cli([str(mission_file), "--speed", "max", "--record", str(record), "--params", str(params)],
                   ros_env, tmp_path)
@@ -65,8 +71,8 @@ def test_cli_runs_mission_and_energy_matches_offline(tmp_path, ros_env):
     assert lines[0] == "mission short_test: COMPLETE"
     header = lines[1].split()
     assert header[:3] == ["phase", "medium", "duration"]
-    rows = [line.split() for line in lines[2:7]]
-    assert [r[0] for r in rows] == ["cruise", "plunge", "dive", "rest", "total"]
+    rows = [line.split() for line in lines[2:9]]
+    assert [r[0] for r in rows] == ["cruise", "plunge", "dive", "rest", "swim", "take_off", "total"]
     assert rows[0][1:4] == ["air", "2.0", "38.2"]  # duration 2 s, distance 19.1 * 2 m
 
     report = json.loads((record / "mission_report.json").read_text())
@@ -75,19 +81,69 @@ def test_cli_runs_mission_and_energy_matches_offline(tmp_path, ros_env):
     mission = load_mission(mission_file)
     offline = mission_energy(mission, constants=mission_constants(mission, guillemot_defaults())).as_dict()
     assert [p["name"] for p in report["phases"]] == [p["name"] for p in offline["phases"]]
-    assert report["chunk_duration_s"] == pytest.approx(1 / 3)  # the user's 120 samples at 360 Hz, not 180
+    assert report["chunk_duration_s"] == pytest.approx(0.25)  # the user's 90 samples at 360 Hz, not 180
+    assert "generator ramp_time 0.5 s" in (record / "nodes.log").read_text()  # graph.yaml's ramp, not 0
     for graph, ref in zip(report["phases"], offline["phases"], strict=True):
         assert graph["duration_s"] == pytest.approx(ref["duration_s"], rel=1e-9)
         assert graph["distance_m"] == pytest.approx(ref["distance_m"], rel=1e-9)
         if ref["energy_J"] == 0.0:
-            # rest: only the trapezoid from the dive's last sample to the rest's first one remains,
-            # P_dive(last sample) * (1/360 s) / 2, with |P_dive| below 100 W: < 0.14 J
-            assert abs(graph["energy_J"]) < 0.14, graph
-        else:  # air: eq 26 at the phase speed; water: blade-element power through the graph
+            # rest: the dive -> rest ramp ends at the boundary, so only the trapezoid from the dive's last
+            # sample remains, whose amplitudes are (3x^2 - 2x^3) ~ 9e-5 of the dive's (x = (1/360 s)/0.5 s):
+            # power ~ amplitude^2 of < 100 W, times (1/360 s)/2
+            assert abs(graph["energy_J"]) < 1e-3, graph
+        else:
+            # air: eq 26 at the phase speed (independent of the gait, so the ramps placed there cost
+            # nothing); water: blade-element power through the graph. The dive loses ~0.3 s of full power
+            # to its ramp-down, the swim to its ramp-up: ~0.5 % of 60 s each.
             assert graph["energy_J"] == pytest.approx(ref["energy_J"], rel=0.01), (graph, ref)
     # the air phase is eq 26 (about 15.8 W at 19.1 m/s), not the blade-element joint power (about half)
     assert report["phases"][0]["mean_power_W"] == pytest.approx(offline["phases"][0]["mean_power_W"], rel=0.01)
     assert report["total_energy_J"] == pytest.approx(offline["total_energy_J"], rel=0.01)
+    _check_smooth_setpoints(record, mission)
+
+
+def _check_smooth_setpoints(record: Path, mission) -> None:
+    """Recorded setpoints: every sample of the mission, no angle jump, each ramp where it was placed."""
+    import numpy as np
+
+    from wing_model.bag import iter_messages
+    from wing_model.nodes import trajectory_cdr
+
+    chunks = sorted((trajectory_cdr.decode(raw) for _t, _y, _l, _p, raw in iter_messages(record, ["/setpoints"])),
+                    key=lambda c: c.stamp)
+    names = chunks[0].joint_names
+    times = np.concatenate([c.times for c in chunks]) / 1e9
+    q = np.concatenate([c.positions for c in chunks])
+    rate = np.concatenate([c.velocities for c in chunks])
+    dt = 1.0 / SAMPLE_RATE
+    assert len(times) == round(128.0 * SAMPLE_RATE)  # every sample of the 128 s mission, in order
+    assert np.allclose(np.diff(times), dt, atol=2e-9)
+    # no jump: |q(t+dt) - q(t)| <= max|dq/dt| dt (mean value theorem); the published velocities are exact
+    # derivatives, the 1 % covers a rate peak falling between samples (40 samples per 9 Hz stroke).
+    # A step of a gait (ramp_time 0) would jump by up to the amplitude change: 20 deg of retraction
+    # against a bound of 0.17 deg, >= 3.7 deg of roll or pitch against bounds of 4.9 and 3.7 deg.
+    for j, name in enumerate(names):
+        bound = np.max(np.abs(rate[:, j])) * dt * 1.01
+        assert np.max(np.abs(np.diff(q[:, j]))) <= bound, (name, np.max(np.abs(np.diff(q[:, j]))), bound)
+    roll, pitch, retraction = (names.index(f"right_wing_{k}") for k in ("roll", "pitch", "retraction"))
+
+    def at(t):
+        return int(round(t * SAMPLE_RATE))
+
+    water_retraction = mission.phases[1].gait.retraction
+    assert mission.phases[0].gait.retraction == 0.0 and water_retraction == pytest.approx(math.radians(20.0))
+    # air -> water at 2 s: ramp over [1.5, 2.0] s inside the cruise, water gait complete at the boundary
+    assert q[at(1.5), retraction] == pytest.approx(0.0, abs=1e-12)
+    assert q[at(2.0), retraction] == pytest.approx(water_retraction, abs=1e-12)
+    # dive -> rest at 64 s: ramp-down over [63.5, 64] s inside the dive, the rest does not move at all
+    assert np.max(np.abs(q[at(63.4):at(63.5), roll])) > 0.5 * mission.phases[2].gait.roll_amplitude
+    assert np.all(np.abs(q[at(64.0):at(66.0), [roll, pitch]]) < 1e-12)
+    # rest -> swim at 66 s: the ramp-up starts at the boundary, inside the swim
+    assert np.max(np.abs(q[at(66.5):at(66.9), roll])) == pytest.approx(mission.phases[4].gait.roll_amplitude,
+                                                                      rel=1e-3)
+    # swim -> take_off at 126 s: ramp over [126, 126.5] s inside the air phase
+    assert q[at(126.0), retraction] == pytest.approx(water_retraction, abs=1e-12)
+    assert q[at(126.5):, retraction] == pytest.approx(0.0, abs=1e-12)
 
 
 def test_battery_exhaustion_aborts_with_exit_1(tmp_path, ros_env):

@@ -25,14 +25,15 @@ from wing_model.errors import UserError
 GENERATOR = "kinematics_generator"
 SHARED_WITH_GENERATOR = ("sample_rate", "samples_per_message", "max_chunks_in_flight")
 NODE_LOG_TAIL = 20
-#: Mission settings a user --params file may change. Chunks of 360 samples at 360 Hz = 1 s: every shipped
-#: phase but the distance phases and the 62.9 s dives is a whole number of seconds, those end within half
-#: a chunk of their nominal end (<= 0.3 % of their duration); the cross-process wake-ups per chunk, not the
-#: physics, limit the speed (docs/benchmarks.md). No gait ramps: the offline mission energy switches gaits
-#: at phase ends, and a 0.5 s ramp from the aerial gait adds 23 % to the 5 s plunge of the guillemot mission.
-MISSION_SAMPLES_PER_MESSAGE = 360
+#: Mission settings a user --params file may change. Chunks of 180 samples at 360 Hz = 0.5 s, equal to
+#: graph.yaml's 0.5 s gait ramp: the planner commands a gait change whose ramp belongs to the outgoing phase
+#: (air -> water, moving -> still) one chunk before the boundary, so the ramp ends exactly there and the
+#: per-phase energy stays within 1 % of the offline mission energy (with 1 s chunks the moving phase would
+#: also hold the still gait for the chunk's remaining 0.5 s: the guillemot's dives came out 1.6 % low).
+#: Phases end within half a chunk of their nominal end; the cross-process wake-ups per chunk, not the
+#: physics, limit the speed (docs/benchmarks.md). Missions keep the configured gait ramp (graph.yaml).
+MISSION_SAMPLES_PER_MESSAGE = 180
 MISSION_WINDOW = 16
-MISSION_RAMP_TIME = 0.0
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
@@ -144,8 +145,7 @@ def build_specs(args, mission, extra: list[Path], workdir: Path) -> list:
     from wing_model.paths import config_file
 
     generator = {"wait_for_odometry": True, "duration": 0.0, "exit_when_done": False,
-                 "samples_per_message": MISSION_SAMPLES_PER_MESSAGE, "max_chunks_in_flight": MISSION_WINDOW,
-                 "ramp_time": MISSION_RAMP_TIME}
+                 "samples_per_message": MISSION_SAMPLES_PER_MESSAGE, "max_chunks_in_flight": MISSION_WINDOW}
     settings = {
         "/**": _mission_overrides(mission),
         f"/**/{GENERATOR}": generator,

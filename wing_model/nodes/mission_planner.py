@@ -1,6 +1,9 @@
 """mission_planner: runs a mission (config/missions/*.yaml) as a state machine on simulated time.
 
-A thin shell over :class:`wing_model.mission.state_machine.MissionStateMachine`. For each chunk *k* it
+A thin shell over :class:`wing_model.mission.state_machine.MissionStateMachine`. At the start it reads the
+generator's ``ramp_time`` (get_parameters), which decides where gait changes are placed around phase
+boundaries (``ramp_placement``: the ramp falls where it does not distort the per-phase energy). For each
+chunk *k* it
 sets the generator's gait parameters (asynchronously, only when they change) and then publishes
 ``odom`` stamped ``t_k`` with the phase's forward speed and altitude (negative under water), which lets
 the generator produce, and the force estimator process, chunk *k*. The power monitor's ``joint_power``
@@ -28,7 +31,7 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from nav_msgs.msg import Odometry
-from rcl_interfaces.srv import SetParameters
+from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -128,6 +131,8 @@ class MissionPlanner(Node):
         self.create_service(Trigger, "~/start", self._srv_start)
         self.create_service(Trigger, "~/abort", self._srv_abort)
         self._param_client = self.create_client(SetParameters, f"{v['generator_node']}/set_parameters")
+        self._get_client = self.create_client(GetParameters, f"{v['generator_node']}/get_parameters")
+        self._starting = False  # get_parameters(ramp_time) in flight before the state machine starts
 
         self._queue: deque[ChunkCommand] = deque()  # issued by the state machine, odom not yet sent
         self._gait_sent: GaitCommand | None = None  # gait the generator confirmed
@@ -157,9 +162,10 @@ class MissionPlanner(Node):
 
     # ------------------------------------------------------------------ services
     def _srv_start(self, _request, response):
-        if self.sm.state is not State.IDLE:
-            response.success, response.message = False, f"mission is {self.sm.state.value}, not IDLE"
-        elif not self._param_client.service_is_ready():
+        if self.sm.state is not State.IDLE or self._starting:
+            state = "starting" if self.sm.state is State.IDLE else self.sm.state.value
+            response.success, response.message = False, f"mission is {state}, not IDLE"
+        elif not self._services_ready():
             response.success, response.message = False, "kinematics generator parameter service not available"
         else:
             self._start()
@@ -175,12 +181,33 @@ class MissionPlanner(Node):
         return response
 
     # ------------------------------------------------------------------ flow
+    def _services_ready(self) -> bool:
+        return self._param_client.service_is_ready() and self._get_client.service_is_ready()
+
     def _start(self) -> None:
+        """Read the generator's ramp_time, then start the state machine (gait placement depends on it)."""
+        self._starting = True
+        future = self._get_client.call_async(GetParameters.Request(names=["ramp_time"]))
+        future.add_done_callback(self._on_ramp_time)
+
+    def _on_ramp_time(self, future) -> None:
+        self._starting = False
+        if self.sm.state is not State.IDLE:  # aborted meanwhile
+            return
+        try:
+            ramp_time = float(future.result().values[0].double_value)
+        except Exception as exc:  # noqa: BLE001 - transport failure or no such parameter
+            self._handle(self.sm.abort(f"reading the generator's ramp_time failed: {exc!r}"))
+            return
+        self.sm.ramp_time = ramp_time
+        self.get_logger().info(f"generator ramp_time {ramp_time:g} s: gait changes placed "
+                               f"{self.sm.lead_chunks} chunk(s) ahead where the ramp belongs before a boundary")
         self._handle(self.sm.start(time.monotonic()))
         self._pump()
 
     def _tick(self) -> None:
-        if self.sm.state is State.IDLE and self._v["autostart"] and self._param_client.service_is_ready():
+        if (self.sm.state is State.IDLE and not self._starting and self._v["autostart"]
+                and self._services_ready()):
             self._start()
         self._handle(self.sm.check_stale(time.monotonic()))
         now = time.monotonic()
