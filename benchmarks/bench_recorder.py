@@ -11,9 +11,17 @@ Part 2 (rates): for each target rate, a publisher process sends sensor_msgs/Join
 4 topics for ``--seconds`` s while the recorder records them. Reported per rate: sent, achieved rate,
 stored, loss, bytes/message of the .mcap, and the recorder's CPU time per wall second.
 
+Part 0 (mission, ``--mission YAML``): ``wing-model mission YAML --speed max`` (1 s chunks = 360 samples,
+window 16, every node its own process) alternately without (A) and with (B) ``--record``, A/B/A/B...
+Reported per run: wall time of the CLI, the generator's realtime factor, the CPU seconds of all the
+run's processes, the recorder's own CPU seconds (its ``closed ...`` log line) and whether the bag holds
+every chunk; then medians and the median per-pair ratio B/A of the realtime factors.
+
 Last line with ``--json``: one JSON object.
 
     .venv/bin/python benchmarks/bench_recorder.py --graph-duration 300 --pairs 3 --rates 4000 8000 12000 16000 --json
+    .venv/bin/python benchmarks/bench_recorder.py --mission config/missions/guillemot.yaml --pairs 3 \
+        --graph-duration 0 --rates --json
 """
 
 from __future__ import annotations
@@ -23,6 +31,7 @@ import io
 import json
 import os
 import re
+import resource
 import signal
 import subprocess
 import sys
@@ -40,6 +49,9 @@ GRAPH_TOPICS = ["/setpoints", "/estimated_torques", "/joint_power", "/power_summ
                 "/fluid_wrench/right", "/fluid_wrench/total", "/diagnostics", "/clock", "/odom"]
 CHAIN_TOPICS = ["/setpoints", "/estimated_torques", "/joint_power"]
 FINISHED = re.compile(r"finished: chunks=(\d+) .*realtime_factor=([\d.inf]+) dropped=(\d+)")
+PHASE_SWITCH = re.compile(r"\[mission_planner\] \[INFO\] \[([\d.]+)\] .*phase \S+ -> \S+ at t=([\d.]+) s")
+COMPLETE = re.compile(r"\[mission_planner\] \[INFO\] \[([\d.]+)\] .*mission COMPLETE: .* over ([\d.]+) s")
+RECORDER_CPU = re.compile(r"closed .*cpu_s=([\d.]+)")
 
 PUBLISHER = r"""
 import sys, time
@@ -232,8 +244,76 @@ def graph_ab(duration: float, pairs: int, env: dict, workdir: Path, recorder_par
     return summary
 
 
+def run_mission(mission: str, record: Path | None, env: dict) -> dict:
+    """One ``wing-model mission MISSION --speed max [--record DIR] --verbose`` run."""
+    cmd = [sys.executable, "-m", "wing_model.cli.main", "mission", mission, "--speed", "max", "--verbose"]
+    if record is not None:
+        cmd += ["--record", str(record)]
+    load = os.getloadavg()[0]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.monotonic()
+    proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=1800)
+    wall = time.monotonic() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    out = proc.stdout + proc.stderr
+    first, done = PHASE_SWITCH.search(out), COMPLETE.search(out)
+    if proc.returncode != 0 or first is None or done is None:
+        raise RuntimeError(f"mission run failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
+    # graph speed from the first phase switch to completion (log stamps are wall time): start-up excluded
+    rtf = (float(done.group(2)) - float(first.group(2))) / (float(done.group(1)) - float(first.group(1)))
+    result = {"recorder": record is not None, "wall_s": round(wall, 2), "realtime_factor": round(rtf, 1),
+              "load_avg_1min": round(load, 2),
+              "cpu_s": round(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime, 2)}
+    if record is not None:
+        rec_cpu = RECORDER_CPU.search(proc.stdout + proc.stderr)
+        result["recorder_cpu_s"] = float(rec_cpu.group(1)) if rec_cpu else None
+        info = bag_info(record)
+        counts = {t: i.count for t, i in info.topics.items()}
+        result["chunk_topic_counts"] = {t: counts.get(t, 0) for t in [*CHAIN_TOPICS, "/odom"]}
+        result["chunk_topics_complete"] = len(set(result["chunk_topic_counts"].values())) == 1
+        result["messages"] = info.message_count
+        result["bag_bytes"] = info.size_bytes
+    return result
+
+
+def mission_ab(mission: str, pairs: int, env: dict, workdir: Path) -> dict:
+    """A/B/A/B... mission runs; medians and the median per-pair realtime-factor ratio."""
+    runs = []
+    for k in range(pairs):
+        for record in (None, workdir / f"mission_{k}"):
+            r = run_mission(mission, record, env)
+            runs.append(r)
+            extra = (f", recorder {r['recorder_cpu_s']} s CPU, {r['messages']} msgs, chunk topics complete: "
+                     f"{r['chunk_topics_complete']}") if record else ""
+            print(f"mission {'B (--record)' if record else 'A (no recorder)'}: wall {r['wall_s']:.1f} s, realtime "
+                  f"factor {r['realtime_factor']:.1f}x, cpu {r['cpu_s']:.1f} s, load {r['load_avg_1min']:.2f}{extra}",
+                  flush=True)
+    a = [r for r in runs if not r["recorder"]]
+    b = [r for r in runs if r["recorder"]]
+    ratios = [rb["realtime_factor"] / ra["realtime_factor"] for ra, rb in zip(a, b, strict=True)]
+    wall_ratios = [rb["wall_s"] / ra["wall_s"] for ra, rb in zip(a, b, strict=True)]
+    summary = {"mission": mission, "median_rtf_without": float(np.median([r["realtime_factor"] for r in a])),
+               "median_rtf_with": float(np.median([r["realtime_factor"] for r in b])),
+               "median_wall_without_s": float(np.median([r["wall_s"] for r in a])),
+               "median_wall_with_s": float(np.median([r["wall_s"] for r in b])),
+               "pair_rtf_ratios": [round(x, 3) for x in ratios], "median_pair_rtf_ratio": round(float(np.median(ratios)), 3),
+               "pair_wall_ratios": [round(x, 3) for x in wall_ratios],
+               "median_recorder_cpu_s": float(np.median([r["recorder_cpu_s"] or 0.0 for r in b])),
+               "median_cpu_without_s": float(np.median([r["cpu_s"] for r in a])),
+               "median_cpu_with_s": float(np.median([r["cpu_s"] for r in b])),
+               "complete_bags": f"{sum(r['chunk_topics_complete'] for r in b)}/{len(b)}", "runs": runs}
+    print(f"mission: median realtime factor without {summary['median_rtf_without']:.1f}x, with "
+          f"{summary['median_rtf_with']:.1f}x, per-pair ratios {summary['pair_rtf_ratios']} (median "
+          f"{summary['median_pair_rtf_ratio']:.3f}); median wall {summary['median_wall_without_s']:.1f} s vs "
+          f"{summary['median_wall_with_s']:.1f} s; recorder CPU median {summary['median_recorder_cpu_s']:.2f} s; "
+          f"complete bags {summary['complete_bags']}", flush=True)
+    return summary
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--mission", default=None, metavar="YAML",
+                        help="also run the mission A/B part with this mission (name or YAML path), --pairs pairs")
     parser.add_argument("--graph-duration", type=float, default=300.0, metavar="S",
                         help="simulated seconds per graph run (default 300; 0 = skip the graph part)")
     parser.add_argument("--pairs", type=int, default=3, help="A/B pairs of graph runs (default 3)")
@@ -253,6 +333,8 @@ def main() -> int:
         recorder_params[name] = float(value) if name in ("flush_interval", "discovery_period") else value
     summary: dict = {}
     with tempfile.TemporaryDirectory() as tmp:
+        if args.mission:
+            summary["mission"] = mission_ab(args.mission, args.pairs, env, Path(tmp))
         if args.graph_duration > 0:
             summary["graph"] = graph_ab(args.graph_duration, args.pairs, env, Path(tmp), recorder_params)
         results = []

@@ -11,6 +11,7 @@ Run: ``python -m wing_model.nodes.recorder --ros-args -p output:=DIR [-p regex:=
 
 from __future__ import annotations
 
+import os
 import re
 import signal
 import sys
@@ -28,7 +29,7 @@ from rcl_interfaces.msg import (  # noqa: E402
     ParameterType,
     SetParametersResult,
 )
-from rclpy.clock import Clock, ClockType  # noqa: E402
+from rclpy import _rclpy_pybind11 as _rclpy  # noqa: E402
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
@@ -40,6 +41,8 @@ from wing_model.bag.qos import profile_dict  # noqa: E402
 from wing_model.bag.reader import message_class  # noqa: E402
 from wing_model.bag.writer import BagWriter  # noqa: E402
 from wing_model.errors import UserError  # noqa: E402
+
+HOUSEKEEPING_S = 0.05  # wall seconds between parameter-service passes of the executor
 
 
 def qos_to_dict(qos: QoSProfile) -> dict:
@@ -132,10 +135,9 @@ class Recorder(Node):
         self._subs: dict[str, object] = {}
         self._skipped: set[str] = set()
         self._since_flush = 0
+        self._periods = {"flush_interval": gp("flush_interval").value, "discovery_period": gp("discovery_period").value}
+        self._waitset = None  # rebuilt by discover() when a subscription is added
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self._discovery_timer = self.create_timer(gp("discovery_period").value, self.discover, clock=steady)
-        self._flush_timer = self.create_timer(gp("flush_interval").value, self.flush, clock=steady)
         self.discover()
         self.get_logger().info(f"recording into {self.writer.path}")
 
@@ -144,10 +146,8 @@ class Recorder(Node):
             if p.name in ("flush_interval", "discovery_period") and not (0.0 < float(p.value) <= 60.0):
                 return SetParametersResult(successful=False, reason=f"{p.name}={p.value}: allowed is (0, 60] s")
         for p in params:
-            timer = {"flush_interval": self._flush_timer, "discovery_period": self._discovery_timer}.get(p.name)
-            if timer is not None:
-                timer.timer_period_ns = int(float(p.value) * 1e9)
-                timer.reset()
+            if p.name in self._periods:
+                self._periods[p.name] = float(p.value)
         return SetParametersResult(successful=True)
 
     def wanted(self, topic: str) -> bool:
@@ -187,24 +187,76 @@ class Recorder(Node):
             self._subs[topic] = self.create_subscription(
                 msg_type, topic, lambda data, info, t=topic: self._on_message(t, data, info), qos, raw=True
             )
+            self._waitset = None
             self.get_logger().info(f"subscribed to {topic} [{type_name}]")
 
     def _on_message(self, topic: str, data: bytes, info: dict) -> None:
-        """Store the delivered message, then take what else is already queued on every subscription.
-
-        Taking the backlog here costs a few microseconds per message instead of one executor pass
-        each (wait set rebuilt over every subscription, event handler, timer and parameter service:
-        0.2-0.7 ms in rclpy), which is what limits a Python recorder. The graph publishes a burst of
-        about nine messages on different topics per chunk: one pass now takes the whole burst.
-        """
+        """Executor callback (only reached through the housekeeping ``spin_once``): store, then take all."""
         self._store(topic, data, info)
-        for name, sub in self._subs.items():
-            with sub.handle:
-                for _ in range(self._depth):
-                    taken = sub.handle.take_message(sub.msg_type, True)
-                    if taken is None:
-                        break
-                    self._store(name, *taken)
+        self.take_all()
+
+    def take_all(self, names=None) -> int:
+        """Take every message queued on the subscriptions ``names`` (default all); return how many."""
+        n = 0
+        for name in self._subs if names is None else names:
+            sub = self._subs[name]
+            handle, msg_type = sub.handle, sub.msg_type
+            for _ in range(self._depth):
+                taken = handle.take_message(msg_type, True)
+                if taken is None:
+                    break
+                self._store(name, *taken)
+                n += 1
+        return n
+
+    def wait_and_take(self, timeout_s: float) -> int:
+        """Block until a subscription has data (or ``timeout_s`` wall seconds), then take all it holds.
+
+        One reused rcl wait set over the subscriptions only, instead of an executor pass that rebuilds
+        a wait set over every subscription, QoS event handler, timer, guard condition and parameter
+        service each time (0.2-0.7 ms in rclpy 9): that pass was most of the recorder's CPU.
+        """
+        if not self._subs:
+            time.sleep(timeout_s)
+            return 0
+        if self._waitset is None:
+            self._handles = [sub.handle for sub in self._subs.values()]
+            self._by_pointer = {h.pointer: name for name, h in zip(self._subs, self._handles, strict=True)}
+            self._waitset = _rclpy.WaitSet(len(self._handles), 0, 0, 0, 0, 0, self.context.handle)
+        ws = self._waitset
+        ws.clear_entities()
+        for handle in self._handles:
+            ws.add_subscription(handle)
+        ws.wait(int(timeout_s * 1e9))
+        ready = ws.get_ready_entities("subscription")
+        return self.take_all([self._by_pointer[p] for p in ready]) if ready else 0
+
+    def spin(self, executor, stop, deadline: float | None = None) -> None:
+        """Record until ``stop`` (a list that signal handlers append to) is non-empty or ``deadline``.
+
+        Discovery and flushing run on wall-clock periods between waits; one ``executor.spin_once(0)``
+        per housekeeping tick (at most 50 ms apart) serves the parameter services.
+        """
+        now = time.monotonic()
+        due = {"flush_interval": now + self._periods["flush_interval"],
+               "discovery_period": now + self._periods["discovery_period"]}
+        tick = now + HOUSEKEEPING_S
+        while not stop and (deadline is None or now < deadline):
+            self.wait_and_take(max(0.0, min(tick, *due.values()) - now))
+            now = time.monotonic()
+            if now >= due["discovery_period"]:
+                self.discover()
+                due["discovery_period"] = now + self._periods["discovery_period"]
+            if now >= due["flush_interval"]:
+                self.flush()
+                due["flush_interval"] = now + self._periods["flush_interval"]
+            if now >= tick:
+                executor.spin_once(timeout_sec=0)
+                tick = now + HOUSEKEEPING_S
+        # drain: take what is still arriving until 5 quiet waits of 10 ms in a row
+        idle = 0
+        while idle < 5:
+            idle = 0 if self.wait_and_take(0.01) else idle + 1
 
     def _store(self, topic: str, data: bytes, info: dict) -> None:
         log_ns = self.get_clock().now().nanoseconds
@@ -230,7 +282,8 @@ class Recorder(Node):
         log = self.get_logger()
         for t in self.writer.topics.values():
             log.info(f"{t.name}: {t.count} messages; {report.get(t.name, 'no gaps detected')}")
-        log.info(f"closed {self.writer.path} ({info['message_count']} messages)")
+        cpu = time.process_time()
+        log.info(f"closed {self.writer.path} ({info['message_count']} messages, process cpu_s={cpu:.2f})")
         return info
 
 
@@ -252,14 +305,7 @@ def run(args=None, parameter_overrides=None, duration: float | None = None) -> i
         node = Recorder(parameter_overrides=parameter_overrides or [])
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        deadline = None if duration is None else time.monotonic() + duration
-        while not stop and (deadline is None or time.monotonic() < deadline):
-            executor.spin_once(timeout_sec=0.05)
-        idle = 0
-        while idle < 5:  # drain: take messages already delivered to the subscriptions
-            before = node.writer.message_count
-            executor.spin_once(timeout_sec=0.01)
-            idle = idle + 1 if node.writer.message_count == before else 0
+        node.spin(executor, stop, None if duration is None else time.monotonic() + duration)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except UserError as exc:
@@ -277,7 +323,16 @@ def run(args=None, parameter_overrides=None, duration: float | None = None) -> i
 
 
 def main(args=None) -> None:
-    sys.exit(run(args))
+    """Entry point; ``WING_MODEL_RECORDER_PROFILE=FILE`` writes a cProfile of the run to FILE."""
+    profile_path = os.environ.get("WING_MODEL_RECORDER_PROFILE")
+    if not profile_path:
+        sys.exit(run(args))
+    import cProfile
+
+    profiler = cProfile.Profile(time.process_time)  # CPU time: blocking waits cost nothing
+    code = profiler.runcall(run, args)
+    profiler.dump_stats(profile_path)
+    sys.exit(code)
 
 
 if __name__ == "__main__":
