@@ -282,6 +282,10 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
         except RuntimeError as exc:  # rclpy's RCLError: bad --ros-args (e.g. a parameter file rcl cannot parse)
             print(f"error: {str(exc).splitlines()[0]}", file=sys.stderr, flush=True)
             return 2
+        # The executor first: a signal that lands inside its constructor leaves a half-built object whose
+        # __del__ prints a traceback, so keep that window right after rclpy.init, before the node logs
+        # that it is up (tests and users signal a node once it says so).
+        executor = SingleThreadedExecutor()
         try:
             node = node_factory()
         except ConfigError:
@@ -290,7 +294,6 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
             if rclpy.ok():
                 raise
             return 0  # interrupted while building (the context is already shut down)
-        executor = SingleThreadedExecutor()
         executor.add_node(node)
         done = getattr(node, "done", None)  # an rclpy Future a node completes to end by itself
         if done is not None:
