@@ -133,7 +133,8 @@ def test_replay_into_estimator_and_monitor_reproduces_torques_and_power(graph_ba
     topics = ["/setpoints", "/clock"]
     if "/odom" in bag_info(graph_bag).topics:  # the flow condition came from odometry: replay it too
         topics.append("/odom")
-        specs[[s.name for s in specs].index("force_estimator")].parameters["wait_for_odometry"] = True
+        for spec in specs:  # both pair each chunk with its odometry (the power monitor: eq 26 in air)
+            spec.parameters["wait_for_odometry"] = True
     launcher = Launcher(specs, env=env, output=io.StringIO())
     try:
         launcher.start()
