@@ -51,7 +51,7 @@ CHAIN_TOPICS = ["/setpoints", "/estimated_torques", "/joint_power"]
 FINISHED = re.compile(r"finished: chunks=(\d+) .*realtime_factor=([\d.inf]+) dropped=(\d+)")
 PHASE_SWITCH = re.compile(r"\[mission_planner\] \[INFO\] \[([\d.]+)\] .*phase \S+ -> \S+ at t=([\d.]+) s")
 COMPLETE = re.compile(r"\[mission_planner\] \[INFO\] \[([\d.]+)\] .*mission COMPLETE: .* over ([\d.]+) s")
-RECORDER_CPU = re.compile(r"closed .*cpu_s=([\d.]+)")
+RECORDER_CPU = re.compile(r"closed .*cpu_s=([\d.]+)(?:, since the first message ([\d.]+))?")
 
 PUBLISHER = r"""
 import sys, time
@@ -257,16 +257,17 @@ def run_mission(mission: str, record: Path | None, env: dict) -> dict:
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     out = proc.stdout + proc.stderr
     first, done = PHASE_SWITCH.search(out), COMPLETE.search(out)
-    if proc.returncode != 0 or first is None or done is None:
+    if first is None or done is None:  # a failed shutdown after COMPLETE (exit 1) is reported, not fatal
         raise RuntimeError(f"mission run failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
     # graph speed from the first phase switch to completion (log stamps are wall time): start-up excluded
     rtf = (float(done.group(2)) - float(first.group(2))) / (float(done.group(1)) - float(first.group(1)))
     result = {"recorder": record is not None, "wall_s": round(wall, 2), "realtime_factor": round(rtf, 1),
-              "load_avg_1min": round(load, 2),
+              "load_avg_1min": round(load, 2), "exit_code": proc.returncode,
               "cpu_s": round(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime, 2)}
     if record is not None:
         rec_cpu = RECORDER_CPU.search(proc.stdout + proc.stderr)
         result["recorder_cpu_s"] = float(rec_cpu.group(1)) if rec_cpu else None
+        result["recorder_cpu_after_first_message_s"] = float(rec_cpu.group(2)) if rec_cpu and rec_cpu.group(2) else None
         info = bag_info(record)
         counts = {t: i.count for t, i in info.topics.items()}
         result["chunk_topic_counts"] = {t: counts.get(t, 0) for t in [*CHAIN_TOPICS, "/odom"]}
@@ -283,10 +284,12 @@ def mission_ab(mission: str, pairs: int, env: dict, workdir: Path) -> dict:
         for record in (None, workdir / f"mission_{k}"):
             r = run_mission(mission, record, env)
             runs.append(r)
-            extra = (f", recorder {r['recorder_cpu_s']} s CPU, {r['messages']} msgs, chunk topics complete: "
+            extra = (f", recorder {r['recorder_cpu_s']} s CPU ({r['recorder_cpu_after_first_message_s']} s after "
+                     f"its first message), {r['messages']} msgs, chunk topics complete: "
                      f"{r['chunk_topics_complete']}") if record else ""
             print(f"mission {'B (--record)' if record else 'A (no recorder)'}: wall {r['wall_s']:.1f} s, realtime "
-                  f"factor {r['realtime_factor']:.1f}x, cpu {r['cpu_s']:.1f} s, load {r['load_avg_1min']:.2f}{extra}",
+                  f"factor {r['realtime_factor']:.1f}x, cpu {r['cpu_s']:.1f} s, load {r['load_avg_1min']:.2f}, "
+                  f"exit {r['exit_code']}{extra}",
                   flush=True)
     a = [r for r in runs if not r["recorder"]]
     b = [r for r in runs if r["recorder"]]
@@ -299,6 +302,8 @@ def mission_ab(mission: str, pairs: int, env: dict, workdir: Path) -> dict:
                "pair_rtf_ratios": [round(x, 3) for x in ratios], "median_pair_rtf_ratio": round(float(np.median(ratios)), 3),
                "pair_wall_ratios": [round(x, 3) for x in wall_ratios],
                "median_recorder_cpu_s": float(np.median([r["recorder_cpu_s"] or 0.0 for r in b])),
+               "median_recorder_cpu_after_first_message_s": float(np.median(
+                   [r["recorder_cpu_after_first_message_s"] or 0.0 for r in b])),
                "median_cpu_without_s": float(np.median([r["cpu_s"] for r in a])),
                "median_cpu_with_s": float(np.median([r["cpu_s"] for r in b])),
                "complete_bags": f"{sum(r['chunk_topics_complete'] for r in b)}/{len(b)}", "runs": runs}

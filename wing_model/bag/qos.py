@@ -15,6 +15,9 @@ from __future__ import annotations
 
 import yaml
 
+# libyaml's emitter (same text, ~10x faster than the pure-Python one; pure Python where libyaml is missing)
+SAFE_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+
 INFINITE_NS = 2**63 - 1
 _POLICY_KEYS = ("history", "reliability", "durability", "liveliness")
 _DURATION_KEYS = ("deadline", "lifespan", "liveliness_lease_duration")
@@ -65,7 +68,7 @@ def dump_profiles(profiles: list[dict]) -> str:
     """YAML text of a profile list (the MCAP channel ``offered_qos_profiles`` value)."""
     if not profiles:
         return ""
-    return yaml.safe_dump(list(profiles), default_flow_style=False, sort_keys=False).strip()
+    return yaml.dump(list(profiles), Dumper=SAFE_DUMPER, default_flow_style=False, sort_keys=False).strip()
 
 
 def parse_profiles(value: str | list | None) -> list[dict]:

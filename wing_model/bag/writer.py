@@ -23,7 +23,7 @@ from mcap.writer import CompressionType, Writer
 
 from wing_model import __version__
 from wing_model.bag.msgdefs import full_definition, split_type
-from wing_model.bag.qos import dump_profiles
+from wing_model.bag.qos import SAFE_DUMPER, dump_profiles
 from wing_model.errors import UserError
 
 METADATA_VERSION = 9
@@ -178,13 +178,14 @@ class BagWriter:
         if self.closed:
             return self.metadata(custom_data)
         info = self.metadata(custom_data)
-        text = yaml.safe_dump(info, default_flow_style=False, sort_keys=False)
+        text = yaml.dump(info, Dumper=SAFE_DUMPER, default_flow_style=False, sort_keys=False)
         self._writer.add_metadata("rosbag2", {"serialized_metadata": text, "ROS_DISTRO": ROS_DISTRO})
         self._writer.finish()
         self._stream.close()
         tmp = self.bag_dir / "metadata.yaml.tmp"
         tmp.write_text(
-            yaml.safe_dump({"rosbag2_bagfile_information": info}, default_flow_style=False, sort_keys=False),
+            yaml.dump({"rosbag2_bagfile_information": info}, Dumper=SAFE_DUMPER, default_flow_style=False,
+                      sort_keys=False),
             encoding="utf-8",
         )
         tmp.replace(self.bag_dir / "metadata.yaml")

@@ -34,6 +34,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  #
 from rclpy.node import Node  # noqa: E402
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
+from rclpy.subscription import Subscription  # noqa: E402
 
 from wing_model.bag.gaps import GapTracker  # noqa: E402
 from wing_model.bag.msgdefs import starts_with_stamp  # noqa: E402
@@ -104,6 +105,15 @@ class Recorder(Node):
             ),
         )
         d(
+            "batch_delay",
+            0.01,
+            ParameterDescriptor(
+                description="Wall seconds to let messages queue after a wake-up before taking them all "
+                "(fewer wake-ups: less CPU; must stay well below max_cache messages per topic).",
+                floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1.0)],
+            ),
+        )
+        d(
             "max_cache",
             1000,
             ParameterDescriptor(
@@ -136,7 +146,9 @@ class Recorder(Node):
         self._skipped: set[str] = set()
         self._since_flush = 0
         self._periods = {"flush_interval": gp("flush_interval").value, "discovery_period": gp("discovery_period").value}
-        self._waitset = None  # rebuilt by discover() when a subscription is added
+        self._batch_delay = gp("batch_delay").value
+        self._cpu_at_first = None  # process CPU seconds when the first batch was taken (start-up excluded)
+        self._waitset = None  # (re)built in wait_and_take() when subscriptions were added
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.discover()
         self.get_logger().info(f"recording into {self.writer.path}")
@@ -146,8 +158,13 @@ class Recorder(Node):
             if p.name in ("flush_interval", "discovery_period") and not (0.0 < float(p.value) <= 60.0):
                 return SetParametersResult(successful=False, reason=f"{p.name}={p.value}: allowed is (0, 60] s")
         for p in params:
+            if p.name == "batch_delay" and not (0.0 <= float(p.value) <= 1.0):
+                return SetParametersResult(successful=False, reason=f"batch_delay={p.value}: allowed is [0, 1] s")
+        for p in params:
             if p.name in self._periods:
                 self._periods[p.name] = float(p.value)
+            elif p.name == "batch_delay":
+                self._batch_delay = float(p.value)
         return SetParametersResult(successful=True)
 
     def wanted(self, topic: str) -> bool:
@@ -192,12 +209,19 @@ class Recorder(Node):
 
     def _on_message(self, topic: str, data: bytes, info: dict) -> None:
         """Executor callback (only reached through the housekeeping ``spin_once``): store, then take all."""
-        self._store(topic, data, info)
+        self._store(topic, data, info, self.get_clock().now().nanoseconds)
         self.take_all()
 
     def take_all(self, names=None) -> int:
-        """Take every message queued on the subscriptions ``names`` (default all); return how many."""
+        """Take every message queued on the subscriptions ``names`` (default all); return how many.
+
+        ``log_time`` is read from the node clock once per call: the messages of one batch are taken
+        within microseconds of each other and share it.
+        """
         n = 0
+        log_ns = self.get_clock().now().nanoseconds
+        if self._cpu_at_first is None:
+            self._cpu_at_first = time.process_time()
         for name in self._subs if names is None else names:
             sub = self._subs[name]
             handle, msg_type = sub.handle, sub.msg_type
@@ -205,31 +229,53 @@ class Recorder(Node):
                 taken = handle.take_message(msg_type, True)
                 if taken is None:
                     break
-                self._store(name, *taken)
+                self._store(name, *taken, log_ns)
                 n += 1
         return n
+
+    def _build_waitset(self) -> None:
+        subs = list(self.subscriptions)  # the recorded topics and the node's own (TimeSource's /clock)
+        self._handles = [sub.handle for sub in subs]
+        recorded = {id(sub): name for name, sub in self._subs.items()}
+        self._by_pointer = {sub.handle.pointer: recorded.get(id(sub), sub) for sub in subs}
+        self._waitset = _rclpy.WaitSet(len(subs), 0, 0, 0, 0, 0, self.context.handle)
 
     def wait_and_take(self, timeout_s: float) -> int:
         """Block until a subscription has data (or ``timeout_s`` wall seconds), then take all it holds.
 
-        One reused rcl wait set over the subscriptions only, instead of an executor pass that rebuilds
-        a wait set over every subscription, QoS event handler, timer, guard condition and parameter
-        service each time (0.2-0.7 ms in rclpy 9): that pass was most of the recorder's CPU.
+        One reused rcl wait set over the node's subscriptions only, instead of an executor pass that
+        rebuilds a wait set over every subscription, QoS event handler, timer, guard condition and
+        parameter service each time (0.2-0.7 ms in rclpy 9): that pass was most of the recorder's CPU.
+        Subscriptions that are not recorded topics (the TimeSource's ``/clock``, which sets the node
+        clock under ``use_sim_time``) are served first, the way the executor would, so the batch's
+        ``log_time`` is current.
         """
-        if not self._subs:
+        if self._waitset is None or len(self._handles) != len(self._subscriptions):
+            self._build_waitset()
+        if not self._handles:
             time.sleep(timeout_s)
             return 0
-        if self._waitset is None:
-            self._handles = [sub.handle for sub in self._subs.values()]
-            self._by_pointer = {h.pointer: name for name, h in zip(self._subs, self._handles, strict=True)}
-            self._waitset = _rclpy.WaitSet(len(self._handles), 0, 0, 0, 0, 0, self.context.handle)
         ws = self._waitset
         ws.clear_entities()
         for handle in self._handles:
             ws.add_subscription(handle)
         ws.wait(int(timeout_s * 1e9))
         ready = ws.get_ready_entities("subscription")
-        return self.take_all([self._by_pointer[p] for p in ready]) if ready else 0
+        if not ready:
+            return 0
+        names = []
+        for pointer in ready:
+            target = self._by_pointer[pointer]
+            if isinstance(target, str):
+                names.append(target)
+            else:
+                _serve_foreign(target)
+        if not names:
+            return 0
+        if self._batch_delay > 0.0:  # let the rest of the graph's burst arrive, then take it in one go
+            time.sleep(self._batch_delay)
+            return self.take_all()
+        return self.take_all(names)
 
     def spin(self, executor, stop, deadline: float | None = None) -> None:
         """Record until ``stop`` (a list that signal handlers append to) is non-empty or ``deadline``.
@@ -258,8 +304,7 @@ class Recorder(Node):
         while idle < 5:
             idle = 0 if self.wait_and_take(0.01) else idle + 1
 
-    def _store(self, topic: str, data: bytes, info: dict) -> None:
-        log_ns = self.get_clock().now().nanoseconds
+    def _store(self, topic: str, data: bytes, info: dict, log_ns: int) -> None:
         source, received = info.get("source_timestamp", 0), info.get("received_timestamp", 0)
         if self._sim:
             publish_ns = log_ns - max(0, received - source) if source and received else log_ns
@@ -283,8 +328,19 @@ class Recorder(Node):
         for t in self.writer.topics.values():
             log.info(f"{t.name}: {t.count} messages; {report.get(t.name, 'no gaps detected')}")
         cpu = time.process_time()
-        log.info(f"closed {self.writer.path} ({info['message_count']} messages, process cpu_s={cpu:.2f})")
+        log.info(f"closed {self.writer.path} ({info['message_count']} messages, process cpu_s={cpu:.2f}, "
+                 f"since the first message {cpu - (self._cpu_at_first or cpu):.2f}, main thread {time.thread_time():.2f})")
         return info
+
+
+def _serve_foreign(sub) -> None:
+    """Take one message of a subscription that is not recorded and run its callback (as the executor does)."""
+    taken = sub.handle.take_message(sub.msg_type, sub.raw)
+    if taken is not None:
+        if sub._callback_type is Subscription.CallbackType.MessageOnly:
+            sub.callback(taken[0])
+        else:
+            sub.callback(*taken)
 
 
 def run(args=None, parameter_overrides=None, duration: float | None = None) -> int:
