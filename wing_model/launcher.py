@@ -174,6 +174,11 @@ class Launcher:
                     and time.monotonic() < deadline:
                 time.sleep(0.005)
         for escalation in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+            if escalation == signal.SIGKILL:  # stuck: have each node print its stacks into the log first
+                for name in running:
+                    if self.procs[name].poll() is None:
+                        self.procs[name].send_signal(signal.SIGUSR1)
+                time.sleep(0.5)
             for name in running:
                 if self.procs[name].poll() is None:
                     self.procs[name].send_signal(escalation)

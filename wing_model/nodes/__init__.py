@@ -8,6 +8,7 @@ before any node module imports rclpy. When a process was started to run a node
 traceback. :func:`wing_model.nodes.common.run_node` hands the signals back to rclpy.
 """
 
+import faulthandler
 import os
 import signal
 import sys
@@ -52,3 +53,6 @@ def _started_as_node() -> bool:
 
 if _started_as_node():
     quiet_early_exit()
+    # A node that ignores SIGINT/SIGTERM (a hang) prints every thread's stack on SIGUSR1; the launcher
+    # sends it before its last resort, SIGKILL, so the log says where the node was stuck.
+    faulthandler.register(signal.SIGUSR1, all_threads=True)
