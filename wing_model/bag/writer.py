@@ -18,7 +18,9 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import mcap.writer
 import yaml
+import zstandard
 from mcap.writer import CompressionType, Writer
 
 from wing_model import __version__
@@ -29,6 +31,34 @@ from wing_model.errors import UserError
 METADATA_VERSION = 9
 ROS_DISTRO = "kilted"  # the rclpy 9.x wheels this project is pinned to
 LIBRARY = f"wing_model {__version__} (rosbag2_storage_mcap conventions)"
+
+
+ZSTD_LEVEL = 1  # zstd "fast": 1.6x the speed of the library default 3 on graph chunks, 5 % larger files
+
+
+class _LeveledZstd:
+    """Stands in for the ``zstandard`` module inside ``mcap.writer``.
+
+    mcap 1.6 compresses a chunk with ``zstandard.compress(data)``, i.e. always at zstd's default
+    level 3, with no option to change it; on the graph's float-heavy chunks level 3 was a quarter of
+    the recorder's CPU. This object compresses at ``level``, which each :class:`BagWriter` sets to
+    its own level before it hands data to its mcap ``Writer`` (so writers with different levels can
+    coexist in one thread). Only ``compress`` is used by ``mcap.writer``.
+    """
+
+    def __init__(self) -> None:
+        self.level = 3
+        self._compressors: dict[int, zstandard.ZstdCompressor] = {}
+
+    def compress(self, data: bytes) -> bytes:
+        compressor = self._compressors.get(self.level)
+        if compressor is None:
+            compressor = self._compressors[self.level] = zstandard.ZstdCompressor(level=self.level)
+        return compressor.compress(data)
+
+
+_ZSTD = _LeveledZstd()
+mcap.writer.zstandard = _ZSTD
 
 
 @dataclass
@@ -56,14 +86,19 @@ class BagWriter:
         bag_dir: directory to create (must not exist or be empty).
         chunk_size: uncompressed chunk size in bytes before a chunk is closed on its own.
         compression: ``"zstd"`` or ``"none"``.
+        compression_level: zstd level (1 = fast ... 22; negative = faster, larger).
     """
 
-    def __init__(self, bag_dir: str | Path, *, chunk_size: int = 1 << 20, compression: str = "zstd"):
+    def __init__(self, bag_dir: str | Path, *, chunk_size: int = 1 << 20, compression: str = "zstd",
+                 compression_level: int = ZSTD_LEVEL):
         self.bag_dir = Path(bag_dir)
         if self.bag_dir.exists() and (not self.bag_dir.is_dir() or any(self.bag_dir.iterdir())):
             raise UserError(f"bag output {str(self.bag_dir)!r}: already exists; choose a new directory")
         if compression not in ("zstd", "none"):
             raise UserError(f"bag compression {compression!r}: allowed are 'zstd' and 'none'")
+        if not -7 <= int(compression_level) <= 22:
+            raise UserError(f"bag compression level {compression_level}: allowed is -7 to 22")
+        self._level = int(compression_level)
         try:
             self.bag_dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
@@ -114,6 +149,7 @@ class BagWriter:
     def write(self, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int | None = None) -> None:
         """Append one serialized (CDR) message; times in ns (int) on the recording clock."""
         rec = self.topics[topic]
+        _ZSTD.level = self._level  # a chunk may be closed (compressed) inside add_message
         self._writer.add_message(
             channel_id=rec.channel_id,
             log_time=int(log_time_ns),
@@ -127,6 +163,7 @@ class BagWriter:
 
     def flush(self) -> None:
         """Write the chunk in progress and hand it to the OS (survives a SIGKILL of this process)."""
+        _ZSTD.level = self._level
         self._writer.flush()
         self.last_flush_wall = time.monotonic()
 
@@ -180,6 +217,7 @@ class BagWriter:
         info = self.metadata(custom_data)
         text = yaml.dump(info, Dumper=SAFE_DUMPER, default_flow_style=False, sort_keys=False)
         self._writer.add_metadata("rosbag2", {"serialized_metadata": text, "ROS_DISTRO": ROS_DISTRO})
+        _ZSTD.level = self._level
         self._writer.finish()
         self._stream.close()
         tmp = self.bag_dir / "metadata.yaml.tmp"

@@ -43,7 +43,7 @@ from wing_model.bag.reader import message_class  # noqa: E402
 from wing_model.bag.writer import BagWriter  # noqa: E402
 from wing_model.errors import UserError  # noqa: E402
 
-HOUSEKEEPING_S = 0.05  # wall seconds between parameter-service passes of the executor
+HOUSEKEEPING_S = 0.1  # wall seconds between parameter-service passes of the executor
 
 
 def qos_to_dict(qos: QoSProfile) -> dict:
@@ -149,6 +149,9 @@ class Recorder(Node):
         self._batch_delay = gp("batch_delay").value
         self._cpu_at_first = None  # process CPU seconds when the first batch was taken (start-up excluded)
         self._waitset = None  # (re)built in wait_and_take() when subscriptions were added
+        self._handles: list = []
+        self._by_pointer: dict = {}
+        self._foreign: list = []  # the node's subscriptions that are not recorded topics
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.discover()
         self.get_logger().info(f"recording into {self.writer.path}")
@@ -215,9 +218,12 @@ class Recorder(Node):
     def take_all(self, names=None) -> int:
         """Take every message queued on the subscriptions ``names`` (default all); return how many.
 
-        ``log_time`` is read from the node clock once per call: the messages of one batch are taken
-        within microseconds of each other and share it.
+        First the node's own subscriptions are served (the TimeSource's ``/clock``, which sets the
+        node clock under ``use_sim_time``), then ``log_time`` is read from the node clock once for the
+        whole batch: its messages are taken within microseconds of each other.
         """
+        for sub in self._foreign:
+            _serve_foreign(sub)
         n = 0
         log_ns = self.get_clock().now().nanoseconds
         if self._cpu_at_first is None:
@@ -235,9 +241,10 @@ class Recorder(Node):
 
     def _build_waitset(self) -> None:
         subs = list(self.subscriptions)  # the recorded topics and the node's own (TimeSource's /clock)
-        self._handles = [sub.handle for sub in subs]
         recorded = {id(sub): name for name, sub in self._subs.items()}
-        self._by_pointer = {sub.handle.pointer: recorded.get(id(sub), sub) for sub in subs}
+        self._handles = [sub.handle for sub in subs]
+        self._by_pointer = {sub.handle.pointer: recorded.get(id(sub)) for sub in subs}
+        self._foreign = [sub for sub in subs if id(sub) not in recorded]
         self._waitset = _rclpy.WaitSet(len(subs), 0, 0, 0, 0, 0, self.context.handle)
 
     def wait_and_take(self, timeout_s: float) -> int:
@@ -246,9 +253,8 @@ class Recorder(Node):
         One reused rcl wait set over the node's subscriptions only, instead of an executor pass that
         rebuilds a wait set over every subscription, QoS event handler, timer, guard condition and
         parameter service each time (0.2-0.7 ms in rclpy 9): that pass was most of the recorder's CPU.
-        Subscriptions that are not recorded topics (the TimeSource's ``/clock``, which sets the node
-        clock under ``use_sim_time``) are served first, the way the executor would, so the batch's
-        ``log_time`` is current.
+        With ``batch_delay`` > 0 the loop then sleeps that long, so that the rest of the graph's burst
+        of messages is taken in the same pass.
         """
         if self._waitset is None or len(self._handles) != len(self._subscriptions):
             self._build_waitset()
@@ -260,19 +266,13 @@ class Recorder(Node):
         for handle in self._handles:
             ws.add_subscription(handle)
         ws.wait(int(timeout_s * 1e9))
-        ready = ws.get_ready_entities("subscription")
-        if not ready:
-            return 0
-        names = []
-        for pointer in ready:
-            target = self._by_pointer[pointer]
-            if isinstance(target, str):
-                names.append(target)
-            else:
-                _serve_foreign(target)
+        ready = [self._by_pointer[p] for p in ws.get_ready_entities("subscription")]
+        names = [name for name in ready if name is not None]
         if not names:
+            for sub in self._foreign:
+                _serve_foreign(sub)
             return 0
-        if self._batch_delay > 0.0:  # let the rest of the graph's burst arrive, then take it in one go
+        if self._batch_delay > 0.0:
             time.sleep(self._batch_delay)
             return self.take_all()
         return self.take_all(names)
@@ -281,7 +281,7 @@ class Recorder(Node):
         """Record until ``stop`` (a list that signal handlers append to) is non-empty or ``deadline``.
 
         Discovery and flushing run on wall-clock periods between waits; one ``executor.spin_once(0)``
-        per housekeeping tick (at most 50 ms apart) serves the parameter services.
+        per housekeeping tick (at most 0.1 s apart) serves the parameter services.
         """
         now = time.monotonic()
         due = {"flush_interval": now + self._periods["flush_interval"],
@@ -333,10 +333,13 @@ class Recorder(Node):
         return info
 
 
-def _serve_foreign(sub) -> None:
-    """Take one message of a subscription that is not recorded and run its callback (as the executor does)."""
-    taken = sub.handle.take_message(sub.msg_type, sub.raw)
-    if taken is not None:
+def _serve_foreign(sub, limit: int = 100) -> None:
+    """Take the queued messages of a subscription that is not recorded and run its callback on each,
+    as the executor would (the TimeSource's ``/clock`` subscription has depth 1)."""
+    for _ in range(limit):
+        taken = sub.handle.take_message(sub.msg_type, sub.raw)
+        if taken is None:
+            return
         if sub._callback_type is Subscription.CallbackType.MessageOnly:
             sub.callback(taken[0])
         else:
