@@ -125,10 +125,9 @@ def test_log_time_is_the_sim_clock_when_taken(graph_bag):
     """``log_time`` = the node clock (``/clock``, use_sim_time) when the recorder took the message.
 
     So every log_time lies in the simulated run [0, DURATION] (0 before the first ``/clock``), and a
-    recorded ``/clock`` message has reached the node clock by the time it is stored: its log_time is
-    not earlier than its own stamp, less 0.5 s (4.5 chunks) of slack because the node clock's own
-    ``/clock`` reader is best effort, depth 1 (rclpy's TimeSource). A recorder that updated its clock
-    only between batches would fall seconds behind."""
+    recorded ``/clock`` message is never stored with a log_time before its own stamp: the recorder's
+    clock includes every ``/clock`` it has taken (rclpy's own best-effort, depth-1 ``/clock`` reader
+    can miss one). A recorder that updated its clock only between executor passes fell seconds behind."""
     clock_lag = []
     for topic, _type, log_ns, _pub, data in iter_messages(graph_bag, ["/clock", "/setpoints", "/joint_power"]):
         assert 0 <= log_ns <= DURATION * 1e9, (topic, log_ns)
@@ -136,7 +135,7 @@ def test_log_time_is_the_sim_clock_when_taken(graph_bag):
             sec, nsec = struct.unpack_from("<iI", data, 4)
             clock_lag.append(log_ns - (sec * 1_000_000_000 + nsec))
     assert len(clock_lag) >= CHUNKS // 2
-    assert min(clock_lag) >= -0.5e9, sorted(clock_lag)[:5]
+    assert min(clock_lag) >= 0, sorted(clock_lag)[:5]
 
 
 def test_replay_into_estimator_and_monitor_reproduces_torques_and_power(graph_bag, tmp_path):

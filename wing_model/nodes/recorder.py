@@ -36,7 +36,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
 from rclpy.subscription import Subscription  # noqa: E402
 
-from wing_model.bag.gaps import GapTracker  # noqa: E402
+from wing_model.bag.gaps import GapTracker, cdr_stamp_ns  # noqa: E402
 from wing_model.bag.msgdefs import starts_with_stamp  # noqa: E402
 from wing_model.bag.qos import profile_dict  # noqa: E402
 from wing_model.bag.reader import message_class  # noqa: E402
@@ -147,6 +147,7 @@ class Recorder(Node):
         self._since_flush = 0
         self._periods = {"flush_interval": gp("flush_interval").value, "discovery_period": gp("discovery_period").value}
         self._batch_delay = gp("batch_delay").value
+        self._clock_seen_ns = 0  # newest recorded /clock stamp (simulated time)
         self._cpu_at_first = None  # process CPU seconds when the first batch was taken (start-up excluded)
         self._waitset = None  # (re)built in wait_and_take() when subscriptions were added
         self._handles: list = []
@@ -212,22 +213,19 @@ class Recorder(Node):
 
     def _on_message(self, topic: str, data: bytes, info: dict) -> None:
         """Executor callback (only reached through the housekeeping ``spin_once``): store, then take all."""
-        self._store(topic, data, info, self.get_clock().now().nanoseconds)
+        self._store(topic, data, info, max(self.get_clock().now().nanoseconds, self._clock_seen_ns))
         self.take_all()
 
     def take_all(self, names=None) -> int:
         """Take every message queued on the subscriptions ``names`` (default all); return how many.
 
-        First the node's own subscriptions are served (the TimeSource's ``/clock``, which sets the
-        node clock under ``use_sim_time``), then ``log_time`` is read from the node clock once for the
-        whole batch: its messages are taken within microseconds of each other.
+        The messages are taken first; then the node's own subscriptions are served (the TimeSource's
+        ``/clock``, which sets the node clock under ``use_sim_time``) and ``log_time`` is read once for
+        the batch, so it is not earlier than any message's arrival. On simulated time it is also not
+        earlier than the newest recorded ``/clock`` (the TimeSource's reader is best effort, depth 1,
+        and can miss one that the recorder's reliable reader got).
         """
-        for sub in self._foreign:
-            _serve_foreign(sub)
-        n = 0
-        log_ns = self.get_clock().now().nanoseconds
-        if self._cpu_at_first is None:
-            self._cpu_at_first = time.process_time()
+        batch = []
         for name in self._subs if names is None else names:
             sub = self._subs[name]
             handle, msg_type = sub.handle, sub.msg_type
@@ -235,9 +233,22 @@ class Recorder(Node):
                 taken = handle.take_message(msg_type, True)
                 if taken is None:
                     break
-                self._store(name, *taken, log_ns)
-                n += 1
-        return n
+                batch.append((name, taken))
+        for sub in self._foreign:
+            _serve_foreign(sub)
+        if not batch:
+            return 0
+        if self._cpu_at_first is None:
+            self._cpu_at_first = time.process_time()
+        log_ns = self.get_clock().now().nanoseconds
+        if self._sim:
+            for name, (data, _info) in batch:
+                if name == "/clock":
+                    self._clock_seen_ns = max(self._clock_seen_ns, cdr_stamp_ns(data) or 0)
+            log_ns = max(log_ns, self._clock_seen_ns)
+        for name, (data, info) in batch:
+            self._store(name, data, info, log_ns)
+        return len(batch)
 
     def _build_waitset(self) -> None:
         subs = list(self.subscriptions)  # the recorded topics and the node's own (TimeSource's /clock)
