@@ -244,9 +244,11 @@ def graph_ab(duration: float, pairs: int, env: dict, workdir: Path, recorder_par
     return summary
 
 
-def run_mission(mission: str, record: Path | None, env: dict) -> dict:
-    """One ``wing-model mission MISSION --speed max [--record DIR] --verbose`` run."""
+def run_mission(mission: str, record: Path | None, env: dict, params: list[str] = ()) -> dict:
+    """One ``wing-model mission MISSION --speed max [--record DIR] [--params F ...] --verbose`` run."""
     cmd = [sys.executable, "-m", "wing_model.cli.main", "mission", mission, "--speed", "max", "--verbose"]
+    for f in params:
+        cmd += ["--params", f]
     if record is not None:
         cmd += ["--record", str(record)]
     load = os.getloadavg()[0]
@@ -277,12 +279,12 @@ def run_mission(mission: str, record: Path | None, env: dict) -> dict:
     return result
 
 
-def mission_ab(mission: str, pairs: int, env: dict, workdir: Path) -> dict:
+def mission_ab(mission: str, pairs: int, env: dict, workdir: Path, params: list[str] = ()) -> dict:
     """A/B/A/B... mission runs; medians and the median per-pair realtime-factor ratio."""
     runs = []
     for k in range(pairs):
         for record in (None, workdir / f"mission_{k}"):
-            r = run_mission(mission, record, env)
+            r = run_mission(mission, record, env, params)
             runs.append(r)
             extra = (f", recorder {r['recorder_cpu_s']} s CPU ({r['recorder_cpu_after_first_message_s']} s after "
                      f"its first message), {r['messages']} msgs, chunk topics complete: "
@@ -319,6 +321,8 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--mission", default=None, metavar="YAML",
                         help="also run the mission A/B part with this mission (name or YAML path), --pairs pairs")
+    parser.add_argument("--mission-params", action="append", default=[], metavar="FILE",
+                        help="ROS 2 parameter file passed to the mission runs (repeatable), e.g. recorder settings")
     parser.add_argument("--graph-duration", type=float, default=300.0, metavar="S",
                         help="simulated seconds per graph run (default 300; 0 = skip the graph part)")
     parser.add_argument("--pairs", type=int, default=3, help="A/B pairs of graph runs (default 3)")
@@ -339,7 +343,7 @@ def main() -> int:
     summary: dict = {}
     with tempfile.TemporaryDirectory() as tmp:
         if args.mission:
-            summary["mission"] = mission_ab(args.mission, args.pairs, env, Path(tmp))
+            summary["mission"] = mission_ab(args.mission, args.pairs, env, Path(tmp), args.mission_params)
         if args.graph_duration > 0:
             summary["graph"] = graph_ab(args.graph_duration, args.pairs, env, Path(tmp), recorder_params)
         results = []

@@ -86,7 +86,9 @@ def graph_bag(tmp_path_factory):
                                                    "discovery_period": 0.05})]
     specs += graph_specs(default_params_files(), {"duration": DURATION, "speed_factor": 0.0, "exit_when_done": True,
                                                   "wait_for_odometry": True})
-    next(s for s in specs if s.name == "force_estimator").parameters["wait_for_odometry"] = True
+    for spec in specs:  # estimator and monitor pair every chunk with its odometry, as in the replay below
+        if spec.name in ("force_estimator", "power_monitor"):
+            spec.parameters["wait_for_odometry"] = True
     log = io.StringIO()
     launcher = Launcher(specs, env=env, output=log)
     probe = Probe(int(env["ROS_DOMAIN_ID"]))

@@ -64,6 +64,21 @@ def profile_dict(
     }
 
 
+def qos_to_dict(qos) -> dict:
+    """rosbag2 v9 profile dict of an rclpy ``QoSProfile`` (attributes only: no rclpy import here)."""
+    return profile_dict(
+        history=qos.history.name,
+        depth=qos.depth,
+        reliability=qos.reliability.name,
+        durability=qos.durability.name,
+        deadline_ns=qos.deadline.nanoseconds,
+        lifespan_ns=qos.lifespan.nanoseconds,
+        liveliness=qos.liveliness.name,
+        liveliness_lease_duration_ns=qos.liveliness_lease_duration.nanoseconds,
+        avoid_ros_namespace_conventions=qos.avoid_ros_namespace_conventions,
+    )
+
+
 def dump_profiles(profiles: list[dict]) -> str:
     """YAML text of a profile list (the MCAP channel ``offered_qos_profiles`` value)."""
     if not profiles:

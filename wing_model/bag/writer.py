@@ -33,7 +33,7 @@ ROS_DISTRO = "kilted"  # the rclpy 9.x wheels this project is pinned to
 LIBRARY = f"wing_model {__version__} (rosbag2_storage_mcap conventions)"
 
 
-ZSTD_LEVEL = 1  # zstd "fast": 1.6x the speed of the library default 3 on graph chunks, 5 % larger files
+ZSTD_LEVEL = 1  # zstd "fast": 1.2x the speed of the library default 3 on graph chunks, 5 % larger files
 
 
 class _LeveledZstd:

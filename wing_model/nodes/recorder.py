@@ -38,27 +38,12 @@ from rclpy.subscription import Subscription  # noqa: E402
 
 from wing_model.bag.gaps import GapTracker, cdr_stamp_ns  # noqa: E402
 from wing_model.bag.msgdefs import starts_with_stamp  # noqa: E402
-from wing_model.bag.qos import profile_dict  # noqa: E402
+from wing_model.bag.qos import qos_to_dict  # noqa: E402
 from wing_model.bag.reader import message_class  # noqa: E402
 from wing_model.bag.writer import BagWriter  # noqa: E402
 from wing_model.errors import UserError  # noqa: E402
 
 HOUSEKEEPING_S = 0.1  # wall seconds between parameter-service passes of the executor
-
-
-def qos_to_dict(qos: QoSProfile) -> dict:
-    """rosbag2 v9 profile dict of an rclpy QoSProfile."""
-    return profile_dict(
-        history=qos.history.name,
-        depth=qos.depth,
-        reliability=qos.reliability.name,
-        durability=qos.durability.name,
-        deadline_ns=qos.deadline.nanoseconds,
-        lifespan_ns=qos.lifespan.nanoseconds,
-        liveliness=qos.liveliness.name,
-        liveliness_lease_duration_ns=qos.liveliness_lease_duration.nanoseconds,
-        avoid_ros_namespace_conventions=qos.avoid_ros_namespace_conventions,
-    )
 
 
 def _compile(name: str, pattern: str) -> re.Pattern | None:
@@ -114,6 +99,15 @@ class Recorder(Node):
             ),
         )
         d(
+            "compression",
+            "zstd",
+            ParameterDescriptor(
+                description="MCAP chunk compression: 'zstd' (level 1) or 'none' (on a mission: about 8 % less "
+                "recorder CPU, 7x larger files).",
+                read_only=True,
+            ),
+        )
+        d(
             "max_cache",
             1000,
             ParameterDescriptor(
@@ -140,7 +134,10 @@ class Recorder(Node):
         self._exclude = _compile("exclude", gp("exclude").value)
         self._depth = gp("max_cache").value
         self._sim = gp("use_sim_time").value
-        self.writer = BagWriter(output)
+        compression = gp("compression").value
+        if compression not in ("zstd", "none"):
+            raise UserError(f"parameter compression={compression!r}: allowed are 'zstd' and 'none'")
+        self.writer = BagWriter(output, compression=compression)
         self.gaps = GapTracker(gp("gap_factor").value)
         self._subs: dict[str, object] = {}
         self._skipped: set[str] = set()
