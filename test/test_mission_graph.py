@@ -100,6 +100,12 @@ def test_cli_runs_mission_and_energy_matches_offline(tmp_path, ros_env):
     assert report["phases"][0]["mean_power_W"] == pytest.approx(offline["phases"][0]["mean_power_W"], rel=0.01)
     assert report["total_energy_J"] == pytest.approx(offline["total_energy_J"], rel=0.01)
     _check_smooth_setpoints(record, mission)
+    from wing_model.bag import bag_info
+
+    # the command started the planner only once the recorder subscribed: every chain topic is complete
+    topics = bag_info(record).topics
+    counts = {t: topics[t].count for t in ("/setpoints", "/estimated_torques", "/joint_power", "/odom")}
+    assert set(counts.values()) == {round(128.0 * SAMPLE_RATE / 90)}, counts
 
 
 def _check_smooth_setpoints(record: Path, mission) -> None:
