@@ -268,12 +268,12 @@ def test_start_and_abort_services(tmp_path, ros_env):
 
 def _effective(spec, node: str) -> dict:
     """What ROS would set for ``node`` from the spec's parameter files (later files win), flattened."""
-    from wing_model.cli.mission import _node_entries
+    from wing_model.cli.mission_start import node_entries
     from wing_model.config import flatten_parameters
 
     values: dict = {}
     for f in spec.params_files:
-        for entry in _node_entries(Path(f), node):
+        for entry in node_entries(Path(f), node):
             values.update(flatten_parameters(entry))
     return values
 
@@ -380,3 +380,14 @@ def test_actuator_error_on_diagnostics_aborts_into_the_safe_hold(tmp_path, ros_e
         node.destroy_node()
         rclpy.shutdown()
     assert all(code == 0 for code in codes.values()), (codes, (tmp_path / "nodes.log").read_text()[-3000:])
+
+
+def test_start_waits_only_for_topics_the_recorder_records(tmp_path):
+    """With a recorder selection (regex/exclude) the mission start does not wait for unrecorded topics."""
+    from wing_model.cli.mission_start import OBSERVED_TOPICS, recorded_topics
+
+    assert recorded_topics([]) == set(OBSERVED_TOPICS)  # records everything by default
+    only = _write(tmp_path, "only.yaml", "/**/recorder:\n  ros__parameters:\n    regex: mission_.*\n")
+    assert recorded_topics([only]) == {"/mission_state"}
+    exclude = _write(tmp_path, "ex.yaml", "/**:\n  ros__parameters:\n    exclude: joint_power|battery\n")
+    assert recorded_topics([exclude]) == set(OBSERVED_TOPICS) - {"/joint_power", "/battery"}

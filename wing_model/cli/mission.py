@@ -16,11 +16,11 @@ import shutil
 import sys
 import tempfile
 import threading
-import time
 from pathlib import Path
 
 import yaml
 
+from wing_model.cli.mission_start import OBSERVED_TOPICS, Starter, node_entries, observers, recorded_topics
 from wing_model.errors import UserError
 
 GENERATOR = "kinematics_generator"
@@ -86,24 +86,11 @@ def _check_inputs(args) -> tuple[object, list[Path]]:
     return mission, extra
 
 
-def _node_entries(path: Path, node: str) -> list[dict]:
-    """``ros__parameters`` of the entries of a parameter file that apply to ``node``, in file order."""
-    from wing_model.config import _read_yaml
-
-    data = _read_yaml(path)
-    out = []
-    for key, entry in (data or {}).items() if isinstance(data, dict) else ():
-        parts = str(key).strip("/").split("/")
-        if (str(key) == "/**" or parts[-1] == node) and isinstance(entry, dict):
-            out.append(entry.get("ros__parameters") or {})
-    return out
-
-
 def _generator_values(files: list[Path]) -> dict:
     """The generator's chunk parameters as its parameter files set them (later files win)."""
     values: dict = {}
     for f in files:
-        for params in _node_entries(f, GENERATOR):
+        for params in node_entries(f, GENERATOR):
             values.update({k: params[k] for k in SHARED_WITH_GENERATOR if k in params})
     missing = [k for k in SHARED_WITH_GENERATOR if k not in values]
     if missing:
@@ -156,7 +143,7 @@ def build_specs(args, mission, extra: list[Path], workdir: Path) -> list:
                               **({"power_source": "measured"} if getattr(args, "mock_hardware", False) else {})},
         # with a recorder or bridge the command starts the planner itself, once they subscribed
         "/**/mission_planner": {"mission": str(Path(mission.source).resolve()),
-                                "autostart": not _observers(args), "report_path": ""},
+                                "autostart": not observers(args), "report_path": ""},
     }
     settings_file = _write_params(workdir / "mission_settings.yaml", settings)
     after = list(extra)
@@ -188,65 +175,6 @@ def build_specs(args, mission, extra: list[Path], workdir: Path) -> list:
 
 
 # ---------------------------------------------------------------------------------------- watching
-
-#: Topics every observer must have subscribed before the first chunk, so a bag or view is complete.
-OBSERVED_TOPICS = ("/setpoints", "/estimated_torques", "/joint_power", "/odom", "/battery", "/mission_state")
-START_TIMEOUT = 60.0  # s wall clock for the observers to subscribe
-
-
-def _observers(args) -> list[str]:
-    """Node names that must see the whole run: the recorder and the Rerun bridge when asked for."""
-    return [name for name, on in (("recorder", args.record is not None), ("rerun_bridge", args.rerun is not None))
-            if on]
-
-
-class Starter:
-    """Starts the planner (``~/start``) once every observer subscribes to every OBSERVED_TOPICS topic.
-
-    The recorder subscribes to a topic only after it has seen its publisher, which can take seconds on a
-    loaded machine: starting before that would leave the first chunks out of the bag (the chain's
-    transient-local history holds only the last 64).
-    """
-
-    def __init__(self, node, observers: list[str], planner: str = "mission_planner"):
-        from std_srvs.srv import Trigger
-
-        self.node, self.observers = node, observers
-        self.client = node.create_client(Trigger, f"{planner}/start")
-        self.request = Trigger.Request()
-        self.deadline = time.monotonic() + START_TIMEOUT
-        self.future = None
-        self.started = not observers
-        self.warned = False
-
-    def _observers_ready(self) -> bool:
-        for topic in OBSERVED_TOPICS:
-            names = {info.node_name for info in self.node.get_subscriptions_info_by_topic(topic)}
-            if not set(self.observers) <= names:
-                return False
-        return True
-
-    def poll(self) -> None:
-        if self.started:
-            return
-        if self.future is not None:
-            if not self.future.done():
-                return
-            result = self.future.result()
-            self.future = None
-            if result is not None and result.success:
-                self.started = True
-                return
-        ready = self._observers_ready()
-        if not ready and time.monotonic() < self.deadline:
-            return
-        if not ready and not self.warned:
-            self.warned = True
-            print(f"wing-model mission: warning: {', '.join(self.observers)} not subscribed to every topic after "
-                  f"{START_TIMEOUT:g} s; starting anyway (the bag/view may miss the first chunks)",
-                  file=sys.stderr, flush=True)
-        if self.client.service_is_ready():
-            self.future = self.client.call_async(self.request)
 
 def make_watcher():
     """A node following mission_state and mission_report (rclpy imported here, not at module import)."""
@@ -329,7 +257,9 @@ def run(args: argparse.Namespace) -> int:
     specs = build_specs(args, mission, extra, workdir)
     rclpy.init(args=[], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     watcher = make_watcher()
-    starter = Starter(watcher, _observers(args))
+    recorder_files = next((spec.params_files for spec in specs if spec.name == "recorder"), [])
+    starter = Starter(watcher, {name: recorded_topics(recorder_files) if name == "recorder" else set(OBSERVED_TOPICS)
+                                for name in observers(args)})
     executor = SingleThreadedExecutor()
     executor.add_node(watcher)
     spinning = threading.Thread(target=executor.spin, daemon=True)

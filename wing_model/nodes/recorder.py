@@ -40,6 +40,7 @@ from wing_model.bag.gaps import GapTracker, cdr_stamp_ns  # noqa: E402
 from wing_model.bag.msgdefs import starts_with_stamp  # noqa: E402
 from wing_model.bag.qos import qos_to_dict  # noqa: E402
 from wing_model.bag.reader import message_class  # noqa: E402
+from wing_model.bag.selection import topic_selected  # noqa: E402
 from wing_model.bag.writer import BagWriter  # noqa: E402
 from wing_model.errors import UserError  # noqa: E402
 
@@ -170,11 +171,7 @@ class Recorder(Node):
 
     def wanted(self, topic: str) -> bool:
         """Selection rule: exact list or regex (all topics when both empty), minus exclusions."""
-        if self._exclude is not None and self._exclude.search(topic):
-            return False
-        if not self._topics and self._regex is None:
-            return True
-        return topic in self._topics or (self._regex is not None and bool(self._regex.search(topic)))
+        return topic_selected(topic, self._topics, self._regex, self._exclude)
 
     def discover(self) -> None:
         """Subscribe to every newly visible topic that matches the selection."""
