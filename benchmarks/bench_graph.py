@@ -3,7 +3,9 @@
 
 Runs kinematics_generator, force_estimator and power_monitor through the launcher at ``--speed max`` for
 ``--duration`` simulated seconds (40 samples per 9 Hz wingbeat = 360 Hz, graph.yaml) with a probe node in
-this process, and prints
+this process. Messages carry the chunk size and window that ``wing-model mission`` uses (180 samples =
+0.5 s, window 16) unless ``--samples-per-message`` / ``--window`` say otherwise (graph.yaml's one
+wingbeat per message: ``--samples-per-message 40 --window 8``). It prints
 
 * realtime_factor: simulated seconds / wall seconds from chunk 0 to the last acknowledgement
   (the generator's own figure),
@@ -29,6 +31,7 @@ import time
 import numpy as np
 
 import wing_model.nodes  # noqa: F401
+from wing_model.cli.mission import MISSION_SAMPLES_PER_MESSAGE, MISSION_WINDOW
 
 # isort: split
 
@@ -87,8 +90,10 @@ class Probe(threading.Thread):
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=120.0, help="simulated seconds (default 120)")
-    parser.add_argument("--window", type=int, default=None, help="max_chunks_in_flight (default graph.yaml)")
-    parser.add_argument("--samples-per-message", type=int, default=None, help="chunk size (default graph.yaml)")
+    parser.add_argument("--window", type=int, default=MISSION_WINDOW,
+                        help=f"max_chunks_in_flight (default {MISSION_WINDOW}, as wing-model mission)")
+    parser.add_argument("--samples-per-message", type=int, default=MISSION_SAMPLES_PER_MESSAGE,
+                        help=f"chunk size (default {MISSION_SAMPLES_PER_MESSAGE}, as wing-model mission)")
     parser.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     args = parser.parse_args(argv)
 
