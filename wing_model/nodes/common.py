@@ -36,11 +36,13 @@ CHAIN_QOS = QoSProfile(
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
 #: Decimated or summary streams (wrenches, battery, power summary): reliable, volatile, modest depth.
+#: Transient-local so that a monitor, recorder or viewer that matches a little late (discovery takes
+#: seconds on a loaded machine) still gets the last 50 messages; volatile subscribers match too.
 STATUS_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
     depth=50,
     reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
 #: /clock: only the latest value matters; reliable publishers also serve best-effort subscribers.
 CLOCK_QOS = QoSProfile(
@@ -302,6 +304,11 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
             executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        # rclpy can fail a take with a pybind "Unable to convert call argument" error when SIGINT shuts the
+        # context down in the middle of it: a clean shutdown, not a crash. Anything else is re-raised.
+        if rclpy.ok():
+            raise
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr, flush=True)
         return 2
