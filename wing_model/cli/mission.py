@@ -247,7 +247,7 @@ class Progress:
 def run(args: argparse.Namespace) -> int:
     mission, extra = _check_inputs(args)
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
     from wing_model.cli.mission_energy import format_table
     from wing_model.launcher import Launcher
@@ -262,7 +262,14 @@ def run(args: argparse.Namespace) -> int:
                                 for name in observers(args)})
     executor = SingleThreadedExecutor()
     executor.add_node(watcher)
-    spinning = threading.Thread(target=executor.spin, daemon=True)
+
+    def spin() -> None:
+        try:
+            executor.spin()
+        except ExternalShutdownException:
+            pass
+
+    spinning = threading.Thread(target=spin, daemon=True)
     spinning.start()
     progress = Progress()
     try:
@@ -279,6 +286,9 @@ def run(args: argparse.Namespace) -> int:
     finally:
         progress.close()
         executor.shutdown(timeout_sec=1.0)
+        # the spin thread must be out of rcl before the node and context go: destroying them under a
+        # running wait aborts the process ("terminate called without an active exception")
+        spinning.join(timeout=10.0)
         watcher.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
