@@ -16,7 +16,6 @@ kind on /diagnostics (WARN, at once and every ``DIAGNOSTICS_PERIOD`` s) and neve
 
 from __future__ import annotations
 
-import bisect
 from collections import deque
 
 import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
@@ -34,6 +33,7 @@ from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.nodes import common, trajectory_cdr, validation, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
+from wing_model.nodes.flow import FlowTimeline, medium_of
 from wing_model.physics import JointKinematics, evaluate_wing, mirror_to_port
 
 MEDIA = ("air", "water")
@@ -91,8 +91,7 @@ class ForceEstimator(Node):
                              for side in ("left", "right", "total")]
         self.create_subscription(JointTrajectory, "setpoints", self._on_setpoints, common.CHAIN_QOS, raw=True)
         self.create_subscription(Odometry, "odom", self._on_odom, common.CHAIN_QOS)
-        self._odom_stamps: list[int] = []  # sorted
-        self._odom_flow: list[tuple[str, float]] = []
+        self._odom = FlowTimeline(wait=self._wait_odom)
         self._pending: deque[trajectory_cdr.Trajectory] = deque()
         self._last_end = None
         self._joint_names: list[str] | None = None  # of the first accepted chunk
@@ -126,10 +125,7 @@ class ForceEstimator(Node):
         if not self.validator.accept("odom", validation.odometry_problem(msg), stamp):
             self._reject()
             return
-        medium = "water" if msg.pose.pose.position.z < 0.0 else "air"
-        i = bisect.bisect_right(self._odom_stamps, stamp)
-        self._odom_stamps.insert(i, stamp)
-        self._odom_flow.insert(i, (medium, float(msg.twist.twist.linear.x)))
+        self._odom.add(stamp, medium_of(msg.pose.pose.position.z), msg.twist.twist.linear.x)
         self._drain()
 
     def _on_setpoints(self, raw: bytes) -> None:
@@ -150,16 +146,9 @@ class ForceEstimator(Node):
 
     def _flow(self, stamp: int) -> tuple[str, float] | None:
         """(medium, forward speed) for a chunk stamped ``stamp`` ns, or None to keep waiting."""
-        if not self._odom_stamps:
-            return None if self._wait_odom else (self._medium, self._speed)
-        if self._wait_odom and self._odom_stamps[-1] < stamp:
-            return None
-        i = bisect.bisect_right(self._odom_stamps, stamp) - 1
-        flow = self._odom_flow[max(i, 0)]
-        # odometry older than the chunk is no longer needed (keep the one in use)
-        if i > 0:
-            del self._odom_stamps[:i], self._odom_flow[:i]
-        return flow
+        if self._odom.empty and not self._wait_odom:
+            return self._medium, self._speed
+        return self._odom.at(stamp)
 
     def _drain(self) -> None:
         while self._pending:

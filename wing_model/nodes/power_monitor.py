@@ -13,7 +13,6 @@ arrived, so the numbers depend only on message contents.
 
 from __future__ import annotations
 
-import bisect
 import math
 import struct
 import time
@@ -36,6 +35,7 @@ from trajectory_msgs.msg import JointTrajectory
 from wing_model.mission.energy import aerial_phase_power
 from wing_model.nodes import common, trajectory_cdr, validation, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
+from wing_model.nodes.flow import FlowTimeline, medium_of
 from wing_model.physics import POWER_MODES
 from wing_model.power_stream import PowerAccumulator
 
@@ -114,8 +114,7 @@ class PowerMonitor(Node):
         self._wait_odom = bool(v["wait_for_odometry"])
         self._aerial = aerial_constants(v)
         self._aerial_power: dict[float, float] = {}  # speed m/s -> eq 26 total W
-        self._odom_stamps: list[int] = []  # sorted ns
-        self._odom_flow: list[tuple[str, float]] = []  # (medium, forward speed m/s)
+        self._odom = FlowTimeline(wait=self._wait_odom)
         self._last_in_ns = -1  # stamp of the latest accepted estimated_torques chunk
         self._measured = v["power_source"] == "measured"
         self._pending: deque = deque()  # chunks waiting for odom and/or joint_states up to their last sample
@@ -171,24 +170,15 @@ class PowerMonitor(Node):
                                     throttle_duration_sec=1.0)
             self._set_level(DiagnosticStatus.ERROR, f"invalid input: {self.state_check.last_problem}")
             return
-        medium = "water" if msg.pose.pose.position.z < 0.0 else "air"
-        i = bisect.bisect_right(self._odom_stamps, stamp)
-        self._odom_stamps.insert(i, stamp)
-        self._odom_flow.insert(i, (medium, float(msg.twist.twist.linear.x)))
+        self._odom.add(stamp, medium_of(msg.pose.pose.position.z), msg.twist.twist.linear.x)
         self._drain()
 
     def _flow(self, stamp: int) -> tuple[str, float] | None | bool:
         """(medium, speed) of the chunk stamped ``stamp`` ns; False = no odometry known (joint sum);
         None = wait for odometry."""
-        if not self._odom_stamps:
-            return None if self._wait_odom else False
-        if self._wait_odom and self._odom_stamps[-1] < stamp:
-            return None
-        i = bisect.bisect_right(self._odom_stamps, stamp) - 1
-        flow = self._odom_flow[max(i, 0)]
-        if i > 0:  # older odometry is no longer needed (keep the one in use)
-            del self._odom_stamps[:i], self._odom_flow[:i]
-        return flow
+        if self._odom.empty and not self._wait_odom:
+            return False
+        return self._odom.at(stamp)
 
     def _total_power(self, flow) -> float | None:
         """Vehicle power for a chunk in ``flow``: eq 26 in air (W), None = the sum of the joint powers."""
