@@ -29,12 +29,10 @@ from rcl_interfaces.msg import (  # noqa: E402
     ParameterType,
     SetParametersResult,
 )
-from rclpy import _rclpy_pybind11 as _rclpy  # noqa: E402
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
-from rclpy.subscription import Subscription  # noqa: E402
 
 from wing_model.bag.gaps import GapTracker, cdr_stamp_ns  # noqa: E402
 from wing_model.bag.msgdefs import starts_with_stamp  # noqa: E402
@@ -43,6 +41,7 @@ from wing_model.bag.reader import message_class  # noqa: E402
 from wing_model.bag.selection import topic_selected  # noqa: E402
 from wing_model.bag.writer import BagWriter  # noqa: E402
 from wing_model.errors import UserError  # noqa: E402
+from wing_model.nodes.intake import RawIntake  # noqa: E402
 
 HOUSEKEEPING_S = 0.1  # wall seconds between parameter-service passes of the executor
 
@@ -144,13 +143,9 @@ class Recorder(Node):
         self._skipped: set[str] = set()
         self._since_flush = 0
         self._periods = {"flush_interval": gp("flush_interval").value, "discovery_period": gp("discovery_period").value}
-        self._batch_delay = gp("batch_delay").value
         self._clock_seen_ns = 0  # newest recorded /clock stamp (simulated time)
         self._cpu_at_first = None  # process CPU seconds when the first batch was taken (start-up excluded)
-        self._waitset = None  # (re)built in wait_and_take() when subscriptions were added
-        self._handles: list = []
-        self._by_pointer: dict = {}
-        self._foreign: list = []  # the node's subscriptions that are not recorded topics
+        self.intake = RawIntake(self, self._depth, gp("batch_delay").value)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.discover()
         self.get_logger().info(f"recording into {self.writer.path}")
@@ -166,7 +161,7 @@ class Recorder(Node):
             if p.name in self._periods:
                 self._periods[p.name] = float(p.value)
             elif p.name == "batch_delay":
-                self._batch_delay = float(p.value)
+                self.intake.batch_delay = float(p.value)
         return SetParametersResult(successful=True)
 
     def wanted(self, topic: str) -> bool:
@@ -202,7 +197,7 @@ class Recorder(Node):
             self._subs[topic] = self.create_subscription(
                 msg_type, topic, lambda data, info, t=topic: self._on_message(t, data, info), qos, raw=True
             )
-            self._waitset = None
+            self.intake.add(topic, self._subs[topic])
             self.get_logger().info(f"subscribed to {topic} [{type_name}]")
 
     def _on_message(self, topic: str, data: bytes, info: dict) -> None:
@@ -210,8 +205,16 @@ class Recorder(Node):
         self._store(topic, data, info, max(self.get_clock().now().nanoseconds, self._clock_seen_ns))
         self.take_all()
 
-    def take_all(self, names=None) -> int:
-        """Take every message queued on the subscriptions ``names`` (default all); return how many.
+    def take_all(self) -> int:
+        """Take every queued message and store it; return how many."""
+        return self._store_batch(self.intake.take())
+
+    def wait_and_take(self, timeout_s: float) -> int:
+        """Wait up to ``timeout_s`` wall seconds for messages (:class:`RawIntake`), store them; how many."""
+        return self._store_batch(self.intake.wait_and_take(timeout_s))
+
+    def _store_batch(self, batch) -> int:
+        """Store one taken batch with one ``log_time``.
 
         The messages are taken first; then the node's own subscriptions are served (the TimeSource's
         ``/clock``, which sets the node clock under ``use_sim_time``) and ``log_time`` is read once for
@@ -219,17 +222,6 @@ class Recorder(Node):
         earlier than the newest recorded ``/clock`` (the TimeSource's reader is best effort, depth 1,
         and can miss one that the recorder's reliable reader got).
         """
-        batch = []
-        for name in self._subs if names is None else names:
-            sub = self._subs[name]
-            handle, msg_type = sub.handle, sub.msg_type
-            for _ in range(self._depth):
-                taken = handle.take_message(msg_type, True)
-                if taken is None:
-                    break
-                batch.append((name, taken))
-        for sub in self._foreign:
-            _serve_foreign(sub)
         if not batch:
             return 0
         if self._cpu_at_first is None:
@@ -243,44 +235,6 @@ class Recorder(Node):
         for name, (data, info) in batch:
             self._store(name, data, info, log_ns)
         return len(batch)
-
-    def _build_waitset(self) -> None:
-        subs = list(self.subscriptions)  # the recorded topics and the node's own (TimeSource's /clock)
-        recorded = {id(sub): name for name, sub in self._subs.items()}
-        self._handles = [sub.handle for sub in subs]
-        self._by_pointer = {sub.handle.pointer: recorded.get(id(sub)) for sub in subs}
-        self._foreign = [sub for sub in subs if id(sub) not in recorded]
-        self._waitset = _rclpy.WaitSet(len(subs), 0, 0, 0, 0, 0, self.context.handle)
-
-    def wait_and_take(self, timeout_s: float) -> int:
-        """Block until a subscription has data (or ``timeout_s`` wall seconds), then take all it holds.
-
-        One reused rcl wait set over the node's subscriptions only, instead of an executor pass that
-        rebuilds a wait set over every subscription, QoS event handler, timer, guard condition and
-        parameter service each time (0.2-0.7 ms in rclpy 9): that pass was most of the recorder's CPU.
-        With ``batch_delay`` > 0 the loop then sleeps that long, so that the rest of the graph's burst
-        of messages is taken in the same pass.
-        """
-        if self._waitset is None or len(self._handles) != len(self._subscriptions):
-            self._build_waitset()
-        if not self._handles:
-            time.sleep(timeout_s)
-            return 0
-        ws = self._waitset
-        ws.clear_entities()
-        for handle in self._handles:
-            ws.add_subscription(handle)
-        ws.wait(int(timeout_s * 1e9))
-        ready = [self._by_pointer[p] for p in ws.get_ready_entities("subscription")]
-        names = [name for name in ready if name is not None]
-        if not names:
-            for sub in self._foreign:
-                _serve_foreign(sub)
-            return 0
-        if self._batch_delay > 0.0:
-            time.sleep(self._batch_delay)
-            return self.take_all()
-        return self.take_all(names)
 
     def spin(self, executor, stop, deadline: float | None = None) -> None:
         """Record until ``stop`` (a list that signal handlers append to) is non-empty or ``deadline``.
@@ -336,19 +290,6 @@ class Recorder(Node):
         log.info(f"closed {self.writer.path} ({info['message_count']} messages, process cpu_s={cpu:.2f}, "
                  f"since the first message {cpu - (self._cpu_at_first or cpu):.2f}, main thread {time.thread_time():.2f})")
         return info
-
-
-def _serve_foreign(sub, limit: int = 100) -> None:
-    """Take the queued messages of a subscription that is not recorded and run its callback on each,
-    as the executor would (the TimeSource's ``/clock`` subscription has depth 1)."""
-    for _ in range(limit):
-        taken = sub.handle.take_message(sub.msg_type, sub.raw)
-        if taken is None:
-            return
-        if sub._callback_type is Subscription.CallbackType.MessageOnly:
-            sub.callback(taken[0])
-        else:
-            sub.callback(*taken)
 
 
 def run(args=None, parameter_overrides=None, duration: float | None = None) -> int:
