@@ -261,6 +261,33 @@ def check_params_files(argv: Sequence[str]) -> None:
                 raise ConfigError(f"--params-file {argv[i + 1]!r}: {exc}") from None
 
 
+def _start_profiler():
+    """A CPU-time cProfile of the node's run when ``WING_MODEL_PROFILE_DIR`` is set (a developer aid)."""
+    import os
+
+    if not os.environ.get("WING_MODEL_PROFILE_DIR"):
+        return None
+    import cProfile
+    import time
+
+    profiler = cProfile.Profile(time.process_time)  # blocking waits cost nothing
+    profiler.enable()
+    return profiler
+
+
+def _dump_profile(profiler, name: str) -> None:
+    """Write ``profiler`` to ``$WING_MODEL_PROFILE_DIR/<node name>.prof``."""
+    if profiler is None:
+        return
+    import os
+    from pathlib import Path
+
+    profiler.disable()
+    out = Path(os.environ["WING_MODEL_PROFILE_DIR"])
+    out.mkdir(parents=True, exist_ok=True)
+    profiler.dump_stats(str(out / f"{name}.prof"))
+
+
 def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) -> int:
     """rclpy.init, build the node, spin one SingleThreadedExecutor until SIGINT/SIGTERM; return 0.
 
@@ -297,8 +324,12 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
                 raise
             return 0  # interrupted while building (the context is already shut down)
         executor.add_node(node)
+        profiler = _start_profiler()
         done = getattr(node, "done", None)  # an rclpy Future a node completes to end by itself
-        if done is not None:
+        spin_with = getattr(node, "spin_with", None)  # a node's own loop that drives the executor
+        if spin_with is not None:
+            spin_with(executor)
+        elif done is not None:
             executor.spin_until_future_complete(done)
         else:
             executor.spin()
@@ -317,6 +348,7 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
             finish = getattr(node, "on_shutdown", None)
             if finish is not None:
                 finish()
+            _dump_profile(locals().get("profiler"), node.get_name())
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()

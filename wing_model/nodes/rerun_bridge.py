@@ -14,7 +14,9 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 # isort: split
 
-from rclpy.clock import Clock, ClockType
+import sys
+import time
+
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -23,15 +25,18 @@ from wing_model.bag.reader import message_class
 from wing_model.errors import ConfigError, UserError
 from wing_model.nodes import common, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
+from wing_model.nodes.intake import RawIntake
 from wing_model.viz.geometry import WingGeometry
 from wing_model.viz.logger import RunLogger
 from wing_model.viz.sinks import MODES, open_recording
 from wing_model.viz.topics import ROUTES
 
-#: Reader history of the data topics. The bridge is outside the lock-step window, so while its Python
+#: Reader history of every topic. The bridge takes its queues once per batch period, and while its Python
 #: thread decodes and sends a batch the DDS threads keep queueing; the publishers' depth (64 chunks, a
-#: fraction of a second at --speed max) would drop samples at the first stall. 2000 chunks = 222 s simulated.
+#: fraction of a second at --speed max; 1 for the latched mission state) would drop samples between two
+#: batches. 2000 chunks = 222 s simulated.
 BRIDGE_DEPTH = 2000
+HOUSEKEEPING_S = 0.1  # wall seconds between executor passes (parameter services) and shutdown checks
 
 
 def _deep(profile: QoSProfile) -> QoSProfile:
@@ -42,11 +47,12 @@ def _deep(profile: QoSProfile) -> QoSProfile:
 
 #: Subscription profiles matching the publishers (mission_planner: latched state, transient-local events).
 QOS = {
-    "chain": _deep(common.CHAIN_QOS), "status": _deep(common.STATUS_QOS), "diagnostics": common.DIAGNOSTICS_QOS,
-    "latched": QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                          durability=DurabilityPolicy.TRANSIENT_LOCAL),
-    "events": QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL),
+    "chain": _deep(common.CHAIN_QOS), "status": _deep(common.STATUS_QOS),
+    "diagnostics": _deep(common.DIAGNOSTICS_QOS),
+    "latched": _deep(QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                                durability=DurabilityPolicy.TRANSIENT_LOCAL)),
+    "events": _deep(QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE,
+                               durability=DurabilityPolicy.TRANSIENT_LOCAL)),
 }
 
 
@@ -118,12 +124,16 @@ class RerunBridge(Node):
         self.logger_ = RunLogger(self.target.recording, geometry, mesh_rate_hz=v["mesh_rate_hz"],
                                  force_scale=v["force_scale"], routes=ROUTES)
         self._received: dict[str, list[bytes]] = {}
+        # Messages are taken in bulk once per batch period (RawIntake), not one executor callback each: the
+        # callback only runs for a message an executor pass happens to take between batches.
+        self.intake = RawIntake(self, BRIDGE_DEPTH)
+        self.batch_period = v["batch_period"]
+        self._cpu_at_first = None  # process CPU seconds at the first batch (start-up excluded)
         for route in ROUTES:
-            self.create_subscription(message_class(route.type_name), route.topic,
-                                     lambda data, topic=route.topic: self._received.setdefault(topic, []).append(data),
-                                     QOS[route.qos], raw=True)
-        # steady clock: batches keep flowing whatever /clock does (use_sim_time may be set by shared files)
-        self.create_timer(v["batch_period"], self._log_received, clock=Clock(clock_type=ClockType.STEADY_TIME))
+            self.intake.add(route.topic, self.create_subscription(
+                message_class(route.type_name), route.topic,
+                lambda data, topic=route.topic: self._received.setdefault(topic, []).append(data),
+                QOS[route.qos], raw=True))
         where = self.target.url or v["output"] or v["connect_url"] or v["mode"]
         self.get_logger().info(f"logging {len(ROUTES)} topics to Rerun ({v['mode']}): {where}")
 
@@ -134,18 +144,42 @@ class RerunBridge(Node):
             elif p.name == "force_scale":
                 self.logger_.force_scale = float(p.value)
 
+    def spin_with(self, executor) -> None:
+        """Until the context shuts down (SIGINT/SIGTERM): every ``batch_period`` wall seconds (steady
+        clock, whatever /clock does) take what is queued and log it; between, serve services."""
+        next_batch = time.monotonic() + self.batch_period
+        while self.context.ok():
+            time.sleep(max(0.0, min(HOUSEKEEPING_S, next_batch - time.monotonic())))
+            executor.spin_once(timeout_sec=0)
+            if time.monotonic() >= next_batch:
+                self._log_received()
+                next_batch = time.monotonic() + self.batch_period
+
     def _log_received(self) -> None:
-        """Decode and log what arrived since the last tick; send it to Rerun."""
+        """Take what is queued, decode and log what arrived since the last batch; send it to Rerun."""
+        for topic, (data, _info) in self.intake.take():
+            self._received.setdefault(topic, []).append(data)
         received, self._received = self._received, {}
         if received:
+            if self._cpu_at_first is None:
+                self._cpu_at_first = time.process_time()
             self.logger_.log_batches(received)
             self.logger_.flush()
 
     def on_shutdown(self) -> None:
         """Called by common.run_node: log what is pending, finish the .rrd, stop the web server."""
-        self._log_received()
+        try:
+            self._log_received()
+        except RuntimeError:  # rclpy cannot take any more once the context is gone: log what was taken
+            received, self._received = self._received, {}
+            self.logger_.log_batches(received)
         self.logger_.close()
         self.target.close()
+        cpu = time.process_time()
+        # stderr, not the node logger: the context is already shut down (its rosout publisher is gone)
+        print(f"[rerun_bridge] closed: {sum(self.logger_.counts.values())} messages logged, process "
+              f"cpu_s={cpu:.2f}, since the first batch {cpu - (self._cpu_at_first or cpu):.2f}", file=sys.stderr,
+              flush=True)
 
 
 def main(args=None) -> int:
