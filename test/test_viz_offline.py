@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 from test_viz_support import rrd_verify, write_bag
 
 from wing_model.cli.main import main as cli_main
@@ -96,8 +97,8 @@ def test_positive_pitch_puts_the_leading_edge_down(converted):
     wing transform (Rᵀ = Rθᵀ Rβᵀ) to (cθ cβ ac, sβ ac, sθ cβ ac): below the root (+Z down), and the root
     trailing edge ((a − 1) c, 0, 0) above it, z = sθ cβ (a − 1) c (docs/model.md §1: θ > 0 is nose down)."""
     g = default_geometry()
-    t, mats = read_component(converted[0], ent.WING["starboard"], "Transform3D:mat3x3")
-    m = np.asarray(mats[list(t).index(0)]).reshape(3, 3, order="F")  # Rerun stores column-major
+    t, quats = read_component(converted[0], ent.WING["starboard"], "Transform3D:quaternion")
+    m = Rotation.from_quat(np.ravel(quats[list(t).index(0)])).as_matrix()  # Rerun stores x, y, z, w like scipy
     ac, c = 0.25 * g.chord, g.chord
     le, te = m @ np.array([ac, 0.0, 0.0]), m @ np.array([ac - c, 0.0, 0.0])
     np.testing.assert_allclose(le, [math.cos(TH0) * math.cos(BETA) * ac, math.sin(BETA) * ac,

@@ -89,6 +89,12 @@ def _mask(length: int, *value_ranges: tuple[int, int]) -> np.ndarray:
     return m
 
 
+def _unmask(mask: np.ndarray, starts: np.ndarray, width: int) -> None:
+    """Clear ``mask`` over the byte ranges [start, start + width) of every start (an array)."""
+    if len(starts):
+        mask[(np.asarray(starts)[:, None] + np.arange(width)).ravel()] = False
+
+
 def _fixed(blobs, layout):
     """Uniform-layout fast path: ``layout(first) -> (value ranges, reader(arr) -> Columns)`` or None."""
     arr = _stack(blobs)
@@ -101,7 +107,8 @@ def _fixed(blobs, layout):
     if found is None:
         return None
     ranges, reader = found
-    if not _uniform(arr, _mask(arr.shape[1], *ranges)):
+    mask = ranges if isinstance(ranges, np.ndarray) else _mask(arr.shape[1], *ranges)
+    if not _uniform(arr, mask):
         return None
     cols = reader(arr)
     cols["t"] = _times(arr, 4)
@@ -110,6 +117,10 @@ def _fixed(blobs, layout):
 
 # ---------------------------------------------------------------------------- per type
 def _trajectory_layout(buf):
+    """Value offsets of a JointTrajectory from its first two points (the rest repeat with one stride, see
+    :mod:`wing_model.viz.fastcdr`; checked here on every point's sequence lengths and the message end).
+
+    Returns (structural-byte mask, reader) or None when the points do not follow one layout."""
     pos = _header_end(buf)
     pos = _align(pos, 4)
     (n_names,) = _U32.unpack_from(buf, pos)
@@ -121,30 +132,50 @@ def _trajectory_layout(buf):
     pos += 4
     if n_points == 0:
         return None
-    data = [[], [], [], []]
-    durations = []
-    for _ in range(n_points):
-        fields, d, pos = _point(buf, pos)
-        for col, (_, n, at) in zip(data, fields, strict=True):
-            col.append((at, n))
-        durations.append(d)
-    counts = {n for col in data for _, n in col}
-    if not counts <= {0, n_names}:
+    first, d0, end = _point(buf, pos)
+    counts = [n for _, n, _ in first]
+    if any(n not in (0, n_names) for n in counts):
         return None
-    ranges = [(d, d + 8) for d in durations] + [(at, at + 8 * n) for col in data for at, n in col if n]
+    durations = np.array([d0], dtype=np.int64)
+    starts = [np.array([at], dtype=np.int64) for _, _, at in first]  # per field, the data offset of each point
+    count_offsets = [np.array([c], dtype=np.int64) for c, _, _ in first]
+    if n_points > 1:
+        second, d1, end1 = _point(buf, end)
+        stride, rest = end1 - end, n_points - 1
+        if [n for _, n, _ in second] != counts:
+            return None
+        step = np.arange(rest, dtype=np.int64) * stride
+        durations = np.concatenate([durations, d1 + step])
+        starts = [np.concatenate([s0, at + step]) for s0, (_, _, at) in zip(starts, second, strict=True)]
+        count_offsets = [np.concatenate([c0, c + step]) for c0, (c, _, _) in zip(count_offsets, second, strict=True)]
+        end = end + rest * stride
+    if end > len(buf) or len(buf) - end >= 8:  # the points do not fill the message as one layout would
+        return None
+    arr0 = np.frombuffer(buf, dtype=np.uint8)
+    for offsets, n in zip(count_offsets, counts, strict=True):
+        if np.any(arr0[(offsets[:, None] + np.arange(4)).ravel()].view("<u4") != n):
+            return None
+    mask = _mask(len(buf))
+    _unmask(mask, durations, 8)
+    for s0, n in zip(starts, counts, strict=True):
+        if n:
+            _unmask(mask, s0, 8 * n)
+    dur_idx = (durations[:, None] + np.arange(8)).ravel()
 
     def reader(arr):
-        offsets = np.stack([_times(arr, d) for d in durations], axis=1)  # (k, T)
+        raw = np.ascontiguousarray(arr[:, dur_idx]).reshape(len(arr), n_points, 8)
+        offsets = (raw[:, :, :4].copy().view("<i4")[..., 0].astype(np.int64) * NS_PER_S
+                   + raw[:, :, 4:].copy().view("<u4")[..., 0])  # (k, T)
         cols = Columns(offsets=offsets, names=None)
-        for name, col in zip(("positions", "velocities", "accelerations", "effort"), data, strict=True):
-            if col[0][1] == 0:
+        for name, s0, n in zip(("positions", "velocities", "accelerations", "effort"), starts, counts, strict=True):
+            if n == 0:
                 cols[name] = None
                 continue
-            idx = (np.array([at for at, _ in col])[:, None] + np.arange(8 * n_names)).ravel()
+            idx = (s0[:, None] + np.arange(8 * n_names)).ravel()
             cols[name] = np.ascontiguousarray(arr[:, idx]).view("<f8").reshape(-1, n_names)
         return cols
 
-    return ranges, reader
+    return mask, reader
 
 
 def decode_trajectories(blobs: Sequence[bytes]) -> Columns:

@@ -17,6 +17,7 @@ from collections.abc import Sequence
 
 import numpy as np
 import rerun as rr
+from scipy.spatial.transform import Rotation
 
 from wing_model.viz import entities as ent
 from wing_model.viz.buffer import TIMELINE, ColumnBuffer
@@ -149,8 +150,9 @@ class RunLogger:
         if len(idx):
             tips = []
             for s, side in enumerate(SIDES):
-                mats = wing_to_body(q[idx, s], side)
-                self.buffer.append(ent.WING[side], rr.Transform3D, t[idx], mat3x3=mats.reshape(-1, 9))
+                # quaternions, not mat3x3: rerun converts a mat3x3 batch row by row in Python (slow)
+                rotations = Rotation.from_matrix(wing_to_body(q[idx, s], side))
+                self.buffer.append(ent.WING[side], rr.Transform3D, t[idx], quaternion=rotations.as_quat())
                 tips.append(point_in_body(self.geometry, q[idx, s], side, self.geometry.tip(side)))
             self.buffer.append(ent.TIPS, rr.Points3D, t[idx], per_row=2,
                                positions=np.stack(tips, axis=1).reshape(-1, 3))
