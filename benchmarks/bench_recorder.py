@@ -244,13 +244,17 @@ def graph_ab(duration: float, pairs: int, env: dict, workdir: Path, recorder_par
     return summary
 
 
-def run_mission(mission: str, record: Path | None, env: dict, params: list[str] = ()) -> dict:
-    """One ``wing-model mission MISSION --speed max [--record DIR] [--params F ...] --verbose`` run."""
+def run_mission(mission: str, record: Path | None, env: dict, params: list[str] = (),
+                rerun: Path | None = None) -> dict:
+    """One ``wing-model mission MISSION --speed max [--record DIR] [--rerun FILE] [--params F ...] --verbose``
+    run."""
     cmd = [sys.executable, "-m", "wing_model.cli.main", "mission", mission, "--speed", "max", "--verbose"]
     for f in params:
         cmd += ["--params", f]
     if record is not None:
         cmd += ["--record", str(record)]
+    if rerun is not None:
+        cmd += ["--rerun", str(rerun)]
     load = os.getloadavg()[0]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.monotonic()
@@ -266,6 +270,8 @@ def run_mission(mission: str, record: Path | None, env: dict, params: list[str] 
     result = {"recorder": record is not None, "wall_s": round(wall, 2), "realtime_factor": round(rtf, 1),
               "load_avg_1min": round(load, 2), "exit_code": proc.returncode,
               "cpu_s": round(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime, 2)}
+    if rerun is not None:
+        result["output"] = out  # for the caller's parsing of the bridge's log lines
     if record is not None:
         rec_cpu = RECORDER_CPU.search(proc.stdout + proc.stderr)
         result["recorder_cpu_s"] = float(rec_cpu.group(1)) if rec_cpu else None
