@@ -20,7 +20,14 @@ from pathlib import Path
 
 import yaml
 
-from wing_model.cli.mission_start import OBSERVED_TOPICS, Starter, node_entries, observers, recorded_topics
+from wing_model.cli.mission_start import (
+    OBSERVED_TOPICS,
+    Starter,
+    node_entries,
+    observers,
+    recorded_topics,
+    setpoint_observers,
+)
 from wing_model.errors import UserError
 
 GENERATOR = "kinematics_generator"
@@ -133,7 +140,9 @@ def build_specs(args, mission, extra: list[Path], workdir: Path) -> list:
     from wing_model.paths import config_file
 
     generator = {"wait_for_odometry": True, "duration": 0.0, "exit_when_done": False,
-                 "samples_per_message": MISSION_SAMPLES_PER_MESSAGE, "max_chunks_in_flight": MISSION_WINDOW}
+                 "samples_per_message": MISSION_SAMPLES_PER_MESSAGE, "max_chunks_in_flight": MISSION_WINDOW,
+                 # the observers must be matched by the setpoints writer itself before the first chunk
+                 "wait_for_subscribers": setpoint_observers(args, extra) or [""]}
     settings = {
         "/**": _mission_overrides(mission),
         f"/**/{GENERATOR}": generator,

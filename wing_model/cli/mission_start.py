@@ -36,6 +36,11 @@ def observers(args) -> list[str]:
             if on]
 
 
+def setpoint_observers(args, recorder_files: list[Path]) -> list[str]:
+    """The observers that subscribe to /setpoints (the recorder only if its selection records it)."""
+    return [name for name in observers(args) if name != "recorder" or "/setpoints" in recorded_topics(recorder_files)]
+
+
 def recorded_topics(files: list[Path]) -> set[str]:
     """The OBSERVED_TOPICS the recorder will record under the selection its parameter files give it."""
     import re

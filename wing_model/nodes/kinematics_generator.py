@@ -45,6 +45,7 @@ from wing_model.nodes.common import ParameterSpec as P
 SAFE_GAIT = GaitTarget(frequency=0.0, roll_amplitude=0.0, pitch_amplitude=0.0, phase=0.0, retraction=0.0)
 #: Wall-clock period of /diagnostics, s.
 DIAGNOSTICS_PERIOD = 1.0
+SUBSCRIBER_TIMEOUT = 60.0  # s wall clock to wait for wait_for_subscribers before starting without them
 GAIT_PARAMETERS = ("frequency", "roll_amplitude_deg", "pitch_amplitude_deg", "phase_deg", "retraction_deg")
 
 
@@ -86,6 +87,9 @@ PARAMETERS = [
         "Produce chunk k only once an odom message stamped >= t_k has arrived", read_only=True)),
     P("exit_when_done", Parameter.Type.BOOL, common.plain_descriptor(
         "Exit (code 0) once the last chunk of `duration` is acknowledged", read_only=True)),
+    P("wait_for_subscribers", Parameter.Type.STRING_ARRAY, common.plain_descriptor(
+        "Node names (e.g. recorder, rerun_bridge) whose setpoints subscriptions must be matched before the "
+        "first chunk (at most SUBSCRIBER_TIMEOUT s); [''] = none", read_only=True)),
 ]
 
 
@@ -106,6 +110,8 @@ class KinematicsGenerator(Node):
         self._speed = float(v["speed_factor"])
         self._wait_odom = bool(v["wait_for_odometry"])
         self._exit_when_done = bool(v["exit_when_done"])
+        self._wait_names = {name for name in v["wait_for_subscribers"] if name}
+        self._wait_deadline = time.monotonic() + SUBSCRIBER_TIMEOUT
         duration = float(v["duration"])
         self._last_chunk = math.ceil(duration * self._fs / self._n - 1e-9) if duration > 0 else None
         self._gait_dirty = False
@@ -207,9 +213,27 @@ class KinematicsGenerator(Node):
                                       f"{self._gait.next_time:.3f} s")
         self._publish_diagnostics()
 
+    def _subscribers_matched(self) -> bool:
+        """Every node of ``wait_for_subscribers`` subscribes to setpoints and this writer has matched every
+        subscription it sees. The writer's own match count is what counts: an observer visible to another
+        process can still be unknown here, and a chunk published before the match would reach it only
+        through the 64-chunk transient-local history."""
+        if not self._wait_names:
+            return True
+        infos = self.get_subscriptions_info_by_topic(self._setpoint_pub.topic_name)
+        seen = {info.node_name for info in infos}
+        if self._wait_names <= seen and self._setpoint_pub.get_subscription_count() >= len(infos):
+            return True
+        if time.monotonic() > self._wait_deadline:
+            self.get_logger().warning(f"starting without {sorted(self._wait_names - seen)}: not subscribed to "
+                                      f"setpoints after {SUBSCRIBER_TIMEOUT:g} s")
+            self._wait_names = set()
+            return True
+        return False
+
     def _ready(self) -> bool:
         if not self._started:
-            if self._setpoint_pub.get_subscription_count() == 0:
+            if self._setpoint_pub.get_subscription_count() == 0 or not self._subscribers_matched():
                 return False
             self._started = True
         if len(self._in_flight) >= self._window:
