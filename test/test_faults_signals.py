@@ -82,3 +82,49 @@ def test_signal_once_running_exits_zero(tmp_path, ros_env, node):
             proc.wait()
     assert proc.returncode == 0, first + out
     assert "Traceback" not in first + out
+
+
+STUCK_NODE = r'''
+import time
+import wing_model.nodes
+from rclpy.node import Node
+from wing_model.nodes import common
+
+class StuckOnShutdown(Node):
+    def __init__(self):
+        super().__init__("stuck_on_shutdown")
+        self.timer = self.create_timer(0.01, self.spinning)
+
+    def spinning(self):  # the executor runs: the node is past construction
+        self.timer.cancel()
+        self.get_logger().info("spinning")
+
+    def on_shutdown(self):
+        time.sleep(60)  # a shutdown that never finishes
+
+raise SystemExit(common.run_node(StuckOnShutdown))
+'''
+
+
+def test_stuck_shutdown_dumps_stacks_and_exits_1_before_the_launcher_escalates(ros_env):
+    """A node whose shutdown hangs after SIGINT prints where (every thread's stack) and exits 1 by itself
+    after SHUTDOWN_DEADLINE_S, before the launcher's 10 s SIGINT -> SIGTERM grace runs out."""
+    from wing_model.nodes.common import SHUTDOWN_DEADLINE_S
+
+    proc = subprocess.Popen([sys.executable, "-c", STUCK_NODE], env=ros_env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    try:
+        for line in proc.stdout:
+            if "[stuck_on_shutdown]: spinning" in line:
+                break
+        t0 = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        out = proc.stdout.read()
+        code = proc.wait(timeout=30)
+        elapsed = time.monotonic() - t0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert code == 1, out
+    assert SHUTDOWN_DEADLINE_S - 0.5 < elapsed < 10.0, elapsed
+    assert "Timeout (0:00:08)!" in out and "in on_shutdown" in out, out

@@ -261,6 +261,26 @@ def check_params_files(argv: Sequence[str]) -> None:
                 raise ConfigError(f"--params-file {argv[i + 1]!r}: {exc}") from None
 
 
+#: Wall seconds a node may take to exit once its context is shut down (SIGINT/SIGTERM) before it prints
+#: every thread's stack and exits 1 by itself; below the launcher's 10 s SIGINT -> SIGTERM grace.
+SHUTDOWN_DEADLINE_S = 8.0
+
+
+def _arm_shutdown_deadline(context) -> None:
+    """From a watcher thread: once ``context`` is shut down, a stuck shutdown ends in a stack dump and exit 1
+    (faulthandler's own C thread) instead of waiting for SIGKILL, so the log shows where it hung."""
+    import faulthandler
+    import threading
+    import time
+
+    def watch():
+        while context.ok():
+            time.sleep(0.2)
+        faulthandler.dump_traceback_later(SHUTDOWN_DEADLINE_S, exit=True)
+
+    threading.Thread(target=watch, name="shutdown_deadline", daemon=True).start()
+
+
 def _start_profiler():
     """A CPU-time cProfile of the node's run when ``WING_MODEL_PROFILE_DIR`` is set (a developer aid)."""
     import os
@@ -315,6 +335,7 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
         # __del__ prints a traceback, so keep that window right after rclpy.init, before the node logs
         # that it is up (tests and users signal a node once it says so).
         executor = SingleThreadedExecutor()
+        _arm_shutdown_deadline(rclpy.get_default_context())
         try:
             node = node_factory()
         except ConfigError:
