@@ -3,9 +3,11 @@
 Grid: U ∈ {0.5, 1, 1.5, 2} m/s × f ∈ {1, 1.5, 2, 2.5} Hz × 25 roll amplitudes up to 45° × 25 pitch
 amplitudes 0-60°, semi-span 0.4 m, chord 0.1 m, 64 steps, 20 elements, plate inertia + added mass.
 
-"Single" is the same public function, cycle_performance, called once per design on a random subset
-of the grid (its per-design time is extrapolated to the grid); its results must equal the batch's
-within 1e-9 relative before anything is printed. Each repeat times the batch (single thread and one
+"Batch" is one call of cycle_performance on the whole grid as a user makes it (default ``workers``: one
+thread per CPU of this machine); the same call with ``workers=1`` is reported too (``*_one_thread``).
+"Single" is the same public function called once per design on a random subset of the grid (its
+per-design time is extrapolated to the grid; one design is one chunk, so it never starts threads); its
+results must equal the batch's within 1e-9 relative before anything is printed. Each repeat times the batch (single thread and one
 thread per CPU, the default) and the single loop back to back, so that machine load hits both alike; the figures
 reported are medians over the repeats, with the load average before and after.
 
@@ -93,18 +95,18 @@ def main(argv=None) -> int:
         "n_steps": 64,
         "n_elements": 20,
         "repeats": len(rows),
-        "wall_s": round(float(wall), 4),
-        "cpu_s": round(float(cpu), 4),
-        "wall_s_threads_per_cpu": round(float(wall_t), 4),
-        "designs_per_second": round(n / wall),
+        "wall_s": round(float(wall_t), 4),
+        "designs_per_second": round(n / wall_t),
+        "wall_s_one_thread": round(float(wall), 4),
+        "cpu_s_one_thread": round(float(cpu), 4),
         "single_call_s_per_design": round(float(single), 7),
         "single_call_cpu_s_per_design": round(float(single_cpu), 7),
         "single_subset": len(idx),
         "single_extrapolated_s": round(float(single * n), 3),
-        "batch_vs_single_ratio": round(float(np.median(ratios)), 1),
-        "batch_vs_single_ratio_min": round(float(min(ratios)), 1),
-        "batch_vs_single_ratio_cpu": round(float(single_cpu * n / cpu), 1),
-        "threads_per_cpu_vs_single_ratio": round(float(np.median(ratios_t)), 1),
+        "batch_vs_single_ratio": round(float(np.median(ratios_t)), 1),
+        "batch_vs_single_ratio_min": round(float(min(ratios_t)), 1),
+        "batch_vs_single_ratio_one_thread": round(float(np.median(ratios)), 1),
+        "batch_vs_single_ratio_one_thread_cpu": round(float(single_cpu * n / cpu), 1),
         "equal_within_rtol": RTOL,
         "loadavg_before": [round(x, 2) for x in load_before],
         "loadavg_after": [round(x, 2) for x in load_after],
@@ -119,8 +121,8 @@ def main(argv=None) -> int:
           f"default workers (one thread per CPU): {wall_t:.4f} s wall")
     print(f"one design per call: {single * 1e3:.3f} ms/design wall ({single_cpu * 1e3:.3f} ms CPU) on {len(idx)} "
           f"designs, extrapolated to {n}: {single * n:.2f} s; results equal within {RTOL:g} relative")
-    print(f"batch vs single: {np.median(ratios):.1f}x (min {min(ratios):.1f}x, CPU time "
-          f"{single_cpu * n / cpu:.1f}x); default workers vs single: {np.median(ratios_t):.1f}x")
+    print(f"batch (default workers) vs single: {np.median(ratios_t):.1f}x (min {min(ratios_t):.1f}x); "
+          f"one thread vs single: {np.median(ratios):.1f}x (CPU time {single_cpu * n / cpu:.1f}x)")
     if args.json:
         print(json.dumps(result))
     return 0

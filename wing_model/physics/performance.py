@@ -17,8 +17,9 @@ from wing_model.physics.wing import wing_core_components
 
 POWER_MODES = ("net", "positive")
 DEFAULT_POWER_MODE = "net"
-#: batch chunk size target, in design x time samples, to keep the (T, N) temporaries cache-sized
-_CHUNK_SAMPLES = 1 << 14
+#: batch chunk size target, in design x time samples: the (T, N) temporaries stay cache-sized while each
+#: numpy pass is long enough for two threads to overlap (2**14 gave no gain from a second thread)
+_CHUNK_SAMPLES = 1 << 15
 
 
 class CyclePerformance(NamedTuple):
@@ -76,8 +77,8 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
         power_mode: "net" (mean of τ q̇ per joint, the paper's; default) or "positive" (mean of
             max(τ q̇, 0) per joint, for drives that cannot regenerate).
         added_mass, gyroscopic, pitch_axis: as in :func:`~wing_model.physics.wing.evaluate_wing`.
-        workers: threads over batch chunks of 2**14 design-samples (numpy releases the GIL); default None =
-            one per CPU. Batches of one chunk (up to 512 designs at 64 steps) always run in the calling
+        workers: threads over batch chunks of 2**15 design-samples (numpy releases the GIL); default None =
+            one per CPU. Batches of one chunk (up to 1024 designs at 64 steps) always run in the calling
             thread. The results do not depend on it.
 
     Returns:
