@@ -136,3 +136,19 @@ def test_writer_refuses_existing_bag(tmp_path):
     _write_string_bag(tmp_path / "b").close()
     with pytest.raises(Exception, match="already exists"):
         BagWriter(tmp_path / "b")
+
+
+def test_fast_message_record_equals_the_mcap_library_record():
+    """The recorder's two-write Message.write produces exactly the library's record bytes."""
+    from mcap.data_stream import RecordBuilder
+    from mcap.records import Message
+
+    from wing_model.bag import writer as bag_writer
+
+    assert Message.write is bag_writer._write_message  # installed on import
+    for data in (b"", b"\x00", bytes(range(256)) * 40):
+        msg = Message(channel_id=7, sequence=2**32 - 1, log_time=2**63 + 5, publish_time=123, data=data)
+        fast, library = RecordBuilder(), RecordBuilder()
+        bag_writer._write_message(msg, fast)
+        bag_writer._LIBRARY_MESSAGE_WRITE(msg, library)
+        assert fast.end() == library.end()

@@ -14,10 +14,12 @@ loses only what it received since the last flush.
 
 from __future__ import annotations
 
+import struct
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import mcap.records
 import mcap.writer
 import yaml
 import zstandard
@@ -59,6 +61,26 @@ class _LeveledZstd:
 
 _ZSTD = _LeveledZstd()
 mcap.writer.zstandard = _ZSTD
+
+#: Message record head: opcode, record length, channel id, sequence, log time, publish time (MCAP spec).
+_MESSAGE_HEAD = struct.Struct("<BQHIQQ")
+_MESSAGE_FIXED = _MESSAGE_HEAD.size - 9  # record length = these fields + data
+_LIBRARY_MESSAGE_WRITE = mcap.records.Message.write
+
+
+def _write_message(self, stream) -> None:
+    """``mcap.records.Message.write`` in two buffer writes instead of seven writes and two seeks.
+
+    The library writes each field with its own ``struct.pack`` and patches the record length afterwards;
+    for the recorder's 75 000 messages per mission that was a fifth of its Python time. Same bytes
+    (test/test_bag_support.py compares both on a whole file)."""
+    data = self.data
+    stream.write(_MESSAGE_HEAD.pack(mcap.records.Opcode.MESSAGE, _MESSAGE_FIXED + len(data), self.channel_id,
+                                    self.sequence, self.log_time, self.publish_time))
+    stream.write(data)
+
+
+mcap.records.Message.write = _write_message
 
 
 @dataclass
