@@ -361,8 +361,9 @@ def test_actuator_error_on_diagnostics_aborts_into_the_safe_hold(tmp_path, ros_e
         # same topic, they reach the planner first, and the abort reason must still be the actuator's
         diagnostics.publish(DiagnosticArray(status=[DiagnosticStatus(level=DiagnosticStatus.ERROR,
                                                                      name="/power_monitor: power", message="x")]))
-        report(DiagnosticStatus.ERROR, "e-stop pressed")
-        assert _spin_until(executor, lambda: state.get("state") == "ABORTED" and reports, 20.0), state
+        # a driver keeps reporting its fault at its diagnostics rate (one lost sample must not hide it)
+        assert _spin_until(executor, lambda: report(DiagnosticStatus.ERROR, "e-stop pressed")
+                           and state.get("state") == "ABORTED" and reports, 20.0), state
         assert state["reason"].startswith("actuator /fake_driver: actuator reports ERROR: e-stop pressed")
         assert reports[-1]["aborted"] == state["reason"] and reports[-1]["phases"][0]["name"] == "cruise"
 
