@@ -316,6 +316,11 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
     building the node prints one line and returns 2. Signals that arrive before rclpy.init are handled by
     :func:`wing_model.nodes.quiet_early_exit` (exit 0, no traceback); a signal that shuts the context down
     while the node is being built makes the construction fail: that is a clean exit too.
+
+    A node may drive the executor itself with a ``spin_with(executor)`` method (the Rerun bridge takes
+    its queues in bulk), or end by itself by completing a ``done`` Future; ``on_shutdown()`` runs
+    before ``destroy_node``. Once the context is shut down, a shutdown that takes longer than
+    :data:`SHUTDOWN_DEADLINE_S` ends in a stack dump and exit 1.
     """
     import wing_model.nodes
 
