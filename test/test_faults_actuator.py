@@ -159,8 +159,8 @@ def test_bad_setpoints_are_rejected_counted_and_not_propagated(rig):
 
 def test_watchdog_holds_after_the_timeout(rig):
     h, _ = rig
+    sent = time.monotonic()  # before publishing: the actuator may receive the chunk before this line runs
     h.pub.publish(chunk(4))
-    sent = time.monotonic()
     # A HOLD left over from an earlier test may still be in flight: measure from the first HOLD that
     # follows a report of the actuator tracking this chunk.
     h.spin_until(lambda: any(t > sent and d.get("state") != "HOLD" for t, d in h.diags), what="tracking")

@@ -128,3 +128,34 @@ def test_stuck_shutdown_dumps_stacks_and_exits_1_before_the_launcher_escalates(r
     assert code == 1, out
     assert SHUTDOWN_DEADLINE_S - 0.5 < elapsed < 10.0, elapsed
     assert "Timeout (0:00:08)!" in out and "in on_shutdown" in out, out
+
+
+STUCK_TEARDOWN_NODE = STUCK_NODE.replace("StuckOnShutdown", "StuckInTeardown").replace(
+    '"stuck_on_shutdown"', '"stuck_in_teardown"').replace(
+    "    def on_shutdown(self):\n        time.sleep(60)  # a shutdown that never finishes",
+    "    def on_shutdown(self):\n        print('outputs closed', flush=True)\n\n"
+    "    def destroy_node(self):\n        time.sleep(60)  # a DDS teardown that never finishes")
+
+
+def test_stuck_teardown_after_closed_outputs_exits_with_the_node_code_and_a_warning(ros_env):
+    """A hang in destroy_node (seen in Fast DDS participant teardown under load) after on_shutdown closed
+    the outputs: warning, every thread's stack, and the node's own exit code 0 after TEARDOWN_DEADLINE_S."""
+    from wing_model.nodes.common import TEARDOWN_DEADLINE_S
+
+    proc = subprocess.Popen([sys.executable, "-c", STUCK_TEARDOWN_NODE], env=ros_env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    try:
+        for line in proc.stdout:
+            if "[stuck_in_teardown]: spinning" in line:
+                break
+        t0 = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        out = proc.stdout.read()
+        code = proc.wait(timeout=30)
+        elapsed = time.monotonic() - t0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert code == 0, out
+    assert TEARDOWN_DEADLINE_S - 0.5 < elapsed < 10.0, elapsed
+    assert "outputs closed" in out and "teardown did not finish within 5 s" in out and "in destroy_node" in out, out

@@ -261,24 +261,67 @@ def check_params_files(argv: Sequence[str]) -> None:
                 raise ConfigError(f"--params-file {argv[i + 1]!r}: {exc}") from None
 
 
-#: Wall seconds a node may take to exit once its context is shut down (SIGINT/SIGTERM) before it prints
-#: every thread's stack and exits 1 by itself; below the launcher's 10 s SIGINT -> SIGTERM grace.
+#: Wall seconds a node may take for its own shutdown (``on_shutdown``: closing files) once SIGINT/SIGTERM
+#: arrived, before it prints every thread's stack and exits 1; below the launcher's 10 s SIGINT -> SIGTERM grace.
 SHUTDOWN_DEADLINE_S = 8.0
+#: Wall seconds for the ROS/DDS teardown (destroy_node, rclpy.shutdown) after the node closed its outputs.
+#: Fast DDS participant destruction has been seen to hang under heavy load (a power_monitor stuck in
+#: destroy_node); the outputs are complete by then, so the node exits with its own code and a warning.
+TEARDOWN_DEADLINE_S = 5.0
 
 
-def _arm_shutdown_deadline(context) -> None:
-    """From a watcher thread: once ``context`` is shut down, a stuck shutdown ends in a stack dump and exit 1
-    (faulthandler's own C thread) instead of waiting for SIGKILL, so the log shows where it hung."""
-    import faulthandler
-    import threading
-    import time
+class _ShutdownGuard:
+    """Bounds how long a node takes to exit; every stuck exit prints every thread's stack first.
 
-    def watch():
-        while context.ok():
+    * Stuck before its outputs are closed (in spin after the context shut down, or in ``on_shutdown``):
+      faulthandler's own C thread dumps the stacks and exits 1 after SHUTDOWN_DEADLINE_S.
+    * Stuck in the ROS/DDS teardown afterwards: a watchdog thread warns, dumps the stacks and exits with
+      the node's exit code after TEARDOWN_DEADLINE_S (faulthandler exits 1 three seconds later should that
+      thread never get the GIL).
+    """
+
+    def __init__(self, context):
+        import threading
+
+        self._context = context
+        self._teardown = False
+        threading.Thread(target=self._watch, name="shutdown_deadline", daemon=True).start()
+
+    def _watch(self) -> None:
+        import time
+
+        while self._context.ok():
             time.sleep(0.2)
-        faulthandler.dump_traceback_later(SHUTDOWN_DEADLINE_S, exit=True)
+        if not self._teardown:
+            self.arm()
 
-    threading.Thread(target=watch, name="shutdown_deadline", daemon=True).start()
+    def arm(self) -> None:
+        """Start the SHUTDOWN_DEADLINE_S countdown (SIGINT/SIGTERM seen, or the node ends by itself)."""
+        import faulthandler
+
+        if not self._teardown:
+            faulthandler.dump_traceback_later(SHUTDOWN_DEADLINE_S, exit=True)
+
+    def begin_teardown(self, name: str, code: int) -> None:
+        """The node's outputs are closed: from now on a hang ends in exit ``code``."""
+        import faulthandler
+        import threading
+
+        self._teardown = True
+        faulthandler.dump_traceback_later(TEARDOWN_DEADLINE_S + 3.0, exit=True)
+        threading.Thread(target=self._release, args=(name, code), name="teardown_deadline", daemon=True).start()
+
+    @staticmethod
+    def _release(name: str, code: int) -> None:
+        import faulthandler
+        import os
+        import time
+
+        time.sleep(TEARDOWN_DEADLINE_S)
+        print(f"[{name}] warning: ROS/DDS teardown did not finish within {TEARDOWN_DEADLINE_S:g} s after the "
+              f"node closed its outputs; exiting with code {code} (stacks follow)", file=sys.stderr, flush=True)
+        faulthandler.dump_traceback(all_threads=True)
+        os._exit(code)
 
 
 def _start_profiler():
@@ -319,13 +362,16 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
 
     A node may drive the executor itself with a ``spin_with(executor)`` method (the Rerun bridge takes
     its queues in bulk), or end by itself by completing a ``done`` Future; ``on_shutdown()`` runs
-    before ``destroy_node``. Once the context is shut down, a shutdown that takes longer than
-    :data:`SHUTDOWN_DEADLINE_S` ends in a stack dump and exit 1.
+    before ``destroy_node``. Exits are bounded (:class:`_ShutdownGuard`): a node stuck before its
+    outputs are closed dumps its stacks and exits 1 after :data:`SHUTDOWN_DEADLINE_S`; one stuck in the
+    ROS/DDS teardown afterwards warns, dumps its stacks and exits with its own code after
+    :data:`TEARDOWN_DEADLINE_S`.
     """
     import wing_model.nodes
 
     wing_model.nodes.restore_default_signals()  # rclpy.init installs its handlers on top of these
-    node = None
+    node = guard = None
+    exit_code = 0
     try:
         try:
             check_params_files(sys.argv if args is None else args)
@@ -340,7 +386,7 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
         # __del__ prints a traceback, so keep that window right after rclpy.init, before the node logs
         # that it is up (tests and users signal a node once it says so).
         executor = SingleThreadedExecutor()
-        _arm_shutdown_deadline(rclpy.get_default_context())
+        guard = _ShutdownGuard(rclpy.get_default_context())
         try:
             node = node_factory()
         except ConfigError:
@@ -368,13 +414,17 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
             raise
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr, flush=True)
+        exit_code = 2
         return 2
     finally:
+        if guard is not None:
+            guard.arm()
         if node is not None:
             finish = getattr(node, "on_shutdown", None)
             if finish is not None:
                 finish()
             _dump_profile(locals().get("profiler"), node.get_name())
+            guard.begin_teardown(node.get_name(), exit_code or getattr(node, "exit_code", 0) or 0)
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
