@@ -270,7 +270,7 @@ SHUTDOWN_DEADLINE_S = 8.0
 TEARDOWN_DEADLINE_S = 5.0
 
 
-class _ShutdownGuard:
+class ShutdownGuard:
     """Bounds how long a node takes to exit; every stuck exit prints every thread's stack first.
 
     * Stuck before its outputs are closed (in spin after the context shut down, or in ``on_shutdown``):
@@ -280,12 +280,15 @@ class _ShutdownGuard:
       thread never get the GIL).
     """
 
-    def __init__(self, context):
+    def __init__(self, context, watch: bool = True):
+        """``watch``: arm the SHUTDOWN_DEADLINE_S countdown as soon as ``context`` shuts down (off for the
+        recorder, which handles its signals itself and must not be cut off while it closes its bag)."""
         import threading
 
         self._context = context
         self._teardown = False
-        threading.Thread(target=self._watch, name="shutdown_deadline", daemon=True).start()
+        if watch:
+            threading.Thread(target=self._watch, name="shutdown_deadline", daemon=True).start()
 
     def _watch(self) -> None:
         import time
@@ -362,7 +365,7 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
 
     A node may drive the executor itself with a ``spin_with(executor)`` method (the Rerun bridge takes
     its queues in bulk), or end by itself by completing a ``done`` Future; ``on_shutdown()`` runs
-    before ``destroy_node``. Exits are bounded (:class:`_ShutdownGuard`): a node stuck before its
+    before ``destroy_node``. Exits are bounded (:class:`ShutdownGuard`): a node stuck before its
     outputs are closed dumps its stacks and exits 1 after :data:`SHUTDOWN_DEADLINE_S`; one stuck in the
     ROS/DDS teardown afterwards warns, dumps its stacks and exits with its own code after
     :data:`TEARDOWN_DEADLINE_S`.
@@ -386,7 +389,7 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
         # __del__ prints a traceback, so keep that window right after rclpy.init, before the node logs
         # that it is up (tests and users signal a node once it says so).
         executor = SingleThreadedExecutor()
-        guard = _ShutdownGuard(rclpy.get_default_context())
+        guard = ShutdownGuard(rclpy.get_default_context())
         try:
             node = node_factory()
         except ConfigError:

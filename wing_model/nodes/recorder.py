@@ -41,6 +41,7 @@ from wing_model.bag.reader import message_class  # noqa: E402
 from wing_model.bag.selection import topic_selected  # noqa: E402
 from wing_model.bag.writer import BagWriter  # noqa: E402
 from wing_model.errors import UserError  # noqa: E402
+from wing_model.nodes.common import ShutdownGuard  # noqa: E402
 from wing_model.nodes.intake import RawIntake  # noqa: E402
 
 HOUSEKEEPING_S = 0.1  # wall seconds between parameter-service passes of the executor
@@ -305,6 +306,7 @@ def run(args=None, parameter_overrides=None, duration: float | None = None) -> i
 
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    guard = ShutdownGuard(rclpy.get_default_context(), watch=False)  # bounds the DDS teardown after close
     node = None
     try:
         node = Recorder(parameter_overrides=parameter_overrides or [])
@@ -319,6 +321,7 @@ def run(args=None, parameter_overrides=None, duration: float | None = None) -> i
     finally:
         if node is not None:
             node.finish()
+            guard.begin_teardown("recorder", 0)
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
