@@ -109,7 +109,7 @@ raise SystemExit(common.run_node(StuckOnShutdown))
 def test_stuck_shutdown_dumps_stacks_and_exits_1_before_the_launcher_escalates(ros_env):
     """A node whose shutdown hangs after SIGINT prints where (every thread's stack) and exits 1 by itself
     after SHUTDOWN_DEADLINE_S, before the launcher's 10 s SIGINT -> SIGTERM grace runs out."""
-    from wing_model.nodes.common import SHUTDOWN_DEADLINE_S
+    from wing_model.nodes.shutdown import SHUTDOWN_DEADLINE_S
 
     proc = subprocess.Popen([sys.executable, "-c", STUCK_NODE], env=ros_env, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
@@ -140,7 +140,7 @@ STUCK_TEARDOWN_NODE = STUCK_NODE.replace("StuckOnShutdown", "StuckInTeardown").r
 def test_stuck_teardown_after_closed_outputs_exits_with_the_node_code_and_a_warning(ros_env):
     """A hang in destroy_node (seen in Fast DDS participant teardown under load) after on_shutdown closed
     the outputs: warning, every thread's stack, and the node's own exit code 0 after TEARDOWN_DEADLINE_S."""
-    from wing_model.nodes.common import TEARDOWN_DEADLINE_S
+    from wing_model.nodes.shutdown import TEARDOWN_DEADLINE_S
 
     proc = subprocess.Popen([sys.executable, "-c", STUCK_TEARDOWN_NODE], env=ros_env, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)

@@ -41,8 +41,8 @@ from wing_model.bag.reader import message_class  # noqa: E402
 from wing_model.bag.selection import topic_selected  # noqa: E402
 from wing_model.bag.writer import BagWriter  # noqa: E402
 from wing_model.errors import UserError  # noqa: E402
-from wing_model.nodes.common import ShutdownGuard  # noqa: E402
 from wing_model.nodes.intake import RawIntake  # noqa: E402
+from wing_model.nodes.shutdown import ShutdownGuard  # noqa: E402
 
 HOUSEKEEPING_S = 0.1  # wall seconds between parameter-service passes of the executor
 
