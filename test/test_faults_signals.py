@@ -106,25 +106,30 @@ raise SystemExit(common.run_node(StuckOnShutdown))
 '''
 
 
+def _interrupt_when_spinning(env: dict, code: str, node_name: str) -> tuple[int, str, float]:
+    """Run ``code``, SIGINT it once node ``node_name`` logs that it spins; (exit code, output, s to exit)."""
+    proc = subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    try:
+        for line in proc.stdout:
+            if f"[{node_name}]: spinning" in line:
+                break
+        t0 = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        out = proc.stdout.read()
+        exit_code = proc.wait(timeout=30)
+        return exit_code, out, time.monotonic() - t0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+
+
 def test_stuck_shutdown_dumps_stacks_and_exits_1_before_the_launcher_escalates(ros_env):
     """A node whose shutdown hangs after SIGINT prints where (every thread's stack) and exits 1 by itself
     after SHUTDOWN_DEADLINE_S, before the launcher's 10 s SIGINT -> SIGTERM grace runs out."""
     from wing_model.nodes.shutdown import SHUTDOWN_DEADLINE_S
 
-    proc = subprocess.Popen([sys.executable, "-c", STUCK_NODE], env=ros_env, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
-    try:
-        for line in proc.stdout:
-            if "[stuck_on_shutdown]: spinning" in line:
-                break
-        t0 = time.monotonic()
-        proc.send_signal(signal.SIGINT)
-        out = proc.stdout.read()
-        code = proc.wait(timeout=30)
-        elapsed = time.monotonic() - t0
-    finally:
-        if proc.poll() is None:
-            proc.kill()
+    code, out, elapsed = _interrupt_when_spinning(ros_env, STUCK_NODE, "stuck_on_shutdown")
     assert code == 1, out
     assert SHUTDOWN_DEADLINE_S - 0.5 < elapsed < 10.0, elapsed
     assert "Timeout (0:00:08)!" in out and "in on_shutdown" in out, out
@@ -142,20 +147,7 @@ def test_stuck_teardown_after_closed_outputs_exits_with_the_node_code_and_a_warn
     the outputs: warning, every thread's stack, and the node's own exit code 0 after TEARDOWN_DEADLINE_S."""
     from wing_model.nodes.shutdown import TEARDOWN_DEADLINE_S
 
-    proc = subprocess.Popen([sys.executable, "-c", STUCK_TEARDOWN_NODE], env=ros_env, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
-    try:
-        for line in proc.stdout:
-            if "[stuck_in_teardown]: spinning" in line:
-                break
-        t0 = time.monotonic()
-        proc.send_signal(signal.SIGINT)
-        out = proc.stdout.read()
-        code = proc.wait(timeout=30)
-        elapsed = time.monotonic() - t0
-    finally:
-        if proc.poll() is None:
-            proc.kill()
+    code, out, elapsed = _interrupt_when_spinning(ros_env, STUCK_TEARDOWN_NODE, "stuck_in_teardown")
     assert code == 0, out
     assert TEARDOWN_DEADLINE_S - 0.5 < elapsed < 10.0, elapsed
     assert "outputs closed" in out and "teardown did not finish within 5 s" in out and "in destroy_node" in out, out
