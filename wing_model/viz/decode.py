@@ -29,7 +29,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from wing_model.viz.fastcdr import NS_PER_S, _align, _point, decode_trajectory
+from wing_model.viz.fastcdr import NS_PER_S, _align, decode_trajectory, point_layout
 
 _U32 = struct.Struct("<I")
 
@@ -96,7 +96,7 @@ def _unmask(mask: np.ndarray, starts: np.ndarray, width: int) -> None:
 
 
 def _fixed(blobs, layout):
-    """Uniform-layout fast path: ``layout(first) -> (value ranges, reader(arr) -> Columns)`` or None."""
+    """Uniform-layout fast path: ``layout(first) -> (structural-byte mask, reader(arr) -> Columns)`` or None."""
     arr = _stack(blobs)
     if arr is None or bytes(arr[0, :2]) != b"\x00\x01":
         return None
@@ -106,8 +106,7 @@ def _fixed(blobs, layout):
         return None
     if found is None:
         return None
-    ranges, reader = found
-    mask = ranges if isinstance(ranges, np.ndarray) else _mask(arr.shape[1], *ranges)
+    mask, reader = found
     if not _uniform(arr, mask):
         return None
     cols = reader(arr)
@@ -117,8 +116,8 @@ def _fixed(blobs, layout):
 
 # ---------------------------------------------------------------------------- per type
 def _trajectory_layout(buf):
-    """Value offsets of a JointTrajectory from its first two points (the rest repeat with one stride, see
-    :mod:`wing_model.viz.fastcdr`; checked here on every point's sequence lengths and the message end).
+    """Value offsets of a JointTrajectory from :func:`wing_model.viz.fastcdr.point_layout` (the first two
+    points and one stride, checked on every point's sequence lengths and the message end).
 
     Returns (structural-byte mask, reader) or None when the points do not follow one layout."""
     pos = _header_end(buf)
@@ -132,29 +131,14 @@ def _trajectory_layout(buf):
     pos += 4
     if n_points == 0:
         return None
-    first, d0, end = _point(buf, pos)
-    counts = [n for _, n, _ in first]
-    if any(n not in (0, n_names) for n in counts):
+    layout = point_layout(buf, pos, n_points, n_names)
+    if layout is None:
         return None
-    durations = np.array([d0], dtype=np.int64)
-    starts = [np.array([at], dtype=np.int64) for _, _, at in first]  # per field, the data offset of each point
-    count_offsets = [np.array([c], dtype=np.int64) for c, _, _ in first]
-    if n_points > 1:
-        second, d1, end1 = _point(buf, end)
-        stride, rest = end1 - end, n_points - 1
-        if [n for _, n, _ in second] != counts:
-            return None
-        step = np.arange(rest, dtype=np.int64) * stride
-        durations = np.concatenate([durations, d1 + step])
-        starts = [np.concatenate([s0, at + step]) for s0, (_, _, at) in zip(starts, second, strict=True)]
-        count_offsets = [np.concatenate([c0, c + step]) for c0, (c, _, _) in zip(count_offsets, second, strict=True)]
-        end = end + rest * stride
-    if end > len(buf) or len(buf) - end >= 8:  # the points do not fill the message as one layout would
-        return None
-    arr0 = np.frombuffer(buf, dtype=np.uint8)
-    for offsets, n in zip(count_offsets, counts, strict=True):
-        if np.any(arr0[(offsets[:, None] + np.arange(4)).ravel()].view("<u4") != n):
-            return None
+    counts = layout.counts
+    step = np.arange(n_points - 1, dtype=np.int64) * layout.stride  # points 1.. repeat point 1's layout
+    durations = np.concatenate([[layout.first_duration], layout.rest_duration + step]).astype(np.int64)
+    starts = [np.concatenate([[a0], a1 + step]).astype(np.int64)  # per field, each point's data offset
+              for a0, a1 in zip(layout.first, layout.rest, strict=True)]
     mask = _mask(len(buf))
     _unmask(mask, durations, 8)
     for s0, n in zip(starts, counts, strict=True):
@@ -195,19 +179,19 @@ def decode_trajectories(blobs: Sequence[bytes]) -> Columns:
 
 def _wrench_layout(buf):
     at = _align(_header_end(buf), 8)
-    return [(at, at + 48)], lambda arr: Columns(force=_f8(arr, at, 3))
+    return _mask(len(buf), (at, at + 48)), lambda arr: Columns(force=_f8(arr, at, 3))
 
 
 def _battery_layout(buf):
     at = _align(_header_end(buf), 4)  # voltage, temperature, current, charge, capacity, design, percentage
-    return [(at, at + 28)], lambda arr: Columns(voltage=_f4(arr, at), current=_f4(arr, at + 8),
+    return _mask(len(buf), (at, at + 28)), lambda arr: Columns(voltage=_f4(arr, at), current=_f4(arr, at + 8),
                                                 charge=_f4(arr, at + 12), percentage=_f4(arr, at + 24))
 
 
 def _odometry_layout(buf):
     pos = _align(_skip_string(buf, _header_end(buf)), 8)  # child_frame_id, then pose.pose.position
     twist = pos + 8 * (3 + 4 + 36)
-    return [(pos, twist + 8 * (6 + 36))], lambda arr: Columns(z=_f8(arr, pos + 16)[:, 0],
+    return _mask(len(buf), (pos, twist + 8 * (6 + 36))), lambda arr: Columns(z=_f8(arr, pos + 16)[:, 0],
                                                               vx=_f8(arr, twist)[:, 0])
 
 
@@ -233,7 +217,7 @@ def _joint_state_layout(buf):
         ranges.append((pos, pos + 8 * n))
         pos += 8 * n
     vel_at, vel_n = arrays[1]
-    return ranges, lambda arr: Columns(names=names, velocity=_f8(arr, vel_at, vel_n) if vel_n else None)
+    return _mask(len(buf), *ranges), lambda arr: Columns(names=names, velocity=_f8(arr, vel_at, vel_n) if vel_n else None)
 
 
 def _from_messages(type_name: str, blobs: Sequence[bytes]) -> Columns:

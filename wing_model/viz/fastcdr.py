@@ -13,6 +13,7 @@ decoder, so the result is always the same :class:`~wing_model.nodes.trajectory_c
 from __future__ import annotations
 
 import struct
+from typing import NamedTuple
 
 import numpy as np
 
@@ -60,6 +61,41 @@ def _strided(buf, dtype: str, offset: int, n: int, stride: int, width: int = 1) 
     return np.ndarray(shape, dtype=dtype, buffer=buf, offset=offset, strides=strides)
 
 
+class PointLayout(NamedTuple):
+    """Byte layout of a JointTrajectory's points: point 0 at its own offsets, points k >= 1 at the
+    offsets of point 1 plus (k - 1) * ``stride``."""
+
+    counts: list[int]  #: sequence length per field (positions, velocities, accelerations, effort): 0 or J
+    first: list[int]  #: point 0: byte offset of each field's float64 data
+    first_duration: int  #: point 0: byte offset of time_from_start
+    rest: list[int]  #: point 1: byte offset of each field's data
+    rest_duration: int  #: point 1: byte offset of time_from_start
+    stride: int  #: bytes from one point to the next from point 1 on (0 with one point)
+
+
+def point_layout(buf, pos: int, n_points: int, n_names: int) -> PointLayout | None:
+    """Walk points 0 and 1 from byte ``pos`` (n_points >= 1) and check that every point repeats point 1's
+    layout (its sequence lengths, read at the strided offsets) and that the points end the message;
+    None when they do not (the caller falls back to a point-by-point decoder)."""
+    first, d0, end = _point(buf, pos)
+    counts = [n for _, n, _ in first]
+    if any(n not in (0, n_names) for n in counts):
+        return None
+    second, d1, stride = first, d0, 0
+    if n_points > 1:
+        second, d1, end1 = _point(buf, end)
+        stride, rest = end1 - end, n_points - 1
+        if end + rest * stride > len(buf) or [n for _, n, _ in second] != counts:
+            return None
+        for count_at, n, _at in second:
+            if np.any(_strided(buf, "<u4", count_at, rest, stride) != n):
+                return None
+        end += rest * stride
+    if end > len(buf) or len(buf) - end >= 8:  # truncated, or more than trailing padding: not this layout
+        return None
+    return PointLayout(counts, [at for _, _, at in first], d0, [at for _, _, at in second], d1, stride)
+
+
 def decode_trajectory(buf) -> Trajectory:
     """Parse serialized JointTrajectory bytes (little-endian CDR) into arrays, vectorised over points.
 
@@ -88,33 +124,24 @@ def decode_trajectory(buf) -> Trajectory:
     if n_points == 0:
         return Trajectory(stamp, frame_id, names, np.zeros(0, dtype=np.int64), [None] * N_FIELDS)
     try:
-        first, d0, end0 = _point(mv, pos)
-        counts = [n for _, n, _ in first]
-        if any(n not in (0, n_names) for n in counts):
+        layout = point_layout(mv, pos, n_points, n_names)
+        if layout is None:
             return decode_pointwise(buf)
         offsets = np.empty(n_points, dtype=np.int64)
-        s0, ns0 = _TIME.unpack_from(mv, d0)
+        s0, ns0 = _TIME.unpack_from(mv, layout.first_duration)
         offsets[0] = s0 * NS_PER_S + ns0
-        values = [np.empty((n_points, n_names)) if n else None for n in counts]
-        for v, (_, _, at) in zip(values, first, strict=True):
+        values = [np.empty((n_points, n_names)) if n else None for n in layout.counts]
+        for v, at in zip(values, layout.first, strict=True):
             if v is not None:
                 v[0] = np.frombuffer(mv, dtype="<f8", count=n_names, offset=at)
         if n_points > 1:
-            second, d1, end1 = _point(mv, end0)
-            stride, rest = end1 - end0, n_points - 1
-            if end0 + rest * stride > len(mv) or [n for _, n, _ in second] != counts:
-                return decode_pointwise(buf)
-            for (count_at, n, _at) in second:
-                if np.any(_strided(mv, "<u4", count_at, rest, stride) != n):
-                    return decode_pointwise(buf)
-            for v, (_, _, at) in zip(values, second, strict=True):
+            rest, stride = n_points - 1, layout.stride
+            for v, at in zip(values, layout.rest, strict=True):
                 if v is not None:
                     v[1:] = _strided(mv, "<f8", at, rest, stride, n_names)
+            d1 = layout.rest_duration
             offsets[1:] = (_strided(mv, "<i4", d1, rest, stride).astype(np.int64) * NS_PER_S
                            + _strided(mv, "<u4", d1 + 4, rest, stride))
-            end0 = end0 + rest * stride
-        if len(mv) - end0 >= 8:  # more bytes than trailing padding: not the layout assumed
-            return decode_pointwise(buf)
     except (struct.error, ValueError, TypeError):
         return decode_pointwise(buf)
     return Trajectory(stamp, frame_id, names, offsets, values)
