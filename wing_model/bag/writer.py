@@ -73,7 +73,7 @@ def _write_message(self, stream) -> None:
 
     The library writes each field with its own ``struct.pack`` and patches the record length afterwards;
     for the recorder's 75 000 messages per mission that was a fifth of its Python time. Same bytes
-    (test/test_bag_support.py compares both on a whole file)."""
+    (test/test_bag_files.py compares both records for several data lengths)."""
     data = self.data
     stream.write(_MESSAGE_HEAD.pack(mcap.records.Opcode.MESSAGE, _MESSAGE_FIXED + len(data), self.channel_id,
                                     self.sequence, self.log_time, self.publish_time))

@@ -308,7 +308,7 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
     import wing_model.nodes
 
     wing_model.nodes.restore_default_signals()  # rclpy.init installs its handlers on top of these
-    node = guard = None
+    node = guard = profiler = None
     exit_code = 0
     try:
         try:
@@ -361,7 +361,7 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
             finish = getattr(node, "on_shutdown", None)
             if finish is not None:
                 finish()
-            _dump_profile(locals().get("profiler"), node.get_name())
+            _dump_profile(profiler, node.get_name())
             guard.begin_teardown(node.get_name(), exit_code or getattr(node, "exit_code", 0) or 0)
             node.destroy_node()
         if rclpy.ok():

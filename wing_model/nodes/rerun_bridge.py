@@ -157,8 +157,14 @@ class RerunBridge(Node):
 
     def _log_received(self) -> None:
         """Take what is queued, decode and log what arrived since the last batch; send it to Rerun."""
+        self._take_queued()
+        self._log_pending()
+
+    def _take_queued(self) -> None:
         for topic, (data, _info) in self.intake.take():
             self._received.setdefault(topic, []).append(data)
+
+    def _log_pending(self) -> None:
         received, self._received = self._received, {}
         if received:
             if self._cpu_at_first is None:
@@ -169,10 +175,10 @@ class RerunBridge(Node):
     def on_shutdown(self) -> None:
         """Called by common.run_node: log what is pending, finish the .rrd, stop the web server."""
         try:
-            self._log_received()
+            self._take_queued()
         except RuntimeError:  # rclpy cannot take any more once the context is gone: log what was taken
-            received, self._received = self._received, {}
-            self.logger_.log_batches(received)
+            pass
+        self._log_pending()
         self.logger_.close()
         self.target.close()
         cpu = time.process_time()
