@@ -285,6 +285,18 @@ def run_mission(mission: str, record: Path | None, env: dict, params: list[str] 
     return result
 
 
+def pair_medians(a: list[dict], b: list[dict]) -> dict:
+    """Medians of realtime factor, wall and CPU of the A (without) and B (with) runs of :func:`run_mission`,
+    and the per-pair B/A ratios (each B against the A run just before it)."""
+    ratios = [rb["realtime_factor"] / ra["realtime_factor"] for ra, rb in zip(a, b, strict=True)]
+    out = {"pair_rtf_ratios": [round(x, 3) for x in ratios], "median_pair_rtf_ratio": round(float(np.median(ratios)), 3),
+           "pair_wall_ratios": [round(rb["wall_s"] / ra["wall_s"], 3) for ra, rb in zip(a, b, strict=True)]}
+    for key, name in (("realtime_factor", "median_rtf_{}"), ("wall_s", "median_wall_{}_s"), ("cpu_s", "median_cpu_{}_s")):
+        out[name.format("without")] = float(np.median([r[key] for r in a]))
+        out[name.format("with")] = float(np.median([r[key] for r in b]))
+    return out
+
+
 def mission_ab(mission: str, pairs: int, env: dict, workdir: Path, params: list[str] = ()) -> dict:
     """A/B/A/B... mission runs; medians and the median per-pair realtime-factor ratio."""
     runs = []
@@ -301,19 +313,10 @@ def mission_ab(mission: str, pairs: int, env: dict, workdir: Path, params: list[
                   flush=True)
     a = [r for r in runs if not r["recorder"]]
     b = [r for r in runs if r["recorder"]]
-    ratios = [rb["realtime_factor"] / ra["realtime_factor"] for ra, rb in zip(a, b, strict=True)]
-    wall_ratios = [rb["wall_s"] / ra["wall_s"] for ra, rb in zip(a, b, strict=True)]
-    summary = {"mission": mission, "median_rtf_without": float(np.median([r["realtime_factor"] for r in a])),
-               "median_rtf_with": float(np.median([r["realtime_factor"] for r in b])),
-               "median_wall_without_s": float(np.median([r["wall_s"] for r in a])),
-               "median_wall_with_s": float(np.median([r["wall_s"] for r in b])),
-               "pair_rtf_ratios": [round(x, 3) for x in ratios], "median_pair_rtf_ratio": round(float(np.median(ratios)), 3),
-               "pair_wall_ratios": [round(x, 3) for x in wall_ratios],
+    summary = {"mission": mission, **pair_medians(a, b),
                "median_recorder_cpu_s": float(np.median([r["recorder_cpu_s"] or 0.0 for r in b])),
                "median_recorder_cpu_after_first_message_s": float(np.median(
                    [r["recorder_cpu_after_first_message_s"] or 0.0 for r in b])),
-               "median_cpu_without_s": float(np.median([r["cpu_s"] for r in a])),
-               "median_cpu_with_s": float(np.median([r["cpu_s"] for r in b])),
                "complete_bags": f"{sum(r['chunk_topics_complete'] for r in b)}/{len(b)}", "runs": runs}
     print(f"mission: median realtime factor without {summary['median_rtf_without']:.1f}x, with "
           f"{summary['median_rtf_with']:.1f}x, per-pair ratios {summary['pair_rtf_ratios']} (median "

@@ -70,7 +70,7 @@ def _stop(proc: subprocess.Popen) -> None:
 def mission_ab(mission: str, pairs: int, env: dict, workdir: Path) -> dict:
     """A/B/A/B... ``wing-model mission`` runs without and with ``--rerun``; per-pair RTF ratios."""
     import numpy as np
-    from bench_recorder import run_mission
+    from bench_recorder import pair_medians, run_mission
 
     from wing_model.viz.readback import read_scalars
 
@@ -95,17 +95,11 @@ def mission_ab(mission: str, pairs: int, env: dict, workdir: Path) -> dict:
                      f"first batch), {r['roll_rows']} roll rows" if rrd else ""), flush=True)
     a = [r for r in runs if "roll_rows" not in r]
     b = [r for r in runs if "roll_rows" in r]
-    ratios = [rb["realtime_factor"] / ra["realtime_factor"] for ra, rb in zip(a, b, strict=True)]
-    summary = {"mission": mission, "median_rtf_without": float(np.median([r["realtime_factor"] for r in a])),
-               "median_rtf_with": float(np.median([r["realtime_factor"] for r in b])),
-               "pair_rtf_ratios": [round(x, 3) for x in ratios],
-               "bridge_cost_percent": round(100.0 * (1.0 - float(np.median(ratios))), 1),
-               "median_wall_without_s": float(np.median([r["wall_s"] for r in a])),
-               "median_wall_with_s": float(np.median([r["wall_s"] for r in b])),
-               "median_cpu_without_s": float(np.median([r["cpu_s"] for r in a])),
-               "median_bridge_cpu_after_first_batch_s": float(np.median(
-                   [r["bridge_cpu_after_first_batch_s"] or 0.0 for r in b])),
-               "roll_rows": [r["roll_rows"] for r in b], "runs": runs}
+    summary = {"mission": mission, **pair_medians(a, b)}
+    summary.update({"bridge_cost_percent": round(100.0 * (1.0 - summary["median_pair_rtf_ratio"]), 1),
+                    "median_bridge_cpu_after_first_batch_s": float(np.median(
+                        [r["bridge_cpu_after_first_batch_s"] or 0.0 for r in b])),
+                    "roll_rows": [r["roll_rows"] for r in b], "runs": runs})
     print(f"mission: median realtime factor without {summary['median_rtf_without']:.1f}x, with "
           f"{summary['median_rtf_with']:.1f}x, per-pair ratios {summary['pair_rtf_ratios']}: bridge cost "
           f"{summary['bridge_cost_percent']} %", flush=True)
