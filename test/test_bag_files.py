@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import struct
 
+import numpy as np
 import pytest
 import yaml
 from mcap.reader import make_reader
+from mcap.writer import Writer
 from rosbags.highlevel import AnyReader
 
 from wing_model.bag import BagWriter, bag_info, format_info, iter_messages
@@ -138,17 +140,32 @@ def test_writer_refuses_existing_bag(tmp_path):
         BagWriter(tmp_path / "b")
 
 
-def test_fast_message_record_equals_the_mcap_library_record():
-    """The recorder's two-write Message.write produces exactly the library's record bytes."""
-    from mcap.data_stream import RecordBuilder
-    from mcap.records import Message
-
-    from wing_model.bag import writer as bag_writer
-
-    assert Message.write is bag_writer._write_message  # installed on import
-    for data in (b"", b"\x00", bytes(range(256)) * 40):
-        msg = Message(channel_id=7, sequence=2**32 - 1, log_time=2**63 + 5, publish_time=123, data=data)
-        fast, library = RecordBuilder(), RecordBuilder()
-        bag_writer._write_message(msg, fast)
-        bag_writer._LIBRARY_MESSAGE_WRITE(msg, library)
-        assert fast.end() == library.end()
+def test_batched_writes_give_the_same_file_as_the_mcap_library(tmp_path):
+    """write_many (the recorder's path) writes exactly the bytes of mcap's own add_message per message,
+    across chunk boundaries (small chunks), with flushes in between and two channels."""
+    rng = np.random.default_rng(3)
+    batches = []
+    for b in range(40):
+        sizes = rng.integers(0, 3000, size=int(rng.integers(1, 12)))
+        batches.append((10_000 * b + int(rng.integers(0, 50)),
+                        [(("/a", "/b")[int(rng.integers(0, 2))], rng.bytes(int(k)), int(rng.integers(0, 2**40)))
+                         for k in sizes]))
+    ours, library = (BagWriter(tmp_path / side / "bag", chunk_size=4096) for side in ("ours", "library"))
+    for w in (ours, library):
+        for topic in ("/a", "/b"):
+            w.add_topic(topic, "std_msgs/msg/String", [profile_dict()], STRING_HASH)
+    for k, (log_ns, messages) in enumerate(batches):
+        ours.write_many(log_ns, messages)
+        for topic, data, publish_ns in messages:
+            rec = library.topics[topic]
+            Writer.add_message(library._writer, channel_id=rec.channel_id, log_time=log_ns, data=data,
+                               publish_time=publish_ns, sequence=rec.count)
+            rec.count += 1
+        library.start_ns = min(library.start_ns or log_ns, log_ns)
+        library.end_ns = max(library.end_ns or log_ns, log_ns)
+        if k % 7 == 6:
+            ours.flush(), library.flush()
+    ours.close(), library.close()
+    n = sum(len(m) for _, m in batches)
+    assert ours.message_count == n and ours.path.read_bytes() == library.path.read_bytes()
+    assert len(list(make_reader(open(ours.path, "rb")).iter_messages())) == n

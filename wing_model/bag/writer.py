@@ -65,22 +65,71 @@ mcap.writer.zstandard = _ZSTD
 #: Message record head: opcode, record length, channel id, sequence, log time, publish time (MCAP spec).
 _MESSAGE_HEAD = struct.Struct("<BQHIQQ")
 _MESSAGE_FIXED = _MESSAGE_HEAD.size - 9  # record length = these fields + data
-_LIBRARY_MESSAGE_WRITE = mcap.records.Message.write
+_MESSAGE_OPCODE = int(mcap.records.Opcode.MESSAGE)
 
 
-def _write_message(self, stream) -> None:
-    """``mcap.records.Message.write`` in two buffer writes instead of seven writes and two seeks.
+class _PackedMessageIndex(mcap.records.MessageIndex):
+    """A ``MessageIndex`` written with one ``struct.pack`` (the library writes two 8-byte fields per
+    message with a call each: 150 000 calls per mission bag). Same bytes."""
 
-    The library writes each field with its own ``struct.pack`` and patches the record length afterwards;
-    for the recorder's 75 000 messages per mission that was a fifth of its Python time. Same bytes
-    (test/test_bag_files.py compares both records for several data lengths)."""
-    data = self.data
-    stream.write(_MESSAGE_HEAD.pack(mcap.records.Opcode.MESSAGE, _MESSAGE_FIXED + len(data), self.channel_id,
-                                    self.sequence, self.log_time, self.publish_time))
-    stream.write(data)
+    def write(self, stream) -> None:
+        n = len(self.records)
+        stream.write(struct.pack(f"<BQHI{2 * n}Q", mcap.records.Opcode.MESSAGE_INDEX, 6 + 16 * n, self.channel_id,
+                                 16 * n, *(v for record in self.records for v in record)))
 
 
-mcap.records.Message.write = _write_message
+class _BatchWriter(Writer):
+    """mcap's ``Writer`` with :meth:`add_messages`: many messages per call, the same file bytes.
+
+    ``Writer.add_message`` builds a ``Message`` object, updates the statistics, appends to the message
+    index and writes the record in seven stream writes and two seeks, then checks the chunk size: for
+    the recorder's ~75 000 messages per mission that per-message Python was about a third of its CPU.
+    :meth:`add_messages` does the same book-keeping in one loop with one packed head per message.
+    It uses the library's private statistics and chunk builder (mcap is pinned in
+    requirements/lock.txt); test/test_bag_files.py checks the files are byte-identical to the
+    library's own path, across chunk boundaries.
+    """
+
+    def add_messages(self, log_time: int, messages: list[tuple[int, int, int, bytes]]) -> None:
+        """Append ``(channel_id, sequence, publish_time, data)`` messages, all logged at ``log_time`` (ns)."""
+        if not messages:
+            return
+        stats = self._Writer__statistics
+        builder = self._Writer__chunk_builder
+        if stats.message_count == 0:
+            stats.message_start_time = log_time
+        stats.message_start_time = min(stats.message_start_time, log_time)
+        stats.message_end_time = max(stats.message_end_time, log_time)
+        counts = stats.channel_message_counts
+        limit = self._Writer__chunk_size
+        head = _MESSAGE_HEAD.pack
+        i, n = 0, len(messages)
+        while i < n:
+            if builder.num_messages == 0:
+                builder.message_start_time = log_time
+            builder.message_start_time = min(builder.message_start_time, log_time)
+            builder.message_end_time = max(builder.message_end_time, log_time)
+            indices = builder.message_indices
+            stream = builder.record_writer._buffer
+            offset = stream.tell()
+            first = i
+            while i < n:  # as the library: a chunk is closed right after the message that overfills it
+                channel_id, sequence, publish_time, data = messages[i]
+                index = indices.get(channel_id)
+                if index is None:
+                    index = indices[channel_id] = _PackedMessageIndex(channel_id=channel_id, records=[])
+                index.records.append((log_time, offset))
+                stream.write(head(_MESSAGE_OPCODE, _MESSAGE_FIXED + len(data), channel_id, sequence, log_time,
+                                  publish_time))
+                stream.write(data)
+                offset += _MESSAGE_HEAD.size + len(data)
+                counts[channel_id] += 1
+                i += 1
+                if offset > limit:
+                    break
+            builder.num_messages += i - first
+            stats.message_count += i - first
+            self._Writer__maybe_finalize_chunk()
 
 
 @dataclass
@@ -127,7 +176,7 @@ class BagWriter:
             raise UserError(f"bag output {str(self.bag_dir)!r}: cannot create directory ({exc.strerror})") from None
         self.path = self.bag_dir / bag_file_name(self.bag_dir)
         self._stream = open(self.path, "wb")  # noqa: SIM115 - closed in close()
-        self._writer = Writer(
+        self._writer = _BatchWriter(
             self._stream,
             chunk_size=chunk_size,
             compression=CompressionType.ZSTD if compression == "zstd" else CompressionType.NONE,
@@ -170,16 +219,22 @@ class BagWriter:
 
     def write(self, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int | None = None) -> None:
         """Append one serialized (CDR) message; times in ns (int) on the recording clock."""
-        rec = self.topics[topic]
-        _ZSTD.level = self._level  # a chunk may be closed (compressed) inside add_message
-        self._writer.add_message(
-            channel_id=rec.channel_id,
-            log_time=int(log_time_ns),
-            publish_time=max(0, int(log_time_ns if publish_time_ns is None else publish_time_ns)),
-            data=bytes(data),
-            sequence=rec.count,
-        )
-        rec.count += 1
+        self.write_many(log_time_ns, [(topic, data, log_time_ns if publish_time_ns is None else publish_time_ns)])
+
+    def write_many(self, log_time_ns: int, messages: list[tuple[str, bytes, int]]) -> None:
+        """Append ``(topic, data, publish_time_ns)`` messages received together, all logged at
+        ``log_time_ns`` (the recorder's batches); same file as one :meth:`write` per message."""
+        if not messages:
+            return
+        log_time_ns = int(log_time_ns)
+        records = []
+        topics = self.topics
+        for topic, data, publish_ns in messages:
+            rec = topics[topic]
+            records.append((rec.channel_id, rec.count, max(0, int(publish_ns)), bytes(data)))
+            rec.count += 1
+        _ZSTD.level = self._level  # a chunk may be closed (compressed) inside add_messages
+        self._writer.add_messages(log_time_ns, records)
         self.start_ns = log_time_ns if self.start_ns is None else min(self.start_ns, log_time_ns)
         self.end_ns = log_time_ns if self.end_ns is None else max(self.end_ns, log_time_ns)
 

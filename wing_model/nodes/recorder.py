@@ -203,7 +203,7 @@ class Recorder(Node):
 
     def _on_message(self, topic: str, data: bytes, info: dict) -> None:
         """Executor callback (only reached through the housekeeping ``spin_once``): store, then take all."""
-        self._store(topic, data, info, max(self.get_clock().now().nanoseconds, self._clock_seen_ns))
+        self._store([(topic, (data, info))], max(self.get_clock().now().nanoseconds, self._clock_seen_ns))
         self.take_all()
 
     def take_all(self) -> int:
@@ -233,8 +233,7 @@ class Recorder(Node):
                 if name == "/clock":
                     self._clock_seen_ns = max(self._clock_seen_ns, cdr_stamp_ns(data) or 0)
             log_ns = max(log_ns, self._clock_seen_ns)
-        for name, (data, info) in batch:
-            self._store(name, data, info, log_ns)
+        self._store(batch, log_ns)
         return len(batch)
 
     def spin(self, executor, stop, deadline: float | None = None) -> None:
@@ -264,16 +263,21 @@ class Recorder(Node):
         while idle < 5:
             idle = 0 if self.wait_and_take(0.01) else idle + 1
 
-    def _store(self, topic: str, data: bytes, info: dict, log_ns: int) -> None:
-        source, received = info.get("source_timestamp", 0), info.get("received_timestamp", 0)
-        if self._sim:
-            publish_ns = log_ns - max(0, received - source) if source and received else log_ns
-        else:
-            publish_ns = source or log_ns
-        self.writer.write(topic, data, log_ns, publish_ns)
-        gid = info.get("publisher_gid") or {}
-        self.gaps.on_message(topic, data, gid.get("data", b""), info.get("publication_sequence_number"))
-        self._since_flush += 1
+    def _store(self, batch, log_ns: int) -> None:
+        """Write taken ``(topic, (data, info))`` messages with one ``log_time`` and account their gaps."""
+        sim, on_message = self._sim, self.gaps.on_message
+        entries = []
+        for topic, (data, info) in batch:
+            source, received = info.get("source_timestamp", 0), info.get("received_timestamp", 0)
+            if sim:
+                publish_ns = log_ns - max(0, received - source) if source and received else log_ns
+            else:
+                publish_ns = source or log_ns
+            entries.append((topic, data, publish_ns))
+            gid = info.get("publisher_gid") or {}
+            on_message(topic, data, gid.get("data", b""), info.get("publication_sequence_number"))
+        self.writer.write_many(log_ns, entries)
+        self._since_flush += len(entries)
 
     def flush(self) -> None:
         if self._since_flush:
@@ -331,13 +335,14 @@ def run(args=None, parameter_overrides=None, duration: float | None = None) -> i
 
 
 def main(args=None) -> None:
-    """Entry point; ``WING_MODEL_RECORDER_PROFILE=FILE`` writes a cProfile of the run to FILE."""
+    """Entry point; ``WING_MODEL_RECORDER_PROFILE=FILE`` writes a cProfile of the run to FILE (main-thread
+    CPU time: the middleware's own threads are the process CPU minus that)."""
     profile_path = os.environ.get("WING_MODEL_RECORDER_PROFILE")
     if not profile_path:
         sys.exit(run(args))
     import cProfile
 
-    profiler = cProfile.Profile(time.process_time)  # CPU time: blocking waits cost nothing
+    profiler = cProfile.Profile(time.thread_time)  # CPU time: blocking waits cost nothing
     code = profiler.runcall(run, args)
     profiler.dump_stats(profile_path)
     sys.exit(code)
