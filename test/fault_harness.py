@@ -6,7 +6,8 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 
 import wing_model.nodes  # noqa: F401
@@ -18,9 +19,15 @@ from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
+from std_srvs.srv import Trigger
 
 from wing_model.nodes import common
 from wing_model.paths import config_file
+
+#: The generator's default joint names, in the graph's order; sample rate (Hz) and samples per chunk.
+NAMES = ["left_wing_roll", "left_wing_pitch", "left_wing_retraction",
+         "right_wing_roll", "right_wing_pitch", "right_wing_retraction"]
+FS, N = 360.0, 40
 
 
 def node_command(module: str, extra_files: Sequence[Path] = (), params: Sequence[str] = ()) -> list[str]:
@@ -61,6 +68,13 @@ class Harness:
             assert time.monotonic() < deadline, f"timed out waiting for {what}; diagnostics {self.diags and {k: v[-1][1] for k, v in self.diags.items()}}"
             self.executor.spin_once(timeout_sec=0.01)
 
+    def call(self, client):
+        """Call a ``std_srvs/Trigger`` service once it is ready; return the response."""
+        self.spin_until(client.service_is_ready, what="service")
+        future = client.call_async(Trigger.Request())
+        self.spin_until(future.done, what="service response")
+        return future.result()
+
     def close(self) -> None:
         self.executor.shutdown()
         self.node.destroy_node()
@@ -84,7 +98,28 @@ def stop(proc: subprocess.Popen) -> str:
     """SIGINT, wait, return the output; the process must exit 0 without a traceback."""
     if proc.poll() is None:
         proc.send_signal(signal.SIGINT)
+    elif proc.stdout is None or proc.stdout.closed:  # stopped and read by the test already
+        assert proc.returncode == 0
+        return ""
     out, _ = proc.communicate(timeout=30)
     assert proc.returncode == 0, out
     assert "Traceback" not in out, out
     return out
+
+
+@contextmanager
+def node_under_test(cmd: list[str], env: dict, setup: Callable[[Harness], None], ready: Callable[[Harness], object],
+                    what: str) -> Iterator[tuple[Harness, subprocess.Popen]]:
+    """Start ``cmd``, give a probe ``Harness`` on its domain its endpoints (``setup``), wait until ``ready``;
+    yield ``(harness, process)``; afterwards the process must stop on SIGINT with exit 0, no traceback."""
+    proc = start(cmd, env)
+    h = Harness(int(env["ROS_DOMAIN_ID"]))
+    try:
+        setup(h)
+        h.spin_until(lambda: ready(h), 30.0, what)
+        yield h, proc
+    finally:
+        try:
+            stop(proc)
+        finally:
+            h.close()

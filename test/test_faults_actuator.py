@@ -6,6 +6,7 @@ One actuator process serves the whole module (process start is the slow part); t
 from __future__ import annotations
 
 import math
+import os
 import signal
 import subprocess
 import sys
@@ -13,17 +14,9 @@ import time
 
 import numpy as np
 import pytest
-from conftest import next_domain_id
-
-import wing_model.nodes  # noqa: F401
-
-# isort: split
-
-import rclpy
 from builtin_interfaces.msg import Duration
-from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.context import Context
-from rclpy.executors import SingleThreadedExecutor
+from conftest import next_domain_id
+from fault_harness import FS, NAMES, N, node_under_test
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -33,9 +26,6 @@ from wing_model.nodes.mock_actuator import JOINT_STATES_QOS
 from wing_model.paths import config_file
 
 pytestmark = pytest.mark.timeout(120)
-NAMES = ["left_wing_roll", "left_wing_pitch", "left_wing_retraction",
-         "right_wing_roll", "right_wing_pitch", "right_wing_retraction"]
-FS, N = 360.0, 40
 TIMEOUT = 0.4
 
 
@@ -50,66 +40,30 @@ def chunk(k: int, value: float = 0.3, names=NAMES) -> JointTrajectory:
     return msg
 
 
-class Harness:
-    def __init__(self, domain: int):
-        self.context = Context()
-        rclpy.init(context=self.context, domain_id=domain)
-        self.node = rclpy.create_node("fault_probe", context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.states: list[tuple[float, JointState]] = []
-        self.diags: list[tuple[float, dict]] = []
-        self.pub = self.node.create_publisher(JointTrajectory, "setpoints", common.CHAIN_QOS)
-        self.node.create_subscription(JointState, "joint_states",
-                                      lambda m: self.states.append((time.monotonic(), m)), JOINT_STATES_QOS)
-        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, common.DIAGNOSTICS_QOS)
-        self.estop = self.node.create_client(Trigger, "mock_actuator/estop")
-        self.reset = self.node.create_client(Trigger, "mock_actuator/reset")
+def _actuator_probe(h) -> None:
+    h.states = []  # (wall time, JointState)
+    h.pub = h.node.create_publisher(JointTrajectory, "setpoints", common.CHAIN_QOS)
+    h.node.create_subscription(JointState, "joint_states", lambda m: h.states.append((time.monotonic(), m)),
+                               JOINT_STATES_QOS)
+    h.estop = h.node.create_client(Trigger, "mock_actuator/estop")
+    h.reset = h.node.create_client(Trigger, "mock_actuator/reset")
 
-    def _on_diag(self, msg):
-        for s in msg.status:
-            if s.name.endswith(": actuator"):
-                values = {kv.key: kv.value for kv in s.values}
-                values["_level"], values["_message"] = s.level, s.message
-                self.diags.append((time.monotonic(), values))
 
-    def spin_until(self, cond, timeout=20.0, what="condition"):
-        deadline = time.monotonic() + timeout
-        while not cond():
-            assert time.monotonic() < deadline, f"timed out waiting for {what}; last diagnostics {self.last_diag()}"
-            self.executor.spin_once(timeout_sec=0.02)
-
-    def last_diag(self) -> dict:
-        return self.diags[-1][1] if self.diags else {}
-
-    def call(self, client):
-        self.spin_until(client.service_is_ready, what="service")
-        future = client.call_async(Trigger.Request())
-        self.spin_until(future.done, what="service response")
-        return future.result()
+def diags(h) -> list[tuple[float, dict]]:
+    """The actuator's /diagnostics statuses so far: (wall time, values)."""
+    return h.diags.get("actuator", [])
 
 
 @pytest.fixture(scope="module")
 def rig():
-    domain = next_domain_id()
-    env = dict(__import__("os").environ, ROS_DOMAIN_ID=str(domain), PYTHONUNBUFFERED="1")
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "wing_model.nodes.mock_actuator", "--ros-args",
-         "--params-file", str(config_file("mock_actuator.yaml")),
-         "-p", f"setpoint_timeout:={TIMEOUT}", "-p", "diagnostics_period:=0.2", "-p", "hold_rate:=20.0",
-         "-p", "use_sim_time:=false"],
-        env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    h = Harness(domain)
-    try:
-        h.spin_until(lambda: h.pub.get_subscription_count() > 0, 30.0, "mock_actuator to subscribe")
-        yield h, proc
-    finally:
-        if proc.poll() is None:
-            proc.send_signal(signal.SIGINT)
-            proc.wait(timeout=20)
-        h.executor.shutdown()
-        h.node.destroy_node()
-        rclpy.shutdown(context=h.context)
+    env = dict(os.environ, ROS_DOMAIN_ID=str(next_domain_id()), PYTHONUNBUFFERED="1")
+    cmd = [sys.executable, "-m", "wing_model.nodes.mock_actuator", "--ros-args",
+           "--params-file", str(config_file("mock_actuator.yaml")),
+           "-p", f"setpoint_timeout:={TIMEOUT}", "-p", "diagnostics_period:=0.2", "-p", "hold_rate:=20.0",
+           "-p", "use_sim_time:=false"]
+    with node_under_test(cmd, env, _actuator_probe, lambda h: h.pub.get_subscription_count() > 0,
+                         "mock_actuator to subscribe") as both:
+        yield both
 
 
 def test_tracks_setpoints_sample_by_sample(rig):
@@ -144,8 +98,8 @@ def test_bad_setpoints_are_rejected_counted_and_not_propagated(rig):
     for msgs in bad.values():
         for m in msgs:
             h.pub.publish(m)
-    h.spin_until(lambda: h.last_diag().get("rejected/setpoints") == "5", what="5 rejections on /diagnostics")
-    d = h.last_diag()
+    h.spin_until(lambda: h.last("actuator").get("rejected/setpoints") == "5", what="5 rejections on /diagnostics")
+    d = h.last("actuator")
     for kind, msgs in bad.items():
         assert d[f"rejected/setpoints/{kind}"] == str(len(msgs))
     assert d["accepted/setpoints"] == "3"
@@ -163,13 +117,13 @@ def test_watchdog_holds_after_the_timeout(rig):
     h.pub.publish(chunk(4))
     # A HOLD left over from an earlier test may still be in flight: measure from the first HOLD that
     # follows a report of the actuator tracking this chunk.
-    h.spin_until(lambda: any(t > sent and d.get("state") != "HOLD" for t, d in h.diags), what="tracking")
-    tracking = next(i for i, (t, d) in enumerate(h.diags) if t > sent and d.get("state") != "HOLD")
-    h.spin_until(lambda: any(d.get("state") == "HOLD" for _, d in h.diags[tracking:]), what="HOLD on /diagnostics")
-    reaction = next(t for t, d in h.diags[tracking:] if d.get("state") == "HOLD") - sent
+    h.spin_until(lambda: any(t > sent and d.get("state") != "HOLD" for t, d in diags(h)), what="tracking")
+    tracking = next(i for i, (t, d) in enumerate(diags(h)) if t > sent and d.get("state") != "HOLD")
+    h.spin_until(lambda: any(d.get("state") == "HOLD" for _, d in diags(h)[tracking:]), what="HOLD on /diagnostics")
+    reaction = next(t for t, d in diags(h)[tracking:] if d.get("state") == "HOLD") - sent
     print(f"watchdog reaction {reaction * 1000:.0f} ms (timeout {TIMEOUT * 1000:.0f} ms)")
     assert reaction >= TIMEOUT  # never trips early (the upper bound is reported in docs/reliability.md)
-    assert h.last_diag()["_level"] == b"\x01"  # WARN
+    assert h.last("actuator")["_level"] == b"\x01"  # WARN
     last_tracked = common.stamp_ns(h.states[-1][1].header.stamp)
     n = len(h.states)
     h.spin_until(lambda: len(h.states) >= n + 5, what="held joint_states at hold_rate")
@@ -184,13 +138,13 @@ def test_estop_goes_to_the_safe_state_and_reset_resumes(rig):
     h, _ = rig
     response = h.call(h.estop)
     assert response.success and "e-stop" in response.message
-    h.spin_until(lambda: h.last_diag().get("state") == "ESTOP", what="ESTOP on /diagnostics")
-    assert h.last_diag()["_level"] == b"\x02"  # ERROR
-    ignored = int(h.last_diag()["ignored_in_estop"])
+    h.spin_until(lambda: h.last("actuator").get("state") == "ESTOP", what="ESTOP on /diagnostics")
+    assert h.last("actuator")["_level"] == b"\x02"  # ERROR
+    ignored = int(h.last("actuator")["ignored_in_estop"])
     n = len(h.states)
     big = chunk(1000, value=1.0)  # far ahead in time: setpoints must be ignored while stopped
     h.pub.publish(big)
-    h.spin_until(lambda: int(h.last_diag().get("ignored_in_estop", 0)) == ignored + 1, what="ignored count")
+    h.spin_until(lambda: int(h.last("actuator").get("ignored_in_estop", 0)) == ignored + 1, what="ignored count")
     h.spin_until(lambda: len(h.states) >= n + N, what="states of the ignored chunk")
     moved = [m for _, m in h.states[n:]]
     held = moved[0].position
@@ -199,7 +153,7 @@ def test_estop_goes_to_the_safe_state_and_reset_resumes(rig):
     assert h.call(h.reset).success
     assert not h.call(h.reset).success  # not in e-stop any more
     h.pub.publish(chunk(1001, value=1.0))
-    h.spin_until(lambda: h.last_diag().get("state") == "TRACKING", what="TRACKING after reset")
+    h.spin_until(lambda: h.last("actuator").get("state") == "TRACKING", what="TRACKING after reset")
 
 
 def test_sigint_exits_zero(rig):

@@ -8,16 +8,13 @@ import math
 import numpy as np
 import pytest
 from builtin_interfaces.msg import Duration
-from fault_harness import Harness, node_command, odometry, start, stop
+from fault_harness import FS, NAMES, N, node_command, node_under_test, odometry
 from std_msgs.msg import Bool
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from wing_model.nodes import common, trajectory_cdr
 
 pytestmark = pytest.mark.timeout(90)
-NAMES = ["left_wing_roll", "left_wing_pitch", "left_wing_retraction",
-         "right_wing_roll", "right_wing_pitch", "right_wing_retraction"]
-FS, N = 360.0, 40
 
 
 def _arrays(k: int):
@@ -53,24 +50,20 @@ def _set(index, value):
     return mutate
 
 
-@pytest.fixture
-def estimator(ros_env):
-    proc = start(node_command("force_estimator"), ros_env)
-    h = Harness(int(ros_env["ROS_DOMAIN_ID"]))
+def _estimator_probe(h) -> None:
     h.pub = h.node.create_publisher(JointTrajectory, "setpoints", common.CHAIN_QOS)
     h.odom = h.node.create_publisher(type(odometry(0)), "odom", common.CHAIN_QOS)
     h.torques = []
     h.node.create_subscription(JointTrajectory, "estimated_torques", lambda raw: h.torques.append(
         trajectory_cdr.decode(raw)), common.CHAIN_QOS, raw=True)
-    try:
-        h.spin_until(lambda: h.pub.get_subscription_count() and h.node.count_publishers("estimated_torques"),
-                     30.0, "force_estimator discovery")
-        yield h, proc
-    finally:
-        try:
-            stop(proc)
-        finally:
-            h.close()
+
+
+@pytest.fixture
+def estimator(ros_env):
+    with node_under_test(node_command("force_estimator"), ros_env, _estimator_probe,
+                         lambda h: h.pub.get_subscription_count() and h.node.count_publishers("estimated_torques"),
+                         "force_estimator discovery") as rig:
+        yield rig
 
 
 def test_estimator_rejects_counts_and_does_not_propagate(estimator):
@@ -122,12 +115,8 @@ GENERATOR_YAML = """
 """
 
 
-@pytest.fixture
-def generator(ros_env, tmp_path):
-    extra = tmp_path / "gen.yaml"
-    extra.write_text(GENERATOR_YAML)
-    proc = start(node_command("kinematics_generator", [extra]), ros_env)
-    h = Harness(int(ros_env["ROS_DOMAIN_ID"]))
+def _generator_probe(h) -> None:
+    """Acknowledge every chunk as the power monitor would (until ``h.acking`` is cleared)."""
     h.ack = h.node.create_publisher(JointTrajectory, "joint_power", common.CHAIN_QOS)
     h.estop = h.node.create_publisher(Bool, "estop", common.ESTOP_QOS)
     h.odom = h.node.create_publisher(type(odometry(0)), "odom", common.CHAIN_QOS)
@@ -139,13 +128,15 @@ def generator(ros_env, tmp_path):
             h.ack.publish(raw)  # the acknowledgement is the chunk's stamp (power monitor stand-in)
 
     h.node.create_subscription(JointTrajectory, "setpoints", on_setpoints, common.CHAIN_QOS, raw=True)
-    try:
-        yield h, proc
-    finally:
-        try:
-            stop(proc)
-        finally:
-            h.close()
+
+
+@pytest.fixture
+def generator(ros_env, tmp_path):
+    extra = tmp_path / "gen.yaml"
+    extra.write_text(GENERATOR_YAML)
+    with node_under_test(node_command("kinematics_generator", [extra]), ros_env, _generator_probe,
+                         lambda h: True, "nothing") as rig:
+        yield rig
 
 
 def _roll_peak(traj) -> float:

@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 import pytest
-from fault_harness import Harness, node_command, odometry, start, stop
-from test_faults_inputs import NAMES, _arrays
+from fault_harness import NAMES, node_command, node_under_test, odometry
+from test_faults_inputs import _arrays
 from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.nodes import common, trajectory_cdr
@@ -23,21 +23,17 @@ def torque_chunk(k: int, effort_value: float = 0.1) -> bytes:
     return trajectory_cdr.encode(ns[0], NAMES, [s - ns[0] for s in ns], [pos, vel, acc, effort])
 
 
-@pytest.fixture
-def monitor(ros_env):
-    proc = start(node_command("power_monitor"), ros_env)
-    h = Harness(int(ros_env["ROS_DOMAIN_ID"]))
+def _monitor_probe(h) -> None:
     h.torques = h.node.create_publisher(JointTrajectory, "estimated_torques", common.CHAIN_QOS)
     h.odom = h.node.create_publisher(type(odometry(0)), "odom", common.CHAIN_QOS)
-    try:
-        h.spin_until(lambda: h.torques.get_subscription_count() and h.odom.get_subscription_count(), 30.0,
-                     "power_monitor discovery")
-        yield h, proc
-    finally:
-        try:
-            stop(proc)
-        finally:
-            h.close()
+
+
+@pytest.fixture
+def monitor(ros_env):
+    with node_under_test(node_command("power_monitor"), ros_env, _monitor_probe,
+                         lambda h: h.torques.get_subscription_count() and h.odom.get_subscription_count(),
+                         "power_monitor discovery") as rig:
+        yield rig
 
 
 def test_power_monitor_rejects_bad_inputs_and_keeps_counting(monitor):

@@ -21,6 +21,7 @@ import math
 import subprocess
 import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -191,7 +192,20 @@ def _spin_until(executor, condition, timeout: float) -> bool:
     return condition()
 
 
-def test_start_and_abort_services(tmp_path, ros_env):
+class _Observer:
+    """A probe node on the graph's domain with the planner's latched ``mission_state`` (``state``) and
+    every ``mission_report`` (``reports``)."""
+
+    def __init__(self, node, executor):
+        self.node, self.executor = node, executor
+        self.state: dict = {}
+        self.reports: list = []
+
+
+@contextmanager
+def _launched_mission(tmp_path, ros_env, mission_yaml: str, params_yaml: str, probe_name: str, **flags):
+    """Launch the mission graph (``build_specs`` as ``wing-model mission`` would, user file last) and yield an
+    :class:`_Observer`; afterwards every node must exit 0."""
     import wing_model.nodes  # noqa: F401
 
     # isort: split
@@ -200,48 +214,59 @@ def test_start_and_abort_services(tmp_path, ros_env):
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.executors import SingleThreadedExecutor
     from std_msgs.msg import String
-    from std_srvs.srv import Trigger
 
     from wing_model.cli.mission import build_specs
     from wing_model.launcher import Launcher
     from wing_model.mission.model import load_mission
     from wing_model.nodes.mission_planner import LATCHED_QOS
 
-    long_mission = MISSION_YAML.replace("duration: 2.0}", "duration: 600.0}", 1)
-    mission_file = _write(tmp_path, "long.yaml", long_mission)
-    report_path = tmp_path / "report.json"
-    params = _write(tmp_path, "manual.yaml", "/**/mission_planner:\n  ros__parameters:\n    autostart: false\n"
-                    f"    report_path: {report_path}\n"
-                    "/**/kinematics_generator:\n  ros__parameters:\n    speed_factor: 20.0\n")
-
     class Args:
-        speed = None
-        record = None
-        rerun = None
+        speed, record, rerun, mock_hardware = None, None, None, False
 
-    mission = load_mission(mission_file)
-    specs = build_specs(Args, mission, [params], tmp_path)  # user files come last: autostart false wins
-    log = open(tmp_path / "nodes.log", "w")
+    for name, value in flags.items():
+        setattr(Args, name, value)
+    specs = build_specs(Args, load_mission(_write(tmp_path, "mission.yaml", mission_yaml)),
+                        [_write(tmp_path, "user.yaml", params_yaml)], tmp_path)
+    log = open(tmp_path / "nodes.log", "w")  # noqa: SIM115 - closed below
     launcher = Launcher(specs, env=ros_env, output=log)
     rclpy.init(domain_id=int(ros_env["ROS_DOMAIN_ID"]))
-    node = rclpy.create_node("service_test")
+    node = rclpy.create_node(probe_name)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
-    state: dict = {}
-    reports: list = []
+    probe = _Observer(node, executor)
     node.create_subscription(DiagnosticArray, "mission_state",
-                             lambda m: state.update({kv.key: kv.value for kv in m.status[0].values}), LATCHED_QOS)
-    node.create_subscription(String, "mission_report", lambda m: reports.append(json.loads(m.data)), LATCHED_QOS)
-    start = node.create_client(Trigger, "mission_planner/start")
-    abort = node.create_client(Trigger, "mission_planner/abort")
-
-    def call(client):
-        future = client.call_async(Trigger.Request())
-        assert _spin_until(executor, future.done, 20.0)
-        return future.result()
-
+                             lambda m: probe.state.update({kv.key: kv.value for kv in m.status[0].values}), LATCHED_QOS)
+    node.create_subscription(String, "mission_report", lambda m: probe.reports.append(json.loads(m.data)), LATCHED_QOS)
     try:
         launcher.start()
+        yield probe
+    finally:
+        codes = launcher.stop()
+        log.close()
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown()
+    assert all(code == 0 for code in codes.values()), (codes, (tmp_path / "nodes.log").read_text()[-3000:])
+
+
+def test_start_and_abort_services(tmp_path, ros_env):
+    from std_srvs.srv import Trigger
+
+    report_path = tmp_path / "report.json"
+    params = ("/**/mission_planner:\n  ros__parameters:\n    autostart: false\n"
+              f"    report_path: {report_path}\n"
+              "/**/kinematics_generator:\n  ros__parameters:\n    speed_factor: 20.0\n")
+    long_mission = MISSION_YAML.replace("duration: 2.0}", "duration: 600.0}", 1)
+    with _launched_mission(tmp_path, ros_env, long_mission, params, "service_test") as probe:
+        executor, state, reports = probe.executor, probe.state, probe.reports
+        start = probe.node.create_client(Trigger, "mission_planner/start")
+        abort = probe.node.create_client(Trigger, "mission_planner/abort")
+
+        def call(client):
+            future = client.call_async(Trigger.Request())
+            assert _spin_until(executor, future.done, 20.0)
+            return future.result()
+
         assert _spin_until(executor, lambda: state.get("state") == "IDLE", 60.0), state
         assert _spin_until(executor, start.service_is_ready, 20.0)
         # the planner refuses to start until the generator's parameter service is up
@@ -257,13 +282,6 @@ def test_start_and_abort_services(tmp_path, ros_env):
         assert 0.0 < report["phases"][0]["duration_s"] < 600.0
         assert json.loads(report_path.read_text()) == report
         assert call(abort).success is False  # already final
-    finally:
-        codes = launcher.stop()
-        log.close()
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.shutdown()
-    assert all(code == 0 for code in codes.values()), (codes, (tmp_path / "nodes.log").read_text()[-3000:])
 
 
 def _effective(spec, node: str) -> dict:
@@ -311,50 +329,23 @@ def test_user_params_override_the_mission_settings_and_speed_flag_wins(tmp_path)
 
 def test_actuator_error_on_diagnostics_aborts_into_the_safe_hold(tmp_path, ros_env):
     """A fake driver publishes /diagnostics: OK while the mission runs, then ERROR (e-stop)."""
-    import wing_model.nodes  # noqa: F401
-
-    # isort: split
-
-    import rclpy
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     from rcl_interfaces.srv import GetParameters
-    from rclpy.executors import SingleThreadedExecutor
-    from std_msgs.msg import String
 
-    from wing_model.cli.mission import build_specs
-    from wing_model.launcher import Launcher
-    from wing_model.mission.model import load_mission
     from wing_model.nodes.common import DIAGNOSTICS_QOS
-    from wing_model.nodes.mission_planner import LATCHED_QOS
 
-    mission_file = _write(tmp_path, "long.yaml", MISSION_YAML.replace("duration: 2.0}", "duration: 600.0}", 1))
-    params = _write(tmp_path, "paced.yaml", "/**/kinematics_generator:\n  ros__parameters:\n    speed_factor: 20.0\n")
+    long_mission = MISSION_YAML.replace("duration: 2.0}", "duration: 600.0}", 1)
+    params = "/**/kinematics_generator:\n  ros__parameters:\n    speed_factor: 20.0\n"
+    with _launched_mission(tmp_path, ros_env, long_mission, params, "fake_driver") as probe:
+        executor, state, reports = probe.executor, probe.state, probe.reports
+        diagnostics = probe.node.create_publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
+        get_params = probe.node.create_client(GetParameters, "kinematics_generator/get_parameters")
 
-    class Args:
-        speed, record, rerun, mock_hardware = None, None, None, False
+        def report(level, message):
+            diagnostics.publish(DiagnosticArray(status=[DiagnosticStatus(level=level, name="/fake_driver: actuator",
+                                                                         message=message)]))
+            return True
 
-    specs = build_specs(Args, load_mission(mission_file), [params], tmp_path)
-    log = open(tmp_path / "nodes.log", "w")
-    launcher = Launcher(specs, env=ros_env, output=log)
-    rclpy.init(domain_id=int(ros_env["ROS_DOMAIN_ID"]))
-    node = rclpy.create_node("fake_driver")
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    state: dict = {}
-    reports: list = []
-    node.create_subscription(DiagnosticArray, "mission_state",
-                             lambda m: state.update({kv.key: kv.value for kv in m.status[0].values}), LATCHED_QOS)
-    node.create_subscription(String, "mission_report", lambda m: reports.append(json.loads(m.data)), LATCHED_QOS)
-    diagnostics = node.create_publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
-    get_params = node.create_client(GetParameters, "kinematics_generator/get_parameters")
-
-    def report(level, message):
-        diagnostics.publish(DiagnosticArray(status=[DiagnosticStatus(level=level, name="/fake_driver: actuator",
-                                                                     message=message)]))
-        return True
-
-    try:
-        launcher.start()
         assert _spin_until(executor, lambda: report(DiagnosticStatus.OK, "tracking") and state.get("state") ==
                            "RUNNING" and float(state["sim_time"]) > 0.5, 60.0), state
         # other nodes' ERROR statuses (the power monitor's) are not an actuator's: published first on the
@@ -374,13 +365,6 @@ def test_actuator_error_on_diagnostics_aborts_into_the_safe_hold(tmp_path, ros_e
             return [v.double_value for v in future.result().values]
 
         assert _spin_until(executor, lambda: hold_gait() == [0.0, 0.0, 45.0], 10.0)  # safe_retraction_deg
-    finally:
-        codes = launcher.stop()
-        log.close()
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.shutdown()
-    assert all(code == 0 for code in codes.values()), (codes, (tmp_path / "nodes.log").read_text()[-3000:])
 
 
 def test_start_waits_only_for_topics_the_recorder_records(tmp_path):
