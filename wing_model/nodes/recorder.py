@@ -92,7 +92,7 @@ class Recorder(Node):
         )
         d(
             "batch_delay",
-            0.01,
+            0.1,
             ParameterDescriptor(
                 description="Wall seconds to let messages queue after a wake-up before taking them all "
                 "(fewer wake-ups: less CPU; must stay well below max_cache messages per topic).",
