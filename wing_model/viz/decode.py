@@ -144,19 +144,27 @@ def _trajectory_layout(buf):
     for s0, n in zip(starts, counts, strict=True):
         if n:
             _unmask(mask, s0, 8 * n)
-    dur_idx = (durations[:, None] + np.arange(8)).ravel()
+    rest, stride = n_points - 1, layout.stride
+
+    def gather(arr, first: int, later: int, width: int) -> np.ndarray:
+        """(k, T, width) uint8: ``width`` bytes at point 0's offset ``first`` and at ``later`` + (i - 1) *
+        ``stride`` for points i >= 1 of every row; one strided copy, not a fancy-index gather."""
+        out = np.empty((len(arr), n_points, width), dtype=np.uint8)
+        out[:, 0] = arr[:, first:first + width]
+        if rest:
+            out[:, 1:] = np.lib.stride_tricks.as_strided(arr[:, later:], shape=(len(arr), rest, width),
+                                                         strides=(arr.strides[0], stride, 1), writeable=False)
+        return out
 
     def reader(arr):
-        raw = np.ascontiguousarray(arr[:, dur_idx]).reshape(len(arr), n_points, 8)
-        offsets = (raw[:, :, :4].copy().view("<i4")[..., 0].astype(np.int64) * NS_PER_S
-                   + raw[:, :, 4:].copy().view("<u4")[..., 0])  # (k, T)
+        raw = gather(arr, layout.first_duration, layout.rest_duration, 8)  # (k, T, 8): int32 s, uint32 ns
+        offsets = (raw[..., :4].copy().view("<i4")[..., 0].astype(np.int64) * NS_PER_S
+                   + raw[..., 4:].copy().view("<u4")[..., 0])
         cols = Columns(offsets=offsets, names=None)
-        for name, s0, n in zip(("positions", "velocities", "accelerations", "effort"), starts, counts, strict=True):
-            if n == 0:
-                cols[name] = None
-                continue
-            idx = (s0[:, None] + np.arange(8 * n_names)).ravel()
-            cols[name] = np.ascontiguousarray(arr[:, idx]).view("<f8").reshape(-1, n_names)
+        fields = zip(("positions", "velocities", "accelerations", "effort"), layout.first, layout.rest, counts,
+                     strict=True)
+        for name, a0, a1, n in fields:
+            cols[name] = gather(arr, a0, a1, 8 * n).view("<f8").reshape(-1, n_names) if n else None
         return cols
 
     return mask, reader
