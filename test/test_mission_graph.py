@@ -39,6 +39,9 @@ mission:
     - {name: swim, medium: water, speed: 1.5, duration: 60.0, depth: 2.0, gait: {retraction_deg: 20.0}}
     - {name: take_off, medium: air, speed: 10.0, duration: 2.0}
 """
+
+#: the same mission with a 600 s first phase: still in "cruise" while a test acts on the running graph
+LONG_MISSION_YAML = MISSION_YAML.replace("duration: 2.0}", "duration: 600.0}", 1)
 # The chunk size overrides the mission command's own 180 samples (a user --params file is applied last):
 # 90 samples = 0.25 s, so graph.yaml's 0.5 s ramp is 2 chunks. The gait ramp stays as configured.
 CHUNKING = "/**/kinematics_generator:\n  ros__parameters:\n    samples_per_message: 90\n"
@@ -203,7 +206,7 @@ class _Observer:
 
 
 @contextmanager
-def _launched_mission(tmp_path, ros_env, mission_yaml: str, params_yaml: str, probe_name: str, **flags):
+def _launched_mission(tmp_path, ros_env, mission_yaml: str, params_yaml: str, probe_name: str):
     """Launch the mission graph (``build_specs`` as ``wing-model mission`` would, user file last) and yield an
     :class:`_Observer`; afterwards every node must exit 0."""
     import wing_model.nodes  # noqa: F401
@@ -223,8 +226,6 @@ def _launched_mission(tmp_path, ros_env, mission_yaml: str, params_yaml: str, pr
     class Args:
         speed, record, rerun, mock_hardware = None, None, None, False
 
-    for name, value in flags.items():
-        setattr(Args, name, value)
     specs = build_specs(Args, load_mission(_write(tmp_path, "mission.yaml", mission_yaml)),
                         [_write(tmp_path, "user.yaml", params_yaml)], tmp_path)
     log = open(tmp_path / "nodes.log", "w")  # noqa: SIM115 - closed below
@@ -256,8 +257,7 @@ def test_start_and_abort_services(tmp_path, ros_env):
     params = ("/**/mission_planner:\n  ros__parameters:\n    autostart: false\n"
               f"    report_path: {report_path}\n"
               "/**/kinematics_generator:\n  ros__parameters:\n    speed_factor: 20.0\n")
-    long_mission = MISSION_YAML.replace("duration: 2.0}", "duration: 600.0}", 1)
-    with _launched_mission(tmp_path, ros_env, long_mission, params, "service_test") as probe:
+    with _launched_mission(tmp_path, ros_env, LONG_MISSION_YAML, params, "service_test") as probe:
         executor, state, reports = probe.executor, probe.state, probe.reports
         start = probe.node.create_client(Trigger, "mission_planner/start")
         abort = probe.node.create_client(Trigger, "mission_planner/abort")
@@ -334,9 +334,8 @@ def test_actuator_error_on_diagnostics_aborts_into_the_safe_hold(tmp_path, ros_e
 
     from wing_model.nodes.common import DIAGNOSTICS_QOS
 
-    long_mission = MISSION_YAML.replace("duration: 2.0}", "duration: 600.0}", 1)
     params = "/**/kinematics_generator:\n  ros__parameters:\n    speed_factor: 20.0\n"
-    with _launched_mission(tmp_path, ros_env, long_mission, params, "fake_driver") as probe:
+    with _launched_mission(tmp_path, ros_env, LONG_MISSION_YAML, params, "fake_driver") as probe:
         executor, state, reports = probe.executor, probe.state, probe.reports
         diagnostics = probe.node.create_publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
         get_params = probe.node.create_client(GetParameters, "kinematics_generator/get_parameters")
