@@ -145,3 +145,18 @@ _RANGE = {
     "mock_actuator": "damping_ratio: -0.5",
     "mission_planner": "max_chunks_in_flight: 0",
 }
+
+
+@pytest.mark.parametrize("node, override, name", [
+    ("rerun_bridge", "batch_period:=30.0", "batch_period"),  # above the descriptor's 10 s
+    ("rerun_bridge", "web_port:=abc", "web_port"),  # wrong type
+    ("recorder", "flush_interval:=100.0", "flush_interval"),
+    ("recorder", "max_cache:=0", "max_cache"),
+])
+def test_observer_parameter_out_of_its_descriptor_is_one_line(tmp_path, ros_env, node, override, name):
+    """The bridge and the recorder declare with code defaults: a -p value that rclpy's own descriptor check
+    refuses must still be one error line and exit 2 (not rclpy's traceback), and write no output."""
+    out = tmp_path / ("out.rrd" if node == "rerun_bridge" else "out")
+    argv = ["-m", f"wing_model.nodes.{node}", "--ros-args", "-p", f"output:={out}", "-p", override]
+    _assert_one_line_exit_2(_run(argv, ros_env), name)
+    assert not out.exists()

@@ -96,15 +96,17 @@ class ParameterSpec:
         self.name, self.ptype, self.descriptor, self.check = name, ptype, descriptor, check
 
 
-def declare_all(node: Node, specs: Sequence[ParameterSpec]) -> dict[str, object]:
-    """Declare every parameter without a code default (defaults come from config/*.yaml).
+def declare_all(node: Node, specs: Sequence[ParameterSpec], defaults: dict | None = None) -> dict[str, object]:
+    """Declare every parameter, without a code default (they come from config/*.yaml) unless ``defaults``
+    maps each name to one.
 
     Raises ConfigError naming the first parameter that no parameter file set or whose value is bad.
     """
     values = {}
     for spec in specs:
+        default = spec.ptype if defaults is None else defaults[spec.name]
         try:
-            param = node.declare_parameter(spec.name, spec.ptype, spec.descriptor)
+            param = node.declare_parameter(spec.name, default, spec.descriptor)
         except Exception as exc:  # noqa: BLE001 - rclpy raises several types for a bad override
             raise ConfigError(f"{node.get_name()}: parameter '{spec.name}': {exc}") from None
         if param.type_ == Parameter.Type.NOT_SET or param.value is None:

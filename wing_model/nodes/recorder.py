@@ -29,6 +29,7 @@ from rcl_interfaces.msg import (  # noqa: E402
     ParameterType,
     SetParametersResult,
 )
+from rclpy.exceptions import ParameterException  # noqa: E402
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
@@ -320,6 +321,9 @@ def run(args=None, parameter_overrides=None, duration: float | None = None) -> i
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except UserError as exc:
+        print(f"recorder: error: {exc}", file=sys.stderr)
+        return 2
+    except ParameterException as exc:  # a -p or parameter-file value outside a descriptor's range or type
         print(f"recorder: error: {exc}", file=sys.stderr)
         return 2
     finally:

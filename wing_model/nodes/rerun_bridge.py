@@ -104,14 +104,7 @@ class RerunBridge(Node):
 
     def __init__(self):
         super().__init__("rerun_bridge")
-        defaults = {**DEFAULTS, **_defaults()}
-        v = {}
-        for spec in PARAMETERS:
-            value = self.declare_parameter(spec.name, defaults[spec.name], spec.descriptor).value
-            reason = spec.check(value) if spec.check else None
-            if reason:
-                raise ConfigError(f"rerun_bridge: parameter '{spec.name}' = {value!r}: {reason}")
-            v[spec.name] = value
+        v = common.declare_all(self, PARAMETERS, {**DEFAULTS, **_defaults()})
         self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS))
         self.add_post_set_parameters_callback(self._apply)
         try:
