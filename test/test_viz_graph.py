@@ -24,7 +24,12 @@ def graph_rrd(tmp_path_factory):
     from conftest import next_domain_id
 
     env = dict(os.environ, PYTHONUNBUFFERED="1", ROS_DOMAIN_ID=str(next_domain_id()))
-    out = tmp_path_factory.mktemp("viz_graph") / "graph.rrd"
+    work = tmp_path_factory.mktemp("viz_graph")
+    out = work / "graph.rrd"
+    # the generator's first chunk waits until its setpoints writer has matched the bridge's reader: a
+    # bridge discovered late (a loaded machine) would otherwise miss a run only 3 s long
+    gate = work / "gate.yaml"
+    gate.write_text("/**/kinematics_generator:\n  ros__parameters:\n    wait_for_subscribers: [rerun_bridge]\n")
     bridge = subprocess.Popen([sys.executable, "-m", "wing_model.nodes.rerun_bridge", "--ros-args",
                                "-p", f"output:={out}"], env=env, stdout=subprocess.DEVNULL,
                               stderr=subprocess.PIPE, text=True)
@@ -35,8 +40,8 @@ def graph_rrd(tmp_path_factory):
                 break
         assert bridge.poll() is None, "bridge exited before subscribing"
         launch = subprocess.run([sys.executable, "-m", "wing_model.cli.main", "launch", "--duration",
-                                 str(DURATION), "--speed", "1"], env=env, capture_output=True, text=True,
-                                timeout=50)
+                                 str(DURATION), "--speed", "1", "--params", str(gate)],
+                                env=env, capture_output=True, text=True, timeout=50)
         assert launch.returncode == 0, launch.stdout[-2000:] + launch.stderr[-2000:]
         bridge.send_signal(signal.SIGINT)
         _, err = bridge.communicate(timeout=30)
@@ -55,12 +60,12 @@ def test_graph_rrd_verifies(graph_rrd):
 
 def test_graph_rrd_holds_every_published_sample_with_the_gait_values(graph_rrd):
     """setpoints: φ = φ0 sin(2π f t) on both sides (graph.yaml gait, no ramp at t = 0), one row per
-    sample at t = i / 360 s, contiguous up to the end of the 3 s run."""
+    sample at t = i / 360 s, every sample of the 3 s run (the generator waited for the bridge)."""
     t, roll = read_scalars(graph_rrd, ent.ANGLE["roll"])
     n = int(DURATION * RATE)
     i = np.rint(t * RATE / 1e9).astype(int)
-    assert len(t) >= n // 2, f"only {len(t)} of {n} samples logged"
-    np.testing.assert_array_equal(i, np.arange(n - len(t), n))  # no gap, ends with the last sample
+    assert len(t) == n, f"{len(t)} of {n} samples logged"
+    np.testing.assert_array_equal(i, np.arange(n))  # no gap, no duplicate
     expected = ROLL0 * np.sin(2 * math.pi * FREQ * i / RATE)  # exact sample times (stamps are ns-rounded)
     np.testing.assert_allclose(roll[:, 0], expected, atol=1e-9)
     np.testing.assert_allclose(roll[:, 1], expected, atol=1e-9)
