@@ -320,10 +320,8 @@ def run(args=None, parameter_overrides=None, duration: float | None = None) -> i
         node.spin(executor, stop, None if duration is None else time.monotonic() + duration)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except UserError as exc:
-        print(f"recorder: error: {exc}", file=sys.stderr)
-        return 2
-    except ParameterException as exc:  # a -p or parameter-file value outside a descriptor's range or type
+    # ParameterException: a -p or parameter-file value outside a descriptor's range or type
+    except (UserError, ParameterException) as exc:
         print(f"recorder: error: {exc}", file=sys.stderr)
         return 2
     finally:
