@@ -151,3 +151,37 @@ def test_stuck_teardown_after_closed_outputs_exits_with_the_node_code_and_a_warn
     assert code == 0, out
     assert TEARDOWN_DEADLINE_S - 0.5 < elapsed < 10.0, elapsed
     assert "outputs closed" in out and "teardown did not finish within 5 s" in out and "in destroy_node" in out, out
+
+
+INTERRUPTED_TAKE_NODE = r'''
+import sys
+import wing_model.nodes
+from rclpy.node import Node
+from wing_model.nodes import common
+
+class InterruptedTake(Node):
+    def __init__(self):
+        super().__init__("interrupted_take")
+        self.timer = self.create_timer(0.01, self.take)
+
+    def take(self):  # what rclpy's C++ take raises when SIGINT lands while it converts a message
+        error = SystemError("<built-in method service_take_request> returned a result with an exception set")
+        if sys.argv[1] == "interrupted":
+            raise error from KeyboardInterrupt()
+        raise error
+
+raise SystemExit(common.run_node(InterruptedTake, []))
+'''
+
+
+@pytest.mark.parametrize("cause", ["interrupted", "not_interrupted"])
+def test_sigint_inside_a_take_is_a_clean_exit_but_other_system_errors_are_not(ros_env, cause):
+    """A SIGINT that lands while rclpy converts a service request (CI saw it in the generator's parameter
+    service) surfaces as a SystemError caused by the KeyboardInterrupt: exit 0, no traceback. The same
+    error without that cause is a real failure and keeps its traceback."""
+    proc = subprocess.run([sys.executable, "-c", INTERRUPTED_TAKE_NODE, cause], env=ros_env,
+                          capture_output=True, text=True, timeout=60)
+    if cause == "interrupted":
+        assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
+    else:
+        assert proc.returncode == 1 and "SystemError: <built-in method service_take_request>" in proc.stderr

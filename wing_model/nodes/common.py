@@ -291,6 +291,17 @@ def _dump_profile(profiler, name: str) -> None:
     profiler.dump_stats(str(out / f"{name}.prof"))
 
 
+def _caused_by_interrupt(exc: BaseException) -> bool:
+    """True when a KeyboardInterrupt is somewhere in ``exc``'s chain of explicit causes."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__
+    return False
+
+
 def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) -> int:
     """rclpy.init, build the node, spin one SingleThreadedExecutor until SIGINT/SIGTERM; return 0.
 
@@ -347,10 +358,12 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
             executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except RuntimeError:
-        # rclpy can fail a take with a pybind "Unable to convert call argument" error when SIGINT shuts the
-        # context down in the middle of it: a clean shutdown, not a crash. Anything else is re-raised.
-        if rclpy.ok():
+    except (RuntimeError, SystemError) as exc:
+        # A SIGINT that lands inside one of rclpy's C++ calls surfaces as that call failing: a pybind
+        # "Unable to convert call argument" RuntimeError once the context is down, or a SystemError ("returned
+        # a result with an exception set") whose cause is the KeyboardInterrupt raised while the take was
+        # converting the message. Both are a clean shutdown, not a crash; anything else is re-raised.
+        if rclpy.ok() and not _caused_by_interrupt(exc):
             raise
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr, flush=True)
