@@ -153,6 +153,26 @@ def test_stuck_teardown_after_closed_outputs_exits_with_the_node_code_and_a_warn
     assert "outputs closed" in out and "teardown did not finish within 5 s" in out and "in destroy_node" in out, out
 
 
+GIL_HELD_TEARDOWN_NODE = STUCK_TEARDOWN_NODE.replace("StuckInTeardown", "GilHeldTeardown").replace(
+    '"stuck_in_teardown"', '"gil_held_teardown"').replace(
+    "time.sleep(60)  # a DDS teardown that never finishes",
+    "ctypes.PyDLL(None).sleep(60)  # a native call that hangs holding the GIL").replace(
+    "import time\n", "import ctypes\nimport time\n", 1)
+
+
+def test_teardown_hung_in_native_code_holding_the_gil_still_exits_with_the_node_code(ros_env):
+    """The Fast DDS deadlock CI met (rmw_destroy_node spinning in DomainParticipant::set_listener) holds the
+    GIL, so no Python watchdog runs: faulthandler prints the stacks and the native exit timer ends the
+    process with the node's own code 0 (not faulthandler's 1) within the launcher's 10 s grace."""
+    from wing_model.nodes.shutdown import TEARDOWN_DEADLINE_S
+
+    assert "PyDLL(None).sleep(60)" in GIL_HELD_TEARDOWN_NODE
+    code, out, elapsed = _interrupt_when_spinning(ros_env, GIL_HELD_TEARDOWN_NODE, "gil_held_teardown")
+    assert code == 0, out
+    assert TEARDOWN_DEADLINE_S + 0.5 < elapsed < 10.0, elapsed
+    assert "outputs closed" in out and "Timeout (0:00:05.500000)!" in out and "in destroy_node" in out, out
+
+
 INTERRUPTED_TAKE_NODE = r'''
 import sys
 import wing_model.nodes
@@ -185,3 +205,34 @@ def test_sigint_inside_a_take_is_a_clean_exit_but_other_system_errors_are_not(ro
         assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
     else:
         assert proc.returncode == 1 and "SystemError: <built-in method service_take_request>" in proc.stderr
+
+
+GUARD_ONLY = r'''
+import sys, time
+from wing_model.nodes import shutdown
+
+class AlwaysOk:
+    def ok(self):
+        return True
+
+shutdown.TEARDOWN_DEADLINE_S = 0.3
+guard = shutdown.ShutdownGuard(AlwaysOk(), watch=False)
+guard.begin_teardown("guard_only", 3)
+if sys.argv[1] == "finished":
+    guard.end_teardown()
+time.sleep(2.0)
+print("still running", flush=True)
+'''
+
+
+@pytest.mark.parametrize("teardown", ["finished", "hung"])
+def test_a_finished_teardown_disarms_the_exit_deadlines(ros_env, teardown):
+    """After destroy_node and rclpy.shutdown returned, the process may live on (``wing-model bag record``
+    prints its summary): no deadline may end it. Without end_teardown it exits with the given code."""
+    proc = subprocess.run([sys.executable, "-c", GUARD_ONLY, teardown], env=ros_env, capture_output=True,
+                          text=True, timeout=30)
+    if teardown == "finished":
+        assert proc.returncode == 0 and proc.stdout == "still running\n", proc.stderr
+    else:
+        assert proc.returncode == 3 and "still running" not in proc.stdout
+        assert "teardown did not finish within 0.3 s" in proc.stderr, proc.stderr

@@ -381,4 +381,6 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
+        if guard is not None:
+            guard.end_teardown()
     return getattr(node, "exit_code", 0) or 0

@@ -331,6 +331,7 @@ def run(args=None, parameter_overrides=None, duration: float | None = None) -> i
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
+        guard.end_teardown()
         for s, handler in previous.items():
             signal.signal(s, handler)
     return 0

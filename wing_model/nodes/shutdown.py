@@ -23,8 +23,8 @@ class ShutdownGuard:
     * Stuck before its outputs are closed (in spin after the context shut down, or in ``on_shutdown``):
       faulthandler's own C thread dumps the stacks and exits 1 after SHUTDOWN_DEADLINE_S.
     * Stuck in the ROS/DDS teardown afterwards: a watchdog thread warns, dumps the stacks and exits with
-      the node's exit code after TEARDOWN_DEADLINE_S (faulthandler exits 1 three seconds later should that
-      thread never get the GIL).
+      the node's exit code after TEARDOWN_DEADLINE_S; should that thread never get the GIL again (a native
+      call that hangs holding it), faulthandler dumps the stacks and a native timer exits with that code.
     """
 
     def __init__(self, context, watch: bool = True):
@@ -34,6 +34,7 @@ class ShutdownGuard:
 
         self._context = context
         self._teardown = False
+        self._exit_timer = None
         if watch:
             threading.Thread(target=self._watch, name="shutdown_deadline", daemon=True).start()
 
@@ -53,21 +54,45 @@ class ShutdownGuard:
             faulthandler.dump_traceback_later(SHUTDOWN_DEADLINE_S, exit=True)
 
     def begin_teardown(self, name: str, code: int) -> None:
-        """The node's outputs are closed: from now on a hang ends in exit ``code``."""
+        """The node's outputs are closed: from now on a hang ends in exit ``code``.
+
+        The watchdog thread warns and exits after TEARDOWN_DEADLINE_S. Fast DDS's participant teardown can
+        hang holding the GIL, where no Python thread runs again: then faulthandler's C thread dumps the
+        stacks half a second later and a native timer (:mod:`wing_model.nodes.native_exit`) ends the process
+        with ``code`` half a second after that (where no such timer exists, faulthandler exits 1 instead).
+        """
         import faulthandler
         import threading
 
+        from wing_model.nodes.native_exit import arm_exit_timer
+
         self._teardown = True
-        faulthandler.dump_traceback_later(TEARDOWN_DEADLINE_S + 3.0, exit=True)
+        self._exit_timer = arm_exit_timer(TEARDOWN_DEADLINE_S + 1.0, code)
+        if self._exit_timer is None:
+            faulthandler.dump_traceback_later(TEARDOWN_DEADLINE_S + 3.0, exit=True)
+        else:
+            faulthandler.dump_traceback_later(TEARDOWN_DEADLINE_S + 0.5, exit=False)
+        self._released = threading.Event()
         threading.Thread(target=self._release, args=(name, code), name="teardown_deadline", daemon=True).start()
 
-    @staticmethod
-    def _release(name: str, code: int) -> None:
+    def end_teardown(self) -> None:
+        """destroy_node and rclpy.shutdown returned: disarm every deadline (the process may live on, e.g.
+        ``wing-model bag record`` after its recorder)."""
+        import faulthandler
+
+        if not self._teardown:
+            return
+        self._released.set()
+        faulthandler.cancel_dump_traceback_later()
+        if self._exit_timer is not None:
+            self._exit_timer.cancel()
+
+    def _release(self, name: str, code: int) -> None:
         import faulthandler
         import os
-        import time
 
-        time.sleep(TEARDOWN_DEADLINE_S)
+        if self._released.wait(TEARDOWN_DEADLINE_S):
+            return
         print(f"[{name}] warning: ROS/DDS teardown did not finish within {TEARDOWN_DEADLINE_S:g} s after the "
               f"node closed its outputs; exiting with code {code} (stacks follow)", file=sys.stderr, flush=True)
         faulthandler.dump_traceback(all_threads=True)
