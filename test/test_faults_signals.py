@@ -173,8 +173,11 @@ def test_teardown_hung_in_native_code_holding_the_gil_still_exits_with_the_node_
     assert "outputs closed" in out and "Timeout (0:00:05.500000)!" in out and "in destroy_node" in out, out
 
 
-INTERRUPTED_TAKE_NODE = r'''
+INTERRUPTED_TAKE_NODE = r"""
+import os
+import signal
 import sys
+import time
 import wing_model.nodes
 from rclpy.node import Node
 from wing_model.nodes import common
@@ -185,26 +188,39 @@ class InterruptedTake(Node):
         self.timer = self.create_timer(0.01, self.take)
 
     def take(self):  # what rclpy's C++ take raises when SIGINT lands while it converts a message
-        error = SystemError("<built-in method service_take_request> returned a result with an exception set")
-        if sys.argv[1] == "interrupted":
-            raise error from KeyboardInterrupt()
-        raise error
+        error, case = sys.argv[1].split(":")
+        if error == "SystemError":
+            failure = SystemError("<built-in method service_take_request> returned a result with an exception set")
+            if case == "interrupted":
+                raise failure from KeyboardInterrupt()
+            raise failure
+        failure = RuntimeError("Unable to convert call argument '0' to Python object")
+        if case == "interrupted":
+            try:
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(5)
+            except KeyboardInterrupt:
+                raise failure from None  # pybind swallows the KeyboardInterrupt
+        raise failure
 
 raise SystemExit(common.run_node(InterruptedTake, []))
-'''
+"""
 
 
-@pytest.mark.parametrize("cause", ["interrupted", "not_interrupted"])
-def test_sigint_inside_a_take_is_a_clean_exit_but_other_system_errors_are_not(ros_env, cause):
-    """A SIGINT that lands while rclpy converts a service request (CI saw it in the generator's parameter
-    service) surfaces as a SystemError caused by the KeyboardInterrupt: exit 0, no traceback. The same
-    error without that cause is a real failure and keeps its traceback."""
-    proc = subprocess.run([sys.executable, "-c", INTERRUPTED_TAKE_NODE, cause], env=ros_env,
+@pytest.mark.parametrize("case", ["SystemError:interrupted", "SystemError:not_interrupted",
+                                  "RuntimeError:interrupted", "RuntimeError:not_interrupted"])
+def test_sigint_inside_a_take_is_a_clean_exit_but_the_same_errors_without_it_are_not(ros_env, case):
+    """A SIGINT that lands while rclpy converts a message (CI saw both in the generator's parameter service
+    and the planner's subscriptions) surfaces as a SystemError caused by the KeyboardInterrupt, or as a pybind
+    RuntimeError that swallowed it, possibly before rclpy shut its context down: exit 0, no traceback. The
+    same errors without a SIGINT are real failures and keep their traceback."""
+    proc = subprocess.run([sys.executable, "-c", INTERRUPTED_TAKE_NODE, case], env=ros_env,
                           capture_output=True, text=True, timeout=60)
-    if cause == "interrupted":
+    error, outcome = case.split(":")
+    if outcome == "interrupted":
         assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
     else:
-        assert proc.returncode == 1 and "SystemError: <built-in method service_take_request>" in proc.stderr
+        assert proc.returncode == 1 and f"{error}: " in proc.stderr, proc.stderr
 
 
 GUARD_ONLY = r'''

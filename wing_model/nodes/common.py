@@ -7,6 +7,7 @@ fixed the environment by then.
 from __future__ import annotations
 
 import array
+import signal
 import sys
 from collections.abc import Callable, Sequence
 
@@ -291,6 +292,20 @@ def _dump_profile(profiler, name: str) -> None:
     profiler.dump_stats(str(out / f"{name}.prof"))
 
 
+#: SIGINTs this node process received once rclpy was up (see :func:`_record_interrupt`).
+_INTERRUPTS: list[int] = []
+
+
+def _record_interrupt(signum, _frame):
+    """SIGINT under rclpy (which chains to this handler): remember it, then Python's KeyboardInterrupt.
+
+    The record tells a shutdown from a crash when rclpy's C++ code swallowed the KeyboardInterrupt into an
+    error of its own before rclpy's signal thread had shut the context down.
+    """
+    _INTERRUPTS.append(signum)
+    raise KeyboardInterrupt
+
+
 def _caused_by_interrupt(exc: BaseException) -> bool:
     """True when a KeyboardInterrupt is somewhere in ``exc``'s chain of explicit causes."""
     seen = set()
@@ -321,6 +336,7 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
     import wing_model.nodes
 
     wing_model.nodes.restore_default_signals()  # rclpy.init installs its handlers on top of these
+    signal.signal(signal.SIGINT, _record_interrupt)
     node = guard = profiler = None
     exit_code = 0
     try:
@@ -360,10 +376,11 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
         pass
     except (RuntimeError, SystemError) as exc:
         # A SIGINT that lands inside one of rclpy's C++ calls surfaces as that call failing: a pybind
-        # "Unable to convert call argument" RuntimeError once the context is down, or a SystemError ("returned
-        # a result with an exception set") whose cause is the KeyboardInterrupt raised while the take was
-        # converting the message. Both are a clean shutdown, not a crash; anything else is re-raised.
-        if rclpy.ok() and not _caused_by_interrupt(exc):
+        # "Unable to convert call argument" RuntimeError (the KeyboardInterrupt raised while the take converted
+        # the message, swallowed), or a SystemError ("returned a result with an exception set") caused by it;
+        # rclpy's signal thread may not have shut the context down yet. Both are a clean shutdown, not a
+        # crash; the same errors without a signal are re-raised.
+        if rclpy.ok() and not _INTERRUPTS and not _caused_by_interrupt(exc):
             raise
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr, flush=True)
