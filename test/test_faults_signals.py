@@ -173,7 +173,7 @@ def test_teardown_hung_in_native_code_holding_the_gil_still_exits_with_the_node_
     assert "outputs closed" in out and "Timeout (0:00:05.500000)!" in out and "in destroy_node" in out, out
 
 
-INTERRUPTED_TAKE_NODE = r"""
+SIGINT_IN_CALLBACK_NODE = r"""
 import os
 import signal
 import sys
@@ -182,45 +182,43 @@ import wing_model.nodes
 from rclpy.node import Node
 from wing_model.nodes import common
 
-class InterruptedTake(Node):
+class SignalInCallback(Node):
     def __init__(self):
-        super().__init__("interrupted_take")
-        self.timer = self.create_timer(0.01, self.take)
+        super().__init__("signal_in_callback")
+        self.timer = self.create_timer(0.01, self.work)
 
-    def take(self):  # what rclpy's C++ take raises when SIGINT lands while it converts a message
-        error, case = sys.argv[1].split(":")
-        if error == "SystemError":
-            failure = SystemError("<built-in method service_take_request> returned a result with an exception set")
-            if case == "interrupted":
-                raise failure from KeyboardInterrupt()
-            raise failure
-        failure = RuntimeError("Unable to convert call argument '0' to Python object")
-        if case == "interrupted":
-            try:
-                os.kill(os.getpid(), signal.SIGINT)
-                time.sleep(5)
-            except KeyboardInterrupt:
-                raise failure from None  # pybind swallows the KeyboardInterrupt
-        raise failure
+    def work(self):
+        self.timer.cancel()
+        if sys.argv[1] == "sigint":
+            os.kill(os.getpid(), signal.SIGINT)
+            end = time.monotonic() + 0.3
+            while time.monotonic() < end:  # Python code running when the signal is handled
+                pass
+            print("callback completed", flush=True)
+        else:  # a real failure from rclpy's C++ layer, no signal
+            raise getattr(__builtins__, sys.argv[1])("Unable to convert call argument '0' to Python object")
 
-raise SystemExit(common.run_node(InterruptedTake, []))
+raise SystemExit(common.run_node(SignalInCallback, []))
 """
 
 
-@pytest.mark.parametrize("case", ["SystemError:interrupted", "SystemError:not_interrupted",
-                                  "RuntimeError:interrupted", "RuntimeError:not_interrupted"])
-def test_sigint_inside_a_take_is_a_clean_exit_but_the_same_errors_without_it_are_not(ros_env, case):
-    """A SIGINT that lands while rclpy converts a message (CI saw both in the generator's parameter service
-    and the planner's subscriptions) surfaces as a SystemError caused by the KeyboardInterrupt, or as a pybind
-    RuntimeError that swallowed it, possibly before rclpy shut its context down: exit 0, no traceback. The
-    same errors without a SIGINT are real failures and keep their traceback."""
-    proc = subprocess.run([sys.executable, "-c", INTERRUPTED_TAKE_NODE, case], env=ros_env,
+def test_sigint_never_interrupts_a_callback_half_way(ros_env):
+    """CI saw SIGINT's KeyboardInterrupt land inside rclpy's C++ conversion of a message (a SystemError in the
+    generator's parameter service, a pybind RuntimeError in the planner) and inside a Future's ``__del__``
+    ("Exception ignored ... KeyboardInterrupt"). Under run_node SIGINT only shuts the context down (as SIGTERM
+    does): the running callback completes, then the node exits 0 with no traceback."""
+    proc = subprocess.run([sys.executable, "-c", SIGINT_IN_CALLBACK_NODE, "sigint"], env=ros_env,
                           capture_output=True, text=True, timeout=60)
-    error, outcome = case.split(":")
-    if outcome == "interrupted":
-        assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
-    else:
-        assert proc.returncode == 1 and f"{error}: " in proc.stderr, proc.stderr
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == "callback completed\n"
+    assert "Traceback" not in proc.stderr and "KeyboardInterrupt" not in proc.stderr, proc.stderr
+
+
+@pytest.mark.parametrize("error", ["RuntimeError", "SystemError"])
+def test_the_same_errors_from_rclpy_without_a_signal_are_crashes(ros_env, error):
+    proc = subprocess.run([sys.executable, "-c", SIGINT_IN_CALLBACK_NODE, error], env=ros_env,
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 1 and f"{error}: Unable to convert call argument" in proc.stderr, proc.stderr
 
 
 GUARD_ONLY = r'''

@@ -297,31 +297,20 @@ _INTERRUPTS: list[int] = []
 
 
 def _record_interrupt(signum, _frame):
-    """SIGINT under rclpy (which chains to this handler): remember it, then Python's KeyboardInterrupt.
-
-    The record tells a shutdown from a crash when rclpy's C++ code swallowed the KeyboardInterrupt into an
-    error of its own before rclpy's signal thread had shut the context down.
+    """SIGINT under rclpy, which chains to this handler after shutting the context down: remember it, and
+    raise nothing. Python's KeyboardInterrupt would land wherever the main thread is, e.g. inside rclpy's C++
+    conversion of a message (a SystemError or a pybind RuntimeError follows) or a ``__del__`` ("Exception
+    ignored"); the context shutdown ends spin cleanly instead, as it does for SIGTERM.
     """
     _INTERRUPTS.append(signum)
-    raise KeyboardInterrupt
-
-
-def _caused_by_interrupt(exc: BaseException) -> bool:
-    """True when a KeyboardInterrupt is somewhere in ``exc``'s chain of explicit causes."""
-    seen = set()
-    while exc is not None and id(exc) not in seen:
-        if isinstance(exc, KeyboardInterrupt):
-            return True
-        seen.add(id(exc))
-        exc = exc.__cause__
-    return False
 
 
 def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) -> int:
     """rclpy.init, build the node, spin one SingleThreadedExecutor until SIGINT/SIGTERM; return 0.
 
-    rclpy's default signal handlers cover SIGINT and SIGTERM; either ends spin() through
-    ExternalShutdownException or KeyboardInterrupt, both a clean exit (code 0). A ConfigError while
+    rclpy's default signal handlers cover SIGINT and SIGTERM; either shuts the context down and ends spin()
+    through ExternalShutdownException, a clean exit (code 0); SIGINT raises no KeyboardInterrupt
+    (:func:`_record_interrupt`), so it never interrupts a callback half-way. A ConfigError while
     building the node prints one line and returns 2. Signals that arrive before rclpy.init are handled by
     :func:`wing_model.nodes.quiet_early_exit` (exit 0, no traceback); a signal that shuts the context down
     while the node is being built makes the construction fail: that is a clean exit too.
@@ -374,13 +363,10 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
             executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except (RuntimeError, SystemError) as exc:
-        # A SIGINT that lands inside one of rclpy's C++ calls surfaces as that call failing: a pybind
-        # "Unable to convert call argument" RuntimeError (the KeyboardInterrupt raised while the take converted
-        # the message, swallowed), or a SystemError ("returned a result with an exception set") caused by it;
-        # rclpy's signal thread may not have shut the context down yet. Both are a clean shutdown, not a
-        # crash; the same errors without a signal are re-raised.
-        if rclpy.ok() and not _INTERRUPTS and not _caused_by_interrupt(exc):
+    except RuntimeError:
+        # rclpy can fail a take with a pybind "Unable to convert call argument" error when a signal shuts the
+        # context down in the middle of it: a clean shutdown, not a crash. Anything else is re-raised.
+        if rclpy.ok() and not _INTERRUPTS:
             raise
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr, flush=True)
