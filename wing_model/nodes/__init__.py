@@ -32,14 +32,28 @@ def _exit_quietly(_signum, _frame):
 
 
 def quiet_early_exit() -> None:
-    """Make SIGINT and SIGTERM exit 0 silently (until :func:`restore_default_signals`)."""
+    """Make SIGINT and SIGTERM exit 0 silently (until :func:`signals_for_rclpy`)."""
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, _exit_quietly)
 
 
-def restore_default_signals() -> None:
-    """Python's defaults again (SIGINT -> KeyboardInterrupt, SIGTERM -> terminate), e.g. before rclpy.init."""
-    signal.signal(signal.SIGINT, signal.default_int_handler)
+#: SIGINTs this process received since :func:`signals_for_rclpy`.
+INTERRUPTS: list[int] = []
+
+
+def _record_interrupt(signum, _frame):
+    """SIGINT under rclpy, which chains to this handler after shutting the context down: remember it, and
+    raise nothing. Python's KeyboardInterrupt would land wherever the main thread is, e.g. inside rclpy's C++
+    conversion of a message (a SystemError or a pybind RuntimeError follows) or a ``__del__`` ("Exception
+    ignored"); the context shutdown ends spin cleanly instead, as it does for SIGTERM.
+    """
+    INTERRUPTS.append(signum)
+
+
+def signals_for_rclpy() -> None:
+    """The handlers rclpy.init chains its own to: SIGINT only recorded in :data:`INTERRUPTS` (no
+    KeyboardInterrupt), SIGTERM Python's default."""
+    signal.signal(signal.SIGINT, _record_interrupt)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 

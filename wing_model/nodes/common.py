@@ -7,7 +7,6 @@ fixed the environment by then.
 from __future__ import annotations
 
 import array
-import signal
 import sys
 from collections.abc import Callable, Sequence
 
@@ -292,25 +291,12 @@ def _dump_profile(profiler, name: str) -> None:
     profiler.dump_stats(str(out / f"{name}.prof"))
 
 
-#: SIGINTs this node process received once rclpy was up (see :func:`_record_interrupt`).
-_INTERRUPTS: list[int] = []
-
-
-def _record_interrupt(signum, _frame):
-    """SIGINT under rclpy, which chains to this handler after shutting the context down: remember it, and
-    raise nothing. Python's KeyboardInterrupt would land wherever the main thread is, e.g. inside rclpy's C++
-    conversion of a message (a SystemError or a pybind RuntimeError follows) or a ``__del__`` ("Exception
-    ignored"); the context shutdown ends spin cleanly instead, as it does for SIGTERM.
-    """
-    _INTERRUPTS.append(signum)
-
-
 def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) -> int:
     """rclpy.init, build the node, spin one SingleThreadedExecutor until SIGINT/SIGTERM; return 0.
 
     rclpy's default signal handlers cover SIGINT and SIGTERM; either shuts the context down and ends spin()
     through ExternalShutdownException, a clean exit (code 0); SIGINT raises no KeyboardInterrupt
-    (:func:`_record_interrupt`), so it never interrupts a callback half-way. A ConfigError while
+    (:func:`wing_model.nodes.signals_for_rclpy`), so it never interrupts a callback half-way. A ConfigError while
     building the node prints one line and returns 2. Signals that arrive before rclpy.init are handled by
     :func:`wing_model.nodes.quiet_early_exit` (exit 0, no traceback); a signal that shuts the context down
     while the node is being built makes the construction fail: that is a clean exit too.
@@ -324,8 +310,7 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
     """
     import wing_model.nodes
 
-    wing_model.nodes.restore_default_signals()  # rclpy.init installs its handlers on top of these
-    signal.signal(signal.SIGINT, _record_interrupt)
+    wing_model.nodes.signals_for_rclpy()  # rclpy.init installs its handlers on top of these
     node = guard = profiler = None
     exit_code = 0
     try:
@@ -366,7 +351,7 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
     except RuntimeError:
         # rclpy can fail a take with a pybind "Unable to convert call argument" error when a signal shuts the
         # context down in the middle of it: a clean shutdown, not a crash. Anything else is re-raised.
-        if rclpy.ok() and not _INTERRUPTS:
+        if rclpy.ok() and not wing_model.nodes.INTERRUPTS:
             raise
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr, flush=True)
