@@ -35,6 +35,7 @@ class ShutdownGuard:
         self._context = context
         self._teardown = False
         self._exit_timer = None
+        self._released = threading.Event()  # set by end_teardown: the teardown watchdog stands down
         if watch:
             threading.Thread(target=self._watch, name="shutdown_deadline", daemon=True).start()
 
@@ -72,7 +73,6 @@ class ShutdownGuard:
             faulthandler.dump_traceback_later(TEARDOWN_DEADLINE_S + 3.0, exit=True)
         else:
             faulthandler.dump_traceback_later(TEARDOWN_DEADLINE_S + 0.5, exit=False)
-        self._released = threading.Event()
         threading.Thread(target=self._release, args=(name, code), name="teardown_deadline", daemon=True).start()
 
     def end_teardown(self) -> None:
