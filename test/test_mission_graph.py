@@ -357,6 +357,9 @@ def test_actuator_error_on_diagnostics_aborts_into_the_safe_hold(tmp_path, ros_e
         assert state["reason"].startswith("actuator /fake_driver: actuator reports ERROR: e-stop pressed")
         assert reports[-1]["aborted"] == state["reason"] and reports[-1]["phases"][0]["name"] == "cruise"
 
+        # a request sent before discovery matched the client with the generator's service is lost
+        assert _spin_until(executor, get_params.service_is_ready, 20.0)
+
         def hold_gait():
             future = get_params.call_async(GetParameters.Request(
                 names=["roll_amplitude_deg", "pitch_amplitude_deg", "retraction_deg"]))
