@@ -17,9 +17,17 @@ import yaml
 
 from wing_model.errors import ConfigError, UserError
 from wing_model.paths import config_file
+from wing_model.physics.aerial import PROFILE_POWER_MODELS
+from wing_model.physics.performance import POWER_MODES
+from wing_model.physics.wing import RETRACTION_MODELS
 
 DEFAULTS_FILE = "guillemot.yaml"
-POWER_MODES = ("net", "positive")
+#: Model keys whose value is one word out of a fixed set (the physics layer defines each set once).
+CHOICES: dict[str, tuple[str, ...]] = {
+    "power_mode": POWER_MODES,
+    "retraction_model": RETRACTION_MODELS,
+    "profile_power": PROFILE_POWER_MODELS,
+}
 
 
 # --------------------------------------------------------------------------- validators
@@ -285,6 +293,8 @@ class Model:
     cd_body: float
     k_induced: float
     power_mode: str
+    retraction_model: str  #: "fold" (the paper's folded wing) or "sweep" (tip rotated aft), docs/model.md §5
+    profile_power: str  #: "paper" (eq 24, P ∝ U³) or "pennycuick" (constant, Flight), docs/model.md §12
 
 
 @dataclass(frozen=True)
@@ -321,8 +331,8 @@ def _section(params: Mapping, section: str, keys: Iterable[str], source: Path) -
     for key in keys:
         name = f"{source}: {section}.{key}"
         raw = lookup(params, f"{section}.{key}", str(source))
-        if key == "power_mode":
-            values[key] = require_choice(name, raw, POWER_MODES, error=ConfigError)
+        if key in CHOICES:
+            values[key] = require_choice(name, raw, CHOICES[key], error=ConfigError)
         else:
             values[key] = LIMITS[key].check(name, raw, error=ConfigError)
     return values
@@ -343,7 +353,7 @@ def load_defaults(path) -> Defaults:
     vehicle = _section(params, "vehicle", ("mass", "semi_span", "chord", "hull_diameter", "wing_thickness",
                                            "wing_density"), path)
     model = _section(params, "model", ("cl_max", "cd_max", "n_elements", "n_steps", "cd_profile", "cd_body",
-                                       "k_induced", "power_mode"), path)
+                                       "k_induced", "power_mode", "retraction_model", "profile_power"), path)
     env = _section(params, "environment", ("rho_water", "rho_air", "g"), path)
     return Defaults(vehicle=Vehicle(**vehicle), model=Model(**model), environment=Environment(**env),
                     gait_air=_gait(params, "gait_air", path), gait_water=_gait(params, "gait_water", path),

@@ -28,7 +28,7 @@ from types import MappingProxyType
 
 import yaml
 
-from wing_model.config import LIMITS, POWER_MODES, Limit, require_choice
+from wing_model.config import CHOICES, LIMITS, Limit, require_choice
 from wing_model.errors import ConfigError
 from wing_model.gait import GaitTarget
 from wing_model.paths import config_file
@@ -37,7 +37,8 @@ MEDIA = ("air", "water")
 GAIT_KEYS = ("frequency", "roll_amplitude_deg", "pitch_amplitude_deg", "phase_deg", "retraction_deg")
 # Vehicle / model parameters a mission may override (config/guillemot.yaml groups).
 VEHICLE_KEYS = ("mass", "semi_span", "chord", "hull_diameter", "wing_thickness", "wing_density")
-MODEL_KEYS = ("cl_max", "cd_max", "n_elements", "n_steps", "cd_profile", "cd_body", "k_induced", "power_mode")
+MODEL_KEYS = ("cl_max", "cd_max", "n_elements", "n_steps", "cd_profile", "cd_body", "k_induced", "power_mode",
+              "retraction_model", "profile_power")
 PHASE_KEYS = ("name", "medium", "speed", "duration", "distance", "gait", "depth")
 MAX_REPEAT = 10000
 # Bounds not in wing_model.config.LIMITS (those are shared with the CLI and the nodes).
@@ -182,8 +183,8 @@ def _parse_vehicle(raw: object, source: str) -> dict:
     _check_keys(raw, VEHICLE_KEYS + MODEL_KEYS, where)
     out: dict = {}
     for key, value in raw.items():
-        if key == "power_mode":
-            out[key] = require_choice(f"{where}: key 'power_mode'", value, POWER_MODES, error=ConfigError)
+        if key in CHOICES:
+            out[key] = require_choice(f"{where}: key {key!r}", value, CHOICES[key], error=ConfigError)
         else:
             out[key] = _checked(LIMITS[key], value, where, key)
     return out

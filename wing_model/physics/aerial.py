@@ -24,6 +24,8 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 __all__ = [
+    "DEFAULT_PROFILE_POWER",
+    "PROFILE_POWER_MODELS",
     "AerialPower",
     "aerial_power",
     "frontal_area",
@@ -35,6 +37,10 @@ __all__ = [
     "profile_power",
     "wingspan",
 ]
+
+#: How profile power depends on airspeed: "paper" (eq 24, ½ρSU³C_Dpro) or "pennycuick" (Flight: constant)
+PROFILE_POWER_MODELS = ("paper", "pennycuick")
+DEFAULT_PROFILE_POWER = "paper"
 
 
 class AerialPower(NamedTuple):

@@ -32,6 +32,11 @@ from wing_model.physics.kinematics import (
 )
 from wing_model.physics.scratch import fresh, give
 
+#: How retraction β enters the blade elements (docs/model.md §5): "fold" (the paper's folded wing:
+#: streamwise strips over the projected semi-span s cos β) or "sweep" (the tip rotated aft by β)
+RETRACTION_MODELS = ("fold", "sweep")
+DEFAULT_RETRACTION_MODEL = "fold"
+
 
 class WingLoads(NamedTuple):
     """Loads on ONE starboard wing (+Y), per time step; every field shape (..., T, 3)."""
