@@ -71,6 +71,20 @@ def test_aerial_flags_and_speed(capsys):
         0.5 * 1.225 * math.pi * 0.01 / 4 * 1000 * inp["cd_body"], rel=1e-12)
 
 
+def test_aerial_profile_power_flag(capsys):
+    # default: the config's model.profile_power (paper), echoed in inputs
+    assert run_json(capsys, ["aerial", "--json"])["inputs"]["profile_power"] == guillemot_defaults().model.profile_power
+    result = run_json(capsys, ["aerial", "--profile-power", "pennycuick", "--json"])
+    assert result["inputs"]["profile_power"] == "pennycuick"
+    # constant profile power: at U_mp induced is three times parasite power (profile left out of the 3:1 rule)
+    assert result["induced_power_W"] == pytest.approx(3 * result["parasite_power_W"], rel=1e-10)
+    proc = subprocess.run([str(WING_MODEL), "aerial", "--profile-power", "bogus"], capture_output=True, text=True,
+                          timeout=60, check=False)
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert proc.stderr.splitlines() == [
+        "wing-model aerial: error: --profile-power: 'bogus' is not allowed; allowed paper, pennycuick"]
+
+
 def test_aerial_table(capsys):
     assert main(["aerial"]) == 0
     out = capsys.readouterr().out

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from wing_model.config import LIMITS, load_defaults
+from wing_model.config import CHOICES, LIMITS, load_defaults, require_choice
 from wing_model.paths import config_file
 
 HELP = "aerial power: minimum-power and maximum-range speeds, power breakdown"
@@ -27,6 +27,10 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--speed", metavar="MPS",
                         help=f"airspeed for the power breakdown, {LIMITS['speed'].describe()} "
                         "(default: the minimum-power speed)")
+    parser.add_argument("--profile-power", metavar="MODEL",
+                        help=f"profile power convention, one of {', '.join(CHOICES['profile_power'])}: paper "
+                        "(eq 24, grows as U^3) or pennycuick (constant (8.4/AR) P_am, Pennycuick's Flight) "
+                        "(default: model.profile_power of the defaults file)")
     parser.add_argument("--params", metavar="FILE", help="defaults file (default config/guillemot.yaml)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.set_defaults(func=run)
@@ -38,11 +42,13 @@ def _value(args, attr: str, flag: str, key: str, default: float) -> float:
     return default if text is None else LIMITS[key].check(flag, text)
 
 
-def evaluate(mass, span, chord, hull_diameter, speed, *, k_induced, cd_profile, cd_body, rho_air, g) -> dict:
+def evaluate(mass, span, chord, hull_diameter, speed, *, k_induced, cd_profile, cd_body, rho_air, g,
+             profile_power="paper") -> dict:
     """Result dictionary of ``wing-model aerial --json`` (speed None = at the minimum-power speed)."""
     from wing_model.physics import aerial
 
-    constants = dict(k_induced=k_induced, cd_profile=cd_profile, cd_body=cd_body, rho_air=rho_air, g=g)
+    constants = dict(k_induced=k_induced, cd_profile=cd_profile, cd_body=cd_body, rho_air=rho_air, g=g,
+                     profile_power=profile_power)
     geometry = (mass, span, chord, hull_diameter)
     u_mp = float(aerial.min_power_speed(*geometry, **constants))
     u_mr = float(aerial.max_range_speed(*geometry, **constants))
@@ -81,8 +87,10 @@ def run(args) -> int:
     chord = _value(args, "chord", "--chord", "chord", vehicle.chord)
     hull = _value(args, "hull_diameter", "--hull-diameter", "hull_diameter", vehicle.hull_diameter)
     speed = None if args.speed is None else LIMITS["speed"].check("--speed", args.speed)
+    profile = model.profile_power if args.profile_power is None else require_choice(
+        "--profile-power", args.profile_power, CHOICES["profile_power"])
     result = evaluate(mass, span, chord, hull, speed, k_induced=model.k_induced, cd_profile=model.cd_profile,
-                      cd_body=model.cd_body, rho_air=env.rho_air, g=env.g)
+                      cd_body=model.cd_body, rho_air=env.rho_air, g=env.g, profile_power=profile)
     result["inputs"]["params_file"] = str(defaults.source)
     if args.json:
         print(json.dumps(result))
@@ -99,7 +107,8 @@ def run(args) -> int:
         ("  parasite power", result["parasite_power_W"], "W"),
         ("  total power", result["total_power_W"], "W"),
     ]
-    print(f"aerial model: mass {mass:g} kg, span {span:g} m, chord {chord:g} m, hull {hull:g} m")
+    print(f"aerial model: mass {mass:g} kg, span {span:g} m, chord {chord:g} m, hull {hull:g} m, "
+          f"profile power {profile}")
     for label, value, unit in rows:
         print(f"{label:<28} {value:10.4g} {unit}")
     return 0

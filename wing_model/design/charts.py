@@ -300,6 +300,7 @@ def fig8_chart(constants: Mapping[str, float], *, resolution: int = 25, masses=F
     geometry = (rows.values[:, None, None, None], x.values[None, None, None, :],
                 y.values[None, None, :, None], cols.values[None, :, None, None])
     kwargs = {k: constants[k] for k in AERIAL_KEYS}
+    kwargs["profile_power"] = constants.get("profile_power", "paper")  # docs/model.md §12
     speed = min_power_speed(*geometry, **kwargs)
     power = aerial_power(speed, *geometry, **kwargs).total
     if progress is not None:

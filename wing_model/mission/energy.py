@@ -134,12 +134,13 @@ def default_design(constants, mission: Mission | None = None) -> Design:
 def aerial_phase_power(speed, semi_span, chord, constants) -> AerialPower:
     """Eq 26 power [W] at airspeed ``speed`` [m/s] for wings of ``semi_span``, ``chord`` [m] (any shape).
 
-    Uses b = 2 semi_span + hull_diameter and S = b chord (see module docstring).
+    Uses b = 2 semi_span + hull_diameter and S = b chord (see module docstring), and the profile
+    power convention ``constants.model.profile_power`` ("paper" or "pennycuick", docs/model.md §12).
     """
     v, m, e = constants.vehicle, constants.model, constants.environment
     return aerial_power(speed, v.mass, wingspan(semi_span, v.hull_diameter), chord, v.hull_diameter,
                         k_induced=m.k_induced, cd_profile=m.cd_profile, cd_body=m.cd_body,
-                        rho_air=e.rho_air, g=e.g)
+                        rho_air=e.rho_air, g=e.g, profile_power=m.profile_power)
 
 
 def swim_drag(speed, constants):
