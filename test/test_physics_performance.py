@@ -70,20 +70,22 @@ def test_fig7_power_rises_with_span():
     assert np.all(np.diff(power) > 0)
 
 
-def test_fig7_retraction_cuts_power_more_than_thrust_at_small_pitch_amplitude():
-    # paper: β = 45° cuts thrust 72 % and power 76 % at 0.3 m semi-span. Here (θ0 = 12°) both fall and the
-    # power falls by the larger fraction; docs/model.md explains why this reverses at large θ0.
-    base, ret = _fig7(0.3, 0.0), _fig7(0.3, 45.0)
+def test_sweep_retraction_cuts_power_more_than_thrust_at_small_pitch_amplitude():
+    # paper: β = 45° cuts thrust 72 % and power 76 % at 0.3 m semi-span. Under "sweep" (θ0 = 12°) both fall
+    # and the power falls by the larger fraction; docs/model.md explains why this reverses at large θ0.
+    base, ret = _fig7(0.3, 0.0, retraction_model="sweep"), _fig7(0.3, 45.0, retraction_model="sweep")
     thrust_cut = 1 - ret.thrust / base.thrust
     power_cut = 1 - ret.power / base.power
     assert 0 < thrust_cut < power_cut < 1
 
 
-def test_fig7_retraction_at_best_thrust_pitch_costs_pitch_power():
-    # documented disagreement: at the thrust-maximising pitch amplitude the swept wing pitches about the
-    # rolled y' axis, not its span, and the pitch joint's work outweighs the roll-power saving
+def test_sweep_retraction_at_best_thrust_pitch_costs_pitch_power():
+    # the "sweep" reading's disagreement with the paper: at the thrust-maximising pitch amplitude the swept
+    # wing pitches about the rolled y' axis, not its span, and the pitch joint's work outweighs the
+    # roll-power saving
     pitch = D(np.linspace(0, 60, 61))
-    base, ret = _fig7(0.3, 0.0, pitch_deg=np.rad2deg(pitch)), _fig7(0.3, 45.0, pitch_deg=np.rad2deg(pitch))
+    base = _fig7(0.3, 0.0, pitch_deg=np.rad2deg(pitch), retraction_model="sweep")
+    ret = _fig7(0.3, 45.0, pitch_deg=np.rad2deg(pitch), retraction_model="sweep")
     i, j = np.argmax(base.thrust), np.argmax(ret.thrust)
     assert ret.pitch_power[j] > base.pitch_power[i]
     assert 1 - ret.power[j] / base.power[i] < 1 - ret.thrust[j] / base.thrust[i]

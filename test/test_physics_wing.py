@@ -64,9 +64,11 @@ def test_heave_velocity_is_roll_rate_times_distance_from_roll_axis():
 
 
 def test_batched_sums_equal_reference_element_forces():
+    # the element-by-element formula of the "sweep" reading (strips along the swept plate); the "fold"
+    # reading is reduced to it in test_physics_retraction.py
     kin = _random_kin(40)
     a = 0.0  # leading-edge pitch axis: centre of pressure off the axis, pitch rate enters the flow
-    loads = evaluate_wing(kin, S, C, U, RHO, **COEF, **PLATE, n_elements=12, pitch_axis=a)
+    loads = evaluate_wing(kin, S, C, U, RHO, **COEF, **PLATE, n_elements=12, pitch_axis=a, retraction_model="sweep")
     R = rotation_matrix(kin.angle)
     flow = element_flow(wing_angular_velocity(kin), R[..., 0], strip_midpoints(S, 12), -0.25 * C, U)
     dfx, dfz = element_forces(flow, C, S / 12, RHO, 1.8, 1.7)
@@ -85,12 +87,15 @@ def test_pure_roll_inertial_torques_by_hand():
     assert np.allclose(loads.joint_power[0], [inertia[0, 0] * ddphi * dphi, 0.0, 0.0])
 
 
-def test_joint_power_sums_to_moment_dot_omega():
+@pytest.mark.parametrize("model", ["fold", "sweep"])
+def test_joint_power_sums_to_moment_dot_omega(model):
     kin = _random_kin(60)
-    loads = evaluate_wing(kin, S, C, U, RHO, **COEF, **PLATE, pitch_axis=0.1)
-    inertia = wing_inertia(S, C, RHO, **PLATE, pitch_axis=0.1)
+    loads = evaluate_wing(kin, S, C, U, RHO, **COEF, **PLATE, pitch_axis=0.1, retraction_model=model)
+    # under "fold" the added mass follows the projected strips, so the tensor depends on each sample's β
+    inertia = wing_inertia(S, C, RHO, **PLATE, pitch_axis=0.1, retraction=kin.angle[:, 2], retraction_model=model)
     w, al = wing_angular_velocity(kin), wing_angular_acceleration(kin)
-    m_motor = al @ inertia.T + np.cross(w, w @ inertia.T) - loads.moment_wing
+    m_motor = (np.einsum("...ij,...j", inertia, al) + np.cross(w, np.einsum("...ij,...j", inertia, w))
+               - loads.moment_wing)
     assert np.allclose(loads.joint_power.sum(-1), np.einsum("...i,...i", m_motor, w))
 
 

@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 
+from wing_model.cli.model_options import add_model_flags, apply_model_flags
 from wing_model.config import LIMITS, POWER_MODES, load_defaults, require_choice
 from wing_model.paths import config_file
 
@@ -39,6 +40,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--power-mode", metavar="MODE",
                         help="net: mean signed shaft power; positive: negative power not recovered "
                         f"({', '.join(POWER_MODES)})")
+    add_model_flags(parser, "retraction_model")
     parser.add_argument("--no-added-mass", action="store_true", help="leave out the added-mass inertia")
     parser.add_argument("--no-gyroscopic", action="store_true", help="leave out gyroscopic inertial torques")
     parser.add_argument("--params", metavar="FILE", help="defaults file (default config/guillemot.yaml)")
@@ -51,7 +53,8 @@ def resolve_inputs(args) -> dict:
     """All inputs of ``cycle_performance`` in SI/rad, flags over defaults (validated)."""
     from wing_model.physics import DEFAULT_PITCH_AXIS
 
-    defaults = load_defaults(args.params if args.params else config_file("guillemot.yaml"))
+    defaults = apply_model_flags(args, load_defaults(args.params if args.params else config_file("guillemot.yaml")),
+                                 "retraction_model")
     vehicle, model, gait = defaults.vehicle, defaults.model, defaults.gait_water
     # SI fallbacks; a flag given in degrees is converted, a default stays exactly as loaded.
     fallback = {
@@ -87,7 +90,9 @@ def resolve_inputs(args) -> dict:
         "n_steps": given["n_steps"],
         "n_elements": given["n_elements"],
         "power_mode": power_mode,
+        "retraction_model": model.retraction_model,
         "added_mass": not args.no_added_mass,
+        "added_pitch_inertia": not args.no_added_mass,
         "gyroscopic": not args.no_gyroscopic,
         "pitch_axis_chords": DEFAULT_PITCH_AXIS,
         "params_file": str(defaults.source),
@@ -105,7 +110,8 @@ def evaluate(inputs: dict) -> dict:
         cd_max=inputs["cd_max"], wing_thickness=inputs["wing_thickness_m"],
         wing_density=inputs["wing_density_kg_m3"], n_steps=inputs["n_steps"],
         n_elements=inputs["n_elements"], power_mode=inputs["power_mode"], added_mass=inputs["added_mass"],
-        gyroscopic=inputs["gyroscopic"], pitch_axis=inputs["pitch_axis_chords"])
+        gyroscopic=inputs["gyroscopic"], pitch_axis=inputs["pitch_axis_chords"],
+        added_pitch=inputs["added_pitch_inertia"], retraction_model=inputs["retraction_model"])
     result = {
         "thrust_N": float(perf.thrust),
         "power_W": float(perf.power),
@@ -132,7 +138,8 @@ def run(args) -> int:
           f"retraction {math.degrees(i['retraction_rad']):g} deg, "
           f"roll {math.degrees(i['roll_amplitude_rad']):g} deg, "
           f"pitch {math.degrees(i['pitch_amplitude_rad']):g} deg, phase {math.degrees(i['phase_rad']):g} deg, "
-          f"{i['frequency_hz']:g} Hz, {i['forward_speed_mps']:g} m/s, power mode {i['power_mode']}")
+          f"{i['frequency_hz']:g} Hz, {i['forward_speed_mps']:g} m/s, power mode {i['power_mode']}, "
+          f"retraction model {i['retraction_model']}")
     rows = [
         ("mean thrust", result["thrust_N"], "N"),
         ("mean power", result["power_W"], "W"),

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from wing_model.cli.model_options import add_model_flags, apply_model_flags, model_inputs
 from wing_model.config import LIMITS
 
 HELP = "energy per phase of a mission (offline, physics layer only)"
@@ -19,6 +20,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--params", metavar="FILE", help="defaults file (default config/guillemot.yaml)")
     parser.add_argument("--n-steps", metavar="N",
                         help="samples per wingbeat cycle, integers >= 64 (default: the model's n_steps)")
+    add_model_flags(parser, "retraction_model")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.set_defaults(func=run)
     return parser
@@ -30,15 +32,20 @@ def mission_help() -> str:
     return f"shipped mission name ({', '.join(shipped_missions())}) or path to a mission YAML file"
 
 
-def load(mission_arg: str, params: str | None):
-    """(mission, constants) for a mission name/path and an optional defaults file."""
+def load(mission_arg: str, params: str | None, args=None):
+    """(mission, constants) for a mission name/path and an optional defaults file.
+
+    With ``args``, its model flags (:mod:`wing_model.cli.model_options`) override the constants,
+    after the mission's own ``vehicle:`` overrides: the command line has the last word.
+    """
     from wing_model.config import guillemot_defaults, load_defaults
     from wing_model.mission import load_mission
     from wing_model.mission.energy import mission_constants
 
     defaults = load_defaults(params) if params else guillemot_defaults()
     mission = load_mission(mission_arg, defaults=defaults)
-    return mission, mission_constants(mission, defaults)
+    constants = mission_constants(mission, defaults)
+    return mission, constants if args is None else apply_model_flags(args, constants, "retraction_model")
 
 
 def parse_n_steps(text: str | None) -> int | None:
@@ -68,11 +75,11 @@ def run(args) -> int:
     from wing_model.mission.energy import mission_energy
 
     n_steps = parse_n_steps(args.n_steps)
-    mission, constants = load(args.mission, args.params)
+    mission, constants = load(args.mission, args.params, args)
     result = mission_energy(mission, constants=constants, n_steps=n_steps)
     report = result.as_dict()
     if args.json:
-        print(json.dumps(report))
+        print(json.dumps({**report, "inputs": model_inputs(constants)}))
     else:
         print(f"mission {mission.name}: {mission.description}")
         print(format_table(report))

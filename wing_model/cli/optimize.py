@@ -8,6 +8,7 @@ import math
 import sys
 
 from wing_model.cli.mission_energy import format_table, load, mission_help, parse_n_steps
+from wing_model.cli.model_options import add_model_flags, model_inputs
 from wing_model.config import POWER_MODES, require_choice, require_int_range
 from wing_model.errors import UserError
 
@@ -39,6 +40,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--fix-gait", action="store_true",
                         help="pin roll amplitude, pitch amplitude and frequency to gait_water of the config "
                         "(geometry and retraction stay free)")
+    add_model_flags(parser, "retraction_model")
     parser.add_argument("--params", metavar="FILE", help="defaults file (default config/guillemot.yaml)")
     parser.add_argument("--n-steps", metavar="N", help="samples per wingbeat cycle, integers >= 64")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
@@ -101,7 +103,7 @@ def run(args) -> int:
     base = DesignBounds()
     bounds = dataclasses.replace(base, semi_span=parse_interval("--semi-span", args.semi_span, base.semi_span),
                                  chord=parse_interval("--chord", args.chord, base.chord))
-    mission, constants = load(args.mission, args.params)
+    mission, constants = load(args.mission, args.params, args)
     constants = with_power_mode(constants, power_mode)
     if args.fix_gait:
         g = constants.gait_water
@@ -117,7 +119,7 @@ def run(args) -> int:
             progress.close()
         if args.json:
             print(json.dumps({"mission": mission.name, "power_mode": constants.model.power_mode,
-                              "pareto": [p.as_dict() for p in front]}))
+                              "pareto": [p.as_dict() for p in front], "inputs": model_inputs(constants)}))
         else:
             print(f"mission {mission.name}: {len(front)} non-dominated designs (aerial vs aquatic energy)")
             print(f"{'aerial J':>10} {'aquatic J':>10} {'total J':>10} {'span m':>7} {'chord m':>7} "
@@ -137,7 +139,7 @@ def run(args) -> int:
         progress.close()
     report = result.as_dict()
     if args.json:
-        print(json.dumps(report))
+        print(json.dumps({**report, "inputs": model_inputs(constants)}))
         return 0
     d = report["design"]
     print(f"mission {mission.name}: optimal design ({result.generations} generations, "

@@ -52,7 +52,7 @@ def _f(name, description, lo, hi, read_only=True, check=common.positive):
 
 PARAMETERS = vehicle_parameters.constants(
     "vehicle.semi_span", "vehicle.chord", "vehicle.wing_thickness", "vehicle.wing_density", "model.cl_max",
-    "model.cd_max", "model.n_elements", "environment.rho_water", "environment.rho_air",
+    "model.cd_max", "model.n_elements", "model.retraction_model", "environment.rho_water", "environment.rho_air",
 ) + [
     P("medium", Parameter.Type.STRING, common.plain_descriptor(
         "Fluid when no odom is used: 'air' or 'water'", choices=MEDIA), _medium),
@@ -102,7 +102,8 @@ class ForceEstimator(Node):
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(DIAGNOSTICS_PERIOD, self._publish_diagnostics, clock=self._steady)
         self.get_logger().info(
-            f"estimating loads of {v['model.n_elements']} blade elements per wing; "
+            f"estimating loads of {v['model.n_elements']} blade elements per wing "
+            f"(retraction model {v['model.retraction_model']}); "
             f"{'waiting for odom' if self._wait_odom else f'{self._medium} at {self._speed:g} m/s'}")
 
     def _accept_changes(self, params) -> str | None:
@@ -177,7 +178,7 @@ class ForceEstimator(Node):
             kin, v["vehicle.semi_span"], v["vehicle.chord"], speed, rho,
             cl_max=v["model.cl_max"], cd_max=v["model.cd_max"], wing_thickness=v["vehicle.wing_thickness"],
             wing_density=v["vehicle.wing_density"], n_elements=v["model.n_elements"],
-            added_mass=v["added_mass"], gyroscopic=v["gyroscopic"])
+            added_mass=v["added_mass"], gyroscopic=v["gyroscopic"], retraction_model=v["model.retraction_model"])
         effort = loads.joint_torque.transpose(1, 0, 2).reshape(n, 6)
         out = trajectory_cdr.encode(traj.stamp, traj.joint_names, traj.offsets.tolist(),
                                     [traj.positions, traj.velocities, traj.accelerations, effort])

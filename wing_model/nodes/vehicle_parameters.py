@@ -10,8 +10,17 @@ from __future__ import annotations
 from rclpy.parameter import Parameter
 
 from wing_model.nodes import common
+from wing_model.physics import RETRACTION_MODELS
 
 P = common.ParameterSpec
+
+
+def _choice(name: str, description: str, choices) -> common.ParameterSpec:
+    def check(value):
+        return None if value in choices else f"use one of {', '.join(choices)}"
+
+    return P(name, Parameter.Type.STRING, common.plain_descriptor(description, read_only=True, choices=choices),
+             check)
 
 
 def _constant(name: str, description: str, lo: float, hi: float, check=common.positive) -> common.ParameterSpec:
@@ -31,6 +40,8 @@ _TABLE = [
     _constant("model.cd_max", "Harmonic drag maximum C_Dmax (eq 7)", 0.0, 10.0),
     P("model.n_elements", Parameter.Type.INTEGER, common.int_descriptor(
         "Blade elements per wing", 1, 1000, read_only=True)),
+    _choice("model.retraction_model", "How retraction enters the blade elements: 'fold' (the paper's folded "
+            "wing, projected span s cos beta) or 'sweep' (tip rotated aft)", RETRACTION_MODELS),
     _constant("model.k_induced", "Induced drag factor k of eq 26", 0.0, 10.0),
     _constant("model.cd_profile", "Wing profile drag coefficient of eq 26", 0.0, 10.0),
     _constant("model.cd_body", "Body drag coefficient on the frontal area (eq 26)", 0.0, 10.0),

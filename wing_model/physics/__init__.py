@@ -16,6 +16,7 @@ from wing_model.physics.blade_element import (
 from wing_model.physics.inertia import (
     DEFAULT_PITCH_AXIS,
     added_mass_inertia,
+    added_pitch_inertia,
     body_inertia,
     flat_plate_inertia,
     point_mass_tensor,
@@ -41,6 +42,8 @@ from wing_model.physics.performance import (
     cycle_times,
 )
 from wing_model.physics.wing import (
+    DEFAULT_RETRACTION_MODEL,
+    RETRACTION_MODELS,
     CoreLoads,
     WingLoads,
     evaluate_wing,
@@ -50,9 +53,9 @@ from wing_model.physics.wing import (
 )
 
 __all__ = [
-    "DEFAULT_PITCH_AXIS", "DEFAULT_POWER_MODE", "POWER_MODES",
+    "DEFAULT_PITCH_AXIS", "DEFAULT_POWER_MODE", "DEFAULT_RETRACTION_MODEL", "POWER_MODES", "RETRACTION_MODELS",
     "CoreLoads", "CyclePerformance", "ElementFlow", "JointKinematics", "WingLoads",
-    "added_mass_inertia", "blade_loads", "blade_sums", "body_angular_acceleration", "body_angular_velocity",
+    "added_mass_inertia", "added_pitch_inertia", "blade_loads", "blade_sums", "body_angular_acceleration", "body_angular_velocity",
     "body_inertia", "cycle_mean", "cycle_performance", "cycle_times", "element_flow", "element_forces",
     "evaluate_wing", "flat_plate_inertia", "harmonic_joint_kinematics", "heave_velocity", "joint_axes_wing",
     "mirror_to_port", "point_mass_tensor", "rotation_matrix", "strip_midpoints", "to_body",

@@ -108,6 +108,38 @@ def added_mass_moments(semi_span, chord, fluid_density, n_elements: int = 20, pi
     return m_total * x_h**2, m_total * mean_r2, 0.0 * m_total, m_total * x_h * s / 2.0
 
 
+def added_pitch_inertia(semi_span, chord, fluid_density):
+    """Added moment of inertia of the strips' plate section about its own mid-chord, kg m^2, shape (...).
+
+    A flat plate of half chord b pitching in a fluid carries π ρ b⁴ / 8 per unit span about its
+    mid-chord (Theodorsen 1935; Newman, *Marine Hydrodynamics*, 1977, §4.13), on top of the
+    translating added mass π ρ b² at mid-chord that eq 8's point masses represent. About the quarter
+    chord the point mass alone gives π ρ b⁴ / 4, the exact value is π ρ b⁴ (1/8 + 1/4): without this term
+    the added pitch inertia is a third too low. It acts about the spanwise (y) axis only:
+    I_yy += π ρ c⁴ s / 128.
+
+    Args:
+        semi_span: span covered by the strips, m, shape (...).
+        chord: c, m, shape (...).
+        fluid_density: ρ, kg/m^3, shape (...).
+    """
+    s, c, rho = (np.asarray(v, dtype=float) for v in (semi_span, chord, fluid_density))
+    return np.pi * rho * c**4 * s / 128.0
+
+
+def rotate_about_z(components, sin_angle, cos_angle):
+    """(I_xx, I_xy, I_yy, I_zz) of Rz I Rzᵀ, for Rz the frame rotation about z (v' = Rz v) by an angle.
+
+    Rz = [[cos, sin, 0], [−sin, cos, 0], [0, 0, 1]] (the retraction rotation R_β of eq 9); I_xz = I_yz = 0
+    stay zero and I_zz is unchanged. Arguments broadcast; sin_angle, cos_angle of shape (...).
+    """
+    ixx, ixy, iyy, izz = components
+    s, c = sin_angle, cos_angle
+    cs, cc, ss = c * s, c * c, s * s
+    return (cc * ixx + 2.0 * cs * ixy + ss * iyy, cs * (iyy - ixx) + (cc - ss) * ixy,
+            ss * ixx - 2.0 * cs * ixy + cc * iyy, izz)
+
+
 def tensor_components(sxx, syy, szz, sxy):
     """(I_xx, I_xy, I_yy, I_zz) of the tensor built from these second moments (I_xz = I_yz = 0)."""
     return syy + szz, -sxy, sxx + szz, sxx + syy

@@ -13,7 +13,7 @@ from wing_model.errors import UserError
 from wing_model.physics.inertia import DEFAULT_PITCH_AXIS
 from wing_model.physics.kinematics import sin_cos
 from wing_model.physics.scratch import Scratch, fresh
-from wing_model.physics.wing import wing_core_components
+from wing_model.physics.wing import DEFAULT_RETRACTION_MODEL, check_retraction_model, wing_core_components
 
 POWER_MODES = ("net", "positive")
 DEFAULT_POWER_MODE = "net"
@@ -63,7 +63,8 @@ def _validate(n_steps, n_elements, power_mode):
 def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplitude, phase, frequency,
                       forward_speed, *, fluid_density, cl_max, cd_max, wing_thickness, wing_density,
                       n_steps=64, n_elements=20, power_mode=DEFAULT_POWER_MODE, added_mass=True,
-                      gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS, workers=None) -> CyclePerformance:
+                      gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS, added_pitch=True,
+                      retraction_model=DEFAULT_RETRACTION_MODEL, workers=None) -> CyclePerformance:
     """Thrust and power of both wings over one harmonic wingbeat, for a batch of designs.
 
     All design arguments broadcast to one batch shape (...). The wingbeat is sampled at ``n_steps``
@@ -76,7 +77,8 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
         n_steps: samples per wingbeat. n_elements: blade elements per wing.
         power_mode: "net" (mean of τ q̇ per joint, the paper's; default) or "positive" (mean of
             max(τ q̇, 0) per joint, for drives that cannot regenerate).
-        added_mass, gyroscopic, pitch_axis: as in :func:`~wing_model.physics.wing.evaluate_wing`.
+        added_mass, gyroscopic, pitch_axis, added_pitch, retraction_model: as in
+            :func:`~wing_model.physics.wing.evaluate_wing` (retraction_model "fold", the default, or "sweep").
         workers: threads over batch chunks of 2**15 design-samples (numpy releases the GIL); default None =
             one per CPU. Batches of one chunk (up to 1024 designs at 64 steps) always run in the calling
             thread. The results do not depend on it.
@@ -85,6 +87,7 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
         CyclePerformance, each field shape (...).
     """
     _validate(n_steps, n_elements, power_mode)
+    check_retraction_model(retraction_model)
     if workers is not None and (int(workers) != workers or workers < 1):
         raise UserError(f"workers={workers!r} is invalid: use None (one thread per CPU) or an integer >= 1")
     params = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (
@@ -128,10 +131,11 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
         dth -= np.multiply(s_r, th0 * w * s_psi, out=tmp)
         rate = (dphi, dth, None)
         accel = (np.multiply(s_r, -(phi0 * w * w), out=fresh(take)), np.multiply(theta, -(w * w), out=fresh(take)), None)
-        (ex, _, ez), (fx, _, fz), _, torque = wing_core_components(
+        (ex, ey, ez), (fx, fy, fz), _, torque = wing_core_components(
             *sin_cos(theta, take), np.sin(beta), np.cos(beta), rate, accel,
             s, c, U, rho, cl_max=cl, cd_max=cd, wing_thickness=t_w, wing_density=rho_w, n_elements=n_elements,
-            added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=a, take=take)
+            added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=a, added_pitch=added_pitch,
+            retraction_model=retraction_model, take=take)
         means = []
         for i in range(2):
             p = np.multiply(torque[i], rate[i], out=tmp)
@@ -139,8 +143,10 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
                 np.maximum(p, 0.0, out=p)
             means.append(2.0 * cycle_mean(p, axis=0))
         roll_p, pitch_p = means
-        body_x = np.multiply(ex, fx, out=tmp)  # body X = R X̂ · F_wing, F_y = 0
+        body_x = np.multiply(ex, fx, out=tmp)  # body X = R X̂ · F_wing
         body_x += np.multiply(ez, fz, out=ex)
+        if not np.isscalar(fy):  # a spanwise wing-axis force only under "fold" with β ≠ 0
+            body_x += np.multiply(ey, fy, out=ez)
         thrust = 2.0 * cycle_mean(body_x, axis=0)
         out[:, sl] = (thrust, roll_p + pitch_p, roll_p, pitch_p,
                       np.abs(torque[0], out=tmp).max(axis=0), np.abs(torque[1], out=tmp).max(axis=0))

@@ -18,10 +18,11 @@ from wing_model.errors import UserError
 from wing_model.physics.blade_element import linear_flow_loads
 from wing_model.physics.inertia import (
     DEFAULT_PITCH_AXIS,
-    added_mass_inertia,
     added_mass_moments,
+    added_pitch_inertia,
     flat_plate_inertia,
     flat_plate_moments,
+    rotate_about_z,
     tensor_components,
 )
 from wing_model.physics.kinematics import (
@@ -49,15 +50,45 @@ class WingLoads(NamedTuple):
     joint_power: np.ndarray  #: W, joint_torque * joint rate
 
 
+def check_retraction_model(retraction_model) -> str:
+    """``retraction_model`` if it is one of :data:`RETRACTION_MODELS`, else ValueError naming the allowed values."""
+    if retraction_model not in RETRACTION_MODELS:
+        raise ValueError(f"retraction_model={retraction_model!r} is invalid: use one of {', '.join(RETRACTION_MODELS)}")
+    return retraction_model
+
+
+def _fluid_inertia(s, c, rho, n_elements, a, sb, cb, fold, added_pitch):
+    """(I_xx, I_xy, I_yy, I_zz) of the added mass in wing axes (see :func:`wing_inertia`)."""
+    span = s * cb if fold else s
+    ixx, ixy, iyy, izz = tensor_components(*added_mass_moments(span, c, rho, n_elements, a))
+    if added_pitch:
+        iyy = iyy + added_pitch_inertia(span, c, rho)
+    if fold:  # strips laid out in the pitched (β = 0) axes, turned into wing axes by R_β
+        return rotate_about_z((ixx, ixy, iyy, izz), sb, cb)
+    return ixx, ixy, iyy, izz
+
+
 def wing_inertia(semi_span, chord, fluid_density, *, wing_thickness, wing_density, n_elements=20,
-                 added_mass=True, pitch_axis=DEFAULT_PITCH_AXIS) -> np.ndarray:
+                 added_mass=True, pitch_axis=DEFAULT_PITCH_AXIS, added_pitch=True, retraction=0.0,
+                 retraction_model=DEFAULT_RETRACTION_MODEL) -> np.ndarray:
     """Total inertia I = I_RB + I_A about the root in wing axes, kg m^2, shape (..., 3, 3).
 
-    Arguments as in :func:`evaluate_wing` (all broadcastable to the batch shape (...)).
+    I_RB is the plate of span s swept by β (eq 9's rotation). Under ``fold`` the added mass belongs to
+    the streamwise strips over the projected span s cos β (as the hydrodynamics, docs/model.md §6);
+    under ``sweep`` to strips along the plate's own span. Arguments as in :func:`evaluate_wing`
+    (all broadcastable to the batch shape (...)); ``retraction``: β, rad.
     """
     inertia = flat_plate_inertia(semi_span, chord, wing_thickness, wing_density, pitch_axis)
     if added_mass:
-        inertia = inertia + added_mass_inertia(semi_span, chord, fluid_density, n_elements, pitch_axis)
+        fold = check_retraction_model(retraction_model) == "fold"
+        beta = np.asarray(retraction, dtype=float)
+        ixx, ixy, iyy, izz = _fluid_inertia(np.asarray(semi_span, dtype=float), chord, fluid_density,
+                                            _check_elements(n_elements), pitch_axis, np.sin(beta),
+                                            np.cos(beta), fold, added_pitch)
+        ixx, ixy, iyy, izz = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (ixx, ixy, iyy, izz)))
+        zero = np.zeros_like(ixx)
+        inertia = inertia + np.stack([np.stack([ixx, ixy, zero], -1), np.stack([ixy, iyy, zero], -1),
+                                      np.stack([zero, zero, izz], -1)], -2)
     return inertia
 
 
@@ -76,9 +107,17 @@ class CoreLoads(NamedTuple):
     joint_torque: np.ndarray  #: N m, [roll, pitch, retraction]
 
 
+def _minus(h, m):
+    """h − m in place, where m may be the scalar 0.0 of a component that vanishes identically."""
+    if not (np.isscalar(m) and m == 0.0):
+        h -= m
+    return h
+
+
 def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_speed, fluid_density, *,
                          cl_max, cd_max, wing_thickness, wing_density, n_elements=20, added_mass=True,
-                         gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS, take=None):
+                         gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS, added_pitch=True,
+                         retraction_model=DEFAULT_RETRACTION_MODEL, take=None):
     """Component-wise core of :func:`wing_core` (no (..., 3) stacking), for batched sweeps.
 
     Every argument broadcasts against every other one, so the caller chooses the layout: design
@@ -89,15 +128,17 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
     Args:
         st, ct, sb, cb: sin θ, cos θ, sin β, cos β.
         rate, accel: joint rate (rad/s) and accel (rad/s^2) triples; β̇, β̈ may be None (constant β).
-        semi_span ... pitch_axis: design parameters as in :func:`evaluate_wing`.
+        semi_span ... retraction_model: design parameters and options as in :func:`evaluate_wing`.
         take: optional factory of work arrays of the broadcast shape
             (a :class:`~wing_model.physics.scratch.Scratch`, for chunked loops); None allocates.
 
     Returns:
         (roll_axis, force, moment, torque): four triples of arrays of the broadcast shape (wing axes;
-        N, N m, N m). The spanwise force is 0.0 (scalar).
+        N, N m, N m). A component that vanishes identically (the spanwise force under ``sweep``, the
+        pitch moment with the pitch axis at the centre of pressure) is the scalar 0.0.
     """
     n_elements = _check_elements(n_elements)
+    fold = check_retraction_model(retraction_model) == "fold"
     (ox, oy, oz), (ax, ay, az) = angular_components(st, ct, sb, cb, rate, accel, take=take)
     s = np.asarray(semi_span, dtype=float)
     c = np.asarray(chord, dtype=float)
@@ -110,27 +151,46 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
     x_cp = (a - 0.25) * c
     xi = (np.arange(n_elements) + 0.5) / n_elements
     tmp, tmp2 = fresh(take), fresh(take)
+    if fold:
+        # The paper's folded wing: streamwise strips over the projected span s cos β, in the pitched
+        # (β = 0) axes, where ω = R_βᵀ ω_wing = (φ̇ cθ, −θ̇, ω_z) and body X̂ = (cθ, 0, −sθ).
+        span = s * cb
+        o_x = np.multiply(cb, ox, out=fresh(take))
+        o_x -= np.multiply(sb, oy, out=tmp)
+        o_y = np.multiply(sb, ox, out=fresh(take))
+        o_y += np.multiply(cb, oy, out=tmp)
+        a_x = np.multiply(ct, -U, out=fresh(take))
+    else:  # strips along the swept plate's own span
+        span, o_x, o_y = s, ox, oy
+        a_x = np.multiply(ct, -U * cb, out=fresh(take))
     a_z = np.multiply(st, U, out=fresh(take))  # −U e_z + ω_y x_cp
     if np.any(x_cp):
-        a_z += np.multiply(oy, x_cp, out=tmp)
-    flow = (np.multiply(ct, -U * cb, out=fresh(take)), np.multiply(oz, s, out=fresh(take)), a_z,
-            np.multiply(ox, -s, out=fresh(take)))
-    force, moment = linear_flow_loads(*flow, xi, s, c, x_cp, fluid_density, cl_max, cd_max, take=take)
+        a_z += np.multiply(o_y, x_cp, out=tmp)
+    flow = (a_x, np.multiply(oz, span, out=fresh(take)), a_z, np.multiply(o_x, -span, out=fresh(take)))
+    force, moment = linear_flow_loads(*flow, xi, span, c, x_cp, fluid_density, cl_max, cd_max, take=take)
     give(take, *flow)
+    if fold:  # back to wing axes: v_wing = R_β v_pitched
+        give(take, o_x, o_y)
+        fx, _, fz = force
+        mx, my, mz = moment
+        force = (fx * cb, fx * nsb, fz)
+        if np.isscalar(my) and my == 0.0:
+            moment = (mx * cb, mx * nsb, mz)
+        else:
+            moment = (mx * cb + my * sb, mx * nsb + my * cb, mz)
     mx, my, mz = moment
 
     # the four nonzero components of wing_inertia (same sums, without building the tensors)
     ixx, ixy, iyy, izz = tensor_components(*flat_plate_moments(s, c, wing_thickness, wing_density, a))
     if added_mass:
-        am = tensor_components(*added_mass_moments(s, c, fluid_density, n_elements, a))
+        am = _fluid_inertia(s, c, fluid_density, n_elements, a, sb, cb, fold, added_pitch)
         ixx, ixy, iyy, izz = ixx + am[0], ixy + am[1], iyy + am[2], izz + am[3]
     hx = np.multiply(ixx, ax, out=fresh(take))
     hx += np.multiply(ixy, ay, out=tmp)
     hx -= mx
     hy = np.multiply(ixy, ax, out=fresh(take))
     hy += np.multiply(iyy, ay, out=tmp)
-    if np.any(x_cp):
-        hy -= my
+    _minus(hy, my)
     hz = np.multiply(izz, az, out=fresh(take))
     hz -= mz
     if gyroscopic:  # + ω × (I ω), expanded for I with I_xz = I_yz = 0
@@ -163,7 +223,8 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
 
 def wing_core(kin: JointKinematics, semi_span, chord, forward_speed, fluid_density, *, cl_max, cd_max,
               wing_thickness, wing_density, n_elements=20, added_mass=True, gyroscopic=True,
-              pitch_axis=DEFAULT_PITCH_AXIS) -> CoreLoads:
+              pitch_axis=DEFAULT_PITCH_AXIS, added_pitch=True,
+              retraction_model=DEFAULT_RETRACTION_MODEL) -> CoreLoads:
     """Wing-axis loads and joint torques without the body-axis transforms (arguments: evaluate_wing)."""
     theta, beta = kin.angle[..., 1], kin.angle[..., 2]
     rate = tuple(kin.rate[..., i] for i in range(3))
@@ -181,13 +242,14 @@ def wing_core(kin: JointKinematics, semi_span, chord, forward_speed, fluid_densi
     parts = wing_core_components(
         st, ct, sb, cb, tuple(motion[:3]), tuple(motion[3:]), s, c, U, rho, cl_max=cl, cd_max=cd,
         wing_thickness=t_w, wing_density=rho_w, n_elements=n_elements, added_mass=added_mass,
-        gyroscopic=gyroscopic, pitch_axis=a)
+        gyroscopic=gyroscopic, pitch_axis=a, added_pitch=added_pitch, retraction_model=retraction_model)
     return CoreLoads(*(np.stack(np.broadcast_arrays(*p), axis=-1) for p in parts))
 
 
 def evaluate_wing(kin: JointKinematics, semi_span, chord, forward_speed, fluid_density, *, cl_max, cd_max,
                   wing_thickness, wing_density, n_elements=20, added_mass=True, gyroscopic=True,
-                  pitch_axis=DEFAULT_PITCH_AXIS) -> WingLoads:
+                  pitch_axis=DEFAULT_PITCH_AXIS, added_pitch=True,
+                  retraction_model=DEFAULT_RETRACTION_MODEL) -> WingLoads:
     """Hydrodynamic and inertial loads on one starboard wing for any sampled joint trajectory.
 
     Only kin's per-sample angle / rate / accel are used: no periodicity is assumed.
@@ -205,13 +267,18 @@ def evaluate_wing(kin: JointKinematics, semi_span, chord, forward_speed, fluid_d
         added_mass: include I_A (eq 8) in the inertia.
         gyroscopic: include ω × (I ω) in dH/dt (the paper omits it).
         pitch_axis: pitch-axis position in chords aft of the leading edge, (...). Default quarter chord.
+        added_pitch: include the plate's own added pitch inertia π ρ c⁴ s / 128 (docs/model.md §6).
+        retraction_model: how β enters the blade elements (docs/model.md §5): "fold" (default, the
+            paper's folded wing: streamwise strips over the projected span s cos β, chord unchanged) or
+            "sweep" (strips along the swept plate, seeing the chordwise flow U cos β).
 
     Returns:
         WingLoads, every field shape (..., T, 3).
     """
     core = wing_core(kin, semi_span, chord, forward_speed, fluid_density, cl_max=cl_max, cd_max=cd_max,
                      wing_thickness=wing_thickness, wing_density=wing_density, n_elements=n_elements,
-                     added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=pitch_axis)
+                     added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=pitch_axis,
+                     added_pitch=added_pitch, retraction_model=retraction_model)
     R = rotation_matrix(kin.angle)
     return WingLoads(
         force_body=to_body(R, core.force_wing),

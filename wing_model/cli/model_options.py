@@ -1,0 +1,48 @@
+"""Command-line flags that override one-word model choices of the defaults file (``model.<key>``).
+
+One table for every subcommand that evaluates the wing, so a flag has the same name, help and check
+everywhere: ``--retraction-model fold|sweep`` (``aquatic``, ``chart``, ``mission-energy``, ``optimize``,
+``reproduce``). The allowed values are :data:`wing_model.config.CHOICES`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from wing_model.config import CHOICES, require_choice
+
+#: model key -> (flag, help text)
+MODEL_FLAGS = {
+    "retraction_model": ("--retraction-model",
+                         "how retraction beta enters the blade elements: fold (the paper's folded wing, "
+                         "projected span s cos beta) or sweep (tip rotated aft); default: the config's "
+                         "model.retraction_model"),
+}
+
+
+def add_model_flags(parser, *keys: str) -> None:
+    """Add the flags of ``keys`` (model keys of :data:`MODEL_FLAGS`) to an argparse parser."""
+    for key in keys:
+        flag, text = MODEL_FLAGS[key]
+        parser.add_argument(flag, dest=key, metavar="MODEL", default=None,
+                            help=f"{text} ({', '.join(CHOICES[key])})")
+
+
+def apply_model_flags(args, defaults, *keys: str):
+    """``defaults`` (a :class:`wing_model.config.Defaults`) with the given flags' values in ``model``.
+
+    A flag left out keeps the configured value; an unknown value is a one-line UserError naming the flag.
+    """
+    changes = {}
+    for key in keys:
+        value = getattr(args, key, None)
+        if value is not None:
+            changes[key] = require_choice(MODEL_FLAGS[key][0], value, CHOICES[key])
+    if not changes:
+        return defaults
+    return dataclasses.replace(defaults, model=dataclasses.replace(defaults.model, **changes))
+
+
+def model_inputs(defaults) -> dict:
+    """The one-word model choices in force, for the ``inputs`` object of a ``--json`` report."""
+    return {key: getattr(defaults.model, key) for key in CHOICES}
