@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
-from wing_model.config import CHOICES, LIMITS, load_defaults, require_choice
+from wing_model.cli.model_options import add_model_flags, apply_model_flags
+from wing_model.config import LIMITS, load_defaults
 from wing_model.paths import config_file
 
 HELP = "aerial power: minimum-power and maximum-range speeds, power breakdown"
@@ -27,10 +28,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--speed", metavar="MPS",
                         help=f"airspeed for the power breakdown, {LIMITS['speed'].describe()} "
                         "(default: the minimum-power speed)")
-    parser.add_argument("--profile-power", metavar="MODEL",
-                        help=f"profile power convention, one of {', '.join(CHOICES['profile_power'])}: paper "
-                        "(eq 24, grows as U^3) or pennycuick (constant (8.4/AR) P_am, Pennycuick's Flight) "
-                        "(default: model.profile_power of the defaults file)")
+    add_model_flags(parser, "profile_power")
     parser.add_argument("--params", metavar="FILE", help="defaults file (default config/guillemot.yaml)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.set_defaults(func=run)
@@ -80,15 +78,15 @@ def evaluate(mass, span, chord, hull_diameter, speed, *, k_induced, cd_profile, 
 
 
 def run(args) -> int:
-    defaults = load_defaults(args.params if args.params else config_file("guillemot.yaml"))
+    defaults = apply_model_flags(args, load_defaults(args.params if args.params else config_file("guillemot.yaml")),
+                                 "profile_power")
     vehicle, model, env = defaults.vehicle, defaults.model, defaults.environment
     mass = _value(args, "mass", "--mass", "mass", vehicle.mass)
     span = _value(args, "span", "--span", "span", vehicle.span)
     chord = _value(args, "chord", "--chord", "chord", vehicle.chord)
     hull = _value(args, "hull_diameter", "--hull-diameter", "hull_diameter", vehicle.hull_diameter)
     speed = None if args.speed is None else LIMITS["speed"].check("--speed", args.speed)
-    profile = model.profile_power if args.profile_power is None else require_choice(
-        "--profile-power", args.profile_power, CHOICES["profile_power"])
+    profile = model.profile_power
     result = evaluate(mass, span, chord, hull, speed, k_induced=model.k_induced, cd_profile=model.cd_profile,
                       cd_body=model.cd_body, rho_air=env.rho_air, g=env.g, profile_power=profile)
     result["inputs"]["params_file"] = str(defaults.source)

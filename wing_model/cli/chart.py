@@ -7,7 +7,7 @@ import os
 import sys
 from pathlib import Path
 
-from wing_model.cli.model_options import add_model_flags, apply_model_flags
+from wing_model.cli.model_options import BOTH_MEDIA, add_model_flags, apply_model_flags
 from wing_model.errors import UserError
 
 HELP = "nested performance charts of the paper (fig6, fig7, fig8) as PNG/SVG"
@@ -34,7 +34,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                         help="grid points per inner axis (amplitudes 0..45 deg; span, chord), "
                         f"{RESOLUTION_RANGE[0]}..{RESOLUTION_RANGE[1]} (default 25)")
     parser.add_argument("--params", metavar="FILE", help="defaults file (default config/guillemot.yaml)")
-    add_model_flags(parser, "retraction_model")
+    add_model_flags(parser, *BOTH_MEDIA)
     parser.set_defaults(func=run)
     return parser
 
@@ -123,7 +123,7 @@ def run(args) -> int:
     dpi = _int_flag("--dpi", args.dpi, *DPI_RANGE)
     resolution = _int_flag("--resolution", args.resolution, *RESOLUTION_RANGE)
     defaults = guillemot_defaults() if args.params is None else load_defaults(args.params)
-    defaults = apply_model_flags(args, defaults, "retraction_model")
+    defaults = apply_model_flags(args, defaults, *BOTH_MEDIA)
     out = _output_dir(args.out)
 
     from wing_model.design.charts import chart_constants, plot_chart

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from wing_model.cli.model_options import add_model_flags, apply_model_flags, model_inputs
+from wing_model.cli.model_options import BOTH_MEDIA, add_model_flags, apply_model_flags, model_inputs
 from wing_model.config import LIMITS
 
 HELP = "energy per phase of a mission (offline, physics layer only)"
@@ -20,7 +20,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--params", metavar="FILE", help="defaults file (default config/guillemot.yaml)")
     parser.add_argument("--n-steps", metavar="N",
                         help="samples per wingbeat cycle, integers >= 64 (default: the model's n_steps)")
-    add_model_flags(parser, "retraction_model")
+    add_model_flags(parser, *BOTH_MEDIA)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.set_defaults(func=run)
     return parser
@@ -45,7 +45,7 @@ def load(mission_arg: str, params: str | None, args=None):
     defaults = load_defaults(params) if params else guillemot_defaults()
     mission = load_mission(mission_arg, defaults=defaults)
     constants = mission_constants(mission, defaults)
-    return mission, constants if args is None else apply_model_flags(args, constants, "retraction_model")
+    return mission, constants if args is None else apply_model_flags(args, constants, *BOTH_MEDIA)
 
 
 def parse_n_steps(text: str | None) -> int | None:

@@ -2,7 +2,8 @@
 
 One table for every subcommand that evaluates the wing, so a flag has the same name, help and check
 everywhere: ``--retraction-model fold|sweep`` (``aquatic``, ``chart``, ``mission-energy``, ``optimize``,
-``reproduce``). The allowed values are :data:`wing_model.config.CHOICES`.
+``reproduce``) and ``--profile-power paper|pennycuick`` (``aerial``, ``chart``, ``mission-energy``,
+``optimize``, ``reproduce``). The allowed values are :data:`wing_model.config.CHOICES`.
 """
 
 from __future__ import annotations
@@ -17,7 +18,12 @@ MODEL_FLAGS = {
                          "how retraction beta enters the blade elements: fold (the paper's folded wing, "
                          "projected span s cos beta) or sweep (tip rotated aft); default: the config's "
                          "model.retraction_model"),
+    "profile_power": ("--profile-power",
+                      "aerial profile power: paper (eq 24, grows as U^3) or pennycuick (constant (8.4/AR) P_am, "
+                      "Pennycuick's Flight); default: the config's model.profile_power"),
 }
+#: the flags of the commands that evaluate both media (aquatic wing and aerial power)
+BOTH_MEDIA = ("retraction_model", "profile_power")
 
 
 def add_model_flags(parser, *keys: str) -> None:

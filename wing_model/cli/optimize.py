@@ -8,7 +8,7 @@ import math
 import sys
 
 from wing_model.cli.mission_energy import format_table, load, mission_help, parse_n_steps
-from wing_model.cli.model_options import add_model_flags, model_inputs
+from wing_model.cli.model_options import BOTH_MEDIA, add_model_flags, model_inputs
 from wing_model.config import POWER_MODES, require_choice, require_int_range
 from wing_model.errors import UserError
 
@@ -40,7 +40,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--fix-gait", action="store_true",
                         help="pin roll amplitude, pitch amplitude and frequency to gait_water of the config "
                         "(geometry and retraction stay free)")
-    add_model_flags(parser, "retraction_model")
+    add_model_flags(parser, *BOTH_MEDIA)
     parser.add_argument("--params", metavar="FILE", help="defaults file (default config/guillemot.yaml)")
     parser.add_argument("--n-steps", metavar="N", help="samples per wingbeat cycle, integers >= 64")
     parser.add_argument("--json", action="store_true", help="print one JSON object")

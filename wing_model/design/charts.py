@@ -51,7 +51,7 @@ PHASE = np.pi / 2.0                           # pitch leads roll by 90 deg (pape
 
 AQUATIC_KEYS = ("fluid_density", "cl_max", "cd_max", "wing_thickness", "wing_density")
 AERIAL_KEYS = ("k_induced", "cd_profile", "cd_body", "rho_air", "g")
-AQUATIC_OPTIONS = ("n_steps", "n_elements", "power_mode")  # used when present in the constants
+AQUATIC_OPTIONS = ("n_steps", "n_elements", "power_mode", "retraction_model")  # used when present in the constants
 
 Progress = Callable[[int], object]  # called with the number of panels just finished (tqdm.update)
 
@@ -141,6 +141,7 @@ def chart_constants(defaults) -> dict:
         "k_induced": m.k_induced, "cd_profile": m.cd_profile, "cd_body": m.cd_body,
         "rho_air": e.rho_air, "g": e.g,
         "n_steps": m.n_steps, "n_elements": m.n_elements, "power_mode": m.power_mode,
+        "retraction_model": m.retraction_model, "profile_power": m.profile_power,
     }
 
 
@@ -149,7 +150,8 @@ def _aquatic_note(constants: Mapping[str, float], physics_options: Mapping) -> s
     merged = {**constants, **physics_options}
     return (f"$C_{{Lmax}}$ = {merged['cl_max']:g}, $C_{{Dmax}}$ = {merged['cd_max']:g}, "
             f"$\\rho$ = {merged['fluid_density']:g} kg/m³, "
-            f"power mode {merged.get('power_mode', 'net')}, pitch leads roll by 90 deg, both wings")
+            f"power mode {merged.get('power_mode', 'net')}, retraction {merged.get('retraction_model', 'fold')}, "
+            "pitch leads roll by 90 deg, both wings")
 
 
 def _axis(name: str, symbol: str, unit: str, values, display_scale: float = 1.0) -> ChartAxis:

@@ -215,7 +215,7 @@ def evaluate_batch(mission: Mission, design: Design | None = None, *, constants,
         perf = _cycle(cat[0], cat[1], cat[2], cat[3], cat[4], cat[5], cat[6], cat[7],
                       fluid_density=e.rho_water, cl_max=m.cl_max, cd_max=m.cd_max,
                       wing_thickness=v.wing_thickness, wing_density=v.wing_density, n_steps=steps,
-                      n_elements=m.n_elements, power_mode=m.power_mode)
+                      n_elements=m.n_elements, power_mode=m.power_mode, retraction_model=m.retraction_model)
         cond_power = np.asarray(perf.power, dtype=float).reshape(len(keys), n_batch)
         cond_thrust = np.asarray(perf.thrust, dtype=float).reshape(len(keys), n_batch)
         for k, key in enumerate(keys):
