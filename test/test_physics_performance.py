@@ -50,6 +50,31 @@ def test_purely_inertial_cycle_has_zero_net_but_positive_gross_power():
     assert abs(net.power) < 1e-9 * gross.power  # kinetic energy returns to its start value
 
 
+def test_net_power_does_not_depend_on_any_inertia_option():
+    # net mean power is fluid power: the inertial power is d/dt ½ωᵀIω and averages to zero, whatever I is
+    rng = np.random.default_rng(5)
+    n = 30
+    p = dict(semi_span=rng.uniform(0.1, 0.5, n), chord=rng.uniform(0.03, 0.12, n), retraction=rng.uniform(0, 0.8, n),
+             roll_amplitude=rng.uniform(0.1, 0.8, n), pitch_amplitude=rng.uniform(0, 1, n),
+             phase=rng.uniform(1, 2, n), frequency=rng.uniform(1, 3, n), forward_speed=rng.uniform(0.5, 2, n))
+    base = cycle_performance(**p, **WATER)
+    scale = np.abs(base.power).max()
+    for model in ("fold", "sweep"):
+        ref = cycle_performance(**p, **WATER, retraction_model=model)
+        for kw in (dict(added_mass=False), dict(gyroscopic=False), dict(added_pitch=False),
+                   dict(wing_density=5000.0, wing_thickness=0.01)):
+            other = cycle_performance(**p, **{**WATER, **kw}, retraction_model=model)
+            assert np.allclose(other.power, ref.power, rtol=1e-9, atol=1e-12 * scale)
+            assert np.array_equal(other.thrust, ref.thrust)
+        # the peak torques and the positive-mode power do depend on the inertia
+        heavy = cycle_performance(**p, **{**WATER, "wing_density": 5000.0, "wing_thickness": 0.01},
+                                  retraction_model=model)
+        assert np.all(heavy.peak_roll_torque != ref.peak_roll_torque)
+        pos = [cycle_performance(**p, **w, retraction_model=model, power_mode="positive").power
+               for w in (WATER, {**WATER, "wing_density": 5000.0, "wing_thickness": 0.01})]
+        assert not np.allclose(pos[0], pos[1])
+
+
 def test_batch_equals_loop_over_designs():
     rng = np.random.default_rng(3)
     n = 25
