@@ -89,7 +89,6 @@ def test_scratch_recycles_buffers_per_chunk():
 
 
 def test_threaded_chunks_equal_single_thread():
-    from wing_model.errors import UserError
     from wing_model.physics import cycle_performance
 
     rng = np.random.default_rng(5)
@@ -101,5 +100,5 @@ def test_threaded_chunks_equal_single_thread():
     two = cycle_performance(*args, **water, workers=2)
     for x, y in zip(one, two, strict=True):
         assert np.array_equal(x, y)
-    with pytest.raises(UserError, match="workers=0"):
+    with pytest.raises(ValueError, match="workers=0"):
         cycle_performance(*args, **water, workers=0)

@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-from wing_model.errors import UserError
 from wing_model.physics import (
     cycle_performance,
     cycle_times,
@@ -118,7 +117,7 @@ def test_sweep_retraction_at_best_thrust_pitch_costs_pitch_power():
 
 @pytest.mark.parametrize("kw, word", [(dict(power_mode="gross"), "power_mode"), (dict(n_steps=1), "n_steps"),
                                       (dict(n_elements=0), "n_elements")])
-def test_bad_options_raise_one_line_user_error(kw, word):
-    with pytest.raises(UserError, match=word) as err:
+def test_bad_options_raise_one_line_value_error(kw, word):
+    with pytest.raises(ValueError, match=word) as err:
         cycle_performance(0.4, 0.1, 0, 0.5, 0.3, np.pi / 2, 1.5, 1.0, **WATER, **kw)
     assert "\n" not in str(err.value)

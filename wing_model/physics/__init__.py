@@ -7,8 +7,6 @@ from wing_model.physics.aerial import *  # noqa: F403  (aerial model, its own __
 from wing_model.physics.aerial import __all__ as _aerial_all
 from wing_model.physics.blade_element import (
     ElementFlow,
-    blade_loads,
-    blade_sums,
     element_flow,
     element_forces,
     heave_velocity,
@@ -55,7 +53,7 @@ from wing_model.physics.wing import (
 __all__ = [
     "DEFAULT_PITCH_AXIS", "DEFAULT_POWER_MODE", "DEFAULT_RETRACTION_MODEL", "POWER_MODES", "RETRACTION_MODELS",
     "CoreLoads", "CyclePerformance", "ElementFlow", "JointKinematics", "WingLoads",
-    "added_mass_inertia", "added_pitch_inertia", "blade_loads", "blade_sums", "body_angular_acceleration", "body_angular_velocity",
+    "added_mass_inertia", "added_pitch_inertia", "body_angular_acceleration", "body_angular_velocity",
     "body_inertia", "cycle_mean", "cycle_performance", "cycle_times", "element_flow", "element_forces",
     "evaluate_wing", "flat_plate_inertia", "harmonic_joint_kinematics", "heave_velocity", "joint_axes_wing",
     "mirror_to_port", "point_mass_tensor", "rotation_matrix", "strip_midpoints", "to_body",

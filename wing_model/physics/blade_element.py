@@ -97,41 +97,6 @@ def element_forces(flow: ElementFlow, chord, dr, fluid_density, cl_max, cd_max):
     return scale * (cd - cl) * wx * wz, scale * (cl * wx * wx + cd * wz * wz)
 
 
-def blade_sums(w_x, w_z, xi, out=None, work=None):
-    """Spanwise sums of the three element terms that fix the blade-element loads.
-
-    With V = |(w_x, w_z)| the element force per ρ c dr is
-    dF_x = (C_D − C_L) w_x w_z²/V and dF_z = C_L w_z V + (C_D − C_L) w_z³/V, so force and root moment
-    follow from Σ_j ξ_j^k Q_j (k = 0, 1) of Q = (w_x w_z²/V, w_z V, w_z³/V); see :func:`blade_loads`.
-
-    Args:
-        w_x, w_z: relative flow, m/s, shape (M, E) (overwritten when ``work`` is given).
-        xi: element midpoints over the semi-span, r_j / s, shape (E,).
-        out: optional result array, shape (3, M, 2).
-        work: optional scratch, shape (5, M, E): reuse it to avoid allocations in loops.
-
-    Returns:
-        shape (3 terms, M, 2 moments k), m^2/s^2.
-    """
-    w_x, w_z = np.broadcast_arrays(np.asarray(w_x, dtype=float), np.asarray(w_z, dtype=float))
-    m, n_e = w_x.shape
-    if work is None:
-        work = np.empty((5, m, n_e))
-    terms, speed, wz2 = work[:3], work[3], work[4]
-    np.multiply(w_x, w_x, out=speed)
-    np.multiply(w_z, w_z, out=wz2)
-    np.add(speed, wz2, out=speed)
-    np.add(speed, _TINY, out=speed)
-    np.sqrt(speed, out=speed)
-    np.multiply(w_z, speed, out=terms[1])
-    np.divide(wz2, speed, out=wz2)  # w_z² / V
-    np.multiply(w_x, wz2, out=terms[0])
-    np.multiply(w_z, wz2, out=terms[2])
-    weights = np.stack([np.ones_like(xi), xi], axis=-1)
-    res = np.matmul(terms.reshape(3 * m, n_e), weights, out=None if out is None else out.reshape(3 * m, 2))
-    return res.reshape(3, m, 2)
-
-
 def inverse_speed_moments(c0, c1, c2, xi, n_max: int = 4, rows_per_chunk: int = 4096):
     """Spanwise moments Σ_j ξ_j^n / V_j, n = 0..n_max, of a speed with V_j² = c0 + c1 ξ_j + c2 ξ_j².
 
@@ -264,30 +229,3 @@ def linear_flow_loads(a_x, b_x, a_z, b_z, xi, semi_span, chord, x_cp, fluid_dens
     x_cp = np.asarray(x_cp, dtype=float)
     my = np.multiply(fz, -x_cp, out=fresh(take)) if np.any(x_cp) else 0.0
     return (fx, 0.0, fz), (mx, my, mz)
-
-
-def blade_loads(sums, semi_span, chord, x_cp, fluid_density, cl_max, cd_max, n_elements):
-    """Wing-axis force and root moment of the whole blade from :func:`blade_sums`.
-
-    F_x = k (C_D − C_L) ΣQ0, F_z = k (C_L ΣQ1 + (C_D − C_L) ΣQ2), k = ρ c s/E;
-    M_x = Σ r dF_z, M_y = −x_cp F_z, M_z = −Σ r dF_x (moments of p = (x_cp, r, 0) about the root).
-
-    Args:
-        sums: shape (3, ..., T, 2) from :func:`blade_sums` (term, batch, moment k).
-        semi_span, chord, x_cp: m, shape (...). fluid_density: kg/m^3. cl_max, cd_max: shape (...).
-        n_elements: E.
-
-    Returns:
-        (force, moment) in wing axes, N and N m, each a tuple of three (..., T) arrays.
-    """
-    def col(v):
-        return np.asarray(v, dtype=float)[..., None]
-
-    s = col(semi_span)
-    k = col(fluid_density) * col(chord) * s / n_elements
-    cl, dc = col(cl_max), col(cd_max) - col(cl_max)
-    fx = k * dc * sums[0, ..., 0]
-    fz = k * (cl * sums[1, ..., 0] + dc * sums[2, ..., 0])
-    mx = k * s * (cl * sums[1, ..., 1] + dc * sums[2, ..., 1])
-    mz = -k * s * dc * sums[0, ..., 1]
-    return (fx, np.zeros_like(fx), fz), (mx, -col(x_cp) * fz, mz)

@@ -9,11 +9,15 @@ from typing import NamedTuple
 
 import numpy as np
 
-from wing_model.errors import UserError
 from wing_model.physics.inertia import DEFAULT_PITCH_AXIS
 from wing_model.physics.kinematics import sin_cos
 from wing_model.physics.scratch import Scratch, fresh
-from wing_model.physics.wing import DEFAULT_RETRACTION_MODEL, check_retraction_model, wing_core_components
+from wing_model.physics.wing import (
+    DEFAULT_RETRACTION_MODEL,
+    check_elements,
+    check_retraction_model,
+    wing_core_components,
+)
 
 POWER_MODES = ("net", "positive")
 DEFAULT_POWER_MODE = "net"
@@ -53,11 +57,10 @@ def cycle_times(frequency, n_steps: int) -> np.ndarray:
 
 def _validate(n_steps, n_elements, power_mode):
     if power_mode not in POWER_MODES:
-        raise UserError(f"power_mode={power_mode!r} is invalid: use one of {', '.join(POWER_MODES)}")
+        raise ValueError(f"power_mode={power_mode!r} is invalid: use one of {', '.join(POWER_MODES)}")
     if int(n_steps) != n_steps or n_steps < 2:
-        raise UserError(f"n_steps={n_steps!r} is invalid: use an integer >= 2")
-    if int(n_elements) != n_elements or n_elements < 1:
-        raise UserError(f"n_elements={n_elements!r} is invalid: use an integer >= 1")
+        raise ValueError(f"n_steps={n_steps!r} is invalid: use an integer >= 2")
+    check_elements(n_elements)
 
 
 def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplitude, phase, frequency,
@@ -89,7 +92,7 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
     _validate(n_steps, n_elements, power_mode)
     check_retraction_model(retraction_model)
     if workers is not None and (int(workers) != workers or workers < 1):
-        raise UserError(f"workers={workers!r} is invalid: use None (one thread per CPU) or an integer >= 1")
+        raise ValueError(f"workers={workers!r} is invalid: use None (one thread per CPU) or an integer >= 1")
     params = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (
         semi_span, chord, retraction, roll_amplitude, pitch_amplitude, phase, frequency, forward_speed,
         fluid_density, cl_max, cd_max, wing_thickness, wing_density, pitch_axis)))

@@ -14,7 +14,6 @@ from typing import NamedTuple
 
 import numpy as np
 
-from wing_model.errors import UserError
 from wing_model.physics.blade_element import linear_flow_loads
 from wing_model.physics.inertia import (
     DEFAULT_PITCH_AXIS,
@@ -83,7 +82,7 @@ def wing_inertia(semi_span, chord, fluid_density, *, wing_thickness, wing_densit
         fold = check_retraction_model(retraction_model) == "fold"
         beta = np.asarray(retraction, dtype=float)
         ixx, ixy, iyy, izz = _fluid_inertia(np.asarray(semi_span, dtype=float), chord, fluid_density,
-                                            _check_elements(n_elements), pitch_axis, np.sin(beta),
+                                            check_elements(n_elements), pitch_axis, np.sin(beta),
                                             np.cos(beta), fold, added_pitch)
         ixx, ixy, iyy, izz = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (ixx, ixy, iyy, izz)))
         zero = np.zeros_like(ixx)
@@ -92,9 +91,10 @@ def wing_inertia(semi_span, chord, fluid_density, *, wing_thickness, wing_densit
     return inertia
 
 
-def _check_elements(n_elements):
+def check_elements(n_elements) -> int:
+    """``n_elements`` as an int if it is a whole number >= 1, else a one-line ValueError."""
     if int(n_elements) != n_elements or n_elements < 1:
-        raise UserError(f"n_elements={n_elements!r} is invalid: use an integer >= 1")
+        raise ValueError(f"n_elements={n_elements!r} is invalid: use an integer >= 1")
     return int(n_elements)
 
 
@@ -137,7 +137,7 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
         N, N m, N m). A component that vanishes identically (the spanwise force under ``sweep``, the
         pitch moment with the pitch axis at the centre of pressure) is the scalar 0.0.
     """
-    n_elements = _check_elements(n_elements)
+    n_elements = check_elements(n_elements)
     fold = check_retraction_model(retraction_model) == "fold"
     (ox, oy, oz), (ax, ay, az) = angular_components(st, ct, sb, cb, rate, accel, take=take)
     s = np.asarray(semi_span, dtype=float)
