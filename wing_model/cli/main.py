@@ -21,6 +21,7 @@ SUBCOMMAND_MODULES = [
     "wing_model.cli.chart",
     "wing_model.cli.mission_energy",
     "wing_model.cli.optimize",
+    "wing_model.cli.reproduce",
     "wing_model.cli.bag",
     "wing_model.cli.launch",
     "wing_model.cli.mission",

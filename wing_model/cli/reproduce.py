@@ -1,0 +1,120 @@
+"""``wing-model reproduce``: the paper's claims (sections IV-VI) measured on this model, one row each."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+from wing_model.cli.model_options import BOTH_MEDIA, add_model_flags, apply_model_flags
+from wing_model.config import require_int_range
+from wing_model.errors import UserError
+
+HELP = "every claim of the paper (secs. IV-VI) against this model, with a computed status"
+REPORT_FILE = "reproduction.md"
+
+
+def add_parser(subparsers) -> argparse.ArgumentParser:
+    parser = subparsers.add_parser(
+        "reproduce", help=HELP,
+        description=HELP + ": the Fig 6/7/8 trends, the retraction cuts at 0.3 and 0.5 m, aerial power against "
+        "span, chord, mass and hull, the GA span against the guillemot's and each conclusion. Each row says how "
+        "it was measured and which rule gives its status (reproduced, partly, not_reproduced). "
+        "See docs/reproduction.md.")
+    parser.add_argument("--json", action="store_true",
+                        help='print one JSON object {"claims": [{"id", "claim", "paper", "model", "status", '
+                        '"reason"}, ...], "inputs": {...}}')
+    parser.add_argument("--out", metavar="DIR", help=f"write the report as a markdown table to DIR/{REPORT_FILE}")
+    parser.add_argument("--seed", metavar="N", default="0", help="GA random seed, integers >= 0 (default 0)")
+    parser.add_argument("--params", metavar="FILE", help="defaults file (default config/guillemot.yaml)")
+    add_model_flags(parser, *BOTH_MEDIA)
+    parser.set_defaults(func=run)
+    return parser
+
+
+class _Progress:
+    """tqdm bar on a terminal (named after the running step); plain ``reproduce: 3/13 fig8 grids`` lines
+    after each step otherwise (logs, pipes)."""
+
+    def __init__(self, steps: list[str], stream=None):
+        self.steps, self.total, self.done = list(steps), len(steps), 0
+        self.stream = sys.stderr if stream is None else stream
+        self.bar = None
+        if self.stream.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=self.total, desc="reproduce", unit="step", file=self.stream, leave=False,
+                            postfix=self.steps[0] if self.steps else None)
+
+    def __call__(self, name: str) -> None:
+        self.done += 1
+        if self.bar is not None:
+            if self.done < self.total:
+                self.bar.set_postfix_str(self.steps[self.done], refresh=False)
+            self.bar.update(1)
+        else:
+            print(f"reproduce: {self.done}/{self.total} {name}", file=self.stream, flush=True)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def _output_dir(text: str) -> Path:
+    out = Path(text)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserError(f"--out {text}: cannot create directory ({exc.strerror or exc})") from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise UserError(f"--out {text}: directory is not writable")
+    return out
+
+
+def command_line(args) -> str:
+    """The command that regenerates the report, for the markdown header (flags given by the user only)."""
+    parts = ["wing-model", "reproduce"]
+    for flag, value in (("--params", args.params), ("--retraction-model", args.retraction_model),
+                        ("--profile-power", args.profile_power), ("--seed", None if args.seed == "0" else args.seed),
+                        ("--out", args.out)):
+        if value is not None:
+            parts += [flag, str(value)]
+    return " ".join(parts)
+
+
+def run(args) -> int:
+    from wing_model.config import guillemot_defaults, load_defaults
+
+    seed = require_int_range("--seed", args.seed, 0, 2**32 - 1)
+    defaults = load_defaults(args.params) if args.params else guillemot_defaults()
+    defaults = apply_model_flags(args, defaults, *BOTH_MEDIA)  # one-line error for an unknown model word
+    out = _output_dir(args.out) if args.out is not None else None
+
+    from wing_model.design.reproduce import reproduce, step_names
+
+    progress = _Progress(step_names())
+    try:
+        report = reproduce(defaults, seed=seed, progress=progress)
+    finally:
+        progress.close()
+    if out is not None:
+        path = out / REPORT_FILE
+        try:
+            path.write_text(report.markdown(command_line(args)), encoding="utf-8")
+        except OSError as exc:
+            raise UserError(f"--out {args.out}: cannot write {REPORT_FILE} ({exc.strerror or exc})") from None
+    if args.json:
+        print(json.dumps(report.as_dict()))
+        return 0
+    width = max(len(c.id) for c in report.claims)
+    for c in report.claims:
+        print(f"{c.id:<{width}}  {c.status}")
+    counts = {s: sum(c.status == s for c in report.claims) for s in ("reproduced", "partly", "not_reproduced")}
+    print(f"{len(report.claims)} claims: {counts['reproduced']} reproduced, {counts['partly']} partly, "
+          f"{counts['not_reproduced']} not reproduced (retraction model {defaults.model.retraction_model}, "
+          f"profile power {defaults.model.profile_power})")
+    if out is not None:
+        print(out / REPORT_FILE)
+    return 0
