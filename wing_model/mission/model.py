@@ -26,8 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
 
-import yaml
-
+from wing_model.bounded_yaml import load_bounded
 from wing_model.config import CHOICES, LIMITS, Limit, require_choice
 from wing_model.errors import ConfigError
 from wing_model.gait import GaitTarget
@@ -41,6 +40,9 @@ MODEL_KEYS = ("cl_max", "cd_max", "n_elements", "n_steps", "cd_profile", "cd_bod
               "retraction_model", "profile_power")
 PHASE_KEYS = ("name", "medium", "speed", "duration", "distance", "gait", "depth")
 MAX_REPEAT = 10000
+#: phases after every repeat block is expanded (product over nested repeats): a mission of 10⁸ phases
+#: would take minutes and gigabytes before anything could say it is wrong
+MAX_PHASES = 100_000
 # Bounds not in wing_model.config.LIMITS (those are shared with the CLI and the nodes).
 _WATER_SPEED = Limit(0.0, 100.0, unit="m/s")  # a water phase may rest on the surface (speed 0)
 _DURATION = Limit(0.0, 1e7, lo_open=True, unit="s")
@@ -117,11 +119,7 @@ def load_mission(name_or_path: str | Path, *, defaults: object | None = None) ->
             gait keys); ``None`` reads the package defaults (``config/guillemot.yaml``).
     """
     path = resolve_mission_path(name_or_path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        first = str(exc).splitlines()[0] if str(exc) else "parse error"
-        raise ConfigError(f"{path}: not valid YAML: {first}") from None
+    data = load_bounded(path, what="mission file")
     if defaults is None:
         from wing_model.config import guillemot_defaults
 
@@ -146,11 +144,17 @@ def parse_mission(data: object, *, source: str, defaults: object) -> Mission:
     name = doc["name"]
     if not isinstance(name, str) or not name:
         raise ConfigError(f"{source}: mission: key 'name': {name!r} has the wrong type; allowed a non-empty string")
+    _check_printable(name, f"{source}: mission: key 'name'")
     description = doc.get("description", "")
     if not isinstance(description, str):
         raise ConfigError(f"{source}: mission: key 'description': {description!r} has the wrong type; allowed a string")
+    _check_printable(description.replace("\n", " ").replace("\t", " "), f"{source}: mission: key 'description'")
     vehicle = _parse_vehicle(doc.get("vehicle") or {}, source)
     gait_defaults = {medium: _gait_defaults(defaults, medium, source) for medium in MEDIA}
+    count = _phase_count(doc["phases"], MAX_PHASES)
+    if count > MAX_PHASES:
+        raise ConfigError(f"{source}: mission: key 'phases': more than {MAX_PHASES:,} phases once the repeat "
+                          f"blocks are expanded (product over nested repeats); allowed at most {MAX_PHASES:,}")
     phases = _expand(doc["phases"], source, gait_defaults, prefix="")
     if not phases:
         raise ConfigError(f"{source}: mission: key 'phases': the list is empty; allowed at least one phase")
@@ -161,6 +165,31 @@ def parse_mission(data: object, *, source: str, defaults: object) -> Mission:
         seen.add(phase.name)
     return Mission(name=name, description=description.strip(), source=source, phases=tuple(phases),
                    vehicle=MappingProxyType(vehicle))
+
+
+def _check_printable(text: str, where: str) -> None:
+    """Names reach terminals and logs: control characters (ANSI escapes, NUL, ...) are refused."""
+    bad = next((ch for ch in text if not ch.isprintable()), None)
+    if bad is not None:
+        raise ConfigError(f"{where}: contains the control character {bad!r}; allowed printable text")
+
+
+def _phase_count(items: object, cap: int) -> int:
+    """Phases of a ``phases`` list once expanded (malformed entries count 1), stopping just past ``cap``."""
+    if not isinstance(items, list):
+        return 0
+    total = 0
+    for item in items:
+        if isinstance(item, Mapping) and "repeat" in item:
+            count = item["repeat"]
+            inner = _phase_count(item.get("phases"), cap)
+            valid = isinstance(count, int) and not isinstance(count, bool) and 1 <= count <= MAX_REPEAT
+            total += inner * count if valid else inner
+        else:
+            total += 1
+        if total > cap:
+            return total
+    return total
 
 
 def _check_keys(mapping: Mapping, allowed: tuple[str, ...], where: str) -> None:
@@ -237,6 +266,7 @@ def _parse_phase(item: object, source: str, gait_defaults: dict, label: str, suf
         raise ConfigError(f"{source}: phase {label}: key 'name' is missing")
     if not isinstance(raw_name, str) or not raw_name:
         raise ConfigError(f"{source}: phase {label}: key 'name': {raw_name!r} has the wrong type; allowed a non-empty string")
+    _check_printable(raw_name, f"{source}: phase {label}: key 'name'")
     where = f"{source}: phase {label} {raw_name!r}"
     _check_keys(item, PHASE_KEYS, where)
     for key in ("medium", "speed"):
