@@ -39,7 +39,7 @@ NOTES = (
     "GA rows run wing_model.design.optimize.optimize_design on the shipped missions (bounds as `wing-model "
     "optimize`, docs/missions.md); the bird's gait is gait_water of the defaults, as `optimize --fix-gait`.",
     "Not measured: the numbers of the paper's Table 2 (mission energies, the optimal span per mission) and the "
-    "contour values of Figs 6-8 are not available (/work/shared/reference/guillemot_data.md), so those rows "
+    "contour values of Figs 6-8 are not published in readable form (the figures carry no numbers), so those rows "
     "compare directions; the only figures the paper prints in the text are the retraction cuts, the ≈ 10 % span "
     "and the guillemot's 19.1 m/s.",
 )
