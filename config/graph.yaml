@@ -6,6 +6,8 @@
   ros__parameters:
     joint_names: [left_wing_roll, left_wing_pitch, left_wing_retraction,
                   right_wing_roll, right_wing_pitch, right_wing_retraction]
+    # the chunking (sample_rate, samples_per_message, max_chunks_in_flight) is set here only: the mission
+    # planner reads these three from this entry (and any later file's generator entry) instead of its own
     sample_rate: 360.0         # Hz: 40 samples per wingbeat at the 9 Hz aerial gait
     samples_per_message: 40    # one message = 1/9 s (one aerial wingbeat)
     frequency: 9.0             # Hz, the aerial gait of guillemot.yaml gait_air

@@ -1,14 +1,12 @@
 # mission_planner parameters, ROS 2 parameter-file format. SI units; degrees only in *_deg keys.
-# sample_rate, samples_per_message and max_chunks_in_flight must equal the kinematics generator's
-# (config/graph.yaml): `wing-model mission` copies them from the generator's entry. See docs/mission_planner.md.
+# The planner's sample_rate, samples_per_message and max_chunks_in_flight are the kinematics generator's:
+# the planner reads them from the generator's entry (config/graph.yaml and any later file passed to it), so
+# they are not set here; a value set for the planner must equal the generator's. See docs/mission_planner.md.
 /**/mission_planner:
   ros__parameters:
     mission: guillemot          # shipped name (config/missions/<name>.yaml) or a YAML path
     autostart: true             # start once the generator's parameter service is up (else ~/start)
     report_path: ""             # write the report JSON here at the end ('' = do not write)
-    sample_rate: 360.0          # Hz, = kinematics_generator sample_rate
-    samples_per_message: 40     # = kinematics_generator samples_per_message
-    max_chunks_in_flight: 8     # = kinematics_generator max_chunks_in_flight
     battery_reserve: 0.0        # abort when the state of charge (0..1) is <= this (0: only when empty)
     stale_timeout: 10.0         # s wall clock without a joint_power acknowledgement while RUNNING -> abort
     safe_retraction_deg: 45.0   # retraction of the safe hold gait on abort (amplitudes 0); assumption

@@ -285,20 +285,16 @@ def test_start_and_abort_services(tmp_path, ros_env):
 
 
 def _effective(spec, node: str) -> dict:
-    """What ROS would set for ``node`` from the spec's parameter files (later files win), flattened."""
-    from wing_model.cli.mission_start import node_entries
-    from wing_model.config import flatten_parameters
+    """What ROS would set for ``node`` from the spec's parameter files (rcl's matching and order), flattened."""
+    from wing_model.interfaces.parameter_files import parameters_for
 
-    values: dict = {}
-    for f in spec.params_files:
-        for entry in node_entries(Path(f), node):
-            values.update(flatten_parameters(entry))
-    return values
+    return parameters_for(spec.params_files, "/" + node)
 
 
 def test_user_params_override_the_mission_settings_and_speed_flag_wins(tmp_path):
     from wing_model.cli.mission import MISSION_SAMPLES_PER_MESSAGE, build_specs
     from wing_model.mission.model import load_mission
+    from wing_model.nodes.mission_planner import CHUNKING
 
     user = _write(tmp_path, "user.yaml", "/**/kinematics_generator:\n  ros__parameters:\n"
                   "    samples_per_message: 90\n    speed_factor: 3.0\n    wait_for_odometry: false\n"
@@ -313,8 +309,10 @@ def test_user_params_override_the_mission_settings_and_speed_flag_wins(tmp_path)
     assert gen["samples_per_message"] == 90 and gen["wait_for_odometry"] is False  # the user's file wins
     assert gen["speed_factor"] == 7.0  # ... but not over an explicit flag
     planner = _effective(specs["mission_planner"], "mission_planner")
-    assert planner["samples_per_message"] == 90 and planner["autostart"] is False
-    assert planner["max_chunks_in_flight"] == gen["max_chunks_in_flight"]
+    assert planner["autostart"] is False and not set(CHUNKING) & set(planner)  # nothing copies the chunking
+    # ... the planner reads the generator's entry of its own files, which the user's file changed
+    chunking = _effective(specs["mission_planner"], "kinematics_generator")
+    assert chunking["samples_per_message"] == 90 and chunking["max_chunks_in_flight"] == gen["max_chunks_in_flight"]
     assert _effective(specs["power_monitor"], "power_monitor")["wait_for_odometry"] is True
     assert "mock_actuator" not in specs
 

@@ -13,9 +13,13 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
-
 from wing_model.errors import ConfigError, UserError
+from wing_model.interfaces.parameter_files import (
+    flatten_parameters,  # noqa: F401  (re-exported)
+    nest_parameters,
+    parameters_for,
+    read_parameter_file,
+)
 from wing_model.paths import config_file
 from wing_model.physics.aerial import PROFILE_POWER_MODELS
 from wing_model.physics.performance import POWER_MODES
@@ -178,78 +182,25 @@ LIMITS: dict[str, Limit] = {
 
 
 # --------------------------------------------------------------------------- parameter files
-
-def _read_yaml(path: Path):
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: file not found") from None
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read ({exc.strerror or exc})") from None
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or "invalid YAML"
-        raise ConfigError(f"{path}: invalid YAML{where}: {problem}") from None
-
+# One reader, wing_model.interfaces.parameter_files (rcl's key matching and precedence, typed errors);
+# these are the nested-dict views the defaults loader and the offline CLIs use.
 
 def load_parameter_file(path, node: str | None = None) -> dict:
-    """The (nested) ``ros__parameters`` mapping of a ROS 2 parameter file.
+    """The (nested) parameters a ROS 2 parameter file gives one node.
 
     Args:
         path: file path (str or Path).
-        node: node name to read; its entry is merged over the ``/**`` wildcard entry. With None,
-            the ``/**`` entry is returned (or the only entry if the file has exactly one).
+        node: node name (``/ns/name``, or a plain root-namespace name): every entry whose key matches it
+            (``/**``, ``/**/name``, ``name``, wildcards), in rcl's order. With None, the ``/**`` entry is
+            returned (or the only entry if the file has exactly one).
 
     Raises:
-        ConfigError: one line naming the file for a missing file, bad YAML or wrong structure.
+        ParameterFileError: one line naming the file (a ConfigError); NoEntryForNode when no entry applies.
     """
-    path = Path(path)
-    data = _read_yaml(path)
-    if not isinstance(data, Mapping) or not data:
-        raise ConfigError(f"{path}: expected a mapping of node names to 'ros__parameters', "
-                          f"got {type(data).__name__}")
-    entries: dict[str, dict] = {}
-    for key, entry in data.items():
-        if not isinstance(entry, Mapping) or not isinstance(entry.get("ros__parameters"), Mapping):
-            raise ConfigError(f"{path}: entry {key!r} must be a mapping with a 'ros__parameters' mapping")
-        entries[str(key)] = dict(entry["ros__parameters"])
+    pf = read_parameter_file(path)
     if node is None:
-        if "/**" in entries:
-            return entries["/**"]
-        if len(entries) == 1:
-            return next(iter(entries.values()))
-        raise ConfigError(f"{path}: no '/**' entry; choose one of {', '.join(entries)}")
-    names = {node, node.lstrip("/"), "/" + node.lstrip("/")}
-    found = [entries[k] for k in entries if k in names]
-    if "/**" not in entries and not found:
-        raise ConfigError(f"{path}: no entry for node {node!r} and no '/**' entry")
-    return _merge(entries.get("/**", {}), *found)
-
-
-def _merge(*mappings: Mapping) -> dict:
-    out: dict = {}
-    for mapping in mappings:
-        for key, value in mapping.items():
-            if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
-                out[key] = _merge(out[key], value)
-            else:
-                out[key] = value
-    return out
-
-
-def flatten_parameters(params: Mapping, prefix: str = "") -> dict:
-    """Nested parameters to ROS dotted names: ``{"vehicle": {"mass": 1}}`` -> ``{"vehicle.mass": 1}``."""
-    flat: dict = {}
-    for key, value in params.items():
-        name = f"{prefix}{key}"
-        if isinstance(value, Mapping):
-            flat.update(flatten_parameters(value, name + "."))
-        else:
-            flat[name] = value
-    return flat
+        return nest_parameters(pf.wildcard_parameters())
+    return nest_parameters(parameters_for([pf], node, required=True))
 
 
 def lookup(params: Mapping, dotted: str, source="parameters"):

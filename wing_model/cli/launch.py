@@ -62,18 +62,17 @@ def run(args: argparse.Namespace) -> int:
 
 def check_params_file(name: str) -> Path:
     """The resolved path of a ``--params`` file that exists, parses as YAML and has the ROS 2 parameter-file
-    structure (``<node>: {ros__parameters: {...}}``); UserError (one line) otherwise. Values are checked by
-    the nodes themselves."""
-    from wing_model.config import load_parameter_file
+    structure (``<node>: {ros__parameters: {...}}``); UserError (one line) otherwise. Which nodes its keys
+    match and the values are the nodes' business (a file for any node is fine here)."""
+    from wing_model.interfaces.parameter_files import ParameterFileError, read_parameter_file
 
     path = Path(name)
     if not path.is_file():
         raise UserError(f"--params {name!r}: no such file (give a ROS 2 parameter YAML file)")
     try:
-        load_parameter_file(path, node="kinematics_generator")
-    except UserError as exc:
-        if "no entry for node" not in str(exc):
-            raise UserError(f"--params {name!r}: {exc}") from None
+        read_parameter_file(path)
+    except ParameterFileError as exc:
+        raise UserError(f"--params {name!r}: {exc}") from None
     return path.resolve()
 
 

@@ -23,7 +23,6 @@ import yaml
 from wing_model.cli.mission_start import (
     OBSERVED_TOPICS,
     Starter,
-    node_entries,
     observers,
     recorded_topics,
     setpoint_observers,
@@ -31,7 +30,6 @@ from wing_model.cli.mission_start import (
 from wing_model.errors import UserError
 
 GENERATOR = "kinematics_generator"
-SHARED_WITH_GENERATOR = ("sample_rate", "samples_per_message", "max_chunks_in_flight")
 NODE_LOG_TAIL = 20
 #: Mission settings a user --params file may change. Chunks of 180 samples at 360 Hz = 0.5 s, equal to
 #: graph.yaml's 0.5 s gait ramp: the planner commands a gait change whose ramp belongs to the outgoing phase
@@ -71,18 +69,13 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 
 def _check_inputs(args) -> tuple[object, list[Path]]:
     """Validate everything before a process starts; returns (mission, extra parameter files)."""
-    from wing_model.cli.launch import parse_speed
+    from wing_model.cli.launch import check_params_file, parse_speed
     from wing_model.mission.model import load_mission
 
     mission = load_mission(args.mission)  # ConfigError: one line naming the file / phase / key
     if args.speed is not None:
         parse_speed(args.speed)
-    extra = []
-    for name in args.params:
-        path = Path(name)
-        if not path.is_file():
-            raise UserError(f"--params {name!r}: no such file (give a ROS 2 parameter YAML file)")
-        extra.append(path.resolve())
+    extra = [check_params_file(name) for name in args.params]
     if args.record is not None and Path(args.record).exists():
         raise UserError(f"--record {args.record!r} already exists; give a new directory (a bag is never overwritten)")
     if args.rerun is not None:
@@ -91,19 +84,6 @@ def _check_inputs(args) -> tuple[object, list[Path]]:
         if Path(args.rerun).exists():
             raise UserError(f"--rerun {args.rerun!r} already exists; give a new file name")
     return mission, extra
-
-
-def _generator_values(files: list[Path]) -> dict:
-    """The generator's chunk parameters as its parameter files set them (later files win)."""
-    values: dict = {}
-    for f in files:
-        for params in node_entries(f, GENERATOR):
-            values.update({k: params[k] for k in SHARED_WITH_GENERATOR if k in params})
-    missing = [k for k in SHARED_WITH_GENERATOR if k not in values]
-    if missing:
-        raise UserError(f"parameter files: kinematics_generator {missing[0]} is not set in any of "
-                        f"{', '.join(str(f) for f in files)}")
-    return values
 
 
 def _mission_overrides(mission) -> dict:
@@ -133,7 +113,8 @@ def build_specs(args, mission, extra: list[Path], workdir: Path) -> list:
     (``mission_settings.yaml``: odometry waits, chunking, the mission's ``vehicle:`` overrides, the
     planner's mission), the user's ``--params`` files, then ``--speed`` (a flag beats a file). Keys are
     node names (``/**/<node>``): a node-specific entry wins over a plain ``-p`` (which ROS applies as
-    ``/**``). The planner's chunk parameters are copied from the generator's effective values.
+    ``/**``). The planner takes its chunking (sample_rate, samples_per_message, max_chunks_in_flight) from
+    the generator's entries of these same files (wing_model.nodes.mission_planner): nothing copies it.
     """
     from wing_model.cli.launch import parse_speed
     from wing_model.launcher import NodeSpec, default_params_files
@@ -160,9 +141,7 @@ def build_specs(args, mission, extra: list[Path], workdir: Path) -> list:
         after.append(_write_params(workdir / "mission_flags.yaml",
                                    {f"/**/{GENERATOR}": {"speed_factor": parse_speed(args.speed)}}))
     common_files = [*default_params_files(), settings_file, *after]
-    chunking = _write_params(workdir / "mission_chunking.yaml",
-                             {"/**/mission_planner": _generator_values(common_files)})
-    planner_files = [*default_params_files(), config_file("mission_planner.yaml"), settings_file, *after, chunking]
+    planner_files = [*default_params_files(), config_file("mission_planner.yaml"), settings_file, *after]
     specs = []
     if args.record is not None:  # first, so it is subscribed before the first chunk
         specs.append(NodeSpec("recorder", "recorder", list(extra), {"output": str(Path(args.record).resolve()),

@@ -11,20 +11,6 @@ import sys
 import time
 from pathlib import Path
 
-
-def node_entries(path: Path, node: str) -> list[dict]:
-    """``ros__parameters`` of the entries of a parameter file that apply to ``node``, in file order."""
-    from wing_model.config import _read_yaml
-
-    data = _read_yaml(path)
-    out = []
-    for key, entry in (data or {}).items() if isinstance(data, dict) else ():
-        parts = str(key).strip("/").split("/")
-        if (str(key) == "/**" or parts[-1] == node) and isinstance(entry, dict):
-            out.append(entry.get("ros__parameters") or {})
-    return out
-
-
 #: Topics every observer must have subscribed before the first chunk, so a bag or view is complete.
 OBSERVED_TOPICS = ("/setpoints", "/estimated_torques", "/joint_power", "/odom", "/battery", "/mission_state")
 START_TIMEOUT = 60.0  # s wall clock for the observers to subscribe
@@ -42,15 +28,14 @@ def setpoint_observers(args, recorder_files: list[Path]) -> list[str]:
 
 
 def recorded_topics(files: list[Path]) -> set[str]:
-    """The OBSERVED_TOPICS the recorder will record under the selection its parameter files give it."""
+    """The OBSERVED_TOPICS the recorder (``/recorder``) will record under the selection its parameter files
+    give it (matched and merged as rcl does)."""
     import re
 
     from wing_model.bag.selection import topic_selected
+    from wing_model.interfaces.parameter_files import parameters_for
 
-    values: dict = {}
-    for f in files:
-        for params in node_entries(f, "recorder"):
-            values.update({k: params[k] for k in ("topics", "regex", "exclude") if k in params})
+    values = parameters_for(files, "/recorder")
     try:
         regex, exclude = (re.compile(values[k]) if values.get(k) else None for k in ("regex", "exclude"))
     except re.error:

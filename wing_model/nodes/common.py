@@ -250,18 +250,15 @@ class TrajectoryArrays:
 
 def check_params_files(argv: Sequence[str]) -> None:
     """ConfigError (one line) for a ``--params-file F`` in ``argv`` that is missing, is not valid YAML or is
-    not a ROS 2 parameter file (``<node>: {ros__parameters: {...}}``); rcl's own error is a C backtrace."""
-    from wing_model.config import load_parameter_file
+    not a ROS 2 parameter file (``<node>: {ros__parameters: {...}}``); rcl's own error is a C backtrace.
+    Only the structure is checked: which nodes the keys match is rcl's business."""
+    from wing_model.interfaces.parameter_files import ParameterFileError, params_files_in, read_parameter_file
 
-    argv = list(argv)
-    for i, arg in enumerate(argv[:-1]):
-        if arg != "--params-file":
-            continue
+    for path in params_files_in(list(argv)):
         try:
-            load_parameter_file(argv[i + 1], node="__structure_only__")
-        except ConfigError as exc:
-            if "no entry for node" not in str(exc):
-                raise ConfigError(f"--params-file {argv[i + 1]!r}: {exc}") from None
+            read_parameter_file(path)
+        except ParameterFileError as exc:
+            raise ConfigError(f"--params-file {path!r}: {exc}") from None
 
 
 def _start_profiler():

@@ -21,6 +21,7 @@ from __future__ import annotations
 import json
 import math
 import struct
+import sys
 import time
 from collections import deque
 from pathlib import Path
@@ -42,6 +43,7 @@ from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.errors import ConfigError
+from wing_model.interfaces.parameter_files import fully_qualified_name, parameters_for, params_files_in
 from wing_model.mission.model import load_mission
 from wing_model.mission.state_machine import ChunkCommand, Event, GaitCommand, MissionStateMachine, State
 from wing_model.nodes import common, trajectory_cdr
@@ -63,6 +65,9 @@ def _unit_interval(value) -> str | None:
     return None if 0.0 <= value < 1.0 else "must be in [0, 1)"
 
 
+#: The generator's chunking, shared by the planner: set in one place, the generator's entry of the parameter
+#: files (config/graph.yaml, mission settings, user files), read from the planner's own list (_declare).
+CHUNKING = ("sample_rate", "samples_per_message", "max_chunks_in_flight")
 PARAMETERS = [
     P("mission", Parameter.Type.STRING, common.plain_descriptor(
         "Mission: a shipped name (config/missions/<name>.yaml) or a YAML path", read_only=True),
@@ -104,13 +109,29 @@ PARAMETERS = [
 ]
 
 
+def _declare(node: Node) -> dict:
+    """Declare PARAMETERS; the CHUNKING defaults to what the node's --params-file files give the generator
+    (``generator_node`` in this namespace, matched as rcl does), and a planner value must equal it."""
+    v = common.declare_all(node, [s for s in PARAMETERS if s.name not in CHUNKING])
+    fqn = fully_qualified_name(v["generator_node"], node.get_namespace())
+    found = parameters_for(params_files_in(sys.argv), fqn)
+    generator = {name: found[name] for name in CHUNKING if name in found}
+    chunk_specs = [s for s in PARAMETERS if s.name in CHUNKING]
+    v.update(common.declare_all(node, chunk_specs, {s.name: generator.get(s.name, s.ptype) for s in chunk_specs}))
+    for name, value in generator.items():
+        if v[name] != value:
+            raise ConfigError(f"{node.get_name()}: parameter '{name}' = {v[name]!r} differs from the generator's "
+                              f"{value!r}; set the chunking in the {v['generator_node']} entry only")
+    return v
+
+
 class MissionPlanner(Node):
     """Drives the graph chunk by chunk from a mission file."""
 
     def __init__(self):
         super().__init__("mission_planner")
         self.exit_code = 0
-        v = common.declare_all(self, PARAMETERS)
+        v = _declare(self)
         self._v = v
         self.mission = load_mission(v["mission"])
         dt = v["samples_per_message"] / v["sample_rate"]
