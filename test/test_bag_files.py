@@ -169,3 +169,88 @@ def test_batched_writes_give_the_same_file_as_the_mcap_library(tmp_path):
     n = sum(len(m) for _, m in batches)
     assert ours.message_count == n and ours.path.read_bytes() == library.path.read_bytes()
     assert len(list(make_reader(open(ours.path, "rb")).iter_messages())) == n
+
+
+# ---- the bounded reader (wing_model/bag/mcapfile.py) on files of other writers and damaged ones ----------
+
+
+def _library_file(path, compression=None, *, times=None, chunking=True, chunk_size=300):
+    """A plain .mcap written by the mcap library itself (lz4 / none / zstd, chunked or not)."""
+    from mcap.writer import CompressionType
+
+    times = times if times is not None else [1_000 + 10 * k for k in range(40)]
+    with open(path, "wb") as f:
+        w = Writer(f, chunk_size=chunk_size, compression=compression or CompressionType.ZSTD, use_chunking=chunking)
+        w.start(profile="ros2", library="mcap test")
+        sid = w.register_schema("std_msgs/msg/String", "ros2msg", b"string data\n")
+        cid = w.register_channel("/chatter", "cdr", sid, {})
+        for k, t in enumerate(times):
+            w.add_message(cid, log_time=t, data=_string_cdr(f"hello {k}"), publish_time=t, sequence=k)
+        w.finish()
+    return path
+
+
+@pytest.mark.parametrize("compression", ["LZ4", "NONE", "ZSTD"])
+@pytest.mark.parametrize("chunking", [True, False])
+def test_library_files_read_with_every_compression_chunked_or_not(tmp_path, compression, chunking):
+    from mcap.writer import CompressionType
+
+    path = _library_file(tmp_path / "x.mcap", getattr(CompressionType, compression), chunking=chunking)
+    info = bag_info(path)
+    assert info.problems == [] and info.message_count == 40 and info.damaged_chunks == 0
+    assert [m[4] for m in iter_messages(path)] == [_string_cdr(f"hello {k}") for k in range(40)]
+
+
+def test_overlapping_chunks_come_out_in_log_time_order(tmp_path):
+    times = [(k * 7919) % 1000 for k in range(60)]  # every chunk spans most of the range
+    path = _library_file(tmp_path / "o.mcap", times=times)
+    assert [m[2] for m in iter_messages(path)] == sorted(times)
+    assert [m[2] for m in iter_messages(path, log_time_order=False)] == times
+
+
+def test_damaged_summary_is_a_note_and_the_file_is_read_record_by_record(tmp_path):
+    bag = tmp_path / "s"
+    _write_string_bag(bag).close()
+    mcap = bag / "s_0.mcap"
+    with open(mcap, "rb") as f:
+        start = struct.unpack("<Q", f.read()[-8 - 20:-8 - 12])[0]  # footer's summary_start
+    data = bytearray(mcap.read_bytes())
+    data[start + 12] ^= 0xFF  # inside the first summary record
+    mcap.write_bytes(bytes(data))
+    info = bag_info(bag)
+    assert info.problems == ["s_0.mcap: summary unusable (summary CRC mismatch); read record by record"]
+    assert info.message_count == 50 and info.damaged_chunks == 0
+    assert len(list(iter_messages(bag))) == 50
+
+
+def test_corrupt_chunk_inside_a_truncated_file_is_skipped_and_reading_goes_on(tmp_path):
+    w = BagWriter(tmp_path / "t", chunk_size=200)
+    w.add_topic("/chatter", "std_msgs/msg/String", [profile_dict()], STRING_HASH)
+    for k in range(30):
+        w.write("/chatter", _string_cdr(f"hello {k}"), 1_000 + k)
+        w.flush()  # one chunk per message
+    data = bytearray(w.path.read_bytes())
+    chunk2 = data.find(b"zstd", data.find(b"zstd") + 1)  # the second chunk's compression name
+    data[chunk2 + 20] ^= 0xFF
+    broken = tmp_path / "broken.mcap"
+    broken.write_bytes(bytes(data))  # no summary, no footer: read record by record
+    info = bag_info(broken)
+    assert info.damaged_chunks == 1 and info.message_count == 29
+    assert info.problems[0].startswith("broken.mcap: chunk 2 at byte ") and "its 1 messages are skipped" in info.problems[0]
+    assert "truncated" in info.problems[1]
+    texts = [m[4] for m in iter_messages(broken)]
+    assert texts == [_string_cdr(f"hello {k}") for k in range(30) if k != 1]
+
+
+def test_metadata_yaml_must_be_a_rosbag2_mapping_with_file_names(tmp_path, capsys):
+    bag = tmp_path / "m"
+    _write_string_bag(bag).close()
+    for text, expect in [("[1, 2]\n", "no rosbag2_bagfile_information"),
+                         ("rosbag2_bagfile_information: {storage_identifier: mcap, relative_file_paths: 7}\n",
+                          "relative_file_paths must be"),
+                         ("rosbag2_bagfile_information: {storage_identifier: sqlite3}\n", "only 'mcap'"),
+                         ("a: &a [*a]\n" * 2, "metadata.yaml")]:
+        (bag / "metadata.yaml").write_text(text)
+        assert main(["bag", "info", str(bag)]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and expect in err and "Traceback" not in err, err

@@ -2,14 +2,18 @@
 
 A plain loop (no executor): for each message, sleep until ``wall_start + (log_time - t0) / rate`` and
 publish the stored CDR bytes unchanged. ``clock_hz > 0`` also publishes ``/clock`` (bag time) at that
-rate so ``use_sim_time`` nodes follow the bag.
+rate so ``use_sim_time`` nodes follow the bag; ticks the loop could not keep up with are skipped, not
+caught up. Damaged chunks are skipped (one ``warn`` line each, from the check before playing).
 """
 
 from __future__ import annotations
 
+import math
 import re
 import signal
 import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from wing_model.bag.reader import bag_info, iter_messages, message_class
@@ -40,6 +44,18 @@ def _qos(profiles: list[dict]):
     )
 
 
+@dataclass
+class PlayResult:
+    counts: dict[str, int] = field(default_factory=dict)  #: messages published per (output) topic
+    problems: list[str] = field(default_factory=list)  #: damage found in the bag, one line each
+    damaged_chunks: int = 0  #: chunks skipped as unreadable
+
+
+def _check(flag: str, value: float, ok: bool, allowed: str) -> None:
+    if not (math.isfinite(value) and ok):
+        raise UserError(f"{flag} {value}: expected {allowed}")
+
+
 def play(
     bag: str | Path,
     *,
@@ -51,28 +67,33 @@ def play(
     clock_hz: float = 0.0,
     remap: list[str] | None = None,
     wait_for_subscribers: float = 0.0,
-) -> dict[str, int]:
+    warn: Callable[[str], None] | None = None,
+) -> PlayResult:
     """Play ``bag``; returns messages published per (output) topic. Stops cleanly on SIGINT/SIGTERM.
 
     Args:
-        rate: playback speed factor (> 0). start_offset: seconds of bag time to skip (>= 0).
-        clock_hz: /clock publish rate in Hz (0 = off). wait_for_subscribers: wall seconds to wait for
-        every output topic to have a subscriber before starting (0 = do not wait).
+        rate: playback speed factor (> 0). start_offset: seconds of bag time to skip (0 up to the
+        bag's duration). clock_hz: /clock publish rate in Hz (0 = off). wait_for_subscribers: wall
+        seconds to wait for every output topic to have a subscriber before starting (0 = do not wait).
+        warn: gets one line per damaged part of the bag (default: printed).
+    All numbers must be finite (``wing-model bag play`` also bounds them, docs/bags.md).
     """
-    if not rate > 0:
-        raise UserError(f"--rate {rate}: must be > 0")
-    if start_offset < 0:
-        raise UserError(f"--start-offset {start_offset}: must be >= 0 s")
-    if clock_hz < 0:
-        raise UserError(f"--clock {clock_hz}: must be >= 0 Hz")
+    _check("--rate", rate, rate > 0, "a speed factor > 0")
+    _check("--start-offset", start_offset, start_offset >= 0, "seconds >= 0")
+    _check("--clock", clock_hz, clock_hz >= 0, "a rate >= 0 Hz (0 = off)")
+    _check("--wait-for-subscribers", wait_for_subscribers, wait_for_subscribers >= 0, "seconds >= 0")
     try:
         excl = re.compile(exclude) if exclude else None
     except re.error as exc:
         raise UserError(f"--exclude {exclude!r}: not a valid regular expression ({exc})") from None
     remaps = parse_remaps(remap or [])
     info = bag_info(bag)
-    if info.problems:
-        print(f"warning: {info.problems[0]}")
+    result = PlayResult(problems=info.problems, damaged_chunks=info.damaged_chunks)
+    for line in info.problems:
+        (warn or print)(line)
+    if info.start_ns is not None and start_offset * 1e9 > info.end_ns - info.start_ns:
+        raise UserError(f"--start-offset {start_offset:g}: the bag is only {(info.end_ns - info.start_ns) / 1e9:.3f} s "
+                        "long; expected 0 up to that")
     chosen = {
         name: t
         for name, t in info.topics.items()
@@ -82,7 +103,7 @@ def play(
         raise UserError(f"--topics: {unknown} not in bag (it has {sorted(info.topics)})")
     classes = {name: message_class(t.type_name) for name, t in chosen.items()}  # UserError if missing
     if info.start_ns is None or not chosen:
-        return {}
+        return result
 
     ensure_ros_environment()
     import rclpy
@@ -92,7 +113,7 @@ def play(
     stop: list[int] = []
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     previous = {s: signal.signal(s, lambda signum, _f: stop.append(signum)) for s in (signal.SIGINT, signal.SIGTERM)}
-    counts = {remaps.get(n, n): 0 for n in chosen}
+    counts = result.counts = {remaps.get(n, n): 0 for n in chosen}
     try:
         node = rclpy.create_node("bag_player")
         pubs = {n: node.create_publisher(classes[n], remaps.get(n, n), _qos(chosen[n].offered_qos_profiles)) for n in chosen}
@@ -106,6 +127,7 @@ def play(
         while not stop:
             wall0 = time.monotonic()
             next_clock = wall0
+            published = sum(counts.values())
             for topic, _type, log_ns, _pub_ns, data in iter_messages(bag, list(chosen)):
                 if log_ns < t0:
                     continue
@@ -116,6 +138,8 @@ def play(
                         bag_ns = t0 + int((next_clock - wall0) * rate * 1e9)
                         clock_pub.publish(Clock(clock=rclpy.time.Time(nanoseconds=bag_ns).to_msg()))
                         next_clock += 1.0 / clock_hz
+                        if next_clock <= now:  # fallen behind (slow publish): skip ticks, do not catch up
+                            next_clock = now + 1.0 / clock_hz
                         continue
                     if now >= due:
                         break
@@ -127,7 +151,7 @@ def play(
                     clock_pub.publish(Clock(clock=rclpy.time.Time(nanoseconds=log_ns).to_msg()))
                 pubs[topic].publish(data)
                 counts[remaps.get(topic, topic)] += 1
-            if not loop:
+            if not loop or sum(counts.values()) == published:  # a pass that plays nothing would spin
                 break
         from rclpy.duration import Duration
 
@@ -139,4 +163,4 @@ def play(
             rclpy.shutdown()
         for s, handler in previous.items():
             signal.signal(s, handler)
-    return counts
+    return result
