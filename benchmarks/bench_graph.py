@@ -41,8 +41,9 @@ from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from trajectory_msgs.msg import JointTrajectory
 
+from wing_model.interfaces import trajectory_codec
 from wing_model.launcher import Launcher, default_params_files, graph_specs, stop_when_exited
-from wing_model.nodes import common, trajectory_cdr
+from wing_model.nodes import common
 
 
 class Probe(threading.Thread):
@@ -64,7 +65,7 @@ class Probe(threading.Thread):
         book = self.seen[topic]
 
         def callback(raw):
-            book.setdefault(trajectory_cdr.decode_stamp(raw), time.monotonic())
+            book.setdefault(trajectory_codec.decode_stamp(raw), time.monotonic())
 
         return callback
 

@@ -22,7 +22,7 @@ from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from wing_model.nodes import common
-from wing_model.nodes.mock_actuator import JOINT_STATES_QOS
+from wing_model.nodes.common import JOINT_STATES_QOS
 from wing_model.paths import config_file
 
 pytestmark = pytest.mark.timeout(120)

@@ -12,7 +12,8 @@ from fault_harness import FS, NAMES, N, node_command, node_under_test, odometry
 from std_msgs.msg import Bool
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from wing_model.nodes import common, trajectory_cdr
+from wing_model.interfaces import trajectory_codec
+from wing_model.nodes import common
 
 pytestmark = pytest.mark.timeout(90)
 
@@ -29,7 +30,7 @@ def raw_chunk(k: int, names=NAMES, mutate=None) -> bytes:
     if mutate:
         mutate(pos, vel, acc)
     ns = [common.seconds_to_ns(x) for x in t]
-    return trajectory_cdr.encode(ns[0], names, [s - ns[0] for s in ns], [pos, vel, acc, None])
+    return trajectory_codec.encode(ns[0], names, [s - ns[0] for s in ns], [pos, vel, acc, None])
 
 
 def short_point_chunk(k: int) -> JointTrajectory:
@@ -55,7 +56,7 @@ def _estimator_probe(h) -> None:
     h.odom = h.node.create_publisher(type(odometry(0)), "odom", common.CHAIN_QOS)
     h.torques = []
     h.node.create_subscription(JointTrajectory, "estimated_torques", lambda raw: h.torques.append(
-        trajectory_cdr.decode(raw)), common.CHAIN_QOS, raw=True)
+        trajectory_codec.decode(raw)), common.CHAIN_QOS, raw=True)
 
 
 @pytest.fixture
@@ -123,7 +124,7 @@ def _generator_probe(h) -> None:
     h.chunks, h.acking = [], True
 
     def on_setpoints(raw):
-        h.chunks.append(trajectory_cdr.decode(raw))
+        h.chunks.append(trajectory_codec.decode(raw))
         if h.acking:
             h.ack.publish(raw)  # the acknowledgement is the chunk's stamp (power monitor stand-in)
 
@@ -155,7 +156,7 @@ def test_generator_estop_streams_the_safe_gait_and_release_ramps_back(generator)
     assert h.last("generator")["_level"] == b"\x01" and h.last("generator")["estops"] == "1"
     h.acking = True
     for traj in h.chunks[-2:]:
-        h.ack.publish(trajectory_cdr.encode(traj.stamp, NAMES, [0], [np.zeros((1, 6))] * 3 + [None]))
+        h.ack.publish(trajectory_codec.encode(traj.stamp, NAMES, [0], [np.zeros((1, 6))] * 3 + [None]))
     h.spin_until(lambda: len(h.chunks) >= produced + 5, what="5 chunks in e-stop")
     held = h.chunks[produced:]
     assert all(np.all(t.positions == 0) and np.all(t.velocities == 0) and np.all(t.accelerations == 0) for t in held)

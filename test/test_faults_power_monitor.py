@@ -11,7 +11,8 @@ from fault_harness import NAMES, node_command, node_under_test, odometry
 from test_faults_inputs import _arrays
 from trajectory_msgs.msg import JointTrajectory
 
-from wing_model.nodes import common, trajectory_cdr
+from wing_model.interfaces import trajectory_codec
+from wing_model.nodes import common
 
 pytestmark = pytest.mark.timeout(90)
 
@@ -20,7 +21,7 @@ def torque_chunk(k: int, effort_value: float = 0.1) -> bytes:
     t, pos, vel, acc = _arrays(k)
     ns = [common.seconds_to_ns(x) for x in t]
     effort = np.full_like(pos, effort_value)
-    return trajectory_cdr.encode(ns[0], NAMES, [s - ns[0] for s in ns], [pos, vel, acc, effort])
+    return trajectory_codec.encode(ns[0], NAMES, [s - ns[0] for s in ns], [pos, vel, acc, effort])
 
 
 def _monitor_probe(h) -> None:

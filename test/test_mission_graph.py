@@ -117,9 +117,9 @@ def _check_smooth_setpoints(record: Path, mission) -> None:
     import numpy as np
 
     from wing_model.bag import iter_messages
-    from wing_model.nodes import trajectory_cdr
+    from wing_model.interfaces import trajectory_codec
 
-    chunks = sorted((trajectory_cdr.decode(raw) for _t, _y, _l, _p, raw in iter_messages(record, ["/setpoints"])),
+    chunks = sorted((trajectory_codec.decode(raw) for _t, _y, _l, _p, raw in iter_messages(record, ["/setpoints"])),
                     key=lambda c: c.stamp)
     names = chunks[0].joint_names
     times = np.concatenate([c.times for c in chunks]) / 1e9

@@ -7,10 +7,9 @@ import numpy as np
 import pytest
 from test_viz_support import write_bag
 
-from wing_model.nodes import trajectory_cdr
+from wing_model.interfaces import trajectory_codec
 from wing_model.viz.convert import convert_bag
 from wing_model.viz.decode import decode_batch
-from wing_model.viz.fastcdr import decode_trajectory
 from wing_model.viz.readback import data_signature
 from wing_model.viz.sinks import open_recording
 from wing_model.viz.synthetic import synthetic_run
@@ -76,8 +75,9 @@ def test_vectorised_trajectory_decoder_equals_pointwise(n_points, frame):
     rng = np.random.default_rng(n_points)
     names = [f"joint_{i}" for i in range(7)]
     fields = [rng.normal(size=(n_points, 7)), None, rng.normal(size=(n_points, 7)), None]
-    data = trajectory_cdr.encode(5_000_000_123, names, rng.integers(0, 10**10, n_points), fields, frame)
-    a, b = trajectory_cdr.decode(data), decode_trajectory(data)
+    data = trajectory_codec.encode(5_000_000_123, names, rng.integers(0, 10**10, n_points), fields, frame)
+    assert trajectory_codec.layout(data) is not None  # the vectorised path, not the walk
+    a, b = trajectory_codec._walk(data), trajectory_codec.decode(data)
     assert (a.stamp, a.frame_id, a.joint_names) == (b.stamp, b.frame_id, b.joint_names)
     np.testing.assert_array_equal(a.times, b.times)
     np.testing.assert_array_equal(a.positions, b.positions)

@@ -18,9 +18,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from wing_model.interfaces.time import NS_PER_S
 from wing_model.physics import POWER_MODES
-
-NS_PER_S = 1e9
 
 
 class ChunkPower(NamedTuple):

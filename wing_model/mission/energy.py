@@ -138,9 +138,22 @@ def aerial_phase_power(speed, semi_span, chord, constants) -> AerialPower:
     power convention ``constants.model.profile_power`` ("paper" or "pennycuick", docs/model.md §12).
     """
     v, m, e = constants.vehicle, constants.model, constants.environment
-    return aerial_power(speed, v.mass, wingspan(semi_span, v.hull_diameter), chord, v.hull_diameter,
-                        k_induced=m.k_induced, cd_profile=m.cd_profile, cd_body=m.cd_body,
-                        rho_air=e.rho_air, g=e.g, profile_power=m.profile_power)
+    return vehicle_aerial_power(speed, semi_span, chord, mass=v.mass, hull_diameter=v.hull_diameter,
+                                k_induced=m.k_induced, cd_profile=m.cd_profile, cd_body=m.cd_body,
+                                rho_air=e.rho_air, g=e.g, profile_power=m.profile_power)
+
+
+#: The keyword arguments of :func:`vehicle_aerial_power` besides speed and wing geometry.
+AERIAL_POWER_INPUTS = ("mass", "hull_diameter", "k_induced", "cd_profile", "cd_body", "rho_air", "g", "profile_power")
+
+
+def vehicle_aerial_power(speed, semi_span, chord, *, mass, hull_diameter, k_induced, cd_profile, cd_body, rho_air,
+                         g, profile_power) -> AerialPower:
+    """:func:`aerial_phase_power` from plain values (the power monitor's parameters): kg, m, SI, and the
+    profile power convention ("paper" or "pennycuick")."""
+    return aerial_power(speed, mass, wingspan(semi_span, hull_diameter), chord, hull_diameter,
+                        k_induced=k_induced, cd_profile=cd_profile, cd_body=cd_body, rho_air=rho_air, g=g,
+                        profile_power=profile_power)
 
 
 def swim_drag(speed, constants):

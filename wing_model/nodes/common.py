@@ -1,30 +1,28 @@
-"""Helpers shared by the node modules: QoS profiles, parameter descriptors, stamps, trajectories, main().
+"""Helpers shared by the node modules: QoS profiles, parameter descriptors, stamps, diagnostics, main().
 
 Import this module only from node modules (it imports rclpy); ``import wing_model.nodes`` has already
-fixed the environment by then.
+fixed the environment by then. The contract itself (topics, QoS, codecs, validation, diagnostics content)
+is ROS-free in :mod:`wing_model.interfaces`; this module converts it to rclpy objects.
 """
 
 from __future__ import annotations
 
-import array
 import sys
 from collections.abc import Callable, Sequence
 
-import numpy as np
 import rclpy
-from builtin_interfaces.msg import Duration, Time
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from wing_model.errors import ConfigError
+from wing_model.interfaces import diagnostics
+from wing_model.interfaces.time import NS_PER_S, seconds_to_ns, split_ns, stamp_ns  # noqa: F401 (for the nodes)
 from wing_model.nodes.shutdown import ShutdownGuard
-
-NS_PER_S = 1_000_000_000
 
 #: Per-chunk data chain (setpoints, estimated_torques, joint_power, odom): nothing may be lost.
 #: Transient-local so that a subscriber matched slightly late still gets the first chunks; the depth
@@ -60,6 +58,11 @@ DIAGNOSTICS_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.VOLATILE,
 )
+#: joint_states: one message per sample (360-400 Hz, bursts of a chunk). Reliable and deep enough for
+#: max_chunks_in_flight chunks of samples so that a consumer pairing states with chunks loses nothing;
+#: a reliable subscriber with the ros2_control default (depth 10) is compatible.
+JOINT_STATES_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                              durability=DurabilityPolicy.VOLATILE)
 
 # --------------------------------------------------------------------------------------------------
 # parameters
@@ -151,97 +154,40 @@ def non_negative(value) -> str | None:
 
 
 # --------------------------------------------------------------------------------------------------
-# time
-
-
-def seconds_to_ns(t: float) -> int:
-    return int(round(t * NS_PER_S))
+# time (NS_PER_S, seconds_to_ns, stamp_ns: wing_model.interfaces.time, imported above for the nodes)
 
 
 def time_msg(ns: int) -> Time:
-    return Time(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)
-
-
-def stamp_ns(stamp) -> int:
-    """Nanoseconds of a builtin_interfaces Time or Duration."""
-    return stamp.sec * NS_PER_S + stamp.nanosec
+    """builtin_interfaces/Time of ``ns`` nanoseconds."""
+    sec, nanosec = split_ns(ns)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 # --------------------------------------------------------------------------------------------------
 # diagnostics
 
 
-def diagnostic_array(node: Node, what: str, level: int, message: str, values: Sequence[tuple[str, str]],
-                     stamp_ns: int | None = None) -> DiagnosticArray:
-    """A one-status DiagnosticArray named ``<fully qualified node name>: <what>`` (diagnostic_updater style).
+def diagnostic_msg(status: diagnostics.Status) -> DiagnosticArray:
+    """The one conversion of a :class:`wing_model.interfaces.diagnostics.Status` to a one-status
+    diagnostic_msgs/DiagnosticArray (header stamp = ``status.stamp_ns``, unset when None)."""
+    msg = DiagnosticArray(status=[DiagnosticStatus(
+        level=bytes([status.level]), name=status.name, message=status.message, hardware_id=status.hardware_id,
+        values=[KeyValue(key=k, value=v) for k, v in status.values])])
+    if status.stamp_ns is not None:
+        msg.header.stamp = time_msg(status.stamp_ns)
+    return msg
 
-    level: DiagnosticStatus.OK / WARN / ERROR (an int). values: (key, value) string pairs. stamp_ns: header
-    stamp in ns (simulated time of the node's data; None = unset).
+
+def diagnostic_array(node: Node, aspect: str, level: int, message: str, values: Sequence[tuple[object, object]] = (),
+                     stamp: int | None = None) -> DiagnosticArray:
+    """``node``'s status about ``aspect`` (:func:`wing_model.interfaces.diagnostics.status`: name
+    ``<fully qualified node name>: <aspect>``, hardware_id ``wing_model/<node name>``) as a DiagnosticArray.
+
+    level: ``diagnostics.OK`` / ``WARN`` / ``ERROR`` / ``STALE``. values: (key, value) pairs (``str``-ed).
+    stamp: header stamp in ns (simulated time of the node's data; None = unset).
     """
-    status = DiagnosticStatus(level=bytes([int(level)]) if isinstance(level, int) else level,
-                              name=f"{node.get_fully_qualified_name()}: {what}", message=message,
-                              hardware_id=f"wing_model/{node.get_name()}",
-                              values=[KeyValue(key=str(k), value=str(v)) for k, v in values])
-    msg = DiagnosticArray(status=[status])
-    if stamp_ns is not None:
-        msg.header.stamp = time_msg(int(stamp_ns))
-    return msg
-
-
-# --------------------------------------------------------------------------------------------------
-# trajectories
-
-
-def _doubles(row) -> array.array:
-    return array.array("d", row)
-
-
-def build_trajectory(stamp: int, joint_names: Sequence[str], offsets_ns: Sequence[int], positions: np.ndarray,
-                     velocities: np.ndarray | None = None, accelerations: np.ndarray | None = None,
-                     effort: np.ndarray | None = None) -> JointTrajectory:
-    """A JointTrajectory stamped ``stamp`` ns with one point per row (arrays (T, J), SI units)."""
-    msg = JointTrajectory()
-    msg.header.stamp = time_msg(stamp)
-    msg.joint_names = list(joint_names)
-    columns = [np.ascontiguousarray(a, dtype=float) if a is not None else None
-               for a in (positions, velocities, accelerations, effort)]
-    points = []
-    for i, off in enumerate(offsets_ns):
-        p = JointTrajectoryPoint()
-        p.positions = _doubles(columns[0][i])
-        if columns[1] is not None:
-            p.velocities = _doubles(columns[1][i])
-        if columns[2] is not None:
-            p.accelerations = _doubles(columns[2][i])
-        if columns[3] is not None:
-            p.effort = _doubles(columns[3][i])
-        p.time_from_start = Duration(sec=off // NS_PER_S, nanosec=off % NS_PER_S)
-        points.append(p)
-    msg.points = points
-    return msg
-
-
-class TrajectoryArrays:
-    """A JointTrajectory unpacked to numpy: times (T,) ns absolute; fields (T, J) or None if absent."""
-
-    def __init__(self, msg: JointTrajectory):
-        points = msg.points
-        self.stamp = stamp_ns(msg.header.stamp)
-        self.joint_names = list(msg.joint_names)
-        self.offsets = np.array([stamp_ns(p.time_from_start) for p in points], dtype=np.int64)
-        self.times = self.stamp + self.offsets
-        n_joints = len(self.joint_names)
-        self.positions = self._field(points, "positions", n_joints)
-        self.velocities = self._field(points, "velocities", n_joints)
-        self.accelerations = self._field(points, "accelerations", n_joints)
-        self.effort = self._field(points, "effort", n_joints)
-
-    @staticmethod
-    def _field(points, name, n_joints):
-        rows = [getattr(p, name) for p in points]
-        if not rows or any(len(r) != n_joints for r in rows):
-            return None
-        return np.array(rows, dtype=float).reshape(len(rows), n_joints)
+    return diagnostic_msg(diagnostics.status(node.get_fully_qualified_name(), node.get_name(), aspect, level,
+                                             message, values, stamp))
 
 
 # --------------------------------------------------------------------------------------------------

@@ -5,7 +5,7 @@ motor torque) and the fluid wrenches ``fluid_wrench/left``, ``fluid_wrench/right
 ``fluid_wrench/total`` (chunk mean of both wings) and ``/diagnostics`` (``<node>: inputs``). See
 docs/interfaces.md.
 
-Input validation (wing_model.nodes.validation): a ``setpoints`` chunk that does not decode, lacks six
+Input validation (wing_model.interfaces.validation): a ``setpoints`` chunk that does not decode, lacks six
 joints x (positions, velocities, accelerations) in every point, holds a non-finite value, carries joint
 names other than those of the first accepted chunk, has non-increasing ``time_from_start`` or does not
 start after the previous accepted chunk's last sample is rejected whole; an ``odom`` message with a
@@ -23,7 +23,7 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 # isort: split
 
 import numpy as np
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
@@ -31,7 +31,8 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from trajectory_msgs.msg import JointTrajectory
 
-from wing_model.nodes import common, trajectory_cdr, validation, vehicle_parameters
+from wing_model.interfaces import diagnostics, trajectory_codec, validation
+from wing_model.nodes import common, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.flow import FlowTimeline, medium_of
 from wing_model.physics import JointKinematics, evaluate_wing, mirror_to_port
@@ -92,7 +93,7 @@ class ForceEstimator(Node):
         self.create_subscription(JointTrajectory, "setpoints", self._on_setpoints, common.CHAIN_QOS, raw=True)
         self.create_subscription(Odometry, "odom", self._on_odom, common.CHAIN_QOS)
         self._odom = FlowTimeline(wait=self._wait_odom)
-        self._pending: deque[trajectory_cdr.Trajectory] = deque()
+        self._pending: deque[trajectory_codec.Trajectory] = deque()
         self._last_end = None
         self._joint_names: list[str] | None = None  # of the first accepted chunk
         self.validator = validation.InputValidator()
@@ -130,10 +131,10 @@ class ForceEstimator(Node):
         self._drain()
 
     def _on_setpoints(self, raw: bytes) -> None:
-        traj, problem = validation.decode_problem(trajectory_cdr.decode, raw)
+        traj, problem = validation.decode_problem(trajectory_codec.decode, raw)
         if problem is None:
-            problem = validation.arrays_problem(traj, expected_names=self._joint_names, n_joints=6,
-                                                required=REQUIRED)
+            problem = validation.trajectory_problem(traj, expected_names=self._joint_names,
+                                                    n_joints=validation.N_JOINTS, required=REQUIRED)
         first = last = None
         if problem is None:
             first, last = int(traj.times[0]), int(traj.times[-1])
@@ -159,7 +160,7 @@ class ForceEstimator(Node):
             self._process(self._pending.popleft(), *flow)
 
     # ------------------------------------------------------------------ physics
-    def _process(self, traj: trajectory_cdr.Trajectory, medium: str, speed: float) -> None:
+    def _process(self, traj: trajectory_codec.Trajectory, medium: str, speed: float) -> None:
         n = len(traj.offsets)
         self.chunks += 1
         if self._last_end is not None and traj.stamp - self._last_end[0] > 1.5 * self._last_end[1]:
@@ -180,12 +181,12 @@ class ForceEstimator(Node):
             wing_density=v["vehicle.wing_density"], n_elements=v["model.n_elements"],
             added_mass=v["added_mass"], gyroscopic=v["gyroscopic"], retraction_model=v["model.retraction_model"])
         effort = loads.joint_torque.transpose(1, 0, 2).reshape(n, 6)
-        out = trajectory_cdr.encode(traj.stamp, traj.joint_names, traj.offsets.tolist(),
-                                    [traj.positions, traj.velocities, traj.accelerations, effort])
+        out = trajectory_codec.encode(traj.stamp, traj.joint_names, traj.offsets,
+                                      [traj.positions, traj.velocities, traj.accelerations, effort])
         self._torque_pub.publish(out)
         self._publish_wrenches(traj, loads)
 
-    def _publish_wrenches(self, traj: trajectory_cdr.Trajectory, loads) -> None:
+    def _publish_wrenches(self, traj: trajectory_codec.Trajectory, loads) -> None:
         # index 0 of the batch is the port (left) wing, evaluated as a starboard wing then mirrored
         force = np.stack([mirror_to_port(loads.force_body[0]), loads.force_body[1]])  # (2, T, 3)
         moment = np.stack([mirror_to_port(loads.moment_body[0], pseudo=True), loads.moment_body[1]])
@@ -204,9 +205,9 @@ class ForceEstimator(Node):
 
     # ------------------------------------------------------------------ diagnostics
     def _publish_diagnostics(self) -> None:
-        level, message = DiagnosticStatus.OK, f"{self.chunks} chunks estimated"
+        level, message = diagnostics.OK, f"{self.chunks} chunks estimated"
         if self.validator.total_rejected:
-            level, message = DiagnosticStatus.WARN, f"{message}; {self.validator.summary()}"
+            level, message = diagnostics.WARN, f"{message}; {self.validator.summary()}"
         values = [("chunks", self.chunks), ("gaps", self.gaps), ("pending", len(self._pending)),
                   *self.validator.diagnostic_values()]
         stamp = self._last_end[0] if self._last_end is not None else None

@@ -11,7 +11,7 @@ unswept, held still; the mock actuator's default ``safe_pose_deg``), keeping sim
 lock-step running so the graph shows the power of the hold. Gait parameter changes are stored but not
 applied while stopped; ``estop: false`` ramps from the hold to the commanded gait over ``ramp_time``.
 
-Inputs are validated (wing_model.nodes.validation): an ``odom`` with a non-finite value or a stamp not
+Inputs are validated (wing_model.interfaces.validation): an ``odom`` with a non-finite value or a stamp not
 after the previous one, or an undecodable ``joint_power`` acknowledgement, is rejected and counted.
 ``/diagnostics`` (``<node>: generator``, every ``DIAGNOSTICS_PERIOD`` s wall clock and at once on a
 change) reports state, chunk counters, dropped chunks, e-stops and rejections.
@@ -27,7 +27,7 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 # isort: split
 
 import numpy as np
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -38,7 +38,8 @@ from std_msgs.msg import Bool
 from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.gait import GaitTarget, StreamingGait
-from wing_model.nodes import common, trajectory_cdr, validation
+from wing_model.interfaces import diagnostics, trajectory_codec, validation
+from wing_model.nodes import common
 from wing_model.nodes.common import ParameterSpec as P
 
 #: Streamed while e-stopped: no flapping, wings level and unswept (rad, Hz).
@@ -49,17 +50,10 @@ SUBSCRIBER_TIMEOUT = 60.0  # s wall clock to wait for wait_for_subscribers befor
 GAIT_PARAMETERS = ("frequency", "roll_amplitude_deg", "pitch_amplitude_deg", "phase_deg", "retraction_deg")
 
 
-def _six_names(value) -> str | None:
-    names = list(value)
-    if len(names) != 6 or len(set(names)) != 6 or not all(names):
-        return "needs 6 distinct non-empty names: left roll, pitch, retraction, then right roll, pitch, retraction"
-    return None
-
-
 PARAMETERS = [
     P("joint_names", Parameter.Type.STRING_ARRAY, common.plain_descriptor(
         "Joint names: [left roll, left pitch, left retraction, right roll, right pitch, right retraction]",
-        read_only=True), _six_names),
+        read_only=True), validation.joint_names_problem),
     P("sample_rate", Parameter.Type.DOUBLE, common.float_descriptor(
         "Setpoint sample rate, Hz", 1.0, 100000.0, read_only=True), common.positive),
     P("samples_per_message", Parameter.Type.INTEGER, common.int_descriptor(
@@ -167,7 +161,7 @@ class KinematicsGenerator(Node):
 
     # ---------------------------------------------------------------- flow control
     def _on_ack(self, raw: bytes) -> None:
-        stamp, problem = validation.decode_problem(trajectory_cdr.decode_stamp, raw)
+        stamp, problem = validation.decode_problem(trajectory_codec.decode_stamp, raw)
         if not self.validator.accept("joint_power", problem):
             self._reject()
             return
@@ -258,11 +252,10 @@ class KinematicsGenerator(Node):
         if index == 0:
             self._wall_start = time.monotonic()  # pacing and the realtime factor count from chunk 0
         first_sample = index * self._n
-        sample_ns = [common.seconds_to_ns(i / self._fs) for i in range(first_sample, first_sample + self._n)]
-        stamp = sample_ns[0]
-        offsets = [s - stamp for s in sample_ns]
+        sample_ns = common.seconds_to_ns(np.arange(first_sample, first_sample + self._n) / self._fs)
+        stamp = int(sample_ns[0])
         both = (np.concatenate([a, a], axis=1) for a in (chunk.angle, chunk.rate, chunk.accel))
-        msg = trajectory_cdr.encode(stamp, self._names, offsets, [*both, None])
+        msg = trajectory_codec.encode(stamp, self._names, sample_ns - stamp, [*both, None])
         self._clock_pub.publish(ClockMsg(clock=common.time_msg(stamp)))
         self._in_flight[index] = stamp
         self._next_chunk += 1
@@ -287,7 +280,7 @@ class KinematicsGenerator(Node):
     def _publish_diagnostics(self) -> None:
         finished = self._last_chunk is not None and self._next_chunk >= self._last_chunk and not self._in_flight
         state = "ESTOP" if self.estopped else "DONE" if finished else "RUNNING" if self._started else "WAITING"
-        level, message = DiagnosticStatus.OK, f"{state.lower()}: {self._next_chunk} chunks published"
+        level, message = diagnostics.OK, f"{state.lower()}: {self._next_chunk} chunks published"
         problems = []
         if self.estopped:
             problems.append("e-stop: streaming the safe gait")
@@ -296,7 +289,7 @@ class KinematicsGenerator(Node):
         if self.validator.total_rejected:
             problems.append(self.validator.summary())
         if problems:
-            level, message = DiagnosticStatus.WARN, "; ".join([message, *problems])
+            level, message = diagnostics.WARN, "; ".join([message, *problems])
         values = [("state", state), ("chunks", self._next_chunk), ("acknowledged", self._acked),
                   ("in_flight", len(self._in_flight)), ("dropped", self.dropped), ("estops", self.estops),
                   ("ignored_acks", self.ignored_acks), ("sim_time_s", f"{self._gait.next_time:.6f}"),

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import json
 import math
-import struct
 import sys
 import time
 from collections import deque
@@ -30,7 +29,7 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 # isort: split
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.clock import Clock, ClockType
@@ -43,10 +42,11 @@ from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.errors import ConfigError
+from wing_model.interfaces import diagnostics, trajectory_codec, validation
 from wing_model.interfaces.parameter_files import fully_qualified_name, parameters_for, params_files_in
 from wing_model.mission.model import load_mission
 from wing_model.mission.state_machine import ChunkCommand, Event, GaitCommand, MissionStateMachine, State
-from wing_model.nodes import common, trajectory_cdr
+from wing_model.nodes import common
 from wing_model.nodes.common import ParameterSpec as P
 
 #: mission_state and mission_report: the latest value for late joiners (latched).
@@ -56,8 +56,8 @@ LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=R
 #: a few hundred with repeated dives: depth bounds the replay).
 EVENTS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
-LEVELS = {State.IDLE: DiagnosticStatus.OK, State.RUNNING: DiagnosticStatus.OK,
-          State.COMPLETE: DiagnosticStatus.OK, State.ABORTED: DiagnosticStatus.ERROR}
+LEVELS = {State.IDLE: diagnostics.OK, State.RUNNING: diagnostics.OK, State.COMPLETE: diagnostics.OK,
+          State.ABORTED: diagnostics.ERROR}
 ODOM_FRAME, BODY_FRAME = "odom", "base_link_frd"
 
 
@@ -236,12 +236,11 @@ class MissionPlanner(Node):
             self._publish_state()
 
     def _on_power(self, raw: bytes) -> None:
-        try:
-            traj = trajectory_cdr.decode(raw)
-        except (ValueError, IndexError, UnicodeDecodeError, struct.error) as exc:
-            self.get_logger().error(f"undecodable joint_power ignored: {exc}", throttle_duration_sec=5.0)
-            return
-        if traj.positions is None or len(traj.offsets) == 0:
+        traj, problem = validation.decode_problem(trajectory_codec.decode, raw)
+        if problem is None:
+            problem = validation.trajectory_problem(traj, required=("positions",))
+        if problem is not None:
+            self.get_logger().error(f"invalid joint_power ignored: {problem}", throttle_duration_sec=5.0)
             return
         names = traj.joint_names
         column = names.index("total") if "total" in names else len(names) - 1
@@ -259,7 +258,8 @@ class MissionPlanner(Node):
         now = time.monotonic()
         for status in msg.status:
             if status.name.endswith(suffix):
-                self._handle(self.sm.on_actuator_status(status.name, _level(status), status.message, now))
+                self._handle(self.sm.on_actuator_status(status.name, diagnostics.level_of(status.level), status.message,
+                                                        now))
 
     def _pump(self) -> None:
         """Take the chunks the state machine allows and send them in order (gait first when it changes)."""
@@ -366,30 +366,16 @@ class MissionPlanner(Node):
             "progress": f"{sm.progress:.6f}", "sim_time": f"{sm.sim_time:.6f}",
             "total_duration": f"{sm.total_duration:.6f}", "reason": sm.abort_reason or "",
         }
-        status = DiagnosticStatus(level=LEVELS[sm.state], name=f"{self.get_fully_qualified_name()}: mission",
-                                  message=sm.state.value if sm.abort_reason is None else sm.abort_reason,
-                                  hardware_id="wing_model",
-                                  values=[KeyValue(key=k, value=x) for k, x in values.items()])
-        msg = DiagnosticArray(status=[status])
-        msg.header.stamp = common.time_msg(common.seconds_to_ns(sm.sim_time))
-        self._state_pub.publish(msg)
+        message = sm.state.value if sm.abort_reason is None else sm.abort_reason
+        self._state_pub.publish(common.diagnostic_array(self, "mission", LEVELS[sm.state], message, values.items(),
+                                                        common.seconds_to_ns(sm.sim_time)))
 
     def _publish_event(self, event: Event) -> None:
         values = {"kind": event.kind, "phase": event.phase_name, "phase_index": str(event.phase_index),
                   "sim_time": f"{event.sim_time:.6f}"}
-        level = DiagnosticStatus.ERROR if event.kind == "aborted" else DiagnosticStatus.OK
-        status = DiagnosticStatus(level=level, name=f"{self.get_fully_qualified_name()}: event",
-                                  message=event.text, hardware_id="wing_model",
-                                  values=[KeyValue(key=k, value=x) for k, x in values.items()])
-        msg = DiagnosticArray(status=[status])
-        msg.header.stamp = common.time_msg(common.seconds_to_ns(event.sim_time))
-        self._events_pub.publish(msg)
-
-
-def _level(status: DiagnosticStatus) -> int:
-    """DiagnosticStatus.level as an int (rclpy gives the byte field as a one-byte bytes object)."""
-    level = status.level
-    return level[0] if isinstance(level, bytes | bytearray) else int(level)
+        level = diagnostics.ERROR if event.kind == "aborted" else diagnostics.OK
+        self._events_pub.publish(common.diagnostic_array(self, "event", level, event.text, values.items(),
+                                                         common.seconds_to_ns(event.sim_time)))
 
 
 def _make() -> MissionPlanner:

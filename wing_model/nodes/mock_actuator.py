@@ -24,30 +24,22 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 # isort: split
 
 import numpy as np
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.actuator import Noise, ServoBank, ServoParams
-from wing_model.nodes import common, validation
+from wing_model.interfaces import diagnostics, joint_state_codec, trajectory_codec, validation
+from wing_model.nodes import common
 from wing_model.nodes.common import ParameterSpec as P
-from wing_model.nodes.kinematics_generator import _six_names
 
-#: joint_states: one message per sample (360-400 Hz, bursts of a chunk). Reliable and deep enough for
-#: max_chunks_in_flight chunks of samples so that a consumer pairing states with chunks loses nothing;
-#: a reliable subscriber with the ros2_control default (depth 10) is compatible.
-JOINT_STATES_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
-                              durability=DurabilityPolicy.VOLATILE)
-ESTOP_QOS = common.ESTOP_QOS
 WAITING, TRACKING, HOLD, ESTOP = "WAITING", "TRACKING", "HOLD", "ESTOP"
-LEVELS = {WAITING: DiagnosticStatus.OK, TRACKING: DiagnosticStatus.OK, HOLD: DiagnosticStatus.WARN,
-          ESTOP: DiagnosticStatus.ERROR}
+LEVELS = {WAITING: diagnostics.OK, TRACKING: diagnostics.OK, HOLD: diagnostics.WARN, ESTOP: diagnostics.ERROR}
 
 
 def _per_joint(positive: bool):
@@ -76,7 +68,7 @@ def _f(name, description, lo, hi, check=common.positive, read_only=True):
 PARAMETERS = [
     P("joint_names", Parameter.Type.STRING_ARRAY, common.plain_descriptor(
         "Joint names, as the setpoints carry them (left roll, pitch, retraction, right ...)", read_only=True),
-      _six_names),
+      validation.joint_names_problem),
     _doubles("bandwidth_hz", "Closed-loop servo bandwidth (natural frequency, -3 dB at damping 0.707), Hz"),
     _f("damping_ratio", "Closed-loop damping ratio zeta of every servo", 0.0, 10.0),
     _doubles("max_velocity", "Joint speed limit, rad/s"),
@@ -122,10 +114,10 @@ class MockActuator(Node):
         self._safe_pose = np.radians(_six(v["safe_pose_deg"]))
         self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
 
-        self._state_pub = self.create_publisher(JointState, "joint_states", JOINT_STATES_QOS)
+        self._state_pub = self.create_publisher(JointState, "joint_states", common.JOINT_STATES_QOS)
         self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", common.DIAGNOSTICS_QOS)
-        self.create_subscription(JointTrajectory, "setpoints", self._on_setpoints, common.CHAIN_QOS)
-        self.create_subscription(Bool, "estop", self._on_estop_topic, ESTOP_QOS)
+        self.create_subscription(JointTrajectory, "setpoints", self._on_setpoints, common.CHAIN_QOS, raw=True)
+        self.create_subscription(Bool, "estop", self._on_estop_topic, common.ESTOP_QOS)
         self.create_service(Trigger, "~/estop", self._srv_estop)
         self.create_service(Trigger, "~/reset", self._srv_reset)
 
@@ -155,11 +147,12 @@ class MockActuator(Node):
         return None
 
     # ------------------------------------------------------------------ setpoints
-    def _on_setpoints(self, msg: JointTrajectory) -> None:
-        problem = validation.trajectory_problem(msg, expected_names=self._names)
-        traj = common.TrajectoryArrays(msg) if problem is None else None
+    def _on_setpoints(self, raw: bytes) -> None:
+        traj, problem = validation.decode_problem(trajectory_codec.decode, raw)
+        if problem is None:
+            problem = validation.trajectory_problem(traj, expected_names=self._names)
         first = last = None
-        if traj is not None:
+        if problem is None:
             first, last = int(traj.times[0]), int(traj.times[-1])
         if not self.validator.accept("setpoints", problem, first, last):
             self.get_logger().error(f"invalid setpoints ignored: {self.validator.last_problem}", throttle_duration_sec=1.0)
@@ -191,13 +184,9 @@ class MockActuator(Node):
         self._publish_states(traj.times[keep], measured)
 
     def _publish_states(self, times_ns, measured) -> None:
-        for i, t in enumerate(times_ns):
-            msg = JointState(name=self._names)
-            msg.header.stamp = common.time_msg(int(t))
-            msg.position = measured.position[i].tolist()
-            msg.velocity = measured.velocity[i].tolist()
-            msg.effort = measured.effort[i].tolist()
-            self._state_pub.publish(msg)
+        for data in joint_state_codec.encode_joint_states(times_ns, self._names, measured.position,
+                                                          measured.velocity, measured.effort):
+            self._state_pub.publish(data)
 
     # ------------------------------------------------------------------ watchdog, e-stop
     def _hold_target(self) -> np.ndarray:
@@ -283,7 +272,7 @@ class MockActuator(Node):
         message = self._reason
         if self.validator.total_rejected:
             message += "; " + self.validator.summary()
-            level = max(level, DiagnosticStatus.WARN)
+            level = max(level, diagnostics.WARN)
         values = [("state", self.state), *((k, str(n)) for k, n in self.counts.items()),
                   *self.validator.diagnostic_values()]
         values += [(f"{kind}_saturated/{name}", str(int(n))) for kind, row in zip(("effort", "velocity"),
@@ -292,14 +281,8 @@ class MockActuator(Node):
             values.append(("sim_time_s", f"{self.bank.time:.6f}"))
         if self._last_chunk_wall is not None:
             values.append(("setpoint_age_s", f"{time.monotonic() - self._last_chunk_wall:.3f}"))
-        status = DiagnosticStatus(level=level,
-                                  name=f"{self.get_fully_qualified_name()}: actuator", message=message,
-                                  hardware_id="wing_model/mock_actuator",
-                                  values=[KeyValue(key=k, value=x) for k, x in values])
-        msg = DiagnosticArray(status=[status])
-        if self.bank is not None and self.bank.time is not None:
-            msg.header.stamp = common.time_msg(common.seconds_to_ns(self.bank.time))
-        self._diag_pub.publish(msg)
+        stamp = common.seconds_to_ns(self.bank.time) if self.bank is not None and self.bank.time is not None else None
+        self._diag_pub.publish(common.diagnostic_array(self, "actuator", level, message, values, stamp))
 
 
 def main(args=None) -> int:

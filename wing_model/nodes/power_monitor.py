@@ -8,23 +8,25 @@ battery) is the vehicle's power: in a chunk whose ``odom`` says air it is the ae
 :func:`wing_model.mission.energy.aerial_phase_power`) at the odom speed, in water (or without odom) the
 sum of the joint powers. Odometry pairing is the force estimator's rule: the latest ``odom`` stamped at
 or before the chunk; with ``wait_for_odometry`` a chunk is held until an ``odom`` stamped at or after it
-arrived, so the numbers depend only on message contents.
+arrived, so the numbers depend only on message contents. Inputs are validated
+(wing_model.interfaces.validation): a chunk that does not decode, lacks six joints x (positions, velocities,
+effort) in every point, holds a non-finite value, has non-increasing ``time_from_start`` or a stamp not
+after the previous chunk's is skipped and counted (``invalid_inputs``), as are bad ``odom`` and
+``joint_states`` messages.
 """
 
 from __future__ import annotations
 
 import math
-import struct
 import time
 from collections import deque
-from types import SimpleNamespace
 
 import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 # isort: split
 
 import numpy as np
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -32,20 +34,15 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import BatteryState, JointState
 from trajectory_msgs.msg import JointTrajectory
 
-from wing_model.mission.energy import aerial_phase_power
-from wing_model.nodes import common, trajectory_cdr, validation, vehicle_parameters
+from wing_model.interfaces import diagnostics, joint_state_codec, trajectory_codec, validation
+from wing_model.mission.energy import AERIAL_POWER_INPUTS, vehicle_aerial_power
+from wing_model.nodes import common, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.flow import FlowTimeline, medium_of
-from wing_model.physics import POWER_MODES
 from wing_model.power_stream import PowerAccumulator
 
-LEVEL_NAMES = {DiagnosticStatus.OK: "OK", DiagnosticStatus.WARN: "WARN", DiagnosticStatus.ERROR: "ERROR"}
-
-
-def _power_mode(value) -> str | None:
-    return None if value in POWER_MODES else f"use one of {', '.join(POWER_MODES)}"
-
-
+#: Fields every estimated_torques point must hold for all six joints.
+REQUIRED = ("positions", "velocities", "effort")
 POWER_SOURCES = ("commanded", "measured")
 
 PARAMETERS = [
@@ -53,9 +50,6 @@ PARAMETERS = [
         "'commanded': tau*qdot of estimated_torques; 'measured': velocity and effort of joint_states (the "
         "actuators or mock_actuator) interpolated at the chunk's sample times", read_only=True,
         choices=POWER_SOURCES), lambda v: None if v in POWER_SOURCES else f"use one of {', '.join(POWER_SOURCES)}"),
-    P("model.power_mode", Parameter.Type.STRING, common.plain_descriptor(
-        "'net': energy is the integral of signed tau*qdot; 'positive': negative joint power is not recovered",
-        read_only=True, choices=POWER_MODES), _power_mode),
     P("battery_capacity", Parameter.Type.DOUBLE, common.float_descriptor(
         "Battery capacity, Ah", 0.0, 1000.0, read_only=True), common.positive),
     P("battery_voltage", Parameter.Type.DOUBLE, common.float_descriptor(
@@ -76,21 +70,15 @@ PARAMETERS = [
 ]
 
 
-#: Inputs of the aerial power model (eq 26), from config/guillemot.yaml (key /**).
-AERIAL_PARAMETERS = vehicle_parameters.constants(
-    "vehicle.mass", "vehicle.semi_span", "vehicle.chord", "vehicle.hull_diameter", "model.k_induced",
-    "model.cd_profile", "model.cd_body", "environment.rho_air", "environment.g",
-)
-PARAMETERS += AERIAL_PARAMETERS
-
-
-def aerial_constants(values: dict) -> SimpleNamespace:
-    """The ``constants`` argument of ``aerial_phase_power`` from the dotted parameter values."""
-    sections: dict[str, dict] = {"vehicle": {}, "model": {}, "environment": {}}
-    for spec in AERIAL_PARAMETERS:
-        section, key = spec.name.split(".")
-        sections[section][key] = float(values[spec.name])
-    return SimpleNamespace(**{k: SimpleNamespace(**v) for k, v in sections.items()})
+#: The keyword arguments of ``vehicle_aerial_power`` (eq 26) -> the shared constants (config/guillemot.yaml,
+#: key /**) that give them.
+AERIAL_PARAMETER_OF = {"mass": "vehicle.mass", "hull_diameter": "vehicle.hull_diameter",
+                       "k_induced": "model.k_induced", "cd_profile": "model.cd_profile",
+                       "cd_body": "model.cd_body", "rho_air": "environment.rho_air", "g": "environment.g",
+                       "profile_power": "model.profile_power"}
+assert set(AERIAL_PARAMETER_OF) == set(AERIAL_POWER_INPUTS)
+PARAMETERS += vehicle_parameters.constants("model.power_mode", "vehicle.semi_span", "vehicle.chord",
+                                           *AERIAL_PARAMETER_OF.values())
 
 
 class PowerMonitor(Node):
@@ -112,19 +100,17 @@ class PowerMonitor(Node):
                                  raw=True)
         self.create_subscription(Odometry, "odom", self._on_odom, common.CHAIN_QOS)
         self._wait_odom = bool(v["wait_for_odometry"])
-        self._aerial = aerial_constants(v)
+        self._aerial = {kw: v[name] for kw, name in AERIAL_PARAMETER_OF.items()}
         self._aerial_power: dict[float, float] = {}  # speed m/s -> eq 26 total W
         self._odom = FlowTimeline(wait=self._wait_odom)
-        self._last_in_ns = -1  # stamp of the latest accepted estimated_torques chunk
         self._measured = v["power_source"] == "measured"
         self._pending: deque = deque()  # chunks waiting for odom and/or joint_states up to their last sample
         self._states: list[tuple[int, np.ndarray]] = []  # (stamp ns, (3, 6) position, velocity, effort)
         self._state_names: list[str] | None = None
-        self.state_check = validation.InputValidator()
+        self.validator = validation.InputValidator()
         if self._measured:
-            from wing_model.nodes.mock_actuator import JOINT_STATES_QOS
-
-            self.create_subscription(JointState, "joint_states", self._on_joint_state, JOINT_STATES_QOS)
+            self.create_subscription(JointState, "joint_states", self._on_joint_state, common.JOINT_STATES_QOS,
+                                     raw=True)
 
         self._level = None  # the first chunk's level is published at once
         self._message = "waiting for estimated_torques"
@@ -141,34 +127,29 @@ class PowerMonitor(Node):
         return None
 
     # ------------------------------------------------------------------ chunks
+    def _reject(self) -> None:
+        """Count the input the validator just refused and report it (ERROR until the next good chunk)."""
+        self.invalid += 1
+        self.get_logger().error(f"invalid input ignored: {self.validator.last_problem}", throttle_duration_sec=1.0)
+        self._set_level(diagnostics.ERROR, f"invalid input: {self.validator.last_problem}")
+
     def _on_torques(self, raw: bytes) -> None:
         self._last_input = time.monotonic()
-        try:
-            traj = trajectory_cdr.decode(raw)
-        except (ValueError, struct.error, UnicodeDecodeError) as exc:
-            self.invalid += 1
-            self._set_level(DiagnosticStatus.ERROR, f"invalid input: undecodable message ({exc})")
+        traj, problem = validation.decode_problem(trajectory_codec.decode, raw)
+        if problem is None:
+            problem = validation.trajectory_problem(traj, n_joints=validation.N_JOINTS, required=REQUIRED)
+        # the stamp must be after the previous accepted chunk's stamp
+        if not self.validator.accept("estimated_torques", problem, None if problem else traj.stamp):
+            self._reject()
             return
-        problem = _invalid(traj)
-        if problem is None and traj.stamp <= self._last_in_ns:
-            problem = f"stamp {traj.stamp} ns is not after the previous chunk's"
-        if problem is not None:
-            self.invalid += 1
-            self.get_logger().error(f"invalid estimated_torques: {problem}; ignored")
-            self._set_level(DiagnosticStatus.ERROR, f"invalid input: {problem}")
-            return
-        self._last_in_ns = traj.stamp
         self._pending.append(traj)
         self._drain()
 
     def _on_odom(self, msg: Odometry) -> None:
         stamp = common.stamp_ns(msg.header.stamp)
         # Same checks as the force estimator: a bad flow condition must never reach the energy counter.
-        if not self.state_check.accept("odom", validation.odometry_problem(msg), stamp):
-            self.invalid += 1
-            self.get_logger().error(f"invalid odom ignored: {self.state_check.last_problem}",
-                                    throttle_duration_sec=1.0)
-            self._set_level(DiagnosticStatus.ERROR, f"invalid input: {self.state_check.last_problem}")
+        if not self.validator.accept("odom", validation.odometry_problem(msg), stamp):
+            self._reject()
             return
         self._odom.add(stamp, medium_of(msg.pose.pose.position.z), msg.twist.twist.linear.x)
         self._drain()
@@ -190,22 +171,22 @@ class PowerMonitor(Node):
                 self.get_logger().warning(f"odom in air with forward speed {speed:g} m/s: eq 26 needs > 0; "
                                           "counting the joint power", throttle_duration_sec=5.0)
                 return None
-            c = self._aerial
-            self._aerial_power[speed] = float(aerial_phase_power(speed, c.vehicle.semi_span, c.vehicle.chord,
-                                                                 c).total)
+            v = self._v
+            self._aerial_power[speed] = float(vehicle_aerial_power(speed, v["vehicle.semi_span"], v["vehicle.chord"],
+                                                                   **self._aerial).total)
         return self._aerial_power[speed]
 
-    def _on_joint_state(self, msg: JointState) -> None:
-        stamp = common.stamp_ns(msg.header.stamp)
-        if self._states and stamp == self._states[-1][0]:
-            return  # a held state re-sent at frozen simulated time (docs/hardware_interface.md)
-        problem = validation.joint_state_problem(msg, expected_names=self._state_names, n_joints=6,
-                                                 required=("position", "velocity", "effort"))
-        if not self.state_check.accept("joint_states", problem, stamp):
-            self.invalid += 1
-            self.get_logger().error(f"invalid joint_states ignored: {self.state_check.last_problem}",
-                                    throttle_duration_sec=1.0)
-            self._set_level(DiagnosticStatus.ERROR, f"invalid input: {self.state_check.last_problem}")
+    def _on_joint_state(self, raw: bytes) -> None:
+        msg, problem = validation.decode_problem(joint_state_codec.decode_joint_state, raw)
+        if problem is None:
+            if self._states and msg.stamp == self._states[-1][0]:
+                return  # a held state re-sent at frozen simulated time (docs/hardware_interface.md)
+            problem = validation.joint_state_problem(msg, expected_names=self._state_names,
+                                                     n_joints=validation.N_JOINTS,
+                                                     required=("position", "velocity", "effort"))
+        stamp = None if problem else msg.stamp
+        if not self.validator.accept("joint_states", problem, stamp):
+            self._reject()
             return
         self._state_names = self._state_names or list(msg.name)
         self._states.append((stamp, np.array([msg.position, msg.velocity, msg.effort], dtype=float)))
@@ -228,7 +209,7 @@ class PowerMonitor(Node):
                 order = [self._state_names.index(n) for n in traj.joint_names]
             except ValueError:
                 self.invalid += 1
-                self._set_level(DiagnosticStatus.ERROR, f"invalid input: joint_states names {self._state_names} "
+                self._set_level(diagnostics.ERROR, f"invalid input: joint_states names {self._state_names} "
                                 f"lack some of {traj.joint_names}")
                 continue
             t = np.array([s[0] for s in self._states], dtype=float)
@@ -253,14 +234,14 @@ class PowerMonitor(Node):
         self._summary_pub.publish(summary)
         self._battery_pub.publish(self._battery(end_ns, chunk))
         # joint_power last: it is the generator's acknowledgement, so everything above is out before
-        self._power_pub.publish(trajectory_cdr.encode(
-            traj.stamp, names, traj.offsets.tolist(), [chunk.energy, chunk.power, None, None]))
+        self._power_pub.publish(trajectory_codec.encode(
+            traj.stamp, names, traj.offsets, [chunk.energy, chunk.power, None, None]))
         total_mean = float(chunk.cycle_mean[-1])
         if total_mean > self._v["power_limit"]:
-            self._set_level(DiagnosticStatus.WARN,
+            self._set_level(diagnostics.WARN,
                             f"cycle-mean power {total_mean:.3f} W above limit {self._v['power_limit']:g} W")
         else:
-            self._set_level(DiagnosticStatus.OK, f"cycle-mean power {total_mean:.3f} W")
+            self._set_level(diagnostics.OK, f"cycle-mean power {total_mean:.3f} W")
 
     def _battery(self, stamp: int, chunk) -> BatteryState:
         used = float(chunk.energy[-1, -1]) / self._v["drivetrain_efficiency"]
@@ -290,35 +271,15 @@ class PowerMonitor(Node):
 
     def _publish_diagnostics(self) -> None:
         if (self._last_input is not None and time.monotonic() - self._last_input > self._v["stale_timeout"]
-                and self._level != DiagnosticStatus.ERROR):
-            self._level, self._message = DiagnosticStatus.ERROR, (
+                and self._level != diagnostics.ERROR):
+            self._level, self._message = diagnostics.ERROR, (
                 f"stale: no estimated_torques for more than {self._v['stale_timeout']:g} s")
-        status = DiagnosticStatus(level=DiagnosticStatus.OK if self._level is None else self._level, name=f"{self.get_fully_qualified_name()}: power",
-                                  message=self._message, hardware_id="wing_model")
-        status.values = [KeyValue(key=k, value=str(x)) for k, x in (
-            ("energy_used_J", f"{self._acc.total_energy:.6g}"),
-            ("cycle_mean_power_W", f"{self._acc.cycle_mean_total:.6g}"),
-            ("chunks", self._acc.chunks), ("invalid_inputs", self.invalid),
-            ("sim_time_s", f"{self._last_stamp / common.NS_PER_S:.6f}"))]
-        msg = DiagnosticArray(status=[status])
-        msg.header.stamp = common.time_msg(self._last_stamp)
-        self._diag_pub.publish(msg)
-
-
-def _invalid(traj: trajectory_cdr.Trajectory) -> str | None:
-    if len(traj.offsets) == 0:
-        return "no points"
-    if len(traj.joint_names) != 6:
-        return f"{len(traj.joint_names)} joints, expected 6"
-    for name in ("positions", "velocities", "effort"):
-        a = getattr(traj, name)
-        if a is None:
-            return f"points lack {name} for every joint"
-        if not np.all(np.isfinite(a)):
-            return f"non-finite {name}"
-    if np.any(np.diff(traj.offsets) <= 0):
-        return "time_from_start not increasing"
-    return None
+        values = (("energy_used_J", f"{self._acc.total_energy:.6g}"),
+                  ("cycle_mean_power_W", f"{self._acc.cycle_mean_total:.6g}"),
+                  ("chunks", self._acc.chunks), ("invalid_inputs", self.invalid),
+                  ("sim_time_s", f"{self._last_stamp / common.NS_PER_S:.6f}"))
+        level = diagnostics.OK if self._level is None else self._level
+        self._diag_pub.publish(common.diagnostic_array(self, "power", level, self._message, values, self._last_stamp))
 
 
 def main(args=None) -> int:

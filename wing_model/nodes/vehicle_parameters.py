@@ -10,7 +10,8 @@ from __future__ import annotations
 from rclpy.parameter import Parameter
 
 from wing_model.nodes import common
-from wing_model.physics import RETRACTION_MODELS
+from wing_model.physics import POWER_MODES, RETRACTION_MODELS
+from wing_model.physics.aerial import PROFILE_POWER_MODELS
 
 P = common.ParameterSpec
 
@@ -42,6 +43,10 @@ _TABLE = [
         "Blade elements per wing", 1, 1000, read_only=True)),
     _choice("model.retraction_model", "How retraction enters the blade elements: 'fold' (the paper's folded "
             "wing, projected span s cos beta) or 'sweep' (tip rotated aft)", RETRACTION_MODELS),
+    _choice("model.power_mode", "'net': energy is the integral of signed tau*qdot; 'positive': negative joint power "
+            "is not recovered", POWER_MODES),
+    _choice("model.profile_power", "Profile power of eq 26: 'paper' (eq 24, grows as U^3) or 'pennycuick' "
+            "(constant (8.4/AR) P_am)", PROFILE_POWER_MODELS),
     _constant("model.k_induced", "Induced drag factor k of eq 26", 0.0, 10.0),
     _constant("model.cd_profile", "Wing profile drag coefficient of eq 26", 0.0, 10.0),
     _constant("model.cd_body", "Body drag coefficient on the frontal area (eq 26)", 0.0, 10.0),

@@ -5,8 +5,9 @@ and point count; only stamps and values change). A batch of equally long message
 bytes (string lengths and contents, sequence lengths, padding) equal the first message's is therefore
 read as one ``(messages, bytes)`` array with the value offsets found in the first message: a few
 numpy operations per batch instead of Python per message or per point. Batches that do not repeat one
-layout (e.g. a renamed frame) fall back to decoding message by message (``rclpy.serialization``, or
-:func:`wing_model.viz.fastcdr.decode_trajectory` for trajectories), with the same result.
+layout (e.g. a renamed frame) fall back to decoding message by message (``rclpy.serialization``, or the
+graph's codecs :mod:`wing_model.interfaces.trajectory_codec` / :mod:`~wing_model.interfaces.joint_state_codec`
+for trajectories and joint states), with the same result. The byte layouts come from those codecs.
 
 Decoded forms (times in int ns on the sim-time timeline, values SI):
 
@@ -19,7 +20,7 @@ Decoded forms (times in int ns on the sim-time timeline, values SI):
 * ``nav_msgs/msg/Odometry`` -> ``t`` (k,), ``z`` (k,) m (pose.position.z), ``vx`` (k,) m/s.
 * anything else -> ``messages``: list of ROS message objects (rare event topics).
 
-ROS-free except the fallback, which imports rclpy and the message packages inside.
+ROS-free except the fallback for the other types, which imports rclpy and the message packages inside.
 """
 
 from __future__ import annotations
@@ -29,9 +30,16 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from wing_model.viz.fastcdr import NS_PER_S, _align, decode_trajectory, point_layout
+from wing_model.interfaces import joint_state_codec, trajectory_codec
+from wing_model.interfaces.time import NS_PER_S
 
 _U32 = struct.Struct("<I")
+
+
+def _align(pos: int, n: int) -> int:
+    """Buffer index ``pos`` aligned to ``n`` (CDR alignment is relative to the end of the 4-byte header)."""
+    rem = (pos - 4) % n
+    return pos + (n - rem if rem else 0)
 
 
 class Columns(dict):
@@ -116,38 +124,29 @@ def _fixed(blobs, layout):
 
 # ---------------------------------------------------------------------------- per type
 def _trajectory_layout(buf):
-    """Value offsets of a JointTrajectory from :func:`wing_model.viz.fastcdr.point_layout` (the first two
-    points and one stride, checked on every point's sequence lengths and the message end).
+    """Value offsets of a JointTrajectory from :func:`wing_model.interfaces.trajectory_codec.layout` (the first
+    two points and one stride, checked on every point's sequence lengths and the message end).
 
     Returns (structural-byte mask, reader) or None when the points do not follow one layout."""
-    pos = _header_end(buf)
-    pos = _align(pos, 4)
-    (n_names,) = _U32.unpack_from(buf, pos)
-    pos += 4
-    for _ in range(n_names):
-        pos = _skip_string(buf, pos)
-    pos = _align(pos, 4)
-    (n_points,) = _U32.unpack_from(buf, pos)
-    pos += 4
-    if n_points == 0:
+    lay = trajectory_codec.layout(buf)
+    if lay is None or lay.n_points == 0:
         return None
-    layout = point_layout(buf, pos, n_points, n_names)
-    if layout is None:
-        return None
-    counts = layout.counts
-    step = np.arange(n_points - 1, dtype=np.int64) * layout.stride  # points 1.. repeat point 1's layout
-    durations = np.concatenate([[layout.first_duration], layout.rest_duration + step]).astype(np.int64)
-    starts = [np.concatenate([[a0], a1 + step]).astype(np.int64)  # per field, each point's data offset
-              for a0, a1 in zip(layout.first, layout.rest, strict=True)]
+    n_points, n_names, stride = lay.n_points, len(lay.joint_names), lay.stride
+    step = np.arange(n_points - 1, dtype=np.int64) * stride  # points 1.. repeat point 1's layout
+    durations = np.concatenate([[lay.first.duration], lay.rest.duration + step]).astype(np.int64) + 4
+    starts = [np.concatenate([[a0], a1 + step]).astype(np.int64) + 4  # per field, each point's data index
+              for a0, a1 in zip(lay.first.data, lay.rest.data, strict=True)]
     mask = _mask(len(buf))
     _unmask(mask, durations, 8)
-    for s0, n in zip(starts, counts, strict=True):
+    for s0, n in zip(starts, lay.sizes, strict=True):
         if n:
             _unmask(mask, s0, 8 * n)
-    rest, stride = n_points - 1, layout.stride
+    rest = n_points - 1
+    first_data = [a + 4 for a in lay.first.data]
+    rest_data = [a + 4 for a in lay.rest.data]
 
     def gather(arr, first: int, later: int, width: int) -> np.ndarray:
-        """(k, T, width) uint8: ``width`` bytes at point 0's offset ``first`` and at ``later`` + (i - 1) *
+        """(k, T, width) uint8: ``width`` bytes at point 0's index ``first`` and at ``later`` + (i - 1) *
         ``stride`` for points i >= 1 of every row; one strided copy, not a fancy-index gather."""
         out = np.empty((len(arr), n_points, width), dtype=np.uint8)
         out[:, 0] = arr[:, first:first + width]
@@ -157,14 +156,12 @@ def _trajectory_layout(buf):
         return out
 
     def reader(arr):
-        raw = gather(arr, layout.first_duration, layout.rest_duration, 8)  # (k, T, 8): int32 s, uint32 ns
+        raw = gather(arr, lay.first.duration + 4, lay.rest.duration + 4, 8)  # (k, T, 8): int32 s, uint32 ns
         offsets = (raw[..., :4].copy().view("<i4")[..., 0].astype(np.int64) * NS_PER_S
                    + raw[..., 4:].copy().view("<u4")[..., 0])
         cols = Columns(offsets=offsets, names=None)
-        fields = zip(("positions", "velocities", "accelerations", "effort"), layout.first, layout.rest, counts,
-                     strict=True)
-        for name, a0, a1, n in fields:
-            cols[name] = gather(arr, a0, a1, 8 * n).view("<f8").reshape(-1, n_names) if n else None
+        for name, a0, a1, n in zip(trajectory_codec.FIELDS, first_data, rest_data, lay.sizes, strict=True):
+            cols[name] = gather(arr, a0, a1, 8 * n).view("<f8").reshape(-1, n_names) if n == n_names and n else None
         return cols
 
     return mask, reader
@@ -176,7 +173,7 @@ def decode_trajectories(blobs: Sequence[bytes]) -> Columns:
     if cols is not None:
         t = (cols.pop("t")[:, None] + cols.pop("offsets")).ravel()
         return Columns(t=t, positions=cols["positions"], velocities=cols["velocities"], effort=cols["effort"])
-    parts = [decode_trajectory(b) for b in blobs]
+    parts = [trajectory_codec.decode(b) for b in blobs]
     parts = [p for p in parts if len(p.times)]
     out = Columns(t=np.concatenate([p.times for p in parts]) if parts else np.zeros(0, dtype=np.int64))
     for name in ("positions", "velocities", "effort"):
@@ -204,27 +201,11 @@ def _odometry_layout(buf):
 
 
 def _joint_state_layout(buf):
-    pos = _align(_header_end(buf), 4)
-    (n_names,) = _U32.unpack_from(buf, pos)
-    start = pos + 4
-    pos = start
-    names = []
-    for _ in range(n_names):
-        p = _align(pos, 4)
-        (n,) = _U32.unpack_from(buf, p)
-        names.append(bytes(buf[p + 4:p + 3 + n]).decode())
-        pos = p + 4 + n
-    ranges, arrays = [], []
-    for _ in range(3):  # position, velocity, effort
-        pos = _align(pos, 4)
-        (n,) = _U32.unpack_from(buf, pos)
-        pos += 4
-        if n:
-            pos = _align(pos, 8)
-        arrays.append((pos, n))
-        ranges.append((pos, pos + 8 * n))
-        pos += 8 * n
-    vel_at, vel_n = arrays[1]
+    """Value offsets of a JointState from :func:`wing_model.interfaces.joint_state_codec.layout`."""
+    lay = joint_state_codec.layout(buf)
+    ranges = [(at + 4, at + 4 + 8 * n) for at, n in zip(lay.data, lay.sizes, strict=True)]
+    vel_at, vel_n = lay.data[1] + 4, lay.sizes[1]
+    names = lay.name
     return _mask(len(buf), *ranges), lambda arr: Columns(names=names, velocity=_f8(arr, vel_at, vel_n) if vel_n else None)
 
 
@@ -243,13 +224,17 @@ def _from_messages(type_name: str, blobs: Sequence[bytes]) -> Columns:
     if type_name == "nav_msgs/msg/Odometry":
         return Columns(t=t, z=np.array([m.pose.pose.position.z for m in msgs], dtype=float),
                        vx=np.array([m.twist.twist.linear.x for m in msgs], dtype=float))
-    if type_name == "sensor_msgs/msg/JointState":
-        names = list(msgs[0].name)
-        same = all(list(m.name) == names and len(m.velocity) == len(names) for m in msgs)
-        if same and names:
-            return Columns(t=t, names=names, velocity=np.array([list(m.velocity) for m in msgs], dtype=float))
-        return Columns(t=t, names=names, velocity=None, messages=msgs)
     return Columns(t=t, messages=msgs)
+
+
+def _joint_states(blobs: Sequence[bytes]) -> Columns:
+    """Fallback for JointState: the codec, message by message (``messages`` when the names or lengths change)."""
+    msgs = [joint_state_codec.decode_joint_state(b) for b in blobs]
+    t = np.array([m.stamp for m in msgs], dtype=np.int64)
+    names = list(msgs[0].name)
+    if names and all(m.name == names and len(m.velocity) == len(names) for m in msgs):
+        return Columns(t=t, names=names, velocity=np.array([m.velocity for m in msgs], dtype=float))
+    return Columns(t=t, names=names, velocity=None, messages=msgs)
 
 
 _LAYOUTS = {
@@ -268,4 +253,6 @@ def decode_batch(type_name: str, blobs: Sequence[bytes]) -> Columns:
         return decode_trajectories(blobs)
     layout = _LAYOUTS.get(type_name)
     cols = _fixed(blobs, layout) if layout is not None else None
-    return cols if cols is not None else _from_messages(type_name, blobs)
+    if cols is not None:
+        return cols
+    return _joint_states(blobs) if type_name == "sensor_msgs/msg/JointState" else _from_messages(type_name, blobs)

@@ -19,6 +19,7 @@ import numpy as np
 import rerun as rr
 from scipy.spatial.transform import Rotation
 
+from wing_model.interfaces.diagnostics import level_of
 from wing_model.viz import entities as ent
 from wing_model.viz.buffer import TIMELINE, ColumnBuffer
 from wing_model.viz.decode import Columns, decode_batch
@@ -28,11 +29,6 @@ from wing_model.viz.topics import ROUTES, Route, route_for
 
 __all__ = ["TIMELINE", "RunLogger"]
 POSE_HISTORY_NS = 2_000_000_000  # joint-angle samples kept before a setpoint batch, for force arrows
-
-
-def _level(status) -> int:
-    """DiagnosticStatus level as int (rclpy gives a 1-byte ``bytes``)."""
-    return int.from_bytes(status.level, "little") if isinstance(status.level, bytes) else int(status.level)
 
 
 class RunLogger:
@@ -228,7 +224,7 @@ class RunLogger:
             return
         for t, msg in zip(cols.t, cols.messages, strict=True):  # joint names changed within the batch
             names = list(msg.name)
-            if msg.velocity:
+            if len(msg.velocity):
                 k = names.index("total") if "total" in names else len(names) - 1
                 self._scalars(f"{ent.POWER}/cycle_mean", [t], [msg.velocity[k]])
 
@@ -269,7 +265,7 @@ class RunLogger:
                 self._phase = key
                 self._set_time(t)
                 self.rec.log(ent.EVENTS_MISSION, rr.TextLog(
-                    f"{key[0]}: phase {key[1]!r} ({key[2]})", level=ent.DIAG_LEVELS.get(_level(status), "INFO")))
+                    f"{key[0]}: phase {key[1]!r} ({key[2]})", level=ent.DIAG_LEVELS.get(level_of(status.level), "INFO")))
                 self.rec.log(ent.STATUS, rr.TextDocument(
                     f"**mission:** {key[0]}  \n**phase:** {key[1]}  \n**medium:** {key[2]}",
                     media_type="text/markdown"))
@@ -281,13 +277,13 @@ class RunLogger:
             for status in msg.status:
                 kind = next((kv.value for kv in status.values if kv.key == "kind"), "event")
                 self.rec.log(ent.EVENTS_MISSION, rr.TextLog(f"[{kind}] {status.message}",
-                                                            level=ent.DIAG_LEVELS.get(_level(status), "INFO")))
+                                                            level=ent.DIAG_LEVELS.get(level_of(status.level), "INFO")))
 
     def diagnostics(self, cols: Columns) -> None:
         """Diagnostic status changes (level per name) as text-log events."""
         for t, msg in zip(cols.t, cols.messages, strict=True):
             for status in msg.status:
-                level = _level(status)
+                level = level_of(status.level)
                 if self._diag_levels.get(status.name) == level:
                     continue
                 self._diag_levels[status.name] = level

@@ -11,9 +11,9 @@ from collections.abc import Iterator
 
 import numpy as np
 
+from wing_model.interfaces.time import NS_PER_S as NS
 from wing_model.physics.kinematics import harmonic_joint_kinematics
 
-NS = 1_000_000_000
 JOINT_NAMES = ["left_roll", "left_pitch", "left_retraction", "right_roll", "right_pitch", "right_retraction"]
 
 

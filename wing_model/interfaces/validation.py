@@ -1,16 +1,19 @@
-"""Reusable input checks for every subscriber: reject, count, report on /diagnostics, never propagate.
+"""Input validation for every subscriber, in one place: reject, count, report on /diagnostics, never propagate.
 
 Checks (each returns the reason a message is refused, or None):
 
-* :func:`trajectory_problem` - a JointTrajectory chunk: points present, joint names (exact list or count),
-  every required field with one value per joint, optional fields empty or full, all values finite,
-  ``time_from_start`` strictly increasing.
-* :func:`joint_state_problem` - a sensor_msgs/JointState: names, array lengths, finite values.
+* :func:`trajectory_problem` - a JointTrajectory chunk decoded by
+  :func:`wing_model.interfaces.trajectory_codec.decode`: points present, joint names (exact list or
+  count, distinct), every required field with one value per joint in every point, optional fields empty
+  or full, all values finite, ``time_from_start`` strictly increasing from >= 0.
+* :func:`joint_state_problem` - a sensor_msgs/JointState (message or decoded arrays): names, array
+  lengths, finite values.
 * :func:`odometry_problem` - a nav_msgs/Odometry: finite pose, twist and covariances.
+* :func:`joint_names_problem` - the graph's six joint names (a parameter value).
 * :func:`decode_problem` - run a decoder on raw bytes; a decoding error becomes a reason (kind 'other').
 * :class:`InputValidator` - per-topic stamp order (a message whose first sample is not after the previous
   accepted message's last sample is "going backwards") plus rejection counters per topic and reason kind,
-  and the key/value pairs and message for a diagnostic_msgs/DiagnosticStatus.
+  and the key/value pairs and message for a diagnostic status.
 
 Imports no rclpy (messages are duck-typed), so it is usable from tests and tools as well as nodes.
 """
@@ -22,13 +25,18 @@ from collections.abc import Sequence
 
 import numpy as np
 
-NS_PER_S = 1_000_000_000
 TRAJECTORY_FIELDS = ("positions", "velocities", "accelerations", "effort")
+JOINT_STATE_FIELDS = ("position", "velocity", "effort")
+#: The graph's joints (docs/interfaces.md): left roll, pitch, retraction, then right roll, pitch, retraction.
+N_JOINTS = 6
 
 
-def stamp_ns(stamp) -> int:
-    """Nanoseconds of a builtin_interfaces Time or Duration."""
-    return int(stamp.sec) * NS_PER_S + int(stamp.nanosec)
+def joint_names_problem(value) -> str | None:
+    """Why a ``joint_names`` parameter value is not the graph's six distinct non-empty names (None = fine)."""
+    names = list(value)
+    if len(names) != N_JOINTS or len(set(names)) != N_JOINTS or not all(names):
+        return "needs 6 distinct non-empty names: left roll, pitch, retraction, then right roll, pitch, retraction"
+    return None
 
 
 def _names_problem(names: Sequence[str], expected: Sequence[str] | None, n_joints: int | None) -> str | None:
@@ -42,60 +50,45 @@ def _names_problem(names: Sequence[str], expected: Sequence[str] | None, n_joint
     return None
 
 
-def trajectory_problem(msg, *, expected_names: Sequence[str] | None = None, n_joints: int | None = None,
+def _non_finite(name: str, values: np.ndarray) -> str | None:
+    if np.all(np.isfinite(values)):
+        return None
+    bad = np.argwhere(~np.isfinite(values))[0]
+    if values.ndim == 1:
+        return f"{name}: non-finite value {float(values[bad[0]])!r}"
+    return f"{name}: non-finite value {float(values[tuple(bad)])!r} at point {bad[0]}, joint {bad[1]}"
+
+
+def trajectory_problem(traj, *, expected_names: Sequence[str] | None = None, n_joints: int | None = None,
                        required: Sequence[str] = ("positions",)) -> str | None:
-    """Why a trajectory_msgs/JointTrajectory chunk must be refused (None = valid).
+    """Why a decoded trajectory_msgs/JointTrajectory chunk must be refused (None = valid).
 
     Args:
-        msg: the message (anything with ``joint_names`` and ``points``).
+        traj: a :class:`wing_model.interfaces.trajectory_codec.Trajectory` (``joint_names``, ``offsets``
+            (T,) ns, fields (T, J) or None, ``lengths`` per field).
         expected_names: the exact joint-name list required (None = any distinct names).
         n_joints: required number of joints when ``expected_names`` is None (None = any).
-        required: point fields that must hold one value per joint; the other fields of
-            ``TRAJECTORY_FIELDS`` must be empty or hold one value per joint.
+        required: fields that must hold one value per joint in every point; the other fields of
+            ``TRAJECTORY_FIELDS`` must be empty in every point or hold one value per joint in every point.
     """
-    problem = _names_problem(msg.joint_names, expected_names, n_joints)
-    if problem:
-        return problem
-    points = msg.points
-    if len(points) == 0:
-        return "no points"
-    j = len(msg.joint_names)
-    for name in TRAJECTORY_FIELDS:
-        lengths = {len(getattr(p, name)) for p in points}
-        if lengths != {j} and (name in required or lengths != {0}):
-            return f"{name}: lengths {sorted(lengths)} per point, expected {j} in every point"
-        if lengths == {j} and j > 0:
-            values = np.array([getattr(p, name) for p in points], dtype=float)
-            if not np.all(np.isfinite(values)):
-                bad = np.argwhere(~np.isfinite(values))[0]
-                return f"{name}: non-finite value {float(values[tuple(bad)])!r} at point {bad[0]}, joint {bad[1]}"
-    offsets = np.array([stamp_ns(p.time_from_start) for p in points], dtype=np.int64)
-    if np.any(offsets < 0) or np.any(np.diff(offsets) <= 0):
-        return "time_from_start not strictly increasing from >= 0"
-    return None
-
-
-def arrays_problem(traj, *, expected_names: Sequence[str] | None = None, n_joints: int | None = None,
-                   required: Sequence[str] = ("positions",)) -> str | None:
-    """Like :func:`trajectory_problem` for a chunk already unpacked to arrays (``common.TrajectoryArrays``
-    or ``trajectory_cdr.Trajectory``: ``joint_names``, ``offsets`` (T,) ns, fields (T, J) or None when
-    some point lacks one value per joint)."""
     problem = _names_problem(traj.joint_names, expected_names, n_joints)
     if problem:
         return problem
     if len(traj.offsets) == 0:
         return "no points"
+    j = len(traj.joint_names)
     for name in TRAJECTORY_FIELDS:
         values = getattr(traj, name)
         if values is None:
-            if name in required:
-                return f"{name}: lengths differ from {len(traj.joint_names)} (one value per joint) in some point"
+            lengths = traj.lengths[name]
+            if name in required or lengths != (0,):
+                return f"{name}: lengths {list(lengths)} per point, expected {j} in every point"
             continue
-        if not np.all(np.isfinite(values)):
-            bad = np.argwhere(~np.isfinite(values))[0]
-            return f"{name}: non-finite value {float(values[tuple(bad)])!r} at point {bad[0]}, joint {bad[1]}"
+        problem = _non_finite(name, values)
+        if problem:
+            return problem
     offsets = np.asarray(traj.offsets)
-    if np.any(offsets < 0) or np.any(np.diff(offsets) <= 0):
+    if offsets[0] < 0 or np.any(np.diff(offsets) <= 0):
         return "time_from_start not strictly increasing from >= 0"
     return None
 
@@ -108,12 +101,13 @@ def joint_state_problem(msg, *, expected_names: Sequence[str] | None = None,
     if problem:
         return problem
     j = len(msg.name)
-    for name in ("position", "velocity", "effort"):
+    for name in JOINT_STATE_FIELDS:
         values = np.asarray(getattr(msg, name), dtype=float)
         if len(values) != j and (name in required or len(values) != 0):
             return f"{name}: {len(values)} values for {j} joints"
-        if not np.all(np.isfinite(values)):
-            return f"{name}: non-finite value {float(values[~np.isfinite(values)][0])!r}"
+        problem = _non_finite(name, values)
+        if problem:
+            return problem
     return None
 
 
