@@ -14,6 +14,7 @@ import sys
 
 from wing_model import __version__
 from wing_model.errors import UserError
+from wing_model.ros_env import ensure_ros_environment
 
 # Order is the order shown in --help.
 SUBCOMMAND_MODULES = [
@@ -44,6 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    # before any subcommand imports rclpy: loopback-only DDS for this process and every child it starts
+    ensure_ros_environment()
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
