@@ -201,16 +201,16 @@ def test_cli_unwritable_out_is_one_line_exit_2(tmp_path, capsys):
 def test_progress_on_a_terminal_is_a_tqdm_bar():
     import io
 
-    from wing_model.cli.chart import _Progress
+    from wing_model.cli.output import Progress
 
     class Terminal(io.StringIO):
         def isatty(self) -> bool:
             return True
 
     stream = Terminal()
-    progress = _Progress("fig8", 9, stream=stream)
-    progress(4)
-    progress(5)
+    progress = Progress("chart fig8", 9, "panels", stream=stream)
+    progress.advance(4)
+    progress.advance(5)
     progress.close()
     text = stream.getvalue()
     assert "chart fig8" in text and "9/9" in text and "panels" not in text  # a bar, not plain lines

@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import os
-import sys
-from pathlib import Path
 
 from wing_model.cli.model_options import BOTH_MEDIA, add_model_flags, apply_model_flags
+from wing_model.cli.output import Progress, output_dir
 from wing_model.errors import UserError
 
 HELP = "nested performance charts of the paper (fig6, fig7, fig8) as PNG/SVG"
@@ -61,41 +59,6 @@ def _figures(names: list[str]) -> list[str]:
     return list(dict.fromkeys(chosen))
 
 
-def _output_dir(text: str) -> Path:
-    out = Path(text)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UserError(f"--out {text}: cannot create directory ({exc.strerror or exc})") from None
-    if not os.access(out, os.W_OK | os.X_OK):
-        raise UserError(f"--out {text}: directory is not writable")
-    return out
-
-
-class _Progress:
-    """tqdm bar on a terminal; plain ``chart fig6: 3/16 panels`` lines otherwise (logs, pipes)."""
-
-    def __init__(self, name: str, total: int, stream=None):
-        self.name, self.total, self.done = name, total, 0
-        self.stream = sys.stderr if stream is None else stream
-        self.bar = None
-        if self.stream.isatty():
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=total, desc=f"chart {name}", unit="panel", file=self.stream)
-
-    def __call__(self, n: int) -> None:
-        self.done += n
-        if self.bar is not None:
-            self.bar.update(n)
-        else:
-            print(f"chart {self.name}: {self.done}/{self.total} panels", file=self.stream, flush=True)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
-
-
 def n_panels(name: str) -> int:
     """Number of panels (outer grid cells) of figure ``name`` at the default outer axes."""
     from wing_model.design import charts
@@ -124,17 +87,18 @@ def run(args) -> int:
     resolution = _int_flag("--resolution", args.resolution, *RESOLUTION_RANGE)
     defaults = guillemot_defaults() if args.params is None else load_defaults(args.params)
     defaults = apply_model_flags(args, defaults, *BOTH_MEDIA)
-    out = _output_dir(args.out)
+    out = output_dir(args.out)
 
     from wing_model.design.charts import chart_constants, plot_chart
 
     constants = chart_constants(defaults)
     for name in figures:
-        progress = _Progress(name, n_panels(name))
+        bar = Progress(f"chart {name}", n_panels(name), "panels")
+        progress = bar.advance  # called with the panels just finished
         try:
             chart = compute(name, constants, resolution=resolution, progress=progress)
         finally:
-            progress.close()
+            bar.close()
         figure = plot_chart(chart)
         path = out / f"{name}.{fmt}"
         try:

@@ -5,10 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 
 from wing_model.cli.mission_energy import format_table, load, mission_help, parse_n_steps
 from wing_model.cli.model_options import BOTH_MEDIA, add_model_flags, model_inputs
+from wing_model.cli.output import Progress
 from wing_model.config import POWER_MODES, require_choice, require_int_range
 from wing_model.errors import UserError
 
@@ -48,32 +48,14 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     return parser
 
 
-class Progress:
-    """tqdm bar on a terminal; plain lines (every ``every`` generations) when stderr is not a TTY."""
+def generation_progress(label: str, total: int, stream=None):
+    """(bar, callback): the optimisers call ``callback(generation, best_energy_J)`` once per generation."""
+    bar = Progress(label, total, before="generation ", every=10, leave=False, stream=stream)
 
-    def __init__(self, label: str, total: int, stream=None, every: int = 10):
-        self.stream = stream or sys.stderr
-        self.label = label
-        self.total = total
-        self.every = every
-        self.bar = None
-        if self.stream.isatty():
-            from tqdm import tqdm
+    def report(generation: int, best: float) -> None:
+        bar.update(generation, f"best {best:.1f} J" if math.isfinite(best) else "best no feasible design yet")
 
-            self.bar = tqdm(total=total, desc=label, unit="gen", file=self.stream, leave=False)
-
-    def __call__(self, generation: int, best: float) -> None:
-        if self.bar is not None:
-            self.bar.update(generation - self.bar.n)
-            self.bar.set_postfix_str(f"best {best:.1f} J")
-        elif generation == 1 or generation % self.every == 0:
-            shown = f"{best:.1f} J" if math.isfinite(best) else "no feasible design yet"
-            print(f"{self.label}: generation {generation}/{self.total} best {shown}", file=self.stream,
-                  flush=True)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
+    return bar, report
 
 
 def parse_interval(flag: str, values, default: tuple[float, float]) -> tuple[float, float]:
@@ -111,12 +93,12 @@ def run(args) -> int:
                                      pitch_amplitude=(g.pitch_amplitude,) * 2, frequency=(g.frequency,) * 2)
     if args.pareto:
         gens = maxiter or 80
-        progress = Progress(f"optimize {mission.name} --pareto", gens)
+        bar, progress = generation_progress(f"optimize {mission.name} --pareto", gens)
         try:
             front = pareto_front(mission, constants, bounds=bounds, seed=seed, pop_size=popsize or 60, generations=gens,
                                  n_steps=n_steps, progress=progress)
         finally:
-            progress.close()
+            bar.close()
         if args.json:
             print(json.dumps({"mission": mission.name, "power_mode": constants.model.power_mode,
                               "pareto": [p.as_dict() for p in front], "inputs": model_inputs(constants)}))
@@ -131,12 +113,12 @@ def run(args) -> int:
                       f"{d['roll_amplitude_deg']:>8.1f} {d['pitch_amplitude_deg']:>9.1f} {d['frequency_hz']:>5.2f}")
         return 0
     total = maxiter or 300
-    progress = Progress(f"optimize {mission.name}", total)
+    bar, progress = generation_progress(f"optimize {mission.name}", total)
     try:
         result = optimize_design(mission, constants, bounds=bounds, seed=seed, popsize=popsize or 15, maxiter=total,
                                  n_steps=n_steps, progress=progress)
     finally:
-        progress.close()
+        bar.close()
     report = result.as_dict()
     if args.json:
         print(json.dumps({**report, "inputs": model_inputs(constants)}))

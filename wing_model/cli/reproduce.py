@@ -4,11 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import sys
-from pathlib import Path
 
 from wing_model.cli.model_options import BOTH_MEDIA, add_model_flags, apply_model_flags
+from wing_model.cli.output import Progress, output_dir
 from wing_model.config import require_int_range
 from wing_model.errors import UserError
 
@@ -34,45 +32,6 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     return parser
 
 
-class _Progress:
-    """tqdm bar on a terminal (named after the running step); plain ``reproduce: 3/13 fig8 grids`` lines
-    after each step otherwise (logs, pipes)."""
-
-    def __init__(self, steps: list[str], stream=None):
-        self.steps, self.total, self.done = list(steps), len(steps), 0
-        self.stream = sys.stderr if stream is None else stream
-        self.bar = None
-        if self.stream.isatty():
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=self.total, desc="reproduce", unit="step", file=self.stream, leave=False,
-                            postfix=self.steps[0] if self.steps else None)
-
-    def __call__(self, name: str) -> None:
-        self.done += 1
-        if self.bar is not None:
-            if self.done < self.total:
-                self.bar.set_postfix_str(self.steps[self.done], refresh=False)
-            self.bar.update(1)
-        else:
-            print(f"reproduce: {self.done}/{self.total} {name}", file=self.stream, flush=True)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
-
-
-def _output_dir(text: str) -> Path:
-    out = Path(text)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UserError(f"--out {text}: cannot create directory ({exc.strerror or exc})") from None
-    if not os.access(out, os.W_OK | os.X_OK):
-        raise UserError(f"--out {text}: directory is not writable")
-    return out
-
-
 def command_line(args) -> str:
     """The command that regenerates the report, for the markdown header (flags given by the user only)."""
     parts = ["wing-model", "reproduce"]
@@ -90,15 +49,15 @@ def run(args) -> int:
     seed = require_int_range("--seed", args.seed, 0, 2**32 - 1)
     defaults = load_defaults(args.params) if args.params else guillemot_defaults()
     defaults = apply_model_flags(args, defaults, *BOTH_MEDIA)  # one-line error for an unknown model word
-    out = _output_dir(args.out) if args.out is not None else None
+    out = output_dir(args.out) if args.out is not None else None
 
     from wing_model.design.reproduce import reproduce, step_names
 
-    progress = _Progress(step_names())
-    try:
-        report = reproduce(defaults, seed=seed, progress=progress)
+    bar = Progress("reproduce", len(step_names()), leave=False)
+    try:  # the report calls progress(name) after each step
+        report = reproduce(defaults, seed=seed, progress=lambda name: bar.advance(1, name))
     finally:
-        progress.close()
+        bar.close()
     if out is not None:
         path = out / REPORT_FILE
         try:

@@ -1,0 +1,72 @@
+"""What long commands show and write: progress, output directories.
+
+:class:`Progress` is a tqdm bar on a terminal and plain ``label: done/total ...`` lines otherwise, one
+class for every command (chart panels, optimiser generations, reproduce steps), so a log or a pipe
+gets the same kind of line everywhere. :func:`output_dir` makes an ``--out`` directory or says in one
+line why it cannot.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+from wing_model.errors import UserError
+
+
+def output_dir(text: str, flag: str = "--out") -> Path:
+    """The directory ``text`` (created with its parents), or a one-line UserError naming ``flag``."""
+    out = Path(text)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserError(f"{flag} {text}: cannot create directory ({exc.strerror or exc})") from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise UserError(f"{flag} {text}: directory is not writable")
+    return out
+
+
+class Progress:
+    """Progress towards ``total``; :meth:`update` takes the absolute count reached.
+
+    Args:
+        label: what runs, e.g. ``"chart fig6"`` (the bar's description, the lines' prefix).
+        total: count at the end.
+        unit: what is counted (``"panels"``); lines read ``label: done/total unit text``.
+        before: text between the colon and the count in lines (``"generation "``).
+        every: print a plain line at the first count, every ``every`` counts and at the end.
+        leave: keep the bar on the terminal after :meth:`close`.
+        stream: default ``sys.stderr``.
+    """
+
+    def __init__(self, label: str, total: int, unit: str = "", *, before: str = "", every: int = 1,
+                 leave: bool = True, stream=None):
+        self.label, self.total, self.unit, self.before, self.every = label, total, unit, before, every
+        self.stream = sys.stderr if stream is None else stream
+        self.done = 0
+        self.bar = None
+        if self.stream.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, desc=label, unit=unit.rstrip("s") or "it", file=self.stream, leave=leave)
+
+    def update(self, done: int, text: str = "") -> None:
+        """The count reached ``done``; ``text`` is the bar's postfix or the end of the plain line."""
+        self.done = done
+        if self.bar is not None:
+            self.bar.update(done - self.bar.n)
+            if text:
+                self.bar.set_postfix_str(text)
+        elif done == 1 or done % self.every == 0 or done == self.total:
+            words = " ".join(w for w in (self.unit, text) if w)
+            print(f"{self.label}: {self.before}{done}/{self.total}{' ' + words if words else ''}", file=self.stream,
+                  flush=True)
+
+    def advance(self, n: int = 1, text: str = "") -> None:
+        """The count grew by ``n``."""
+        self.update(self.done + n, text)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
