@@ -31,7 +31,7 @@ import time
 import numpy as np
 
 import wing_model.nodes  # noqa: F401
-from wing_model.cli.mission import MISSION_SAMPLES_PER_MESSAGE, MISSION_WINDOW
+from wing_model.graph.mission_run import MISSION_SAMPLES_PER_MESSAGE, MISSION_WINDOW
 
 # isort: split
 
@@ -41,8 +41,9 @@ from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from trajectory_msgs.msg import JointTrajectory
 
+from wing_model.graph.supervisor import Supervisor, stop_when_exited
+from wing_model.graph.topology import GRAPH, launch_specs
 from wing_model.interfaces import trajectory_codec
-from wing_model.launcher import Launcher, default_params_files, graph_specs, stop_when_exited
 from wing_model.nodes import common
 
 
@@ -105,12 +106,12 @@ def main(argv=None) -> int:
         overrides["max_chunks_in_flight"] = args.window
     if args.samples_per_message:
         overrides["samples_per_message"] = args.samples_per_message
-    specs = graph_specs(default_params_files(), overrides)
-    specs[1].parameters["wait_for_odometry"] = True  # force_estimator
+    specs = launch_specs((), overrides)
+    next(s for s in specs if s.name == "force_estimator").parameters["wait_for_odometry"] = True
     probe = Probe(domain, args.duration)
     probe.start()
     log = io.StringIO()
-    code = Launcher(specs, env=env, output=log).run(stop_when_exited("kinematics_generator"))
+    code = Supervisor(specs, env=env, output=log).run(stop_when_exited(GRAPH.ends_run))
     probe.stop.set()
     probe.join(timeout=10)
     text = log.getvalue()

@@ -42,7 +42,8 @@ from pathlib import Path
 import numpy as np
 
 from wing_model.bag import bag_info, recorder_command
-from wing_model.launcher import Launcher, NodeSpec, default_params_files, graph_specs
+from wing_model.graph.supervisor import Supervisor
+from wing_model.graph.topology import GENERATOR, Options, process_specs
 from wing_model.ros_env import ensure_ros_environment
 
 GRAPH_TOPICS = ["/setpoints", "/estimated_torques", "/joint_power", "/power_summary", "/battery", "/fluid_wrench/left",
@@ -164,15 +165,13 @@ class OdomGate:
 
 def run_graph(duration: float, record: Path | None, env: dict, gate: OdomGate, recorder_params: dict) -> dict:
     """One graph run at --speed max; with ``record`` the recorder records every topic into it."""
-    specs = []
+    generator = {"duration": float(duration), "speed_factor": 0.0, "exit_when_done": True, "wait_for_odometry": True}
+    parameters = {GENERATOR: generator, "force_estimator": {"wait_for_odometry": True}}
     if record is not None:
-        specs.append(NodeSpec("recorder", "recorder", [], {"output": str(record), "use_sim_time": True,
-                                                          **recorder_params}))
-    specs += graph_specs(default_params_files(), {"duration": float(duration), "speed_factor": 0.0, "exit_when_done": True,
-                                                  "wait_for_odometry": True})
-    next(s for s in specs if s.name == "force_estimator").parameters["wait_for_odometry"] = True
+        parameters["recorder"] = {"output": str(record), "use_sim_time": True, **recorder_params}
+    specs = process_specs(Options(record=record is not None), parameters=parameters)
     log = io.StringIO()
-    launcher = Launcher(specs, env=env, output=log)
+    launcher = Supervisor(specs, env=env, output=log)
     load = os.getloadavg()[0]
     recorder_cpu = None
     try:

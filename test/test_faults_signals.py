@@ -2,7 +2,8 @@
 is up: exit code 0 and no traceback, whatever the moment.
 
 "Right after start" is a condition, not a sleep: the process has installed its early quiet-exit handler,
-visible as SIGTERM (bit 15) in ``SigCgt`` of /proc/<pid>/status (Python itself never catches SIGTERM).
+visible as SIGTERM (bit 15) in ``SigCgt`` of /proc/<pid>/status (Python itself never catches SIGTERM): the
+supervisor's own check, :func:`wing_model.graph.supervisor.catches_sigterm`.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from pathlib import Path
 import pytest
 
 from wing_model.bag import recorder_command
+from wing_model.graph.supervisor import catches_sigterm
 from wing_model.paths import config_file
 
 pytestmark = pytest.mark.timeout(90)
@@ -33,13 +35,6 @@ def _command(node: str, tmp_path: Path) -> list[str]:
     return cmd
 
 
-def _catches_sigterm(pid: int) -> bool:
-    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
-        if line.startswith("SigCgt:"):
-            return bool(int(line.split()[1], 16) & (1 << (signal.SIGTERM - 1)))
-    return False
-
-
 def _wait(cond, proc, timeout: float, what: str) -> None:
     deadline = time.monotonic() + timeout
     while not cond():
@@ -54,7 +49,7 @@ def test_signal_while_importing_exits_zero_quietly(tmp_path, ros_env, node, sig)
     proc = subprocess.Popen(_command(node, tmp_path), env=ros_env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     try:
-        _wait(lambda: _catches_sigterm(proc.pid), proc, 30.0, "early signal handler")
+        _wait(lambda: catches_sigterm(proc.pid), proc, 30.0, "early signal handler")
         # the modules are still importing here: import rclpy alone takes far longer than this check
         assert "rclpy" not in Path(f"/proc/{proc.pid}/maps").read_text()
         proc.send_signal(sig)

@@ -1,4 +1,7 @@
-"""Launcher library and CLI: commands, dead-node report, bad flags, the guarded launch file."""
+"""The graph's topology and supervisor and ``wing-model launch``: commands, the one node list and who uses
+it (launch, mission, the ROS 2 launch file, setup.py's executables, the topic table), dead-node report, bad
+flags, the guarded launch file, the layering (no node imports the graph; graph and mission client import
+no ROS)."""
 
 from __future__ import annotations
 
@@ -11,18 +14,19 @@ import pytest
 from wing_model.cli.launch import parse_speed
 from wing_model.cli.main import main
 from wing_model.errors import UserError
-from wing_model.launcher import Launcher, NodeSpec, default_params_files, describe_exit, graph_specs
+from wing_model.graph.supervisor import ProcessSpec, Supervisor, describe_exit
+from wing_model.graph.topology import launch_specs, shared_files
 from wing_model.paths import share_dir
 
 
 def test_node_command_line_and_overrides(tmp_path):
-    spec = NodeSpec("gen", "kinematics_generator", ["a.yaml"], {"duration": 3.0}, {"setpoints": "sp"})
+    spec = ProcessSpec("gen", "kinematics_generator", ["a.yaml"], {"duration": 3.0}, {"setpoints": "sp"})
     cmd = spec.command("/robot", tmp_path / "o.yaml")
     assert cmd[:3] == [sys.executable, "-m", "wing_model.nodes.kinematics_generator"]
     assert cmd[3:] == ["--ros-args", "-r", "__node:=gen", "-r", "__ns:=/robot", "--params-file", "a.yaml",
                        "--params-file", str(tmp_path / "o.yaml"), "-r", "setpoints:=sp"]
     assert "/**/gen:" in spec.overrides_yaml() and "duration: 3.0" in spec.overrides_yaml()
-    names = [s.name for s in graph_specs(default_params_files(), {"speed_factor": 0.0})]
+    names = [s.name for s in launch_specs((), {"speed_factor": 0.0})]
     assert names == ["power_monitor", "force_estimator", "kinematics_generator"]
     assert describe_exit(-2) == "code -2 (signal SIGINT)" and describe_exit(3) == "code 3"
 
@@ -31,9 +35,9 @@ def test_dead_node_is_named_and_the_rest_stopped(ros_env, tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("/**/force_estimator:\n  ros__parameters:\n    medium: lava\n")
     out = io.StringIO()
-    specs = [NodeSpec("power_monitor", "power_monitor", default_params_files()),
-             NodeSpec("force_estimator", "force_estimator", [*default_params_files(), bad])]
-    code = Launcher(specs, env=ros_env, output=out, grace=20.0).run()
+    specs = [ProcessSpec("power_monitor", "power_monitor", shared_files()),
+             ProcessSpec("force_estimator", "force_estimator", [*shared_files(), bad])]
+    code = Supervisor(specs, env=ros_env, output=out, grace=20.0).run()
     text = out.getvalue()
     assert code == 1, text
     assert "force_estimator exited with code 2" in text
@@ -66,3 +70,122 @@ def test_launch_file_is_guarded():
             ns["generate_launch_description"]()
     else:  # a full ROS 2 install
         assert ns["generate_launch_description"]() is not None
+
+
+def test_launch_and_mission_node_lists_come_from_the_one_topology(tmp_path):
+    from wing_model.graph.topology import GENERATOR, GRAPH, Options, process_specs, readiness
+    from wing_model.paths import config_file
+
+    user = tmp_path / "user.yaml"
+    user.write_text("/**/recorder:\n  ros__parameters:\n    regex: mission_.*\n")
+    specs = {s.name: s for s in launch_specs([user], {"duration": 2.0}, mock_hardware=True)}
+    assert list(specs) == ["mock_actuator", "power_monitor", "force_estimator", "kinematics_generator"]
+    assert specs["mock_actuator"].remaps == {"setpoints": "estimated_torques"}
+    # the node's own file after the shared ones, the user's after both (as in wing-model mission)
+    assert specs["mock_actuator"].params_files == [*shared_files(), config_file("mock_actuator.yaml"), user]
+    assert specs["power_monitor"].parameters == {"power_source": "measured"}  # a flag's effect beats files
+    assert specs[GENERATOR].parameters == {"duration": 2.0} and specs[GENERATOR].params_files == [*shared_files(), user]
+    assert GRAPH.ends_run == GENERATOR
+
+    everything = Options(mission=True, mock_hardware=True, record=True, rerun=True)
+    mission = process_specs(everything, user=[user], flags=["speed.yaml"])
+    assert [s.name for s in mission] == list(GRAPH.names)  # every node, in start order
+    assert [s.name for s in mission] == ["recorder", "rerun_bridge", "mock_actuator", "power_monitor",
+                                         "force_estimator", "kinematics_generator", "mission_planner"]
+    assert mission[0].params_files == [user]  # the recorder reads no model configuration
+    assert mission[-1].params_files == [*shared_files(), config_file("mission_planner.yaml"), user, "speed.yaml"]
+    subscribers, services = readiness(mission)
+    assert subscribers == {"recorder": {"/mission_state"}, "rerun_bridge": set(GRAPH.node("rerun_bridge").ready.subscribed)}
+    assert services == ["kinematics_generator/set_parameters", "mission_planner/start", "mission_planner/abort"]
+
+
+def test_the_other_node_lists_agree_with_the_topology():
+    """setup.py's console scripts and the topic table's node names are checked against the topology."""
+    import ast
+
+    from wing_model.graph.topology import GRAPH
+
+    tree = ast.parse((share_dir() / "setup.py").read_text())
+    setup_nodes = next(ast.literal_eval(n.value) for n in tree.body
+                       if isinstance(n, ast.Assign) and getattr(n.targets[0], "id", "") == "NODES")
+    assert set(setup_nodes) == {n.module for n in GRAPH.nodes}
+    topics = pytest.importorskip("wing_model.interfaces.topics")  # the topic table (being introduced)
+    assert set(topics.NODES) == set(GRAPH.names)
+
+
+def test_the_launcher_module_is_the_graph_under_its_old_names():
+    import wing_model.launcher as launcher
+    from wing_model.graph import supervisor
+
+    assert launcher.Launcher is supervisor.Supervisor and launcher.NodeSpec is supervisor.ProcessSpec
+    assert launcher.default_params_files() == shared_files()
+    assert launcher.graph_specs(launcher.default_params_files(), {"speed_factor": 0.0}, mock_hardware=True) == \
+        launch_specs((), {"speed_factor": 0.0}, mock_hardware=True)
+
+
+def _module_imports(path) -> set[str]:
+    import ast
+
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text())):  # also the imports inside functions
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            out.add(node.module)
+    return out
+
+
+def test_no_node_imports_the_graph():
+    nodes = sorted((share_dir() / "wing_model" / "nodes").glob("*.py"))
+    assert nodes
+    for path in nodes:
+        assert not any(m.startswith(("wing_model.graph", "wing_model.launcher", "wing_model.cli")) for m in
+                       _module_imports(path)), path.name
+
+
+def test_graph_and_mission_client_import_no_ros():
+    import subprocess
+
+    code = ("import sys\nimport wing_model.graph, wing_model.graph.topology, wing_model.graph.supervisor\n"
+            "import wing_model.graph.mission_run, wing_model.mission, wing_model.mission.client, wing_model.launcher\n"
+            "import wing_model.cli.mission, wing_model.cli.launch\n"
+            "bad = sorted(m for m in sys.modules if m.split('.')[0] in ('rclpy', 'std_msgs', 'std_srvs', "
+            "'diagnostic_msgs', 'rcl_interfaces', 'wing_model') and (m.startswith('wing_model.nodes') or "
+            "not m.startswith('wing_model')))\nprint(bad)\nraise SystemExit(1 if bad else 0)\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_launch_file_builds_its_nodes_from_the_topology(monkeypatch):
+    """With stand-ins for the launch packages (not installed with the PyPI wheels) the launch file's Node
+    actions are the topology's launch nodes: names, executables, files, remaps, the run-ending node."""
+    import types
+
+    from wing_model.graph.topology import GENERATOR, GRAPH, Options, params_files
+
+    class Action:
+        def __init__(self, *args, **kwargs):
+            self.args, self.kwargs = args, kwargs
+
+    names = {"launch": ["LaunchDescription"], "launch.actions": ["DeclareLaunchArgument", "EmitEvent",
+             "RegisterEventHandler"], "launch.event_handlers": ["OnProcessExit"], "launch.events": ["Shutdown"],
+             "launch.substitutions": ["LaunchConfiguration"], "launch_ros": [], "launch_ros.actions": ["Node"]}
+    for module, classes in names.items():
+        fake = types.ModuleType(module)
+        for cls in classes:
+            setattr(fake, cls, type(cls, (Action,), {}))
+        monkeypatch.setitem(sys.modules, module, fake)
+    ns = runpy.run_path(str(share_dir() / "launch_scripts" / "wing_model.launch.py"))
+    description = ns["generate_launch_description"]()
+    actions = description.args[0]
+    nodes = [a for a in actions if type(a).__name__ == "Node"]
+    expected = GRAPH.select(Options())
+    assert [n.kwargs["name"] for n in nodes] == [s.name for s in expected]
+    assert [n.kwargs["executable"] for n in nodes] == [s.module for s in expected]
+    for node, spec in zip(nodes, expected, strict=True):
+        params = node.kwargs["parameters"]
+        assert params[:len(params_files(spec))] == [str(f) for f in params_files(spec)]
+        assert node.kwargs["remappings"] == list(spec.remaps.items())
+        assert (isinstance(params[-1], dict)) == (spec.name == GENERATOR)
+    handler = next(a for a in actions if type(a).__name__ == "RegisterEventHandler")
+    assert handler.args[0].kwargs["target_action"].kwargs["name"] == GRAPH.ends_run

@@ -8,10 +8,11 @@
   planner placed it; the user's --params file overrides the command's chunking.
 * A battery too small for the mission aborts it: exit 1 with one line, report with the phases so far
   including the chunk that drained it.
-* `~/start` and `~/abort` services with autostart off.
+* `~/start` and `~/abort` services with autostart off, driven through
+  `wing_model.mission.client.MissionClient` (the client `wing-model mission` follows its runs with).
 * A bad mission name is refused (exit 2) before anything starts.
 * Parameter-file order: user files beat the mission settings, --speed beats user files; --mock-hardware.
-* A fake driver's /diagnostics ERROR aborts into the safe hold gait.
+* A fake driver's /diagnostics ERROR aborts into the safe hold gait (watched through the client).
 """
 
 from __future__ import annotations
@@ -20,7 +21,6 @@ import json
 import math
 import subprocess
 import sys
-import time
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -186,42 +186,14 @@ def test_bad_mission_is_refused_before_anything_starts(tmp_path, capsys):
     assert "already exists" in capsys.readouterr().err
 
 
-def _spin_until(executor, condition, timeout: float) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if condition():
-            return True
-        executor.spin_once(timeout_sec=0.05)
-    return condition()
-
-
-class _Observer:
-    """A probe node on the graph's domain with the planner's latched ``mission_state`` (``state``) and
-    every ``mission_report`` (``reports``)."""
-
-    def __init__(self, node, executor):
-        self.node, self.executor = node, executor
-        self.state: dict = {}
-        self.reports: list = []
-
-
 @contextmanager
 def _launched_mission(tmp_path, ros_env, mission_yaml: str, params_yaml: str, probe_name: str):
-    """Launch the mission graph (``build_specs`` as ``wing-model mission`` would, user file last) and yield an
-    :class:`_Observer`; afterwards every node must exit 0."""
-    import wing_model.nodes  # noqa: F401
-
-    # isort: split
-
-    import rclpy
-    from diagnostic_msgs.msg import DiagnosticArray
-    from rclpy.executors import SingleThreadedExecutor
-    from std_msgs.msg import String
-
-    from wing_model.cli.mission import build_specs
-    from wing_model.launcher import Launcher
+    """Launch the mission graph (``build_specs`` as ``wing-model mission`` would, user file last) under the
+    supervisor and yield a :class:`MissionClient` on its domain; afterwards every node must exit 0."""
+    from wing_model.graph.mission_run import build_specs
+    from wing_model.graph.supervisor import Supervisor
+    from wing_model.mission.client import MissionClient
     from wing_model.mission.model import load_mission
-    from wing_model.nodes.mission_planner import LATCHED_QOS
 
     class Args:
         speed, record, rerun, mock_hardware = None, None, None, False
@@ -229,59 +201,42 @@ def _launched_mission(tmp_path, ros_env, mission_yaml: str, params_yaml: str, pr
     specs = build_specs(Args, load_mission(_write(tmp_path, "mission.yaml", mission_yaml)),
                         [_write(tmp_path, "user.yaml", params_yaml)], tmp_path)
     log = open(tmp_path / "nodes.log", "w")  # noqa: SIM115 - closed below
-    launcher = Launcher(specs, env=ros_env, output=log)
-    rclpy.init(domain_id=int(ros_env["ROS_DOMAIN_ID"]))
-    node = rclpy.create_node(probe_name)
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    probe = _Observer(node, executor)
-    node.create_subscription(DiagnosticArray, "mission_state",
-                             lambda m: probe.state.update({kv.key: kv.value for kv in m.status[0].values}), LATCHED_QOS)
-    node.create_subscription(String, "mission_report", lambda m: probe.reports.append(json.loads(m.data)), LATCHED_QOS)
+    supervisor = Supervisor(specs, env=ros_env, output=log)
+    client = MissionClient(domain_id=int(ros_env["ROS_DOMAIN_ID"]), node_name=probe_name)
     try:
-        launcher.start()
-        yield probe
+        supervisor.start()
+        yield client
     finally:
-        codes = launcher.stop()
+        codes = supervisor.stop()
         log.close()
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.shutdown()
+        client.shutdown()
     assert all(code == 0 for code in codes.values()), (codes, (tmp_path / "nodes.log").read_text()[-3000:])
 
 
 def test_start_and_abort_services(tmp_path, ros_env):
-    from std_srvs.srv import Trigger
-
     report_path = tmp_path / "report.json"
     params = ("/**/mission_planner:\n  ros__parameters:\n    autostart: false\n"
               f"    report_path: {report_path}\n"
               "/**/kinematics_generator:\n  ros__parameters:\n    speed_factor: 20.0\n")
-    with _launched_mission(tmp_path, ros_env, LONG_MISSION_YAML, params, "service_test") as probe:
-        executor, state, reports = probe.executor, probe.state, probe.reports
-        start = probe.node.create_client(Trigger, "mission_planner/start")
-        abort = probe.node.create_client(Trigger, "mission_planner/abort")
-
-        def call(client):
-            future = client.call_async(Trigger.Request())
-            assert _spin_until(executor, future.done, 20.0)
-            return future.result()
-
-        assert _spin_until(executor, lambda: state.get("state") == "IDLE", 60.0), state
-        assert _spin_until(executor, start.service_is_ready, 20.0)
+    with _launched_mission(tmp_path, ros_env, LONG_MISSION_YAML, params, "service_test") as client:
+        assert client.wait_for(lambda: client.progress().get("state") == "IDLE", 60.0), client.progress()
+        assert client.wait_until_ready(20.0)  # ~/start and ~/abort are up
         # the planner refuses to start until the generator's parameter service is up
-        assert _spin_until(executor, lambda: call(start).success, 30.0)
-        assert _spin_until(executor, lambda: state.get("state") == "RUNNING" and float(state["sim_time"]) > 0.5,
-                           60.0), state
-        assert call(start).success is False  # already running
-        assert call(abort).success is True
-        assert _spin_until(executor, lambda: state.get("state") == "ABORTED" and reports, 20.0), state
-        assert state["reason"] == "abort requested on ~/abort"
-        report = reports[-1]
+        assert client.wait_for(lambda: client.start().success, 30.0)
+        assert client.wait_for(lambda: client.progress().get("state") == "RUNNING"
+                               and float(client.progress()["sim_time"]) > 0.5, 60.0), client.progress()
+        assert client.start().success is False  # already running
+        assert client.abort("test: stop the long cruise").success is True
+        assert client.abort_reason == "test: stop the long cruise"
+        assert client.wait_for(lambda: client.progress().get("state") == "ABORTED" and client.is_complete(),
+                               20.0), client.progress()
+        assert client.progress()["reason"] == "abort requested on ~/abort"
+        report = client.result()
+        assert report == client.reports[-1]
         assert report["state"] == "ABORTED" and report["phases"][0]["name"] == "cruise"
         assert 0.0 < report["phases"][0]["duration_s"] < 600.0
         assert json.loads(report_path.read_text()) == report
-        assert call(abort).success is False  # already final
+        assert client.abort().success is False  # already final
 
 
 def _effective(spec, node: str) -> dict:
@@ -292,7 +247,7 @@ def _effective(spec, node: str) -> dict:
 
 
 def test_user_params_override_the_mission_settings_and_speed_flag_wins(tmp_path):
-    from wing_model.cli.mission import MISSION_SAMPLES_PER_MESSAGE, build_specs
+    from wing_model.graph.mission_run import MISSION_SAMPLES_PER_MESSAGE, build_specs
     from wing_model.mission.model import load_mission
     from wing_model.nodes.mission_planner import CHUNKING
 
@@ -333,43 +288,43 @@ def test_actuator_error_on_diagnostics_aborts_into_the_safe_hold(tmp_path, ros_e
     from wing_model.nodes.common import DIAGNOSTICS_QOS
 
     params = "/**/kinematics_generator:\n  ros__parameters:\n    speed_factor: 20.0\n"
-    with _launched_mission(tmp_path, ros_env, LONG_MISSION_YAML, params, "fake_driver") as probe:
-        executor, state, reports = probe.executor, probe.state, probe.reports
-        diagnostics = probe.node.create_publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
-        get_params = probe.node.create_client(GetParameters, "kinematics_generator/get_parameters")
+    with _launched_mission(tmp_path, ros_env, LONG_MISSION_YAML, params, "fake_driver") as client:
+        state = client.progress
+        diagnostics = client.node.create_publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
+        get_params = client.node.create_client(GetParameters, "kinematics_generator/get_parameters")
 
         def report(level, message):
             diagnostics.publish(DiagnosticArray(status=[DiagnosticStatus(level=level, name="/fake_driver: actuator",
                                                                          message=message)]))
             return True
 
-        assert _spin_until(executor, lambda: report(DiagnosticStatus.OK, "tracking") and state.get("state") ==
-                           "RUNNING" and float(state["sim_time"]) > 0.5, 60.0), state
+        assert client.wait_for(lambda: report(DiagnosticStatus.OK, "tracking") and state().get("state") ==
+                               "RUNNING" and float(state()["sim_time"]) > 0.5, 60.0), state()
         # other nodes' ERROR statuses (the power monitor's) are not an actuator's: published first on the
         # same topic, they reach the planner first, and the abort reason must still be the actuator's
         diagnostics.publish(DiagnosticArray(status=[DiagnosticStatus(level=DiagnosticStatus.ERROR,
                                                                      name="/power_monitor: power", message="x")]))
         # a driver keeps reporting its fault at its diagnostics rate (one lost sample must not hide it)
-        assert _spin_until(executor, lambda: report(DiagnosticStatus.ERROR, "e-stop pressed")
-                           and state.get("state") == "ABORTED" and reports, 20.0), state
-        assert state["reason"].startswith("actuator /fake_driver: actuator reports ERROR: e-stop pressed")
-        assert reports[-1]["aborted"] == state["reason"] and reports[-1]["phases"][0]["name"] == "cruise"
+        assert client.wait_for(lambda: report(DiagnosticStatus.ERROR, "e-stop pressed")
+                               and state().get("state") == "ABORTED" and client.is_complete(), 20.0), state()
+        assert state()["reason"].startswith("actuator /fake_driver: actuator reports ERROR: e-stop pressed")
+        assert client.result()["aborted"] == state()["reason"] and client.result()["phases"][0]["name"] == "cruise"
 
         # a request sent before discovery matched the client with the generator's service is lost
-        assert _spin_until(executor, get_params.service_is_ready, 20.0)
+        assert client.wait_for(get_params.service_is_ready, 20.0)
 
         def hold_gait():
             future = get_params.call_async(GetParameters.Request(
                 names=["roll_amplitude_deg", "pitch_amplitude_deg", "retraction_deg"]))
-            assert _spin_until(executor, future.done, 10.0)
+            assert client.wait_for(future.done, 10.0)
             return [v.double_value for v in future.result().values]
 
-        assert _spin_until(executor, lambda: hold_gait() == [0.0, 0.0, 45.0], 10.0)  # safe_retraction_deg
+        assert client.wait_for(lambda: hold_gait() == [0.0, 0.0, 45.0], 10.0)  # safe_retraction_deg
 
 
 def test_start_waits_only_for_topics_the_recorder_records(tmp_path):
     """With a recorder selection (regex/exclude) the mission start does not wait for unrecorded topics."""
-    from wing_model.cli.mission_start import OBSERVED_TOPICS, recorded_topics
+    from wing_model.graph.topology import OBSERVED_TOPICS, recorded_topics
 
     assert recorded_topics([]) == set(OBSERVED_TOPICS)  # records everything by default
     only = _write(tmp_path, "only.yaml", "/**/recorder:\n  ros__parameters:\n    regex: mission_.*\n")

@@ -1,272 +1,32 @@
-"""Process launcher for the node graph (no ``ros2 launch`` on pip installs). No ROS import.
+"""Compatibility names: the supervisor is :mod:`wing_model.graph.supervisor`, the node list
+:mod:`wing_model.graph.topology`. New code imports those; nothing is defined here.
 
-Each node runs as its own process::
-
-    python -m wing_model.nodes.<node> --ros-args -r __node:=<name> [-r __ns:=<ns>]
-        --params-file F ... [--params-file <overrides>] -r from:=to ...
-
-Output lines are prefixed ``[name]``. SIGINT/SIGTERM to the launcher are forwarded (SIGINT to every
-node, in reverse start order). If a node exits non-zero the launcher reports
-``<name> exited with code N (signal S)``, stops the rest in reverse start order and returns 1.
-A ``stop_condition(launcher) -> bool`` (polled) ends the run cleanly, e.g. :func:`stop_when_exited`.
-
-Later issues add nodes by adding :class:`NodeSpec` entries; :class:`Launcher` itself stays unchanged.
+``Launcher`` = :class:`~wing_model.graph.supervisor.Supervisor`, ``NodeSpec`` =
+:class:`~wing_model.graph.supervisor.ProcessSpec` (one process; the topology's ``NodeSpec`` is one node
+of the graph). No ROS import.
 """
 
 from __future__ import annotations
 
-import os
-import signal
-import subprocess
-import sys
-import tempfile
-import threading
-import time
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Sequence
 from pathlib import Path
-from typing import TextIO
 
-import yaml
+from wing_model.graph.supervisor import STARTUP_WAIT, describe_exit, stop_when_exited
+from wing_model.graph.supervisor import ProcessSpec as NodeSpec
+from wing_model.graph.supervisor import Supervisor as Launcher
+from wing_model.graph.topology import launch_specs, shared_files
 
-from wing_model.ros_env import ensure_ros_environment
-
-
-@dataclass
-class NodeSpec:
-    """One node process.
-
-    name: node name (also the output prefix). module: ``wing_model.nodes.<x>`` or just ``<x>``.
-    params_files: ROS 2 parameter files, applied in order (later files win).
-    parameters: ``-p key:=value`` overrides applied after the files. remaps: topic remappings.
-    """
-
-    name: str
-    module: str
-    params_files: Sequence[Path | str] = ()
-    parameters: dict = field(default_factory=dict)
-    remaps: dict = field(default_factory=dict)
-
-    def command(self, namespace: str = "", overrides_file: Path | str | None = None) -> list[str]:
-        """The command line. ``parameters`` go through ``overrides_file`` (see :meth:`overrides_yaml`):
-        a ``-p`` override is global and would lose against a node-specific key in a parameter file."""
-        module = self.module if "." in self.module else f"wing_model.nodes.{self.module}"
-        cmd = [sys.executable, "-m", module, "--ros-args", "-r", f"__node:={self.name}"]
-        if namespace:
-            cmd += ["-r", f"__ns:={namespace if namespace.startswith('/') else '/' + namespace}"]
-        for f in self.params_files:
-            cmd += ["--params-file", str(f)]
-        if self.parameters:
-            if overrides_file is None:
-                raise ValueError(f"{self.name}: parameters need an overrides_file")
-            cmd += ["--params-file", str(overrides_file)]
-        for src, dst in self.remaps.items():
-            cmd += ["-r", f"{src}:={dst}"]
-        return cmd
-
-
-    def overrides_yaml(self) -> str:
-        """A parameter file (``/**/<name>`` key, wins over earlier files) holding ``parameters``."""
-        return yaml.safe_dump({f"/**/{self.name}": {"ros__parameters": dict(self.parameters)}})
-
-
-#: Longest wait (s) in :meth:`Launcher.stop` for a node to leave the interpreter start-up before SIGINT.
-STARTUP_WAIT = 5.0
-
-
-def _catches_sigterm(pid: int) -> bool:
-    """Whether the process has a SIGTERM handler installed (``SigCgt`` in /proc/<pid>/status).
-
-    wing_model nodes install one first thing (:func:`wing_model.nodes.quiet_early_exit`), rclpy later;
-    before that the interpreter is still starting and a SIGINT would end it with a traceback. True where
-    /proc is not available (nothing to wait for)."""
-    try:
-        text = Path(f"/proc/{pid}/status").read_text()
-    except OSError:
-        return True
-    for line in text.splitlines():
-        if line.startswith("SigCgt:"):
-            return bool(int(line.split()[1], 16) & (1 << (signal.SIGTERM - 1)))
-    return True
-
-
-def stop_when_exited(name: str) -> Callable[[Launcher], bool]:
-    """Stop condition: the node ``name`` has exited with code 0 (e.g. a generator whose duration ended)."""
-
-    def condition(launcher: Launcher) -> bool:
-        return launcher.returncode(name) == 0
-
-    return condition
-
-
-def describe_exit(code: int) -> str:
-    if code < 0:
-        try:
-            return f"code {code} (signal {signal.Signals(-code).name})"
-        except ValueError:
-            return f"code {code} (signal {-code})"
-    return f"code {code}"
-
-
-class Launcher:
-    """Starts every :class:`NodeSpec` as a process and supervises them (see module docstring)."""
-
-    def __init__(self, specs: Sequence[NodeSpec], namespace: str = "", env: dict | None = None,
-                 output: TextIO | None = None, grace: float = 10.0, poll: float = 0.05):
-        names = [s.name for s in specs]
-        if len(set(names)) != len(names):
-            raise ValueError(f"node names must be unique, got {names}")
-        self.specs = list(specs)
-        self.namespace = namespace
-        self.env = ensure_ros_environment(dict(os.environ if env is None else env))
-        self.env.setdefault("PYTHONUNBUFFERED", "1")
-        self.output = output if output is not None else sys.stdout
-        self.grace = grace
-        self.poll = poll
-        self.procs: dict[str, subprocess.Popen] = {}
-        self._threads: list[threading.Thread] = []
-        self._lock = threading.Lock()
-        self._signal: int | None = None
-        self._tmp: tempfile.TemporaryDirectory | None = None
-        #: first ``error: ...`` line (a node's one-line configuration error) per node name
-        self.errors: dict[str, str] = {}
-
-    # ------------------------------------------------------------------ output
-    def say(self, text: str, prefix: str = "launcher") -> None:
-        with self._lock:
-            self.output.write(f"[{prefix}] {text}\n")
-            self.output.flush()
-
-    def _pump(self, name: str, stream) -> None:
-        for line in stream:
-            if line.startswith("error: ") and name not in self.errors:
-                self.errors[name] = line[len("error: "):].strip()
-            self.say(line.rstrip("\n"), prefix=name)
-        stream.close()
-
-    def returncode(self, name: str) -> int | None:
-        proc = self.procs.get(name)
-        return None if proc is None else proc.poll()
-
-    # ------------------------------------------------------------------ life cycle
-    def start(self) -> None:
-        self._tmp = tempfile.TemporaryDirectory(prefix="wing_model_launch_")
-        for spec in self.specs:
-            overrides = None
-            if spec.parameters:
-                overrides = Path(self._tmp.name) / f"{spec.name}.yaml"
-                overrides.write_text(spec.overrides_yaml())
-            cmd = spec.command(self.namespace, overrides)
-            proc = subprocess.Popen(cmd, env=self.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                    stdin=subprocess.DEVNULL, text=True, bufsize=1, start_new_session=True)
-            self.procs[spec.name] = proc
-            thread = threading.Thread(target=self._pump, args=(spec.name, proc.stdout), daemon=True)
-            thread.start()
-            self._threads.append(thread)
-            self.say(f"started {spec.name} (pid {proc.pid})")
-
-    def stop(self, skip: str | None = None) -> dict[str, int]:
-        """SIGINT every running node in reverse start order; escalate to SIGTERM, SIGKILL after grace."""
-        running = [n for n in reversed(list(self.procs)) if self.procs[n].poll() is None and n != skip]
-        deadline = time.monotonic() + min(self.grace, STARTUP_WAIT)
-        for name in running:  # a SIGINT inside the interpreter's own start-up would print a traceback
-            while not _catches_sigterm(self.procs[name].pid) and self.procs[name].poll() is None \
-                    and time.monotonic() < deadline:
-                time.sleep(0.005)
-        for escalation in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-            if escalation == signal.SIGKILL:  # stuck: have each node print its stacks into the log first
-                for name in running:
-                    if self.procs[name].poll() is None:
-                        self.procs[name].send_signal(signal.SIGUSR1)
-                time.sleep(0.5)
-            for name in running:
-                if self.procs[name].poll() is None:
-                    self.procs[name].send_signal(escalation)
-            deadline = time.monotonic() + self.grace
-            for name in running:
-                try:
-                    self.procs[name].wait(timeout=max(deadline - time.monotonic(), 0.01))
-                except subprocess.TimeoutExpired:
-                    pass
-            running = [n for n in running if self.procs[n].poll() is None]
-            if not running:
-                break
-            self.say(f"{', '.join(running)} still running after {signal.Signals(escalation).name}")
-        for thread in self._threads:
-            thread.join(timeout=2.0)
-        return {name: proc.poll() for name, proc in self.procs.items()}
-
-    def _on_signal(self, signum, _frame) -> None:
-        self._signal = signum
-
-    def run(self, stop_condition: Callable[[Launcher], bool] | None = None) -> int:
-        """Start, supervise, stop; returns 0 on a clean stop, 1 if a node failed."""
-        previous = {s: signal.signal(s, self._on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-        try:
-            self.start()
-            return self._supervise(stop_condition)
-        finally:
-            for s, handler in previous.items():
-                signal.signal(s, handler)
-            if self._tmp is not None:
-                self._tmp.cleanup()
-                self._tmp = None
-
-    def _supervise(self, stop_condition) -> int:
-        reported: set[str] = set()
-        while True:
-            if self._signal is not None:
-                self.say(f"received {signal.Signals(self._signal).name}: stopping all nodes")
-                return self._finish(self.stop())
-            if stop_condition is not None and stop_condition(self):
-                self.say("stop condition reached: stopping all nodes")
-                return self._finish(self.stop())
-            for name, proc in self.procs.items():
-                code = proc.poll()
-                if code is None or name in reported:
-                    continue
-                reported.add(name)
-                if code != 0:
-                    self.say(f"{name} exited with {describe_exit(code)}")
-                    self.stop(skip=name)
-                    return 1
-                self.say(f"{name} exited with code 0")
-            if len(reported) == len(self.procs):
-                return 0
-            time.sleep(self.poll)
-
-    def _finish(self, codes: dict[str, int]) -> int:
-        failed = {n: c for n, c in codes.items() if c not in (0, None)}
-        for name, code in failed.items():
-            self.say(f"{name} exited with {describe_exit(code)}")
-        return 1 if failed else 0
+__all__ = ["STARTUP_WAIT", "Launcher", "NodeSpec", "default_params_files", "describe_exit", "graph_specs",
+           "stop_when_exited"]
 
 
 def graph_specs(params_files: Sequence[Path | str], generator_overrides: dict | None = None,
                 mock_hardware: bool = False) -> list[NodeSpec]:
-    """The three-node graph of issue 3, every node with the same parameter files (later ones win).
-
-    ``mock_hardware``: also start ``mock_actuator`` (config/mock_actuator.yaml; it follows
-    ``estimated_torques``, i.e. setpoints with feed-forward effort) and let the power monitor use the
-    measured ``joint_states``. Without it a real driver (docs/hardware_interface.md) may run alongside.
-    """
-    files = list(params_files)
-    specs = []
-    monitor = {}
-    if mock_hardware:
-        from wing_model.paths import config_file
-
-        specs.append(NodeSpec("mock_actuator", "mock_actuator", [*files, config_file("mock_actuator.yaml")],
-                              remaps={"setpoints": "estimated_torques"}))
-        monitor["power_source"] = "measured"
-    return specs + [
-        NodeSpec("power_monitor", "power_monitor", files, monitor),
-        NodeSpec("force_estimator", "force_estimator", files),
-        NodeSpec("kinematics_generator", "kinematics_generator", files, dict(generator_overrides or {})),
-    ]
+    """``wing-model launch``'s processes with ``params_files`` in place of the shared config files
+    (:func:`wing_model.graph.topology.launch_specs`)."""
+    return launch_specs((), generator_overrides, mock_hardware=mock_hardware, shared=params_files)
 
 
 def default_params_files() -> list[Path]:
-    from wing_model.paths import config_file
-
-    return [config_file("guillemot.yaml"), config_file("graph.yaml")]
+    """The shared config files (:func:`wing_model.graph.topology.shared_files`)."""
+    return shared_files()

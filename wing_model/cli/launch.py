@@ -1,4 +1,5 @@
-"""``wing-model launch``: start the node graph, each node its own process (see wing_model.launcher)."""
+"""``wing-model launch``: start the node graph, each node its own process (nodes: wing_model.graph.topology,
+processes: wing_model.graph.supervisor)."""
 
 from __future__ import annotations
 
@@ -40,11 +41,10 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wing_model.launcher import Launcher, default_params_files, graph_specs, stop_when_exited
+    from wing_model.graph.supervisor import Supervisor, stop_when_exited
+    from wing_model.graph.topology import GRAPH, launch_specs
 
-    files = default_params_files()
-    for name in args.params:
-        files.append(check_params_file(name))
+    user = [check_params_file(name) for name in args.params]
     overrides: dict = {}
     if args.duration is not None:
         if not args.duration > 0:
@@ -52,11 +52,10 @@ def run(args: argparse.Namespace) -> int:
         overrides.update(duration=args.duration, exit_when_done=True)
     if args.speed is not None:
         overrides["speed_factor"] = parse_speed(args.speed)
-    specs = graph_specs(files, overrides, mock_hardware=args.mock_hardware)
-    launcher = Launcher(specs, namespace=args.namespace)
+    supervisor = Supervisor(launch_specs(user, overrides, mock_hardware=args.mock_hardware), namespace=args.namespace)
     # the generator exits 0 only once its last chunk is acknowledged (duration reached)
-    code = launcher.run(stop_when_exited("kinematics_generator"))
-    raise_config_error(launcher)
+    code = supervisor.run(stop_when_exited(GRAPH.ends_run))
+    raise_config_error(supervisor)
     return code
 
 
@@ -76,8 +75,8 @@ def check_params_file(name: str) -> Path:
     return path.resolve()
 
 
-def raise_config_error(launcher) -> None:
+def raise_config_error(supervisor) -> None:
     """A node that exited 2 refused its configuration: re-raise its one-line error (the CLI exits 2)."""
-    for name, error in launcher.errors.items():
-        if launcher.returncode(name) == 2:
+    for name, error in supervisor.errors.items():
+        if supervisor.returncode(name) == 2:
             raise UserError(error)

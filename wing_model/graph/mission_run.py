@@ -1,0 +1,180 @@
+"""One ``wing-model mission`` run: its parameter files, the graph from the topology, the mission client.
+
+:func:`build_specs` writes the mission settings and returns the processes (:func:`topology.process_specs`
+with the mission options); :func:`run_mission` starts them under the :class:`Supervisor`, follows the run
+through a :class:`wing_model.mission.client.MissionClient` (which starts the planner itself once the
+recorder and the Rerun bridge have subscribed) and stops every node once the report arrived. The command
+(:mod:`wing_model.cli.mission`) only checks the arguments and prints. No ROS import at module level.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+import tempfile
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from wing_model.graph import topology
+from wing_model.graph.supervisor import ProcessSpec, Supervisor
+from wing_model.graph.topology import GENERATOR, PLANNER, Options
+
+#: Mission settings a user --params file may change. Chunks of 180 samples at 360 Hz = 0.5 s, equal to
+#: graph.yaml's 0.5 s gait ramp: the planner commands a gait change whose ramp belongs to the outgoing phase
+#: (air -> water, moving -> still) one chunk before the boundary, so the ramp ends exactly there and the
+#: per-phase energy stays within 1 % of the offline mission energy (with 1 s chunks the moving phase would
+#: also hold the still gait for the chunk's remaining 0.5 s: the guillemot's dives came out 1.6 % low).
+#: Phases end within half a chunk of their nominal end; the cross-process wake-ups per chunk, not the
+#: physics, limit the speed (docs/benchmarks.md). Missions keep the configured gait ramp (graph.yaml).
+MISSION_SAMPLES_PER_MESSAGE = 180
+MISSION_WINDOW = 16
+
+
+def options(args) -> Options:
+    """The topology options of a mission run (``args``: ``record``, ``rerun``, ``mock_hardware``)."""
+    return Options(mission=True, mock_hardware=bool(getattr(args, "mock_hardware", False)),
+                   record=args.record is not None, rerun=args.rerun is not None)
+
+
+def observers(args, user: Sequence[Path]) -> dict[str, set[str]]:
+    """``{node: topics}`` each observer (recorder, Rerun bridge) must have subscribed before the start."""
+    subscribers, _services = topology.readiness(topology.process_specs(options(args), user=user))
+    return subscribers
+
+
+def speed_factor(text: str) -> float:
+    """``--speed``: ``max`` -> 0 (as fast as possible), else the factor (checked by the CLI's parse_speed)."""
+    return 0.0 if str(text).strip().lower() == "max" else float(text)
+
+
+def mission_overrides(mission) -> dict:
+    """The mission's vehicle/model overrides as nested ROS parameters for every node."""
+    from wing_model.mission.model import VEHICLE_KEYS
+
+    vehicle = {k: v for k, v in mission.vehicle.items() if k in VEHICLE_KEYS}
+    model = {k: v for k, v in mission.vehicle.items() if k not in VEHICLE_KEYS}
+    return {key: values for key, values in (("vehicle", vehicle), ("model", model)) if values}
+
+
+def write_params(path: Path, entries: dict) -> Path:
+    path.write_text(yaml.safe_dump({node: {"ros__parameters": values} for node, values in entries.items() if values}))
+    return path
+
+
+def build_specs(args, mission, extra: list[Path], workdir: Path) -> list[ProcessSpec]:
+    """The processes of the mission graph (``args``: ``speed``, ``record``, ``rerun``, ``mock_hardware``).
+
+    Parameter files in order (later wins, topology module docstring): config/guillemot.yaml,
+    config/graph.yaml (and the node's own: mission_planner.yaml, mock_actuator.yaml), the mission command's
+    own settings (``mission_settings.yaml``: odometry waits, chunking, the mission's ``vehicle:`` overrides,
+    the planner's mission, the options' parameters), the user's ``--params`` files, then ``--speed`` (a
+    flag beats a file). Keys are node names (``/**/<node>``): a node-specific entry wins over a plain ``-p``
+    (which ROS applies as ``/**``). The planner takes its chunking (sample_rate, samples_per_message,
+    max_chunks_in_flight) from the generator's entries of these same files: nothing copies it.
+    """
+    run = options(args)
+    watching = observers(args, extra)
+    generator = {"wait_for_odometry": True, "duration": 0.0, "exit_when_done": False,
+                 "samples_per_message": MISSION_SAMPLES_PER_MESSAGE, "max_chunks_in_flight": MISSION_WINDOW,
+                 # the observers must be matched by the setpoints writer itself before the first chunk
+                 "wait_for_subscribers": [n for n, topics in watching.items() if "/setpoints" in topics] or [""]}
+    settings = {
+        "/**": mission_overrides(mission),
+        f"/**/{GENERATOR}": generator,
+        # one wrench per chunk and wing (graph.yaml's 40 would be 9 messages per wing and 1 s chunk)
+        "/**/force_estimator": {"wait_for_odometry": True, "wrench_decimation": MISSION_SAMPLES_PER_MESSAGE},
+        "/**/power_monitor": {"wait_for_odometry": True},
+        # with a recorder or bridge the client starts the planner, once they subscribed
+        f"/**/{PLANNER}": {"mission": str(Path(mission.source).resolve()), "autostart": not watching,
+                           "report_path": ""},
+    }
+    for node, values in topology.GRAPH.option_parameters(run).items():  # e.g. power_source: measured
+        settings.setdefault(f"/**/{node}", {}).update(values)
+    flags = []
+    if args.speed is not None:
+        flags.append(write_params(workdir / "mission_flags.yaml",
+                                  {f"/**/{GENERATOR}": {"speed_factor": speed_factor(args.speed)}}))
+    parameters = {}
+    if args.record is not None:
+        parameters["recorder"] = {"output": str(Path(args.record).resolve()), "use_sim_time": True}
+    if args.rerun is not None:
+        parameters["rerun_bridge"] = {"mode": "file", "output": str(Path(args.rerun).resolve())}
+    return topology.process_specs(run, settings=[write_params(workdir / "mission_settings.yaml", settings)],
+                                  user=extra, flags=flags, parameters=parameters)
+
+
+@dataclass
+class MissionOutcome:
+    """What a run left: the supervisor's exit code, the report (None if the graph stopped before the end),
+    the node log and the run's work directory (holding the log and the generated parameter files)."""
+
+    code: int
+    report: dict | None
+    log_path: Path
+    workdir: Path
+
+    def log_tail(self, lines: int) -> str:
+        return "\n".join(self.log_path.read_text(encoding="utf-8").splitlines()[-lines:])
+
+    def cleanup(self) -> None:
+        shutil.rmtree(self.workdir, ignore_errors=True)
+
+
+def _warn_not_subscribed(names: list[str]) -> None:
+    from wing_model.mission.client import START_TIMEOUT
+
+    print(f"wing-model mission: warning: {', '.join(names)} not subscribed to every topic after "
+          f"{START_TIMEOUT:g} s; starting anyway (the bag/view may miss the first chunks)", file=sys.stderr, flush=True)
+
+
+def run_mission(args, mission, extra: list[Path], on_progress: Callable[[dict], None] | None = None,
+                env: dict | None = None) -> MissionOutcome:
+    """Run the mission graph to the report (``args`` as :func:`build_specs`, plus ``verbose``: node log
+    lines also to stderr). With ``--record DIR`` the node log and ``mission_report.json`` land in DIR."""
+    from wing_model.mission.client import START_TIMEOUT, MissionClient
+
+    workdir = Path(tempfile.mkdtemp(prefix="wing_model_mission_"))
+    log_path = workdir / "nodes.log"
+    specs = build_specs(args, mission, extra, workdir)
+    subscribers, services = topology.readiness(specs)
+    domain = int(env["ROS_DOMAIN_ID"]) if env and env.get("ROS_DOMAIN_ID") else None
+    client = MissionClient(domain_id=domain, subscribers=subscribers, services=services, node_name="mission_watcher")
+    try:
+        if subscribers:  # the planner waits (autostart off) until the client starts it
+            client.start_when_ready(START_TIMEOUT, _warn_not_subscribed)
+        with open(log_path, "w", encoding="utf-8") as log:
+            output = _Tee(log, sys.stderr) if getattr(args, "verbose", False) else log
+
+            def stop(_supervisor) -> bool:
+                if on_progress is not None:
+                    on_progress(client.progress())
+                return client.is_complete()
+
+            code = Supervisor(specs, env=env, output=output).run(stop)
+    finally:
+        client.shutdown()
+    report = client.result()
+    if args.record is not None and Path(args.record).is_dir():
+        shutil.copy(log_path, Path(args.record) / "nodes.log")
+        if report is not None:
+            (Path(args.record) / "mission_report.json").write_text(json.dumps(report, indent=2) + "\n")
+    return MissionOutcome(code, report, log_path, workdir)
+
+
+class _Tee:
+    """Write to several text streams (node log file and, with --verbose, stderr)."""
+
+    def __init__(self, *streams):
+        self.streams = streams
+
+    def write(self, text: str) -> None:
+        for s in self.streams:
+            s.write(text)
+
+    def flush(self) -> None:
+        for s in self.streams:
+            s.flush()
