@@ -189,3 +189,38 @@ def test_launch_file_builds_its_nodes_from_the_topology(monkeypatch):
         assert (isinstance(params[-1], dict)) == (spec.name == GENERATOR)
     handler = next(a for a in actions if type(a).__name__ == "RegisterEventHandler")
     assert handler.args[0].kwargs["target_action"].kwargs["name"] == GRAPH.ends_run
+
+
+def test_children_get_the_parent_death_signal_and_a_child_of_a_dead_parent_exits():
+    """The supervisor's preexec_fn: PR_SET_PDEATHSIG = SIGTERM (read back with PR_GET_PDEATHSIG in the child);
+    a child whose parent is not the one expected (it died between fork and prctl) exits 1 at once."""
+    import os
+    import signal
+    import subprocess
+
+    from wing_model.graph.supervisor import die_with_parent
+
+    read_back = ("import ctypes; v = ctypes.c_int(); ctypes.CDLL(None).prctl(2, ctypes.byref(v)); print(v.value)")
+    done = subprocess.run([sys.executable, "-c", read_back], preexec_fn=die_with_parent(os.getpid()),
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and done.stdout.strip() == str(int(signal.SIGTERM)), done.stderr
+    orphan = subprocess.run([sys.executable, "-c", "print('ran')"], preexec_fn=die_with_parent(os.getpid() + 10**6),
+                            capture_output=True, text=True, timeout=60)
+    assert orphan.returncode == 1 and orphan.stdout == ""
+
+
+def test_an_exception_in_the_supervisor_still_stops_every_node(ros_env):
+    from wing_model.graph.supervisor import catches_sigterm
+
+    out = io.StringIO()
+    supervisor = Supervisor([ProcessSpec("power_monitor", "power_monitor", shared_files())], env=ros_env, output=out)
+
+    def fail_once_started(sup) -> bool:
+        if catches_sigterm(sup.procs["power_monitor"].pid):
+            raise RuntimeError("watcher failed")
+        return False
+
+    with pytest.raises(RuntimeError, match="watcher failed"):
+        supervisor.run(fail_once_started)
+    assert supervisor.returncode("power_monitor") == 0, out.getvalue()
+    assert supervisor._spawner is None  # the spawner thread ended once no child was left

@@ -13,6 +13,7 @@
 * A bad mission name is refused (exit 2) before anything starts.
 * Parameter-file order: user files beat the mission settings, --speed beats user files; --mock-hardware.
 * A fake driver's /diagnostics ERROR aborts into the safe hold gait (watched through the client).
+* The progress lines (wing_model.cli.output.Progress).
 """
 
 from __future__ import annotations
@@ -162,11 +163,16 @@ def test_battery_exhaustion_aborts_with_exit_1(tmp_path, ros_env):
     params = _write(tmp_path, "tiny_battery.yaml",
                     "/**/power_monitor:\n  ros__parameters:\n    battery_capacity: 0.001\n")
     record = tmp_path / "run"
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
     result = _cli([str(mission_file), "--speed", "max", "--record", str(record), "--params", str(params)],
-                  ros_env, tmp_path)
+                  dict(ros_env, TMPDIR=str(tmp)), tmp_path)
     assert result.returncode == 1, result.stderr[-3000:]
     last = result.stderr.strip().splitlines()[-1]
     assert last.startswith("wing-model mission: aborted: battery exhausted"), last
+    # the one line says where the node log is: in the bag directory, so no work directory is left behind
+    assert last.endswith(f"(node log: {record / 'nodes.log'})") and (record / "nodes.log").is_file(), last
+    assert not list(tmp.iterdir())
     report = json.loads((record / "mission_report.json").read_text())
     assert report["state"] == "ABORTED" and report["aborted"].startswith("battery exhausted")
     assert report["total_energy_J"] >= 0.001 * 3600 * 7.4 * 0.99
@@ -187,9 +193,10 @@ def test_bad_mission_is_refused_before_anything_starts(tmp_path, capsys):
 
 
 @contextmanager
-def _launched_mission(tmp_path, ros_env, mission_yaml: str, params_yaml: str, probe_name: str):
+def _launched_mission(tmp_path, ros_env, mission_yaml: str, params_yaml: str, probe_name: str, run_id: str = ""):
     """Launch the mission graph (``build_specs`` as ``wing-model mission`` would, user file last) under the
-    supervisor and yield a :class:`MissionClient` on its domain; afterwards every node must exit 0."""
+    supervisor and yield a :class:`MissionClient` on its domain (following the run ``run_id`` if given);
+    afterwards every node must exit 0."""
     from wing_model.graph.mission_run import build_specs
     from wing_model.graph.supervisor import Supervisor
     from wing_model.mission.client import MissionClient
@@ -199,10 +206,10 @@ def _launched_mission(tmp_path, ros_env, mission_yaml: str, params_yaml: str, pr
         speed, record, rerun, mock_hardware = None, None, None, False
 
     specs = build_specs(Args, load_mission(_write(tmp_path, "mission.yaml", mission_yaml)),
-                        [_write(tmp_path, "user.yaml", params_yaml)], tmp_path)
+                        [_write(tmp_path, "user.yaml", params_yaml)], tmp_path, run_id)
     log = open(tmp_path / "nodes.log", "w")  # noqa: SIM115 - closed below
     supervisor = Supervisor(specs, env=ros_env, output=log)
-    client = MissionClient(domain_id=int(ros_env["ROS_DOMAIN_ID"]), node_name=probe_name)
+    client = MissionClient(domain_id=int(ros_env["ROS_DOMAIN_ID"]), node_name=probe_name, run_id=run_id or None)
     try:
         supervisor.start()
         yield client
@@ -331,3 +338,24 @@ def test_start_waits_only_for_topics_the_recorder_records(tmp_path):
     assert recorded_topics([only]) == {"/mission_state"}
     exclude = _write(tmp_path, "ex.yaml", "/**:\n  ros__parameters:\n    exclude: joint_power|battery\n")
     assert recorded_topics([exclude]) == set(OBSERVED_TOPICS) - {"/joint_power", "/battery"}
+
+
+def test_progress_lines_without_a_terminal():
+    """Plain lines (not a terminal) through wing_model.cli.output.Progress: the first count, every 10 %."""
+    import io
+
+    from wing_model.cli.mission import MissionProgress
+
+    stream = io.StringIO()
+    progress = MissionProgress(stream)
+    progress.update({"state": "IDLE"})  # nothing before the start
+    for i in range(0, 101):
+        phase = "cruise" if i < 50 else "dive"
+        progress.update({"state": "RUNNING", "mission": "m", "phase": phase, "phase_index": str(int(i >= 50)),
+                         "phase_count": "2", "medium": "air", "progress": str(i / 100), "sim_time": str(i / 10),
+                         "total_duration": "10"})
+    progress.close()
+    lines = stream.getvalue().splitlines()
+    assert lines[0] == "mission m: 0/100 % t=0.0/10.0 s, phase cruise (1/2, air)"
+    assert lines[-1] == "mission m: 100/100 % t=10.0/10.0 s, phase dive (2/2, air)"
+    assert [line.split()[2] for line in lines] == [f"{p}/100" for p in (0, 1, *range(10, 101, 10))]

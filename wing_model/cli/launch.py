@@ -4,22 +4,62 @@ processes: wing_model.graph.supervisor)."""
 from __future__ import annotations
 
 import argparse
+import os
+import re
 from pathlib import Path
 
 from wing_model.errors import UserError
 
+#: ``--speed`` range: slower and a chunk (0.5 s simulated in a mission) would take longer than the planner's
+#: 10 s stale timeout; the top is the generator's own limit (its ``speed_factor`` descriptor).
+SPEED_RANGE = (0.1, 1.0e6)
+#: ``--duration`` range, simulated s: at least a few samples; the top is the generator's ``duration`` limit.
+DURATION_RANGE = (1.0e-3, 1.0e7)
+#: A ROS namespace: ``/``-separated names of letters, digits and ``_``, none starting with a digit.
+NAMESPACE = re.compile(r"/?([A-Za-z_][A-Za-z0-9_]*)(/[A-Za-z_][A-Za-z0-9_]*)*")
+
 
 def parse_speed(text: str) -> float:
-    """``max`` -> 0 (as fast as possible), else a factor > 0."""
+    """``max`` -> 0 (as fast as possible), else a factor in :data:`SPEED_RANGE`."""
     if text.strip().lower() == "max":
         return 0.0
     try:
         value = float(text)
     except ValueError:
         value = float("nan")
-    if not value > 0 or value == float("inf"):
-        raise UserError(f"--speed {text!r} is invalid: use a factor > 0 (e.g. 10) or 'max'")
+    lo, hi = SPEED_RANGE
+    if not lo <= value <= hi:
+        raise UserError(f"--speed {text!r} is invalid: use a factor from {lo:g} to {hi:g} (e.g. 10) or 'max'")
     return value
+
+
+def check_duration(value: float) -> float:
+    """``--duration`` in :data:`DURATION_RANGE` simulated seconds (a shorter one would produce no chunk)."""
+    lo, hi = DURATION_RANGE
+    if not lo <= value <= hi:
+        raise UserError(f"--duration {value!r} is invalid: use simulated seconds from {lo:g} to {hi:g}")
+    return value
+
+
+def check_namespace(text: str) -> str:
+    """``--namespace``: empty or a valid ROS namespace (rcl would refuse it only once the nodes start)."""
+    if text and not NAMESPACE.fullmatch(text):
+        raise UserError(f"--namespace {text!r} is invalid: use names of letters, digits and '_' separated by '/', "
+                        f"none starting with a digit (e.g. robot1 or /fleet/robot1)")
+    return text
+
+
+def add_domain_argument(p) -> None:
+    p.add_argument("--share-domain", action="store_true",
+                   help="run even if another wing_model graph is live on ROS_DOMAIN_ID (deliberate sharing; "
+                        "default: refuse; with ROS_DOMAIN_ID unset the run picks a free domain)")
+
+
+def run_environment() -> dict:
+    """The environment of a run's nodes: this process's, with the ROS fixes (wing_model.ros_env)."""
+    from wing_model.ros_env import ensure_ros_environment
+
+    return ensure_ros_environment(dict(os.environ))
 
 
 def add_parser(subparsers) -> None:
@@ -37,24 +77,30 @@ def add_parser(subparsers) -> None:
                    help="also run mock_actuator (servo models) and compute power from its measured joint_states "
                         "(default: no mock; a real driver may provide joint_states, docs/hardware_interface.md)")
     p.add_argument("--namespace", metavar="NS", default="", help="run the whole graph under this namespace")
+    add_domain_argument(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from wing_model.graph.domain import run_domain
     from wing_model.graph.supervisor import Supervisor, stop_when_exited
     from wing_model.graph.topology import GRAPH, launch_specs
 
     user = [check_params_file(name) for name in args.params]
     overrides: dict = {}
     if args.duration is not None:
-        if not args.duration > 0:
-            raise UserError(f"--duration {args.duration!r} is invalid: use simulated seconds > 0")
-        overrides.update(duration=args.duration, exit_when_done=True)
+        overrides.update(duration=check_duration(args.duration), exit_when_done=True)
     if args.speed is not None:
         overrides["speed_factor"] = parse_speed(args.speed)
-    supervisor = Supervisor(launch_specs(user, overrides, mock_hardware=args.mock_hardware), namespace=args.namespace)
-    # the generator exits 0 only once its last chunk is acknowledged (duration reached)
-    code = supervisor.run(stop_when_exited(GRAPH.ends_run))
+    check_namespace(args.namespace)
+    env = run_environment()
+    with run_domain(env, share=args.share_domain) as domain:  # held until every node has stopped
+        supervisor = Supervisor(launch_specs(user, overrides, mock_hardware=args.mock_hardware),
+                                namespace=args.namespace, env=env)
+        if domain.picked or domain.shared:
+            supervisor.say(domain.describe())
+        # the generator exits 0 only once its last chunk is acknowledged (duration reached)
+        code = supervisor.run(stop_when_exited(GRAPH.ends_run))
     raise_config_error(supervisor)
     return code
 

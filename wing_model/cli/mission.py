@@ -1,7 +1,9 @@
 """``wing-model mission``: run a mission through the node graph (one process per node) and print the report.
 
 Arguments and printing only; the run is :func:`wing_model.graph.mission_run.run_mission`. Exit code 0 when
-the mission completes, 1 (one line on stderr) when it aborts or a node fails, 2 for bad input before anything.
+the mission completes, 1 (one line on stderr) when it aborts or a node fails, 2 for bad input (one line), before
+anything starts or when a node refuses its configuration. The ROS domain: :mod:`wing_model.graph.domain`
+(a free one when ROS_DOMAIN_ID is unset, a refusal when another wing_model graph lives on it).
 """
 
 from __future__ import annotations
@@ -32,6 +34,9 @@ def add_parser(subparsers) -> None:
                    help="also run mock_actuator (servo models) and count power from its measured joint_states; "
                         "its /diagnostics ERROR aborts the mission (default: no mock)")
     p.add_argument("--verbose", action="store_true", help="print the nodes' log lines (default: only on failure)")
+    from wing_model.cli.launch import add_domain_argument
+
+    add_domain_argument(p)
     p.set_defaults(func=run)
 
 
@@ -54,33 +59,29 @@ def _check_inputs(args) -> tuple[object, list[Path]]:
     return mission, extra
 
 
-class Progress:
-    """tqdm bar on a terminal, plain lines (every 10 % and at each phase) otherwise; on stderr."""
+class MissionProgress:
+    """The run's progress through :class:`wing_model.cli.output.Progress` (a tqdm bar on a terminal, plain
+    lines otherwise, on stderr): the count is the percentage, a plain line every 10 % and the text the
+    simulated time and the phase."""
 
     def __init__(self, stream=None):
-        self.stream = stream if stream is not None else sys.stderr
-        self._bar, self._last = None, (None, -1)
+        self.stream = stream
+        self._bar = None
+        self._last: tuple | None = None
 
     def update(self, state: dict) -> None:
         if not state or state.get("state") == "IDLE":
             return
-        total, sim = float(state["total_duration"]), float(state["sim_time"])
-        phase = f"{state['phase']} ({int(state['phase_index']) + 1}/{state['phase_count']}, {state['medium']})"
-        if self.stream.isatty():
-            if self._bar is None:
-                from tqdm import tqdm
+        from wing_model.cli.output import Progress
 
-                self._bar = tqdm(total=round(total, 3), unit="sim s", file=self.stream, dynamic_ncols=True,
-                                 bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]")
-            self._bar.set_description_str(phase, refresh=False)
-            self._bar.n = round(sim, 3)
-            self._bar.refresh()
-            return
-        decile = int(10 * float(state["progress"]) + 1e-9)
-        if (phase, decile) != self._last:
-            self._last = (phase, decile)
-            print(f"mission: {100 * float(state['progress']):5.1f} %  t={sim:.1f}/{total:.1f} s  phase {phase}",
-                  file=self.stream, flush=True)
+        if self._bar is None:
+            self._bar = Progress(f"mission {state.get('mission', '')}".strip(), 100, "%", every=10, stream=self.stream)
+        percent = min(int(100 * float(state["progress"]) + 1e-9), 100)
+        phase = f"{state['phase']} ({int(state['phase_index']) + 1}/{state['phase_count']}, {state['medium']})"
+        text = f"t={float(state['sim_time']):.1f}/{float(state['total_duration']):.1f} s, phase {phase}"
+        if (percent, phase) != self._last:  # the plain lines print on a count, not on every poll
+            self._last = (percent, phase)
+            self._bar.update(percent, text)
 
     def close(self) -> None:
         if self._bar is not None:
@@ -89,16 +90,27 @@ class Progress:
 
 def run(args: argparse.Namespace) -> int:
     mission, extra = _check_inputs(args)
+    from wing_model.cli.launch import run_environment
     from wing_model.cli.mission_energy import format_table
+    from wing_model.graph.domain import run_domain
     from wing_model.graph.mission_run import run_mission
 
-    progress = Progress()
-    try:
-        outcome = run_mission(args, mission, extra, on_progress=progress.update)
-    finally:
-        progress.close()
-    report, code, log = outcome.report, outcome.code, outcome.log_path
+    env = run_environment()
+    with run_domain(env, share=args.share_domain) as domain:  # held until every node has stopped
+        if domain.picked or domain.shared:
+            print(f"wing-model mission: {domain.describe()}", file=sys.stderr, flush=True)
+        progress = MissionProgress()
+        try:
+            outcome = run_mission(args, mission, extra, on_progress=progress.update, env=env)
+        finally:
+            progress.close()
+    report, code = outcome.report, outcome.code
+    refused = outcome.config_error()
+    if refused is not None:  # a node refused its configuration (a --params value): the user's mistake
+        outcome.settle(failed=False)
+        raise UserError(refused)
     if report is None:
+        log = outcome.settle(failed=True)
         if not args.verbose:
             print(outcome.log_tail(20), file=sys.stderr)
         print(f"wing-model mission: error: the graph stopped before the mission ended (launcher exit {code}); "
@@ -110,11 +122,13 @@ def run(args: argparse.Namespace) -> int:
         if value is not None:
             print(f"{what}: {value}")
     if report["state"] != "COMPLETE":
-        print(f"wing-model mission: aborted: {report['aborted']}", file=sys.stderr)
+        log = outcome.settle(failed=True)
+        print(f"wing-model mission: aborted: {report['aborted']} (node log: {log})", file=sys.stderr)
         return 1
     if code != 0:
+        log = outcome.settle(failed=True)
         print(f"wing-model mission: error: a node failed while stopping (launcher exit {code}); node log: {log}",
               file=sys.stderr)
         return 1
-    outcome.cleanup()
+    outcome.settle(failed=False)
     return 0

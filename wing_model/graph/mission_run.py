@@ -5,6 +5,11 @@ with the mission options); :func:`run_mission` starts them under the :class:`Sup
 through a :class:`wing_model.mission.client.MissionClient` (which starts the planner itself once the
 recorder and the Rerun bridge have subscribed) and stops every node once the report arrived. The command
 (:mod:`wing_model.cli.mission`) only checks the arguments and prints. No ROS import at module level.
+
+Each run has its own id (:func:`new_run_id`), given to the planner as its read-only ``run_id`` parameter; the
+planner echoes it in every ``mission_state`` and in ``mission_report``, and the run's client acts on nothing
+without it, so another graph on the same domain (or a previous run's latched report) is never taken for
+this run's.
 """
 
 from __future__ import annotations
@@ -13,8 +18,9 @@ import json
 import shutil
 import sys
 import tempfile
+import uuid
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
@@ -65,7 +71,12 @@ def write_params(path: Path, entries: dict) -> Path:
     return path
 
 
-def build_specs(args, mission, extra: list[Path], workdir: Path) -> list[ProcessSpec]:
+def new_run_id() -> str:
+    """A run id: 32 hex digits (uuid4), unique per run."""
+    return uuid.uuid4().hex
+
+
+def build_specs(args, mission, extra: list[Path], workdir: Path, run_id: str = "") -> list[ProcessSpec]:
     """The processes of the mission graph (``args``: ``speed``, ``record``, ``rerun``, ``mock_hardware``).
 
     Parameter files in order (later wins, topology module docstring): config/guillemot.yaml,
@@ -74,7 +85,8 @@ def build_specs(args, mission, extra: list[Path], workdir: Path) -> list[Process
     the planner's mission, the options' parameters), the user's ``--params`` files, then ``--speed`` (a
     flag beats a file). Keys are node names (``/**/<node>``): a node-specific entry wins over a plain ``-p``
     (which ROS applies as ``/**``). The planner takes its chunking (sample_rate, samples_per_message,
-    max_chunks_in_flight) from the generator's entries of these same files: nothing copies it.
+    max_chunks_in_flight) from the generator's entries of these same files: nothing copies it. ``run_id``
+    goes to the planner's ``run_id`` through the flag files (no user file can change it).
     """
     run = options(args)
     watching = observers(args, extra)
@@ -95,9 +107,13 @@ def build_specs(args, mission, extra: list[Path], workdir: Path) -> list[Process
     for node, values in topology.GRAPH.option_parameters(run).items():  # e.g. power_source: measured
         settings.setdefault(f"/**/{node}", {}).update(values)
     flags = []
+    flag_values: dict[str, dict] = {}
     if args.speed is not None:
-        flags.append(write_params(workdir / "mission_flags.yaml",
-                                  {f"/**/{GENERATOR}": {"speed_factor": speed_factor(args.speed)}}))
+        flag_values[f"/**/{GENERATOR}"] = {"speed_factor": speed_factor(args.speed)}
+    if run_id:
+        flag_values[f"/**/{PLANNER}"] = {"run_id": run_id}
+    if flag_values:
+        flags.append(write_params(workdir / "mission_flags.yaml", flag_values))
     parameters = {}
     if args.record is not None:
         parameters["recorder"] = {"output": str(Path(args.record).resolve()), "use_sim_time": True}
@@ -110,15 +126,36 @@ def build_specs(args, mission, extra: list[Path], workdir: Path) -> list[Process
 @dataclass
 class MissionOutcome:
     """What a run left: the supervisor's exit code, the report (None if the graph stopped before the end),
-    the node log and the run's work directory (holding the log and the generated parameter files)."""
+    the node log, the run's work directory (holding the log and the generated parameter files), the log's
+    copy in ``--record DIR`` (None without), the run id and the nodes' one-line ``error:`` refusals with
+    their exit codes."""
 
     code: int
     report: dict | None
     log_path: Path
     workdir: Path
+    saved_log: Path | None = None
+    run_id: str = ""
+    refusals: dict[str, tuple[str, int | None]] = field(default_factory=dict)
 
     def log_tail(self, lines: int) -> str:
-        return "\n".join(self.log_path.read_text(encoding="utf-8").splitlines()[-lines:])
+        path = self.log_path if self.log_path.is_file() else self.saved_log
+        if path is None or not path.is_file():
+            return ""
+        return "\n".join(path.read_text(encoding="utf-8", errors="replace").splitlines()[-lines:])
+
+    def config_error(self) -> str | None:
+        """The one-line error of a node that exited 2 (it refused its configuration), else None."""
+        return next((error for error, code in self.refusals.values() if code == 2), None)
+
+    def settle(self, failed: bool) -> Path | None:
+        """Remove the work directory, except after a failure when it holds the only copy of the node log;
+        returns the log to point the user at (``--record DIR``'s copy if any) after a failure, else None."""
+        if self.saved_log is not None or not failed:
+            self.cleanup()
+        if not failed:
+            return None
+        return self.saved_log if self.saved_log is not None else self.log_path
 
     def cleanup(self) -> None:
         shutil.rmtree(self.workdir, ignore_errors=True)
@@ -132,37 +169,49 @@ def _warn_not_subscribed(names: list[str]) -> None:
 
 
 def run_mission(args, mission, extra: list[Path], on_progress: Callable[[dict], None] | None = None,
-                env: dict | None = None) -> MissionOutcome:
+                env: dict | None = None, run_id: str | None = None) -> MissionOutcome:
     """Run the mission graph to the report (``args`` as :func:`build_specs`, plus ``verbose``: node log
-    lines also to stderr). With ``--record DIR`` the node log and ``mission_report.json`` land in DIR."""
+    lines also to stderr). With ``--record DIR`` the node log and ``mission_report.json`` land in DIR.
+    ``run_id``: default a new one (:func:`new_run_id`). The work directory goes if this raises; otherwise
+    :meth:`MissionOutcome.settle` removes it."""
     from wing_model.mission.client import START_TIMEOUT, MissionClient
 
+    run_id = new_run_id() if run_id is None else run_id
     workdir = Path(tempfile.mkdtemp(prefix="wing_model_mission_"))
     log_path = workdir / "nodes.log"
-    specs = build_specs(args, mission, extra, workdir)
-    subscribers, services = topology.readiness(specs)
-    domain = int(env["ROS_DOMAIN_ID"]) if env and env.get("ROS_DOMAIN_ID") else None
-    client = MissionClient(domain_id=domain, subscribers=subscribers, services=services, node_name="mission_watcher")
     try:
-        if subscribers:  # the planner waits (autostart off) until the client starts it
-            client.start_when_ready(START_TIMEOUT, _warn_not_subscribed)
-        with open(log_path, "w", encoding="utf-8") as log:
-            output = _Tee(log, sys.stderr) if getattr(args, "verbose", False) else log
+        specs = build_specs(args, mission, extra, workdir, run_id)
+        subscribers, services = topology.readiness(specs)
+        domain = int(env["ROS_DOMAIN_ID"]) if env and env.get("ROS_DOMAIN_ID") else None
+        client = MissionClient(domain_id=domain, subscribers=subscribers, services=services,
+                               node_name="mission_watcher")  # run_id: once the planner echoes it
+        try:
+            if subscribers:  # the planner waits (autostart off) until the client starts it
+                client.start_when_ready(START_TIMEOUT, _warn_not_subscribed)
+            with open(log_path, "w", encoding="utf-8") as log:
+                output = _Tee(log, sys.stderr) if getattr(args, "verbose", False) else log
 
-            def stop(_supervisor) -> bool:
-                if on_progress is not None:
-                    on_progress(client.progress())
-                return client.is_complete()
+                def stop(_supervisor) -> bool:
+                    if on_progress is not None:
+                        on_progress(client.progress())
+                    return client.is_complete()
 
-            code = Supervisor(specs, env=env, output=output).run(stop)
-    finally:
-        client.shutdown()
+                supervisor = Supervisor(specs, env=env, output=output)
+                code = supervisor.run(stop)
+        finally:
+            client.shutdown()
+    except BaseException:
+        shutil.rmtree(workdir, ignore_errors=True)
+        raise
     report = client.result()
+    saved = None
     if args.record is not None and Path(args.record).is_dir():
-        shutil.copy(log_path, Path(args.record) / "nodes.log")
+        saved = Path(args.record) / "nodes.log"
+        shutil.copy(log_path, saved)
         if report is not None:
             (Path(args.record) / "mission_report.json").write_text(json.dumps(report, indent=2) + "\n")
-    return MissionOutcome(code, report, log_path, workdir)
+    refusals = {name: (error, supervisor.returncode(name)) for name, error in supervisor.errors.items()}
+    return MissionOutcome(code, report, log_path, workdir, saved, run_id, refusals)
 
 
 class _Tee:

@@ -6,17 +6,29 @@ Each node runs as::
     python -m wing_model.nodes.<node> --ros-args -r __node:=<name> [-r __ns:=<ns>]
         --params-file F ... [--params-file <overrides>] -r from:=to ...
 
-Output lines are prefixed ``[name]`` (the supervisor's own ``[launcher]``). SIGINT/SIGTERM to the
-supervisor are forwarded (SIGINT to every node, in reverse start order, once it has left the interpreter's
+Output lines are prefixed ``[name]`` (the supervisor's own ``[launcher]``). SIGINT/SIGTERM/SIGHUP to the
+supervisor are forwarded (SIGHUP unless ignored; SIGINT to every node, in reverse start order, once it has left the interpreter's
 start-up; then SIGTERM, SIGKILL after the grace period). If a node exits non-zero the supervisor reports
 ``<name> exited with code N (signal S)``, stops the rest in reverse start order and returns 1 (the first
 failure decides). A ``stop_condition(supervisor) -> bool`` (polled) ends the run cleanly, e.g.
 :func:`stop_when_exited`. Which nodes, in which order, with which files: :mod:`wing_model.graph.topology`.
+
+Children die with their parent, however it dies: each node starts in its own session (a Ctrl-C at the
+terminal reaches only the supervisor, which stops the nodes in order) with ``PR_SET_PDEATHSIG`` = SIGTERM
+set between fork and exec (a node then shuts down as on a normal stop: the recorder closes its bag). The
+kernel sends that signal when the *thread* that forked the child ends, not the process, so every node is
+forked by one spawner thread of the supervisor that lives until :meth:`Supervisor.stop` has seen every node
+exit (or, if nobody stops them, until the process itself ends: a SIGKILL of ``wing-model launch`` or
+``mission`` ends every node). The last escalation, SIGKILL, goes to each node's process group (a node's own
+children, e.g. the Rerun web server, too), and :meth:`Supervisor.run` stops whatever still runs on any way
+out, exceptions included.
 """
 
 from __future__ import annotations
 
+import ctypes
 import os
+import queue
 import signal
 import subprocess
 import sys
@@ -99,6 +111,72 @@ def stop_when_exited(name: str) -> Callable[[Supervisor], bool]:
     return condition
 
 
+#: prctl option: the signal the child gets when the thread that forked it ends (linux/prctl.h).
+PR_SET_PDEATHSIG = 1
+#: What a node gets when its supervisor dies: SIGTERM, the signal a node shuts down cleanly on.
+PARENT_DEATH_SIGNAL = signal.SIGTERM
+
+
+def _prctl():
+    """libc's ``prctl`` (resolved in the parent: the child only calls it), None where there is none."""
+    if not sys.platform.startswith("linux"):
+        return None
+    try:
+        return ctypes.CDLL(None, use_errno=True).prctl
+    except (OSError, AttributeError):
+        return None
+
+
+def die_with_parent(parent: int, prctl=None) -> Callable[[], None]:
+    """A ``preexec_fn``: ``PR_SET_PDEATHSIG`` = :data:`PARENT_DEATH_SIGNAL`, then exit at once if the parent
+    ``parent`` already died between fork and prctl (the child has been re-parented)."""
+    prctl = _prctl() if prctl is None else prctl
+
+    def setup() -> None:
+        if prctl is not None:
+            prctl(PR_SET_PDEATHSIG, int(PARENT_DEATH_SIGNAL), 0, 0, 0)
+        if os.getppid() != parent:
+            os._exit(1)
+
+    return setup
+
+
+class _Spawner:
+    """One thread that forks every child of a supervisor: ``PR_SET_PDEATHSIG`` fires when the forking thread
+    ends, so the thread must live as long as the children (module docstring). Daemon: it ends with the
+    process at the latest."""
+
+    def __init__(self):
+        self._jobs: queue.Queue = queue.Queue()
+        self.thread = threading.Thread(target=self._loop, name="supervisor-spawner", daemon=True)
+        self.thread.start()
+
+    def _loop(self) -> None:
+        while True:
+            job = self._jobs.get()
+            if job is None:
+                return
+            call, box, done = job
+            try:
+                box.append(call())
+            except BaseException as exc:  # noqa: BLE001 - handed to the caller's thread
+                box.append(exc)
+            done.set()
+
+    def run(self, call: Callable):
+        box: list = []
+        done = threading.Event()
+        self._jobs.put((call, box, done))
+        done.wait()
+        if isinstance(box[0], BaseException):
+            raise box[0]
+        return box[0]
+
+    def close(self) -> None:
+        """End the thread (only once no child lives: they would get the parent-death signal)."""
+        self._jobs.put(None)
+
+
 def describe_exit(code: int) -> str:
     if code < 0:
         try:
@@ -128,6 +206,7 @@ class Supervisor:
         self._lock = threading.Lock()
         self._signal: int | None = None
         self._tmp: tempfile.TemporaryDirectory | None = None
+        self._spawner: _Spawner | None = None
         #: first ``error: ...`` line (a node's one-line configuration error) per node name
         self.errors: dict[str, str] = {}
 
@@ -151,14 +230,18 @@ class Supervisor:
     # ------------------------------------------------------------------ life cycle
     def start(self) -> None:
         self._tmp = tempfile.TemporaryDirectory(prefix="wing_model_launch_")
+        if self._spawner is None:
+            self._spawner = _Spawner()
+        setup = die_with_parent(os.getpid())
         for spec in self.specs:
             overrides = None
             if spec.parameters:
                 overrides = Path(self._tmp.name) / f"{spec.name}.yaml"
                 overrides.write_text(spec.overrides_yaml())
             cmd = spec.command(self.namespace, overrides)
-            proc = subprocess.Popen(cmd, env=self.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                    stdin=subprocess.DEVNULL, text=True, bufsize=1, start_new_session=True)
+            proc = self._spawner.run(lambda cmd=cmd: subprocess.Popen(
+                cmd, env=self.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                text=True, bufsize=1, start_new_session=True, preexec_fn=setup))
             self.procs[spec.name] = proc
             thread = threading.Thread(target=self._pump, args=(spec.name, proc.stdout), daemon=True)
             thread.start()
@@ -181,7 +264,7 @@ class Supervisor:
                 time.sleep(0.5)
             for name in running:
                 if self.procs[name].poll() is None:
-                    self.procs[name].send_signal(escalation)
+                    self._send(self.procs[name], escalation)
             deadline = time.monotonic() + self.grace
             for name in running:
                 try:
@@ -194,18 +277,41 @@ class Supervisor:
             self.say(f"{', '.join(running)} still running after {signal.Signals(escalation).name}")
         for thread in self._threads:
             thread.join(timeout=2.0)
-        return {name: proc.poll() for name, proc in self.procs.items()}
+        codes = {name: proc.poll() for name, proc in self.procs.items()}
+        if self._spawner is not None and all(code is not None for code in codes.values()):
+            self._spawner.close()  # no child left to be signalled by its end
+            self._spawner = None
+        return codes
+
+    @staticmethod
+    def _send(proc: subprocess.Popen, sig: int) -> None:
+        """``sig`` to the node; SIGKILL to its whole process group (its session: the node's own children).
+        The group id is the node's pid, still reserved while the node is not reaped (poll() was None)."""
+        if sig == signal.SIGKILL:
+            try:
+                os.killpg(proc.pid, sig)
+                return
+            except OSError:
+                pass
+        proc.send_signal(sig)
 
     def _on_signal(self, signum, _frame) -> None:
         self._signal = signum
 
     def run(self, stop_condition: Callable[[Supervisor], bool] | None = None) -> int:
         """Start, supervise, stop; returns 0 on a clean stop, 1 if a node failed."""
-        previous = {s: signal.signal(s, self._on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+        # SIGHUP (the terminal went away) stops the run as SIGINT does, unless it is ignored (nohup)
+        stopping = [signal.SIGINT, signal.SIGTERM] + [signal.SIGHUP] * (signal.getsignal(signal.SIGHUP) != signal.SIG_IGN)
+        previous = {s: signal.signal(s, self._on_signal) for s in stopping}
         try:
             self.start()
             return self._supervise(stop_condition)
         finally:
+            if any(proc.poll() is None for proc in self.procs.values()):
+                self.stop()  # an exception (or KeyboardInterrupt) on the way out: no node outlives the run
+            elif self._spawner is not None:
+                self._spawner.close()
+                self._spawner = None
             for s, handler in previous.items():
                 signal.signal(s, handler)
             if self._tmp is not None:

@@ -18,6 +18,12 @@ free (``wing-model mission`` supervises the node processes there). It subscribes
 ``mission_state`` and ``mission_report`` and calls its ``~/start`` / ``~/abort`` (std_srvs/Trigger); the
 interfaces are docs/mission_planner.md's. rclpy is imported when a client is made, so importing this module
 (and :mod:`wing_model.mission`) needs no ROS.
+
+With a ``run_id`` (``wing-model mission`` makes one per run and gives it to its planner, which echoes it in
+every ``mission_state`` and ``mission_report``) the client acts only on its own run: a state or report without
+that id (another graph on the same domain, or a previous run's latched report) is counted in
+:attr:`MissionClient.foreign` and otherwise ignored, and an answer of ``~/start`` counts as the start of the
+run only if it names the id (or the run's own state has left IDLE).
 """
 
 from __future__ import annotations
@@ -47,12 +53,13 @@ class MissionClient:
     namespace: the graph's namespace. domain_id: ROS domain (default: ``ROS_DOMAIN_ID``). planner: the
     planner's node name. subscribers: ``{node: topics}`` that must each have a subscription of that node
     (the recorder and the Rerun bridge, before the first chunk) for the graph to be ready; services: further
-    services (``<node>/<service>``, relative) that must be up.
+    services (``<node>/<service>``, relative) that must be up. run_id: act only on the states and reports of
+    the run with this id (module docstring; None: on any).
     """
 
     def __init__(self, namespace: str = "", *, domain_id: int | None = None, planner: str = "mission_planner",
                  subscribers: Mapping[str, Iterable[str]] | None = None, services: Iterable[str] = (),
-                 node_name: str = "mission_client"):
+                 node_name: str = "mission_client", run_id: str | None = None):
         import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
         # isort: split
@@ -68,6 +75,9 @@ class MissionClient:
         from wing_model.nodes.mission_planner import LATCHED_QOS  # the planner's own profile (latched)
 
         self._trigger = Trigger
+        self.run_id = run_id
+        #: states and reports ignored because they carry another run's id, or none (``run_id`` set)
+        self.foreign = 0
         self.subscribers = {name: set(topics) for name, topics in (subscribers or {}).items()}
         self._state: dict[str, str] = {}
         #: every report received (the planner publishes one, at COMPLETE or ABORTED)
@@ -100,12 +110,27 @@ class MissionClient:
         except ExternalShutdownException:
             pass
 
+    def _own(self, run_id) -> bool:
+        if self.run_id is None or run_id == self.run_id:
+            return True
+        self.foreign += 1
+        return False
+
     def _on_state(self, msg) -> None:
         if msg.status:
-            self._state = {kv.key: kv.value for kv in msg.status[0].values}
+            state = {kv.key: kv.value for kv in msg.status[0].values}
+            if self._own(state.get("run_id")):
+                self._state = state
 
     def _on_report(self, msg) -> None:
-        self.reports.append(json.loads(msg.data))
+        try:
+            report = json.loads(msg.data)
+        except ValueError:
+            report = None
+        if isinstance(report, dict) and self._own(report.get("run_id")):
+            self.reports.append(report)
+        elif not isinstance(report, dict):
+            self.foreign += 1
 
     # ------------------------------------------------------------------ readiness
     def subscribed(self) -> bool:
@@ -171,7 +196,7 @@ class MissionClient:
             if not auto["future"].done():
                 return
             result, auto["future"] = auto["future"].result(), None
-            if result is not None and result.success:
+            if result is not None and result.success and (self.run_id is None or self.run_id in result.message):
                 auto["started"] = True
                 auto["timer"].cancel()
                 return
