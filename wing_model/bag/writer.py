@@ -6,130 +6,147 @@ Layout and conventions follow ``ros2 bag record -s mcap`` (rosbag2_storage_mcap)
 * MCAP header profile ``ros2``; one schema per type, named ``pkg/msg/Type``, encoding ``ros2msg``,
   data = full definition with ``MSG:`` separators; channels with message encoding ``cdr`` and metadata
   ``offered_qos_profiles`` (YAML text) and ``topic_type_hash``;
-* zstd-compressed chunks; a ``rosbag2`` metadata record holding ``serialized_metadata`` on close.
+* zstd-compressed chunks (level :data:`ZSTD_LEVEL`, through :mod:`wing_model.bag.mcap_compat`); a
+  ``rosbag2`` metadata record holding ``serialized_metadata`` on close;
+* ``ros_distro`` (and the metadata record's ``ROS_DISTRO``): the distribution actually running
+  (:func:`ros_distro`).
 
-``flush()`` closes the chunk in progress and pushes it to the OS, so a writer process that is killed
-loses only what it received since the last flush.
+Every chunk goes to the OS as soon as it is complete and ``flush()`` completes the chunk in progress, so a
+writer process that is killed loses only what it received since the last flush. A full disk (or any
+write error) stops the writer cleanly: the file is cut back to its last whole chunk and
+:meth:`BagWriter.close` writes the summary and ``metadata.yaml`` if there is room (see there).
 """
 
 from __future__ import annotations
 
-import struct
+import contextlib
+import functools
+import importlib.metadata
+import os
+import re
+import shutil
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import mcap.records
-import mcap.writer
 import yaml
-import zstandard
-from mcap.writer import CompressionType, Writer
+from mcap.writer import CompressionType
 
 from wing_model import __version__
+from wing_model.bag.mcap_compat import FAST, BatchWriter
 from wing_model.bag.msgdefs import full_definition, split_type
 from wing_model.bag.qos import SAFE_DUMPER, dump_profiles
 from wing_model.errors import UserError
 
 METADATA_VERSION = 9
-ROS_DISTRO = "kilted"  # the rclpy 9.x wheels this project is pinned to
 LIBRARY = f"wing_model {__version__} (rosbag2_storage_mcap conventions)"
-
-
 ZSTD_LEVEL = 1  # zstd "fast": 1.2x the speed of the library default 3 on graph chunks, 5 % larger files
 
+#: rclpy's major version -> ROS 2 distribution (ros-rclpy wheels and ament installs carry rclpy's own version)
+RCLPY_DISTROS = {3: "humble", 7: "jazzy", 9: "kilted"}
 
-class _LeveledZstd:
-    """Stands in for the ``zstandard`` module inside ``mcap.writer``.
 
-    mcap 1.6 compresses a chunk with ``zstandard.compress(data)``, i.e. always at zstd's default
-    level 3, with no option to change it; on the graph's float-heavy chunks level 3 was a quarter of
-    the recorder's CPU. This object compresses at ``level``, which each :class:`BagWriter` sets to
-    its own level before it hands data to its mcap ``Writer`` (so writers with different levels can
-    coexist in one thread). Only ``compress`` is used by ``mcap.writer``.
+@functools.lru_cache(maxsize=1)
+def _installed_rclpy_distro() -> str:
+    """The distribution of the installed rclpy, from its package metadata (no rclpy import): a
+    ``ros-<distro>-rclpy`` name says it, otherwise the version does (:data:`RCLPY_DISTROS`); '' if unknown."""
+    names = ["ros-rclpy", "rclpy"]
+    with contextlib.suppress(Exception):
+        names += [n for n in importlib.metadata.packages_distributions().get("rclpy", []) if n not in names]
+    for name in names:
+        if m := re.fullmatch(r"ros[-_]([a-z]+)[-_]rclpy", name.lower()):
+            with contextlib.suppress(importlib.metadata.PackageNotFoundError):
+                importlib.metadata.version(name)
+                return m.group(1)
+            continue
+        try:
+            text = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            continue
+        major = re.match(r"\d+", text or "")
+        return RCLPY_DISTROS.get(int(major.group()), "") if major else ""
+    return ""
+
+
+def ros_distro(environ: dict | None = None) -> str:
+    """The ROS 2 distribution this process runs: ``ROS_DISTRO`` when set (a sourced ROS install sets it),
+    else the one of the installed rclpy package (ros-rclpy 9.x = kilted, 7.x = jazzy); '' when unknown
+    (what rosbag2 writes without ``ROS_DISTRO``)."""
+    value = (os.environ if environ is None else environ).get("ROS_DISTRO", "").strip()
+    return value or _installed_rclpy_distro()
+
+
+def _size(n: int | None) -> str:
+    if n is None:
+        return "unknown"
+    value = float(n)
+    for unit in ("B", "KiB", "MiB", "GiB", "TiB"):
+        if value < 1024 or unit == "TiB":
+            return f"{int(value)} B" if unit == "B" else f"{value:.1f} {unit}"
+        value /= 1024
+    return f"{n} B"  # not reached
+
+
+def free_bytes(path: Path) -> int | None:
+    """Free bytes (for an unprivileged user) on the file system of ``path``; None if it cannot be read."""
+    try:
+        return shutil.disk_usage(path).free
+    except OSError:
+        return None
+
+
+class BagWriteError(UserError):
+    """Writing the bag failed (ENOSPC, EDQUOT, EIO, ...): one line naming the bag, the file, the reason and
+    the free space, and (from :meth:`BagWriter.close`) what the bag keeps."""
+
+
+class _BagFile:
+    """The ``.mcap`` file as mcap's ``Writer`` sees it (``write``, ``tell``, ``flush``), unbuffered.
+
+    mcap writes whole records (or the magic) per ``write`` call, and each call goes to the OS whole (a
+    short write is continued), so the file always ends on a record boundary; a failing write (ENOSPC)
+    cuts the file back to where the last whole write ended before the error propagates. Data is in
+    the OS as soon as a chunk is written (``flush`` has nothing left to do).
     """
 
-    def __init__(self) -> None:
-        self.level = 3
-        self._compressors: dict[int, zstandard.ZstdCompressor] = {}
+    def __init__(self, path: Path):
+        self.fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | getattr(os, "O_CLOEXEC", 0), 0o666)
+        self.position = 0
 
-    def compress(self, data: bytes) -> bytes:
-        compressor = self._compressors.get(self.level)
-        if compressor is None:
-            compressor = self._compressors[self.level] = zstandard.ZstdCompressor(level=self.level)
-        return compressor.compress(data)
+    def write(self, data) -> int:
+        view = memoryview(data).cast("B")
+        done = 0
+        try:
+            while done < len(view):
+                done += os.write(self.fd, view[done:])
+        except BaseException:
+            self.cut(self.position)
+            raise
+        self.position += done
+        return done
 
+    def tell(self) -> int:
+        return self.position
 
-_ZSTD = _LeveledZstd()
-mcap.writer.zstandard = _ZSTD
+    def flush(self) -> None:
+        pass
 
-#: Message record head: opcode, record length, channel id, sequence, log time, publish time (MCAP spec).
-_MESSAGE_HEAD = struct.Struct("<BQHIQQ")
-_MESSAGE_FIXED = _MESSAGE_HEAD.size - 9  # record length = these fields + data
-_MESSAGE_OPCODE = int(mcap.records.Opcode.MESSAGE)
+    def cut(self, offset: int) -> None:
+        """Shorten the file to ``offset`` bytes and write on from there (best effort)."""
+        with contextlib.suppress(OSError):
+            os.ftruncate(self.fd, offset)
+            os.lseek(self.fd, offset, os.SEEK_SET)
+            self.position = offset
 
+    @property
+    def closed(self) -> bool:
+        return self.fd < 0
 
-class _PackedMessageIndex(mcap.records.MessageIndex):
-    """A ``MessageIndex`` written with one ``struct.pack`` (the library writes two 8-byte fields per
-    message with a call each: 150 000 calls per mission bag). Same bytes."""
-
-    def write(self, stream) -> None:
-        n = len(self.records)
-        stream.write(struct.pack(f"<BQHI{2 * n}Q", mcap.records.Opcode.MESSAGE_INDEX, 6 + 16 * n, self.channel_id,
-                                 16 * n, *(v for record in self.records for v in record)))
-
-
-class _BatchWriter(Writer):
-    """mcap's ``Writer`` with :meth:`add_messages`: many messages per call, the same file bytes.
-
-    ``Writer.add_message`` builds a ``Message`` object, updates the statistics, appends to the message
-    index and writes the record in seven stream writes and two seeks, then checks the chunk size: for
-    the recorder's ~75 000 messages per mission that per-message Python was about a third of its CPU.
-    :meth:`add_messages` does the same book-keeping in one loop with one packed head per message.
-    It uses the library's private statistics and chunk builder (mcap is pinned in
-    requirements/lock.txt); test/test_bag_files.py checks the files are byte-identical to the
-    library's own path, across chunk boundaries.
-    """
-
-    def add_messages(self, log_time: int, messages: list[tuple[int, int, int, bytes]]) -> None:
-        """Append ``(channel_id, sequence, publish_time, data)`` messages, all logged at ``log_time`` (ns)."""
-        if not messages:
-            return
-        stats = self._Writer__statistics
-        builder = self._Writer__chunk_builder
-        if stats.message_count == 0:
-            stats.message_start_time = log_time
-        stats.message_start_time = min(stats.message_start_time, log_time)
-        stats.message_end_time = max(stats.message_end_time, log_time)
-        counts = stats.channel_message_counts
-        limit = self._Writer__chunk_size
-        head = _MESSAGE_HEAD.pack
-        i, n = 0, len(messages)
-        while i < n:
-            if builder.num_messages == 0:
-                builder.message_start_time = log_time
-            builder.message_start_time = min(builder.message_start_time, log_time)
-            builder.message_end_time = max(builder.message_end_time, log_time)
-            indices = builder.message_indices
-            stream = builder.record_writer._buffer
-            offset = stream.tell()
-            first = i
-            while i < n:  # as the library: a chunk is closed right after the message that overfills it
-                channel_id, sequence, publish_time, data = messages[i]
-                index = indices.get(channel_id)
-                if index is None:
-                    index = indices[channel_id] = _PackedMessageIndex(channel_id=channel_id, records=[])
-                index.records.append((log_time, offset))
-                stream.write(head(_MESSAGE_OPCODE, _MESSAGE_FIXED + len(data), channel_id, sequence, log_time,
-                                  publish_time))
-                stream.write(data)
-                offset += _MESSAGE_HEAD.size + len(data)
-                counts[channel_id] += 1
-                i += 1
-                if offset > limit:
-                    break
-            builder.num_messages += i - first
-            stats.message_count += i - first
-            self._Writer__maybe_finalize_chunk()
+    def close(self) -> None:
+        if self.fd >= 0:
+            fd, self.fd = self.fd, -1
+            with contextlib.suppress(OSError):
+                os.close(fd)
 
 
 @dataclass
@@ -158,10 +175,16 @@ class BagWriter:
         chunk_size: uncompressed chunk size in bytes before a chunk is closed on its own.
         compression: ``"zstd"`` or ``"none"``.
         compression_level: zstd level (1 = fast ... 22; negative = faster, larger).
+        fast: the batch path of :mod:`wing_model.bag.mcap_compat` (default: when the installed mcap is
+            the verified one); False = the mcap library's own code (zstd level 3).
+
+    A failed write (ENOSPC, EIO, ...) raises :class:`BagWriteError` (one line) and the writer takes no
+    more messages; :meth:`close` then closes the bag as far as the disk allows and raises it again,
+    saying what the bag keeps. :meth:`abort` closes the file without writing anything more.
     """
 
     def __init__(self, bag_dir: str | Path, *, chunk_size: int = 1 << 20, compression: str = "zstd",
-                 compression_level: int = ZSTD_LEVEL):
+                 compression_level: int = ZSTD_LEVEL, fast: bool | None = None):
         self.bag_dir = Path(bag_dir)
         if self.bag_dir.exists() and (not self.bag_dir.is_dir() or any(self.bag_dir.iterdir())):
             raise UserError(f"bag output {str(self.bag_dir)!r}: already exists; choose a new directory")
@@ -169,27 +192,68 @@ class BagWriter:
             raise UserError(f"bag compression {compression!r}: allowed are 'zstd' and 'none'")
         if not -7 <= int(compression_level) <= 22:
             raise UserError(f"bag compression level {compression_level}: allowed is -7 to 22")
-        self._level = int(compression_level)
         try:
             self.bag_dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise UserError(f"bag output {str(self.bag_dir)!r}: cannot create directory ({exc.strerror})") from None
         self.path = self.bag_dir / bag_file_name(self.bag_dir)
-        self._stream = open(self.path, "wb")  # noqa: SIM115 - closed in close()
-        self._writer = _BatchWriter(
-            self._stream,
-            chunk_size=chunk_size,
-            compression=CompressionType.ZSTD if compression == "zstd" else CompressionType.NONE,
-        )
-        self._writer.start(profile="ros2", library=LIBRARY)
-        self._stream.flush()  # the header is on disk at once: even an early kill leaves an MCAP file
+        self.failed: str | None = None  # the first write failure, one line
+        self.summary_written = False  # close() wrote the MCAP summary and footer
+        self.metadata_written = False  # close() wrote metadata.yaml
+        self._stream: _BagFile | None = None
+        try:
+            self._stream = _BagFile(self.path)
+            self._writer = BatchWriter(
+                self._stream,
+                chunk_size=chunk_size,
+                compression=CompressionType.ZSTD if compression == "zstd" else CompressionType.NONE,
+                zstd_level=int(compression_level),
+                fast=FAST if fast is None else fast,
+            )
+            self._writer.start(profile="ros2", library=LIBRARY)  # on disk at once: even an early kill leaves an MCAP file
+        except OSError as exc:
+            if self._stream is not None:
+                self._stream.close()
+            raise BagWriteError(self._describe(exc, self.path.name)) from None
+        self.ros_distro = ros_distro()
         self._schemas: dict[str, int] = {}
         self.topics: dict[str, TopicRecord] = {}
         self.start_ns: int | None = None
         self.end_ns: int | None = None
         self.closed = False
+        self._info: dict | None = None
         self.last_flush_wall = time.monotonic()
 
+    @property
+    def fast(self) -> bool:
+        """True when the batch path of :mod:`wing_model.bag.mcap_compat` is in use."""
+        return self._writer.fast
+
+    # ------------------------------------------------------------------ failures
+    def _describe(self, exc: OSError, what: str) -> str:
+        reason = exc.strerror or str(exc) or type(exc).__name__
+        return f"bag {self.bag_dir}: {reason} writing {what} ({_size(free_bytes(self.bag_dir))} free there)"
+
+    def _note(self, exc: OSError, what: str) -> None:
+        """Remember the first failure; the chunk being built is dropped (it cannot be written)."""
+        if self.failed is None:
+            self.failed = self._describe(exc, what)
+        self._writer.discard_open_chunk()
+
+    @contextlib.contextmanager
+    def _writing(self, what: str):
+        """Run a write; an OSError becomes the writer's failure and a BagWriteError."""
+        if self.failed is not None:
+            raise BagWriteError(self.failed)
+        if self.closed:
+            raise BagWriteError(f"bag {self.bag_dir}: already closed")
+        try:
+            yield
+        except OSError as exc:
+            self._note(exc, what)
+            raise BagWriteError(self.failed) from None
+
+    # ------------------------------------------------------------------ writing
     def add_topic(
         self,
         topic: str,
@@ -202,17 +266,18 @@ class BagWriter:
         if topic in self.topics:
             return self.topics[topic]
         split_type(type_name)
-        if type_name not in self._schemas:
-            text = definition if definition is not None else full_definition(type_name)
-            self._schemas[type_name] = self._writer.register_schema(
-                name=type_name, encoding="ros2msg", data=text.encode("utf-8")
+        with self._writing(self.path.name):
+            if type_name not in self._schemas:
+                text = definition if definition is not None else full_definition(type_name)
+                self._schemas[type_name] = self._writer.register_schema(
+                    name=type_name, encoding="ros2msg", data=text.encode("utf-8")
+                )
+            metadata = {"offered_qos_profiles": dump_profiles(offered_qos_profiles)}
+            if type_hash:
+                metadata["topic_type_hash"] = type_hash
+            channel_id = self._writer.register_channel(
+                topic=topic, message_encoding="cdr", schema_id=self._schemas[type_name], metadata=metadata
             )
-        metadata = {"offered_qos_profiles": dump_profiles(offered_qos_profiles)}
-        if type_hash:
-            metadata["topic_type_hash"] = type_hash
-        channel_id = self._writer.register_channel(
-            topic=topic, message_encoding="cdr", schema_id=self._schemas[type_name], metadata=metadata
-        )
         rec = TopicRecord(topic, type_name, channel_id, list(offered_qos_profiles), type_hash)
         self.topics[topic] = rec
         return rec
@@ -226,27 +291,32 @@ class BagWriter:
         ``log_time_ns`` (the recorder's batches); same file as one :meth:`write` per message."""
         if not messages:
             return
-        log_time_ns = int(log_time_ns)
-        records = []
-        topics = self.topics
-        for topic, data, publish_ns in messages:
-            rec = topics[topic]
-            records.append((rec.channel_id, rec.count, max(0, int(publish_ns)), bytes(data)))
-            rec.count += 1
-        _ZSTD.level = self._level  # a chunk may be closed (compressed) inside add_messages
-        self._writer.add_messages(log_time_ns, records)
-        self.start_ns = log_time_ns if self.start_ns is None else min(self.start_ns, log_time_ns)
-        self.end_ns = log_time_ns if self.end_ns is None else max(self.end_ns, log_time_ns)
+        with self._writing(self.path.name):
+            log_time_ns = int(log_time_ns)
+            records = []
+            topics = self.topics
+            for topic, data, publish_ns in messages:
+                rec = topics[topic]
+                records.append((rec.channel_id, rec.count, max(0, int(publish_ns)), bytes(data)))
+                rec.count += 1
+            self.start_ns = log_time_ns if self.start_ns is None else min(self.start_ns, log_time_ns)
+            self.end_ns = log_time_ns if self.end_ns is None else max(self.end_ns, log_time_ns)
+            self._writer.add_messages(log_time_ns, records)
 
     def flush(self) -> None:
         """Write the chunk in progress and hand it to the OS (survives a SIGKILL of this process)."""
-        _ZSTD.level = self._level
-        self._writer.flush()
+        with self._writing(self.path.name):
+            self._writer.flush()
         self.last_flush_wall = time.monotonic()
 
     @property
     def message_count(self) -> int:
         return sum(t.count for t in self.topics.values())
+
+    @property
+    def dropped_messages(self) -> int:
+        """Messages handed to the writer that are not in the file (their chunk could not be written)."""
+        return self._writer.dropped_messages
 
     def metadata(self, custom_data: dict | None = None) -> dict:
         """The ``rosbag2_bagfile_information`` mapping for the current state."""
@@ -284,25 +354,97 @@ class BagWriter:
                 }
             ],
             "custom_data": {str(k): str(v) for k, v in (custom_data or {}).items()} or None,
-            "ros_distro": ROS_DISTRO,
+            "ros_distro": self.ros_distro,
         }
 
+    # ------------------------------------------------------------------ closing
+    def _counts_from_file(self) -> None:
+        """After a failure: the topic counts and time span of what is in the file (the statistics of the
+        written chunks; fast path only)."""
+        counts = self._writer.written_counts()
+        if counts is None:
+            return
+        for t in self.topics.values():
+            t.count = counts.get(t.channel_id, 0)
+        span = self._writer.written_span()
+        self.start_ns, self.end_ns = span if span is not None else (None, None)
+
     def close(self, custom_data: dict | None = None) -> dict:
-        """Finish the MCAP (summary, indexes), write ``metadata.yaml``; return the metadata mapping."""
+        """Finish the MCAP (summary, indexes), write ``metadata.yaml``; return the metadata mapping.
+
+        After a write failure (before or during the close) the bag is closed as far as the disk allows:
+        the chunk that could not be written is dropped, then the summary and ``metadata.yaml`` are written
+        if there is room (they describe exactly the chunks in the file; the fast path only), otherwise the
+        file ends after its last whole chunk, which ``wing-model bag info DIR --recover OUT`` restores.
+        Then :class:`BagWriteError` says what the bag keeps.
+        """
         if self.closed:
-            return self.metadata(custom_data)
-        info = self.metadata(custom_data)
-        text = yaml.dump(info, Dumper=SAFE_DUMPER, default_flow_style=False, sort_keys=False)
-        self._writer.add_metadata("rosbag2", {"serialized_metadata": text, "ROS_DISTRO": ROS_DISTRO})
-        _ZSTD.level = self._level
-        self._writer.finish()
-        self._stream.close()
-        tmp = self.bag_dir / "metadata.yaml.tmp"
-        tmp.write_text(
-            yaml.dump({"rosbag2_bagfile_information": info}, Dumper=SAFE_DUMPER, default_flow_style=False,
-                      sort_keys=False),
-            encoding="utf-8",
-        )
-        tmp.replace(self.bag_dir / "metadata.yaml")
+            if self.failed is not None:
+                raise BagWriteError(self._final_line())
+            return self._info if self._info is not None else self.metadata(custom_data)
         self.closed = True
+        try:
+            self._writer.flush()  # the open chunk first: the metadata then counts what is in the file
+        except OSError as exc:
+            self._note(exc, self.path.name)
+        honest = self.failed is None or self._writer.fast  # the statistics describe the file
+        if self.failed is not None:
+            self._counts_from_file()
+        info = self.metadata(custom_data)
+        if honest:
+            mark = self._stream.tell()
+            try:
+                text = yaml.dump(info, Dumper=SAFE_DUMPER, default_flow_style=False, sort_keys=False)
+                self._writer.add_metadata("rosbag2", {"serialized_metadata": text, "ROS_DISTRO": self.ros_distro})
+                self._writer.finish()
+                self.summary_written = True
+            except OSError as exc:
+                self._note(exc, f"the summary of {self.path.name}")
+                self._stream.cut(mark)  # the file ends after its last chunk, as if the recorder were killed
+        self._stream.close()
+        if honest:
+            tmp = self.bag_dir / "metadata.yaml.tmp"
+            try:
+                tmp.write_text(
+                    yaml.dump({"rosbag2_bagfile_information": info}, Dumper=SAFE_DUMPER, default_flow_style=False,
+                              sort_keys=False),
+                    encoding="utf-8",
+                )
+                tmp.replace(self.bag_dir / "metadata.yaml")
+                self.metadata_written = True
+            except OSError as exc:
+                self._note(exc, "metadata.yaml")
+                with contextlib.suppress(OSError):
+                    tmp.unlink()
+        self._info = info
+        if self.failed is not None:
+            raise BagWriteError(self._final_line())
         return info
+
+    def _final_line(self) -> str:
+        """The failure and what the bag keeps (after :meth:`close`)."""
+        recover = f"`wing-model bag info {self.bag_dir} --recover OUT` writes a closed copy"
+        if self.summary_written and self.metadata_written:
+            state = "closed with its summary and metadata.yaml"
+        elif self.summary_written:
+            state = "closed with its summary, no room for metadata.yaml"
+        elif self.metadata_written:
+            state = f"no room for the summary (metadata.yaml written); {recover}"
+        else:
+            state = f"no room for the summary or metadata.yaml; {recover}"
+        if self._writer.fast:
+            kept = f"the bag keeps {self.message_count} messages"
+            if self.dropped_messages:
+                kept += f" (the last {self.dropped_messages} received could not be written)"
+        else:
+            kept = "the bag keeps the messages of its complete chunks"
+        return f"{self.failed}; {kept}, {state}"
+
+    def abort(self) -> None:
+        """Close the file as it is, writing nothing more (no summary, no ``metadata.yaml``): the chunks
+        already written stay, a bag that ``bag info`` reads and ``--recover`` restores. Idempotent."""
+        if self.closed:
+            return
+        self.closed = True
+        self._writer.discard_open_chunk()
+        self._stream.close()
