@@ -33,15 +33,19 @@ def parse_remaps(remaps: list[str]) -> dict[str, str]:
 
 
 def _qos(profiles: list[dict]):
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    """The rclpy profile a player's publisher offers for a topic recorded with ``profiles``."""
+    from wing_model.bag.qos import playback_profile
+    from wing_model.nodes.common import qos_profile
 
-    p = profiles[0] if profiles else {"reliability": "reliable", "durability": "volatile", "depth": 10}
-    return QoSProfile(
-        history=HistoryPolicy.KEEP_LAST,
-        depth=max(int(p.get("depth", 10)), 1000),
-        reliability=ReliabilityPolicy.BEST_EFFORT if p["reliability"] == "best_effort" else ReliabilityPolicy.RELIABLE,
-        durability=DurabilityPolicy.TRANSIENT_LOCAL if p["durability"] == "transient_local" else DurabilityPolicy.VOLATILE,
-    )
+    return qos_profile(playback_profile(profiles))
+
+
+def _clock_qos():
+    """/clock of the player: the graph's clock profile with rclpy's default depth 10 (as before)."""
+    from wing_model.interfaces.qos import CLOCK
+    from wing_model.nodes.common import qos_profile
+
+    return qos_profile(CLOCK.with_depth(10))
 
 
 @dataclass
@@ -117,7 +121,7 @@ def play(
     try:
         node = rclpy.create_node("bag_player")
         pubs = {n: node.create_publisher(classes[n], remaps.get(n, n), _qos(chosen[n].offered_qos_profiles)) for n in chosen}
-        clock_pub = node.create_publisher(Clock, "/clock", 10) if clock_hz > 0 else None
+        clock_pub = node.create_publisher(Clock, "/clock", _clock_qos()) if clock_hz > 0 else None
         deadline = time.monotonic() + wait_for_subscribers
         while wait_for_subscribers > 0 and not stop and time.monotonic() < deadline:
             if all(p.get_subscription_count() > 0 for p in pubs.values()):

@@ -1,4 +1,4 @@
-"""QoS profiles in rosbag2's metadata form (ROS-free).
+"""QoS profiles in rosbag2's metadata form (ROS-free): the text form of :mod:`wing_model.interfaces.qos`.
 
 A profile is a plain dict with rosbag2 v9 keys and lower-case policy names::
 
@@ -15,10 +15,19 @@ from __future__ import annotations
 
 import yaml
 
+from wing_model.interfaces.qos import (  # noqa: F401 (INFINITE_NS: part of this module's interface)
+    BEST_EFFORT,
+    INFINITE_NS,
+    RELIABLE,
+    TRANSIENT_LOCAL,
+    VOLATILE,
+    Qos,
+    from_attributes,
+)
+
 # libyaml's emitter (same text, ~10x faster than the pure-Python one; pure Python where libyaml is missing)
 SAFE_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 
-INFINITE_NS = 2**63 - 1
 _POLICY_KEYS = ("history", "reliability", "durability", "liveliness")
 _DURATION_KEYS = ("deadline", "lifespan", "liveliness_lease_duration")
 _LEGACY = {  # rosbag2 <= v8 stored enum integers
@@ -39,6 +48,30 @@ def duration_ns(value: dict) -> int:
     return int(value.get("sec", 0)) * 1_000_000_000 + int(value.get("nsec", 0))
 
 
+def as_dict(q: Qos) -> dict:
+    """The rosbag2 v9 form of a :class:`wing_model.interfaces.qos.Qos` (the one place a profile becomes text)."""
+    return {
+        "history": q.history.lower(),
+        "depth": int(q.depth),
+        "reliability": q.reliability.lower(),
+        "durability": q.durability.lower(),
+        "deadline": duration_dict(q.deadline_ns),
+        "lifespan": duration_dict(q.lifespan_ns),
+        "liveliness": q.liveliness.lower(),
+        "liveliness_lease_duration": duration_dict(q.liveliness_lease_duration_ns),
+        "avoid_ros_namespace_conventions": bool(q.avoid_ros_namespace_conventions),
+    }
+
+
+def from_dict(profile: dict) -> Qos:
+    """Inverse of :func:`as_dict` (for a profile already normalised by :func:`parse_profiles`)."""
+    return Qos(reliability=profile["reliability"], durability=profile["durability"], history=profile["history"],
+               depth=int(profile["depth"]), deadline_ns=duration_ns(profile["deadline"]),
+               lifespan_ns=duration_ns(profile["lifespan"]), liveliness=profile["liveliness"],
+               liveliness_lease_duration_ns=duration_ns(profile["liveliness_lease_duration"]),
+               avoid_ros_namespace_conventions=bool(profile["avoid_ros_namespace_conventions"]))
+
+
 def profile_dict(
     history: str = "keep_last",
     depth: int = 10,
@@ -51,32 +84,28 @@ def profile_dict(
     avoid_ros_namespace_conventions: bool = False,
 ) -> dict:
     """One QoS profile in rosbag2 v9 form; durations in ns."""
-    return {
-        "history": history.lower(),
-        "depth": int(depth),
-        "reliability": reliability.lower(),
-        "durability": durability.lower(),
-        "deadline": duration_dict(deadline_ns),
-        "lifespan": duration_dict(lifespan_ns),
-        "liveliness": liveliness.lower(),
-        "liveliness_lease_duration": duration_dict(liveliness_lease_duration_ns),
-        "avoid_ros_namespace_conventions": bool(avoid_ros_namespace_conventions),
-    }
+    return as_dict(Qos(reliability=reliability, durability=durability, history=history, depth=depth,
+                       deadline_ns=deadline_ns, lifespan_ns=lifespan_ns, liveliness=liveliness,
+                       liveliness_lease_duration_ns=liveliness_lease_duration_ns,
+                       avoid_ros_namespace_conventions=avoid_ros_namespace_conventions))
 
 
 def qos_to_dict(qos) -> dict:
     """rosbag2 v9 profile dict of an rclpy ``QoSProfile`` (attributes only: no rclpy import here)."""
-    return profile_dict(
-        history=qos.history.name,
-        depth=qos.depth,
-        reliability=qos.reliability.name,
-        durability=qos.durability.name,
-        deadline_ns=qos.deadline.nanoseconds,
-        lifespan_ns=qos.lifespan.nanoseconds,
-        liveliness=qos.liveliness.name,
-        liveliness_lease_duration_ns=qos.liveliness_lease_duration.nanoseconds,
-        avoid_ros_namespace_conventions=qos.avoid_ros_namespace_conventions,
-    )
+    return as_dict(from_attributes(qos))
+
+
+#: Depth at least kept by a player's publishers (a late subscriber of a transient-local topic gets them).
+PLAYBACK_DEPTH = 1000
+
+
+def playback_profile(profiles: list[dict]) -> Qos:
+    """What ``bag play`` offers for a topic recorded with ``profiles``: the first publisher's reliability
+    and durability (reliable, volatile when none was recorded), keep last max(its depth, 1000)."""
+    p = profiles[0] if profiles else {"reliability": RELIABLE, "durability": VOLATILE, "depth": 10}
+    return Qos(reliability=BEST_EFFORT if p["reliability"] == BEST_EFFORT else RELIABLE,
+               durability=TRANSIENT_LOCAL if p["durability"] == TRANSIENT_LOCAL else VOLATILE,
+               depth=max(int(p.get("depth", 10)), PLAYBACK_DEPTH))
 
 
 def dump_profiles(profiles: list[dict]) -> str:

@@ -1,4 +1,4 @@
-"""Helpers shared by the node modules: QoS profiles, parameter descriptors, stamps, diagnostics, main().
+"""Helpers shared by the node modules: QoS profiles, topics, parameter descriptors, stamps, diagnostics, main().
 
 Import this module only from node modules (it imports rclpy); ``import wing_model.nodes`` has already
 fixed the environment by then. The contract itself (topics, QoS, codecs, validation, diagnostics content)
@@ -7,6 +7,7 @@ is ROS-free in :mod:`wing_model.interfaces`; this module converts it to rclpy ob
 
 from __future__ import annotations
 
+import importlib
 import sys
 from collections.abc import Callable, Sequence
 
@@ -14,55 +15,71 @@ import rclpy
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
 
 from wing_model.errors import ConfigError
-from wing_model.interfaces import diagnostics
+from wing_model.interfaces import diagnostics, qos, topics
 from wing_model.interfaces.time import NS_PER_S, seconds_to_ns, split_ns, stamp_ns  # noqa: F401 (for the nodes)
 from wing_model.nodes.shutdown import ShutdownGuard
 
-#: Per-chunk data chain (setpoints, estimated_torques, joint_power, odom): nothing may be lost.
-#: Transient-local so that a subscriber matched slightly late still gets the first chunks; the depth
-#: bounds that replay and is far above any useful max_chunks_in_flight.
-CHAIN_DEPTH = 64
-CHAIN_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=CHAIN_DEPTH,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-)
-#: Decimated or summary streams (wrenches, battery, power summary): reliable, volatile, modest depth.
-#: Transient-local so that a monitor, recorder or viewer that matches a little late (discovery takes
-#: seconds on a loaded machine) still gets the last 50 messages; volatile subscribers match too.
-STATUS_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=50,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-)
-#: /clock: only the latest value matters; reliable publishers also serve best-effort subscribers.
-CLOCK_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)
-#: estop (std_msgs/Bool): latched, so that a node started after the e-stop still obeys it.
-ESTOP_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-)
-#: /diagnostics as diagnostic_updater publishes it.
-DIAGNOSTICS_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)
-#: joint_states: one message per sample (360-400 Hz, bursts of a chunk). Reliable and deep enough for
-#: max_chunks_in_flight chunks of samples so that a consumer pairing states with chunks loses nothing;
-#: a reliable subscriber with the ros2_control default (depth 10) is compatible.
-JOINT_STATES_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
-                              durability=DurabilityPolicy.VOLATILE)
+# --------------------------------------------------------------------------------------------------
+# QoS and topics (the data: wing_model.interfaces.qos and wing_model.interfaces.topics)
+
+
+def qos_profile(profile: qos.Qos) -> QoSProfile:
+    """The one conversion of a :class:`wing_model.interfaces.qos.Qos` to an rclpy ``QoSProfile``. Infinite
+    durations and automatic liveliness are left to the RMW default (which they are)."""
+    kwargs = {"history": HistoryPolicy[profile.history.upper()], "depth": profile.depth,
+              "reliability": ReliabilityPolicy[profile.reliability.upper()],
+              "durability": DurabilityPolicy[profile.durability.upper()]}
+    for key, ns in (("deadline", profile.deadline_ns), ("lifespan", profile.lifespan_ns),
+                    ("liveliness_lease_duration", profile.liveliness_lease_duration_ns)):
+        if ns != qos.INFINITE_NS:
+            kwargs[key] = Duration(nanoseconds=ns)
+    if profile.liveliness != "automatic":
+        kwargs["liveliness"] = LivelinessPolicy[profile.liveliness.upper()]
+    if profile.avoid_ros_namespace_conventions:
+        kwargs["avoid_ros_namespace_conventions"] = True
+    return QoSProfile(**kwargs)
+
+
+#: The graph's profiles as rclpy objects, for code that publishes or subscribes by hand (tests, tools).
+CHAIN_DEPTH = qos.CHAIN.depth
+CHAIN_QOS = qos_profile(qos.CHAIN)
+STATUS_QOS = qos_profile(qos.STATUS)
+CLOCK_QOS = qos_profile(qos.CLOCK)
+LATCHED_QOS = ESTOP_QOS = qos_profile(qos.LATCHED)
+EVENTS_QOS = qos_profile(qos.EVENTS)
+DIAGNOSTICS_QOS = qos_profile(qos.DIAGNOSTICS)
+JOINT_STATES_QOS = qos_profile(qos.JOINT_STATES)
+
+
+def message_type(type_name: str):
+    """The message class of ``pkg/msg/Type``."""
+    package, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{package}.{kind}"), name)
+
+
+def _profile(topic: topics.Topic, depth: int | None) -> QoSProfile:
+    return qos_profile(topic.profile if depth is None else topic.profile.with_depth(depth))
+
+
+def publisher(node: Node, name: str, *, depth: int | None = None):
+    """``node``'s publisher of the table's topic ``name`` (its type and QoS; ``depth`` overrides the history)."""
+    t = topics.topic(name)
+    return node.create_publisher(message_type(t.type), t.name, _profile(t, depth))
+
+
+def subscription(node: Node, name: str, callback: Callable, *, raw: bool = False, depth: int | None = None):
+    """``node``'s subscription to the table's topic ``name`` (its type and QoS; ``raw``: the callback gets the
+    serialized bytes; ``depth``: the reader's own history, e.g. an observer taking its queue in batches)."""
+    t = topics.topic(name)
+    return node.create_subscription(message_type(t.type), t.name, callback, _profile(t, depth), raw=raw)
+
 
 # --------------------------------------------------------------------------------------------------
 # parameters

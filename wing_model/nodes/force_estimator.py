@@ -23,13 +23,11 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 # isort: split
 
 import numpy as np
-from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.interfaces import diagnostics, trajectory_codec, validation
 from wing_model.nodes import common, vehicle_parameters
@@ -87,11 +85,11 @@ class ForceEstimator(Node):
         self._wait_odom = bool(v["wait_for_odometry"])
         self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
 
-        self._torque_pub = self.create_publisher(JointTrajectory, "estimated_torques", common.CHAIN_QOS)
-        self._wrench_pubs = [self.create_publisher(WrenchStamped, f"fluid_wrench/{side}", common.STATUS_QOS)
-                             for side in ("left", "right", "total")]
-        self.create_subscription(JointTrajectory, "setpoints", self._on_setpoints, common.CHAIN_QOS, raw=True)
-        self.create_subscription(Odometry, "odom", self._on_odom, common.CHAIN_QOS)
+        self._torque_pub = common.publisher(self, "estimated_torques")
+        self._wrench_pubs = [common.publisher(self, "fluid_wrench/left"), common.publisher(self, "fluid_wrench/right"),
+                             common.publisher(self, "fluid_wrench/total")]
+        common.subscription(self, "setpoints", self._on_setpoints, raw=True)
+        common.subscription(self, "odom", self._on_odom)
         self._odom = FlowTimeline(wait=self._wait_odom)
         self._pending: deque[trajectory_codec.Trajectory] = deque()
         self._last_end = None
@@ -99,7 +97,7 @@ class ForceEstimator(Node):
         self.validator = validation.InputValidator()
         self.chunks = 0
         self.gaps = 0
-        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", common.DIAGNOSTICS_QOS)
+        self._diag_pub = common.publisher(self, "/diagnostics")
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(DIAGNOSTICS_PERIOD, self._publish_diagnostics, clock=self._steady)
         self.get_logger().info(

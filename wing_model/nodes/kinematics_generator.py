@@ -27,7 +27,6 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 # isort: split
 
 import numpy as np
-from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -35,7 +34,6 @@ from rclpy.parameter import Parameter
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import Bool
-from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.gait import GaitTarget, StreamingGait
 from wing_model.interfaces import diagnostics, trajectory_codec, validation
@@ -111,13 +109,12 @@ class KinematicsGenerator(Node):
         self._gait_dirty = False
         self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
 
-        self._clock_pub = self.create_publisher(ClockMsg, "/clock", common.CLOCK_QOS)
-        self._setpoint_pub = self.create_publisher(JointTrajectory, "setpoints", common.CHAIN_QOS)
-        self._ack_sub = self.create_subscription(JointTrajectory, "joint_power", self._on_ack, common.CHAIN_QOS,
-                                                 raw=True)
-        self._odom_sub = self.create_subscription(Odometry, "odom", self._on_odom, common.CHAIN_QOS)
-        self._estop_sub = self.create_subscription(Bool, "estop", self._on_estop, common.ESTOP_QOS)
-        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", common.DIAGNOSTICS_QOS)
+        self._clock_pub = common.publisher(self, "/clock")
+        self._setpoint_pub = common.publisher(self, "setpoints")
+        self._ack_sub = common.subscription(self, "joint_power", self._on_ack, raw=True)
+        self._odom_sub = common.subscription(self, "odom", self._on_odom)
+        self._estop_sub = common.subscription(self, "estop", self._on_estop)
+        self._diag_pub = common.publisher(self, "/diagnostics")
         self.validator = validation.InputValidator()
         self.estopped = False
         self.estops = 0

@@ -35,11 +35,9 @@ from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import BatteryState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
-from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.errors import ConfigError
 from wing_model.interfaces import diagnostics, trajectory_codec, validation
@@ -49,13 +47,9 @@ from wing_model.mission.state_machine import ChunkCommand, Event, GaitCommand, M
 from wing_model.nodes import common
 from wing_model.nodes.common import ParameterSpec as P
 
-#: mission_state and mission_report: the latest value for late joiners (latched).
-LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
-#: mission_events: every transition of a run is kept for late joiners (a mission has few phases... or
-#: a few hundred with repeated dives: depth bounds the replay).
-EVENTS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
-                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: mission_state and mission_report: the latest value for late joiners (latched; wing-model mission's watcher
+#: subscribes with it). The topics and their profiles: wing_model.interfaces.topics.
+LATCHED_QOS = common.LATCHED_QOS
 LEVELS = {State.IDLE: diagnostics.OK, State.RUNNING: diagnostics.OK, State.COMPLETE: diagnostics.OK,
           State.ABORTED: diagnostics.ERROR}
 ODOM_FRAME, BODY_FRAME = "odom", "base_link_frd"
@@ -142,13 +136,13 @@ class MissionPlanner(Node):
             actuator_timeout=v["actuator_timeout"])
         self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
 
-        self._odom_pub = self.create_publisher(Odometry, "odom", common.CHAIN_QOS)
-        self._state_pub = self.create_publisher(DiagnosticArray, "mission_state", LATCHED_QOS)
-        self._events_pub = self.create_publisher(DiagnosticArray, "mission_events", EVENTS_QOS)
-        self._report_pub = self.create_publisher(String, "mission_report", LATCHED_QOS)
-        self.create_subscription(JointTrajectory, "joint_power", self._on_power, common.CHAIN_QOS, raw=True)
-        self.create_subscription(BatteryState, "battery", self._on_battery, common.STATUS_QOS)
-        self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, common.DIAGNOSTICS_QOS)
+        self._odom_pub = common.publisher(self, "odom")
+        self._state_pub = common.publisher(self, "mission_state")
+        self._events_pub = common.publisher(self, "mission_events")
+        self._report_pub = common.publisher(self, "mission_report")
+        common.subscription(self, "joint_power", self._on_power, raw=True)
+        common.subscription(self, "battery", self._on_battery)
+        common.subscription(self, "/diagnostics", self._on_diagnostics)
         self.create_service(Trigger, "~/start", self._srv_start)
         self.create_service(Trigger, "~/abort", self._srv_abort)
         self._param_client = self.create_client(SetParameters, f"{v['generator_node']}/set_parameters")

@@ -24,14 +24,11 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 # isort: split
 
 import numpy as np
-from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
-from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.actuator import Noise, ServoBank, ServoParams
 from wing_model.interfaces import diagnostics, joint_state_codec, trajectory_codec, validation
@@ -114,10 +111,10 @@ class MockActuator(Node):
         self._safe_pose = np.radians(_six(v["safe_pose_deg"]))
         self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
 
-        self._state_pub = self.create_publisher(JointState, "joint_states", common.JOINT_STATES_QOS)
-        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", common.DIAGNOSTICS_QOS)
-        self.create_subscription(JointTrajectory, "setpoints", self._on_setpoints, common.CHAIN_QOS, raw=True)
-        self.create_subscription(Bool, "estop", self._on_estop_topic, common.ESTOP_QOS)
+        self._state_pub = common.publisher(self, "joint_states")
+        self._diag_pub = common.publisher(self, "/diagnostics")
+        common.subscription(self, "setpoints", self._on_setpoints, raw=True)  # the launcher remaps it
+        common.subscription(self, "estop", self._on_estop_topic)
         self.create_service(Trigger, "~/estop", self._srv_estop)
         self.create_service(Trigger, "~/reset", self._srv_reset)
 

@@ -26,13 +26,11 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 # isort: split
 
 import numpy as np
-from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import BatteryState, JointState
-from trajectory_msgs.msg import JointTrajectory
 
 from wing_model.interfaces import diagnostics, joint_state_codec, trajectory_codec, validation
 from wing_model.mission.energy import AERIAL_POWER_INPUTS, vehicle_aerial_power
@@ -92,13 +90,12 @@ class PowerMonitor(Node):
         self._capacity_j = v["battery_capacity"] * 3600.0 * v["battery_voltage"]
         self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
 
-        self._power_pub = self.create_publisher(JointTrajectory, "joint_power", common.CHAIN_QOS)
-        self._summary_pub = self.create_publisher(JointState, "power_summary", common.STATUS_QOS)
-        self._battery_pub = self.create_publisher(BatteryState, "battery", common.STATUS_QOS)
-        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", common.DIAGNOSTICS_QOS)
-        self.create_subscription(JointTrajectory, "estimated_torques", self._on_torques, common.CHAIN_QOS,
-                                 raw=True)
-        self.create_subscription(Odometry, "odom", self._on_odom, common.CHAIN_QOS)
+        self._power_pub = common.publisher(self, "joint_power")
+        self._summary_pub = common.publisher(self, "power_summary")
+        self._battery_pub = common.publisher(self, "battery")
+        self._diag_pub = common.publisher(self, "/diagnostics")
+        common.subscription(self, "estimated_torques", self._on_torques, raw=True)
+        common.subscription(self, "odom", self._on_odom)
         self._wait_odom = bool(v["wait_for_odometry"])
         self._aerial = {kw: v[name] for kw, name in AERIAL_PARAMETER_OF.items()}
         self._aerial_power: dict[float, float] = {}  # speed m/s -> eq 26 total W
@@ -109,8 +106,7 @@ class PowerMonitor(Node):
         self._state_names: list[str] | None = None
         self.validator = validation.InputValidator()
         if self._measured:
-            self.create_subscription(JointState, "joint_states", self._on_joint_state, common.JOINT_STATES_QOS,
-                                     raw=True)
+            common.subscription(self, "joint_states", self._on_joint_state, raw=True)
 
         self._level = None  # the first chunk's level is published at once
         self._message = "waiting for estimated_torques"

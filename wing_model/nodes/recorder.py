@@ -32,16 +32,17 @@ from rcl_interfaces.msg import (  # noqa: E402
 from rclpy.exceptions import ParameterException  # noqa: E402
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
 
 from wing_model.bag.gaps import GapTracker, cdr_stamp_ns  # noqa: E402
 from wing_model.bag.msgdefs import starts_with_stamp  # noqa: E402
-from wing_model.bag.qos import qos_to_dict  # noqa: E402
+from wing_model.bag.qos import as_dict  # noqa: E402
 from wing_model.bag.reader import message_class  # noqa: E402
 from wing_model.bag.selection import topic_selected  # noqa: E402
 from wing_model.bag.writer import BagWriter  # noqa: E402
 from wing_model.errors import UserError  # noqa: E402
+from wing_model.interfaces.qos import from_attributes, reader_for  # noqa: E402
+from wing_model.nodes.common import qos_profile  # noqa: E402
 from wing_model.nodes.intake import RawIntake  # noqa: E402
 from wing_model.nodes.shutdown import ShutdownGuard  # noqa: E402
 
@@ -185,16 +186,9 @@ class Recorder(Node):
                 self.get_logger().warning(f"not recording {topic}: {exc}")
                 self._skipped.add(topic)
                 continue
-            offered = [qos_to_dict(p.qos_profile) for p in pubs]
-            reliable = all(p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in pubs)
-            latched = all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in pubs)
-            qos = QoSProfile(
-                history=HistoryPolicy.KEEP_LAST,
-                depth=self._depth,
-                reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
-                durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
-            )
-            self.writer.add_topic(topic, type_name, offered, str(pubs[0].topic_type_hash))
+            offered = [from_attributes(p.qos_profile) for p in pubs]
+            qos = qos_profile(reader_for(offered, self._depth))  # reliable / latched if every publisher is
+            self.writer.add_topic(topic, type_name, [as_dict(q) for q in offered], str(pubs[0].topic_type_hash))
             self.gaps.add_topic(topic, stamped=starts_with_stamp(type_name))
             self._subs[topic] = self.create_subscription(
                 msg_type, topic, lambda data, info, t=topic: self._on_message(t, data, info), qos, raw=True

@@ -1,6 +1,7 @@
 """rerun_bridge: the graph's topics shown live in Rerun (vehicle and wings in 3D, forces, design series).
 
-Subscribes every topic of :data:`wing_model.viz.topics.ROUTES` with ``raw=True`` (the callback only
+Subscribes every topic of :data:`wing_model.viz.topics.ROUTES` (the topics of
+:mod:`wing_model.interfaces.topics` read by ``rerun_bridge``) with ``raw=True`` (the callback only
 keeps the serialized bytes) and every ``batch_period`` wall seconds hands what arrived to the same
 :class:`wing_model.viz.logger.RunLogger` that ``wing-model view`` uses offline, which decodes each
 topic's batch at once and sends the rows to Rerun (so the view lags the graph by about that period). Writes an ``.rrd``
@@ -19,10 +20,9 @@ import time
 
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from wing_model.bag.reader import message_class
 from wing_model.errors import ConfigError, UserError
+from wing_model.interfaces.qos import OBSERVER_DEPTH, PROFILES
 from wing_model.nodes import common, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.intake import RawIntake
@@ -31,29 +31,12 @@ from wing_model.viz.logger import RunLogger
 from wing_model.viz.sinks import MODES, open_recording
 from wing_model.viz.topics import ROUTES
 
-#: Reader history of every topic. The bridge takes its queues once per batch period, and while its Python
-#: thread decodes and sends a batch the DDS threads keep queueing; the publishers' depth (64 chunks, a
-#: fraction of a second at --speed max; 1 for the latched mission state) would drop samples between two
-#: batches. 2000 chunks = 222 s simulated.
-BRIDGE_DEPTH = 2000
+#: Reader history of every topic (wing_model.interfaces.qos.OBSERVER_DEPTH: the bridge takes its queues once
+#: per batch period, the publishers' depth would drop samples between two batches).
+BRIDGE_DEPTH = OBSERVER_DEPTH
 HOUSEKEEPING_S = 0.1  # wall seconds between executor passes (parameter services) and shutdown checks
-
-
-def _deep(profile: QoSProfile) -> QoSProfile:
-    """``profile`` (reliability and durability of the publisher) with the bridge's reader depth."""
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=BRIDGE_DEPTH, reliability=profile.reliability,
-                      durability=profile.durability)
-
-
-#: Subscription profiles matching the publishers (mission_planner: latched state, transient-local events).
-QOS = {
-    "chain": _deep(common.CHAIN_QOS), "status": _deep(common.STATUS_QOS),
-    "diagnostics": _deep(common.DIAGNOSTICS_QOS),
-    "latched": _deep(QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                                durability=DurabilityPolicy.TRANSIENT_LOCAL)),
-    "events": _deep(QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE,
-                               durability=DurabilityPolicy.TRANSIENT_LOCAL)),
-}
+#: The bridge's reader profiles by table QoS name: the publisher's reliability and durability, BRIDGE_DEPTH.
+QOS = {name: common.qos_profile(profile.with_depth(BRIDGE_DEPTH)) for name, profile in PROFILES.items()}
 
 
 def _choice(value) -> str | None:
@@ -123,10 +106,9 @@ class RerunBridge(Node):
         self.batch_period = v["batch_period"]
         self._cpu_at_first = None  # process CPU seconds at the first batch (start-up excluded)
         for route in ROUTES:
-            self.intake.add(route.topic, self.create_subscription(
-                message_class(route.type_name), route.topic,
-                lambda data, topic=route.topic: self._received.setdefault(topic, []).append(data),
-                QOS[route.qos], raw=True))
+            self.intake.add(route.topic, common.subscription(
+                self, route.topic, lambda data, topic=route.topic: self._received.setdefault(topic, []).append(data),
+                raw=True, depth=BRIDGE_DEPTH))
         where = self.target.url or v["output"] or v["connect_url"] or v["mode"]
         self.get_logger().info(f"logging {len(ROUTES)} topics to Rerun ({v['mode']}): {where}")
 
