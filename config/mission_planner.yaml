@@ -7,6 +7,7 @@
     mission: guillemot          # shipped name (config/missions/<name>.yaml) or a YAML path
     autostart: true             # start once the generator's parameter service is up (else ~/start)
     report_path: ""             # write the report JSON here at the end ('' = do not write)
+    run_id: ""                  # this run's id, echoed in mission_state/mission_report (wing-model mission sets one per run)
     battery_reserve: 0.0        # abort when the state of charge (0..1) is <= this (0: only when empty)
     stale_timeout: 10.0         # s wall clock without a joint_power acknowledgement while RUNNING -> abort
     safe_retraction_deg: 45.0   # retraction of the safe hold gait on abort (amplitudes 0); assumption

@@ -13,7 +13,8 @@
 * A bad mission name is refused (exit 2) before anything starts.
 * Parameter-file order: user files beat the mission settings, --speed beats user files; --mock-hardware.
 * A fake driver's /diagnostics ERROR aborts into the safe hold gait (watched through the client).
-* The progress lines (wing_model.cli.output.Progress).
+* The run id: the planner echoes it in mission_state and mission_report; a client with another id sees
+  nothing of the run. The progress lines (wing_model.cli.output.Progress).
 """
 
 from __future__ import annotations
@@ -221,12 +222,18 @@ def _launched_mission(tmp_path, ros_env, mission_yaml: str, params_yaml: str, pr
 
 
 def test_start_and_abort_services(tmp_path, ros_env):
+    from wing_model.graph.mission_run import new_run_id
+    from wing_model.mission.client import MissionClient
+
     report_path = tmp_path / "report.json"
     params = ("/**/mission_planner:\n  ros__parameters:\n    autostart: false\n"
-              f"    report_path: {report_path}\n"
+              f"    report_path: {report_path}\n    run_id: not-this-one\n"  # the command's id beats a user file
               "/**/kinematics_generator:\n  ros__parameters:\n    speed_factor: 20.0\n")
-    with _launched_mission(tmp_path, ros_env, LONG_MISSION_YAML, params, "service_test") as client:
+    run_id = new_run_id()
+    other = MissionClient(domain_id=int(ros_env["ROS_DOMAIN_ID"]), node_name="other_run", run_id=new_run_id())
+    with _launched_mission(tmp_path, ros_env, LONG_MISSION_YAML, params, "service_test", run_id) as client:
         assert client.wait_for(lambda: client.progress().get("state") == "IDLE", 60.0), client.progress()
+        assert client.progress()["run_id"] == run_id
         assert client.wait_until_ready(20.0)  # ~/start and ~/abort are up
         # the planner refuses to start until the generator's parameter service is up
         assert client.wait_for(lambda: client.start().success, 30.0)
@@ -241,9 +248,14 @@ def test_start_and_abort_services(tmp_path, ros_env):
         report = client.result()
         assert report == client.reports[-1]
         assert report["state"] == "ABORTED" and report["phases"][0]["name"] == "cruise"
+        assert report["run_id"] == run_id
         assert 0.0 < report["phases"][0]["duration_s"] < 600.0
         assert json.loads(report_path.read_text()) == report
         assert client.abort().success is False  # already final
+        # a client of another run on the same domain saw the states and the report, and took none of them
+        assert other.wait_for(lambda: other.foreign >= 2, 10.0), other.foreign
+        assert other.progress() == {} and other.result() is None and not other.is_complete()
+    other.shutdown()
 
 
 def _effective(spec, node: str) -> dict:

@@ -16,7 +16,7 @@ uses. Offsets 2 to 9 are never used by DDS; wing_model takes two of them as clai
 :data:`DEFAULT_RANGE` (or ``WING_MODEL_DOMAIN_RANGE``) on which no socket is bound and claims it; with it
 set it refuses (one line, :class:`~wing_model.errors.UserError`) when another run holds the claim or, if
 DDS ports of the domain are bound, a short rclpy look-up in a private context finds nodes of the graph
-(:data:`GRAPH_NODES`) there; ``share=True`` (``--share-domain``) skips the refusal.
+(:data:`GRAPH_NODES`) there; ``share=True`` (``--share-domain``) skips the look-up and the refusal.
 """
 
 from __future__ import annotations
@@ -42,8 +42,9 @@ RANGE_VARIABLE = "WING_MODEL_DOMAIN_RANGE"
 #: Nodes that make a graph on a domain a wing_model graph (the observers, recorder and rerun_bridge, may
 #: share a domain with a run: that is what they are for).
 GRAPH_NODES = ("kinematics_generator", "force_estimator", "power_monitor", "mock_actuator", "mission_planner")
-#: Seconds the look-up waits for a node of the graph on a domain whose DDS ports are bound.
-LOOKUP_TIMEOUT = 2.5
+#: Seconds the look-up waits for a node of the graph on a domain whose DDS ports are bound (it ends sooner
+#: once it has seen as many nodes as the domain has other participants: one node per process is the rule).
+LOOKUP_TIMEOUT = 5.0
 PROC_NET = (Path("/proc/net/udp"), Path("/proc/net/udp6"))
 
 
@@ -75,6 +76,11 @@ def used_offsets(domain: int, ports: Iterable[int] | None = None) -> set[int]:
     first = port_of(domain, 0)
     ports = bound_udp_ports() if ports is None else ports
     return {p - first for p in ports if first <= p < first + DOMAIN_PORTS}
+
+
+def participants(domain: int, ports: Iterable[int] | None = None) -> int:
+    """How many DDS participants have bound unicast ports of ``domain`` (offsets 10 + 2 i and 11 + 2 i)."""
+    return len({(offset - 10) // 2 for offset in used_offsets(domain, ports) if offset >= 10})
 
 
 def dds_in_use(domain: int, ports: Iterable[int] | None = None) -> bool:
@@ -181,7 +187,8 @@ def _short_command(words: list[str]) -> str:
 
 def live_graph_nodes(domain: int, timeout: float = LOOKUP_TIMEOUT, names: Iterable[str] = GRAPH_NODES) -> list[str]:
     """Fully qualified names of the graph's nodes (:data:`GRAPH_NODES`) live on ``domain``: an rclpy node
-    in a private context (no signal handlers) watches the ROS graph for up to ``timeout`` s."""
+    in a private context (no signal handlers) watches the ROS graph until it finds one, until it has seen
+    as many other nodes as the domain had participants, or for ``timeout`` s."""
     from wing_model.ros_env import ensure_ros_environment
 
     ensure_ros_environment()
@@ -190,6 +197,7 @@ def live_graph_nodes(domain: int, timeout: float = LOOKUP_TIMEOUT, names: Iterab
     from rclpy.signals import SignalHandlerOptions
 
     wanted = set(names)
+    others = participants(domain)
     context = Context()
     rclpy.init(args=[], context=context, domain_id=domain, signal_handler_options=SignalHandlerOptions.NO)
     try:
@@ -197,9 +205,10 @@ def live_graph_nodes(domain: int, timeout: float = LOOKUP_TIMEOUT, names: Iterab
                                  enable_rosout=False)
         deadline = time.monotonic() + timeout
         while True:
-            found = sorted(f"{ns.rstrip('/')}/{name}" for name, ns in node.get_node_names_and_namespaces()
-                           if name in wanted)
-            if found or time.monotonic() > deadline:
+            seen = [(name, ns) for name, ns in node.get_node_names_and_namespaces()
+                    if (name, ns) != ("wing_model_domain_probe", "/")]
+            found = sorted(f"{ns.rstrip('/')}/{name}" for name, ns in seen if name in wanted)
+            if found or len(set(seen)) >= max(others, 1) or time.monotonic() > deadline:
                 break
             time.sleep(0.02)  # polling the graph cache DDS discovery fills
         node.destroy_node()
@@ -257,6 +266,9 @@ def run_domain(env: dict, share: bool = False, lookup_timeout: float = LOOKUP_TI
         inode = bound_udp_ports().get(port_of(domain, RUN_CLAIM))
         owner = socket_owner(inode) if inode is not None else None
         other = f"another run, {owner}, holds it" if owner else "another wing-model run holds it"
+    elif share:  # no look-up: sharing whatever is there is the point
+        count = participants(domain)
+        other = f"{count} DDS participant(s) live on it" if count else ""
     elif dds_in_use(domain):
         nodes = live_graph_nodes(domain, lookup_timeout)
         if nodes:

@@ -184,7 +184,7 @@ def run_mission(args, mission, extra: list[Path], on_progress: Callable[[dict], 
         subscribers, services = topology.readiness(specs)
         domain = int(env["ROS_DOMAIN_ID"]) if env and env.get("ROS_DOMAIN_ID") else None
         client = MissionClient(domain_id=domain, subscribers=subscribers, services=services,
-                               node_name="mission_watcher")  # run_id: once the planner echoes it
+                               node_name="mission_watcher", run_id=run_id)
         try:
             if subscribers:  # the planner waits (autostart off) until the client starts it
                 client.start_when_ready(START_TIMEOUT, _warn_not_subscribed)

@@ -71,6 +71,9 @@ PARAMETERS = [
         read_only=True)),
     P("report_path", Parameter.Type.STRING, common.plain_descriptor(
         "Write the mission report JSON here when the mission ends ('' = do not write)")),
+    P("run_id", Parameter.Type.STRING, common.plain_descriptor(
+        "Id of the run this planner belongs to, echoed in mission_state, mission_report and ~/start's answer so "
+        "a watcher acts only on its own run (wing-model mission sets one per run; '' = none)", read_only=True)),
     P("sample_rate", Parameter.Type.DOUBLE, common.float_descriptor(
         "Generator sample rate, Hz (must equal the generator's)", 1.0, 100000.0, read_only=True), common.positive),
     P("samples_per_message", Parameter.Type.INTEGER, common.int_descriptor(
@@ -184,7 +187,8 @@ class MissionPlanner(Node):
             response.success, response.message = False, "kinematics generator parameter service not available"
         else:
             self._start()
-            response.success, response.message = True, f"mission {self.mission.name} started"
+            run = f" (run {self._v['run_id']})" if self._v["run_id"] else ""
+            response.success, response.message = True, f"mission {self.mission.name} started{run}"
         return response
 
     def _srv_abort(self, _request, response):
@@ -338,6 +342,7 @@ class MissionPlanner(Node):
         self._reported = True
         report = self.sm.report()
         report["source"] = self.mission.source
+        report["run_id"] = self._v["run_id"]
         text = json.dumps(report, indent=2)
         self._report_pub.publish(String(data=text))
         path = self._v["report_path"]
@@ -359,6 +364,7 @@ class MissionPlanner(Node):
             "phase_index": str(sm.phase_index), "phase_count": str(len(sm.plan)), "medium": phase.medium,
             "progress": f"{sm.progress:.6f}", "sim_time": f"{sm.sim_time:.6f}",
             "total_duration": f"{sm.total_duration:.6f}", "reason": sm.abort_reason or "",
+            "run_id": self._v["run_id"],
         }
         message = sm.state.value if sm.abort_reason is None else sm.abort_reason
         self._state_pub.publish(common.diagnostic_array(self, "mission", LEVELS[sm.state], message, values.items(),
