@@ -47,7 +47,11 @@ def add_parser(subparsers) -> None:
     sub = parser.add_subparsers(dest="bag_command", metavar="ACTION")
     sub.required = True
 
-    rec = sub.add_parser("record", help="record topics into DIR until Ctrl-C or --duration")
+    rec = sub.add_parser("record", help="record topics into DIR until Ctrl-C or --duration",
+                         description="Record topics into DIR until Ctrl-C or --duration (then what is still in "
+                         "flight is drained and the bag closed). Exit 0; 2 for a bad flag or parameter or an output "
+                         "that exists; 1 when a write failed (a full disk): recording stops at once, the bag is "
+                         "closed as far as there is room and one error line says what it keeps.")
     rec.add_argument("output", metavar="DIR", help="bag directory to create")
     rec.add_argument("--topics", nargs="+", default=[], metavar="TOPIC", help="exact topics (default: all)")
     rec.add_argument("--regex", default="", help="record topics matching this regex")

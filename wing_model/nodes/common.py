@@ -251,7 +251,7 @@ def _dump_profile(profiler, name: str) -> None:
     profiler.dump_stats(str(out / f"{name}.prof"))
 
 
-def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) -> int:
+def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, *, own_signals: bool = False) -> int:
     """rclpy.init, build the node, spin one SingleThreadedExecutor until SIGINT/SIGTERM; return 0.
 
     rclpy's default signal handlers cover SIGINT and SIGTERM; either shuts the context down and ends spin()
@@ -267,16 +267,36 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
     its outputs are closed dumps its stacks and exits 1 after ``SHUTDOWN_DEADLINE_S``; one stuck in the
     ROS/DDS teardown afterwards warns, dumps its stacks and exits with its own code after
     ``TEARDOWN_DEADLINE_S``.
+
+    ``own_signals`` (the recorder, which must still take what is in flight after a stop): SIGINT and SIGTERM
+    only append their number to a list that the node's ``spin_with(executor, stop)`` watches; rclpy gets
+    no signal handlers, so the context stays up until the node returns, and the shutdown deadline starts
+    only then (``on_shutdown``). The handlers before the call are restored at the end (``wing-model bag
+    record`` runs the recorder in its own process). The node's ``exit_code`` attribute, if any, is the
+    return value.
     """
+    import signal
+
     import wing_model.nodes
 
-    wing_model.nodes.signals_for_rclpy()  # rclpy.init installs its handlers on top of these
+    stop: list[int] = []
+    previous = {}
+    if own_signals:
+        previous = {s: signal.signal(s, lambda signum, _frame: stop.append(signum))
+                    for s in (signal.SIGINT, signal.SIGTERM)}
+    else:
+        wing_model.nodes.signals_for_rclpy()  # rclpy.init installs its handlers on top of these
     node = guard = profiler = None
     exit_code = 0
     try:
         try:
             check_params_files(sys.argv if args is None else args)
-            rclpy.init(args=args)
+            if own_signals:
+                from rclpy.signals import SignalHandlerOptions
+
+                rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+            else:
+                rclpy.init(args=args)
         except ConfigError as exc:
             print(f"error: {exc}", file=sys.stderr, flush=True)
             return 2
@@ -287,7 +307,7 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
         # __del__ prints a traceback, so keep that window right after rclpy.init, before the node logs
         # that it is up (tests and users signal a node once it says so).
         executor = SingleThreadedExecutor()
-        guard = ShutdownGuard(rclpy.get_default_context())
+        guard = ShutdownGuard(rclpy.get_default_context(), watch=not own_signals)
         try:
             node = node_factory()
         except ConfigError:
@@ -300,7 +320,9 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
         profiler = _start_profiler()
         done = getattr(node, "done", None)  # an rclpy Future a node completes to end by itself
         spin_with = getattr(node, "spin_with", None)  # a node's own loop that drives the executor
-        if spin_with is not None:
+        if spin_with is not None and own_signals:
+            spin_with(executor, stop)
+        elif spin_with is not None:
             spin_with(executor)
         elif done is not None:
             executor.spin_until_future_complete(done)
@@ -331,4 +353,6 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
             rclpy.shutdown()
         if guard is not None:
             guard.end_teardown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     return getattr(node, "exit_code", 0) or 0

@@ -1,171 +1,157 @@
 """``recorder`` node: record topics of the graph into a rosbag2-layout MCAP bag.
 
 Raw (serialized) subscriptions store every message exactly as received. Topics are discovered
-periodically, so topics that appear later are recorded too. ``log_time`` is the receive time on the
-node clock (``/clock`` when ``use_sim_time`` is true); ``publish_time`` is the DDS source timestamp
-when the node runs on the system clock, and on simulated time the receive time minus the measured
-transport latency (received - source timestamp, wall clock), because DDS only stamps wall time.
+periodically, so topics that appear later are recorded too; what a topic's publisher sent before the
+recorder matched it is reported as a gap (:mod:`wing_model.bag.gaps`: in the log at once and at the end,
+in ``metadata.yaml`` and so in ``bag info``). ``log_time`` is the receive time on the node clock
+(``/clock`` when ``use_sim_time`` is true); ``publish_time`` is the DDS source timestamp when the node runs
+on the system clock, and on simulated time the receive time minus the measured transport latency
+(received - source timestamp, wall clock), because DDS only stamps wall time.
+
+The node runs under :func:`wing_model.nodes.common.run_node` with its own signal handling: SIGINT/SIGTERM
+(or ``duration``) end the recording, then the recorder drains what is still in flight (:meth:`Recorder.drain`)
+and closes the bag. A write failure (a full disk) stops the recording at once: the bag is closed as far
+as the disk allows (:meth:`wing_model.bag.writer.BagWriter.close`), one ``error:`` line names the bag, the
+free space and what the bag keeps, and the node exits 1 when it is stopped (``wing-model bag record``: at
+once).
 
 Run: ``python -m wing_model.nodes.recorder --ros-args -p output:=DIR [-p regex:=... -p exclude:=...]``
 """
 
 from __future__ import annotations
 
+import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
+
+# isort: split
+
 import os
 import re
-import signal
 import sys
 import time
 
-from wing_model.ros_env import ensure_ros_environment
+from rclpy.node import Node
+from rclpy.parameter import Parameter
 
-ensure_ros_environment()
-
-import rclpy  # noqa: E402
-from rcl_interfaces.msg import (  # noqa: E402
-    FloatingPointRange,
-    IntegerRange,
-    ParameterDescriptor,
-    ParameterType,
-    SetParametersResult,
-)
-from rclpy.exceptions import ParameterException  # noqa: E402
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
-from rclpy.node import Node  # noqa: E402
-from rclpy.signals import SignalHandlerOptions  # noqa: E402
-
-from wing_model.bag.gaps import GapTracker, cdr_stamp_ns  # noqa: E402
-from wing_model.bag.msgdefs import starts_with_stamp  # noqa: E402
-from wing_model.bag.qos import as_dict  # noqa: E402
-from wing_model.bag.reader import message_class  # noqa: E402
-from wing_model.bag.selection import topic_selected  # noqa: E402
-from wing_model.bag.writer import BagWriter  # noqa: E402
-from wing_model.errors import UserError  # noqa: E402
-from wing_model.interfaces.qos import from_attributes, reader_for  # noqa: E402
-from wing_model.nodes.common import qos_profile  # noqa: E402
-from wing_model.nodes.intake import RawIntake  # noqa: E402
-from wing_model.nodes.shutdown import ShutdownGuard  # noqa: E402
+from wing_model.bag import mcap_compat
+from wing_model.bag.gaps import GapTracker, cdr_stamp_ns
+from wing_model.bag.msgdefs import starts_with_stamp
+from wing_model.bag.qos import as_dict
+from wing_model.bag.reader import message_class
+from wing_model.bag.selection import topic_selected
+from wing_model.bag.writer import BagWriteError, BagWriter
+from wing_model.errors import ConfigError, UserError
+from wing_model.interfaces.qos import from_attributes, reader_for
+from wing_model.nodes import common
+from wing_model.nodes.common import ParameterSpec as P
+from wing_model.nodes.common import qos_profile
+from wing_model.nodes.intake import RawIntake
 
 HOUSEKEEPING_S = 0.1  # wall seconds between parameter-service passes of the executor
+#: After a stop, a topic is done draining once no publisher but the recorder's own is left, once a message
+#: published after the stop was taken on it, or after this many wall seconds without a message on it...
+DRAIN_QUIET_S = 1.0
+#: ... and the whole drain takes at most this long (a second SIGINT/SIGTERM ends it at once).
+DRAIN_MAX_S = 5.0
 
 
-def _compile(name: str, pattern: str) -> re.Pattern | None:
-    if not pattern:
-        return None
+def _output(value) -> str | None:
+    return None if value else "give the bag directory to create, e.g. -p output:=runs/bag1"
+
+
+def _regex(value) -> str | None:
     try:
-        return re.compile(pattern)
+        re.compile(value)
     except re.error as exc:
-        raise UserError(f"parameter {name}={pattern!r}: not a valid regular expression ({exc})") from None
+        return f"not a valid regular expression ({exc})"
+    return None
+
+
+def _compression(value) -> str | None:
+    return None if value in ("zstd", "none") else "allowed are 'zstd' and 'none'"
+
+
+PARAMETERS = [
+    P("output", Parameter.Type.STRING, common.plain_descriptor("Bag directory to create (must not exist).",
+                                                               read_only=True), _output),
+    P("topics", Parameter.Type.STRING_ARRAY, common.plain_descriptor(
+        "Exact topic names to record; empty with empty regex = all topics.", read_only=True)),
+    P("regex", Parameter.Type.STRING, common.plain_descriptor(
+        "Record topics matching this regex (re.search).", read_only=True), _regex),
+    P("exclude", Parameter.Type.STRING, common.plain_descriptor(
+        "Never record topics matching this regex.", read_only=True), _regex),
+    P("flush_interval", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Wall seconds between chunk flushes: at most this much is lost on SIGKILL.", 0.01, 60.0)),
+    P("discovery_period", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Wall seconds between topic discovery passes.", 0.02, 60.0)),
+    P("batch_delay", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Wall seconds to let messages queue after a wake-up before taking them all (fewer wake-ups: less "
+        "CPU; must stay well below max_cache messages per topic).", 0.0, 1.0)),
+    P("compression", Parameter.Type.STRING, common.plain_descriptor(
+        "MCAP chunk compression: 'zstd' (level 1) or 'none' (on a mission: about 8 % less recorder CPU, "
+        "7x larger files).", read_only=True, choices=("zstd", "none")), _compression),
+    P("max_cache", Parameter.Type.INTEGER, common.int_descriptor(
+        "Subscription history depth (messages buffered per topic before the recorder takes them).", 1, 100000,
+        read_only=True)),
+    P("gap_factor", Parameter.Type.DOUBLE, common.float_descriptor(
+        "A header-stamp step larger than this many median periods counts as a gap.", 1.5, 1000.0,
+        read_only=True)),
+]
+DEFAULTS = {"output": "", "topics": [""], "regex": "", "exclude": "", "flush_interval": 0.5,
+            "discovery_period": 0.2, "batch_delay": 0.1, "compression": "zstd", "max_cache": 1000,
+            "gap_factor": 5.0}
 
 
 class Recorder(Node):
-    """Subscribe (raw) to the selected topics and write them to a bag; see module docstring."""
+    """Subscribe (raw) to the selected topics and write them to a bag; see module docstring.
 
-    def __init__(self, **kwargs):
-        super().__init__("recorder", **kwargs)
-        d = self.declare_parameter
-        d("output", "", ParameterDescriptor(description="Bag directory to create (must not exist).", read_only=True))
-        d(
-            "topics",
-            [""],
-            ParameterDescriptor(
-                type=ParameterType.PARAMETER_STRING_ARRAY,
-                description="Exact topic names to record; empty with empty regex = all topics.",
-                read_only=True,
-            ),
-        )
-        d("regex", "", ParameterDescriptor(description="Record topics matching this regex (re.search).", read_only=True))
-        d("exclude", "", ParameterDescriptor(description="Never record topics matching this regex.", read_only=True))
-        d(
-            "flush_interval",
-            0.5,
-            ParameterDescriptor(
-                description="Wall seconds between chunk flushes: at most this much is lost on SIGKILL.",
-                floating_point_range=[FloatingPointRange(from_value=0.01, to_value=60.0)],
-            ),
-        )
-        d(
-            "discovery_period",
-            0.2,
-            ParameterDescriptor(
-                description="Wall seconds between topic discovery passes.",
-                floating_point_range=[FloatingPointRange(from_value=0.02, to_value=60.0)],
-            ),
-        )
-        d(
-            "batch_delay",
-            0.1,
-            ParameterDescriptor(
-                description="Wall seconds to let messages queue after a wake-up before taking them all "
-                "(fewer wake-ups: less CPU; must stay well below max_cache messages per topic).",
-                floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1.0)],
-            ),
-        )
-        d(
-            "compression",
-            "zstd",
-            ParameterDescriptor(
-                description="MCAP chunk compression: 'zstd' (level 1) or 'none' (on a mission: about 8 % less "
-                "recorder CPU, 7x larger files).",
-                read_only=True,
-            ),
-        )
-        d(
-            "max_cache",
-            1000,
-            ParameterDescriptor(
-                description="Subscription history depth (messages buffered per topic before the recorder takes them).",
-                integer_range=[IntegerRange(from_value=1, to_value=100000, step=1)],
-                read_only=True,
-            ),
-        )
-        d(
-            "gap_factor",
-            5.0,
-            ParameterDescriptor(
-                description="A header-stamp step larger than this many median periods counts as a gap.",
-                floating_point_range=[FloatingPointRange(from_value=1.5, to_value=1000.0)],
-                read_only=True,
-            ),
-        )
-        gp = self.get_parameter
-        output = gp("output").value
-        if not output:
-            raise UserError("parameter output='': give the bag directory to create, e.g. -p output:=runs/bag1")
-        self._topics = {t for t in gp("topics").value if t}
-        self._regex = _compile("regex", gp("regex").value)
-        self._exclude = _compile("exclude", gp("exclude").value)
-        self._depth = gp("max_cache").value
-        self._sim = gp("use_sim_time").value
-        compression = gp("compression").value
-        if compression not in ("zstd", "none"):
-            raise UserError(f"parameter compression={compression!r}: allowed are 'zstd' and 'none'")
-        self.writer = BagWriter(output, compression=compression)
-        self.gaps = GapTracker(gp("gap_factor").value)
+    Args:
+        parameter_overrides: rclpy parameter overrides (``wing-model bag record``'s flags).
+        duration: record this many wall seconds, then stop as on SIGINT (None = until a signal).
+        stop_on_write_error: end :meth:`spin_with` at once after a write failure (``wing-model bag record``);
+            otherwise the node stays up without subscriptions until it is stopped (a graph's recorder: the
+            run goes on and ends with its report), then exits 1.
+    """
+
+    def __init__(self, parameter_overrides=None, duration: float | None = None, stop_on_write_error: bool = False):
+        super().__init__("recorder", parameter_overrides=parameter_overrides or [])
+        v = common.declare_all(self, PARAMETERS, DEFAULTS)
+        self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS))
+        self.add_post_set_parameters_callback(self._apply)
+        self._topics = {t for t in v["topics"] if t}
+        self._regex = re.compile(v["regex"]) if v["regex"] else None
+        self._exclude = re.compile(v["exclude"]) if v["exclude"] else None
+        self._depth = v["max_cache"]
+        self._sim = self.get_parameter("use_sim_time").value
+        self.duration = duration
+        self.stop_on_write_error = stop_on_write_error
+        try:
+            self.writer = BagWriter(v["output"], compression=v["compression"])
+        except UserError as exc:  # exists already, cannot be created, no room for the header
+            raise ConfigError(f"recorder: {exc}") from None
+        self.gaps = GapTracker(v["gap_factor"])
+        self.exit_code = 0
+        self.failed = False  # a write failed: the bag is closed, nothing more is recorded
+        self._closed = False
         self._subs: dict[str, object] = {}
         self._skipped: set[str] = set()
         self._since_flush = 0
-        self._periods = {"flush_interval": gp("flush_interval").value, "discovery_period": gp("discovery_period").value}
+        self._last_taken: dict[str, float] = {}  # topic -> wall (monotonic) s of its last taken message
+        self._periods = {"flush_interval": v["flush_interval"], "discovery_period": v["discovery_period"]}
         self._clock_seen_ns = 0  # newest recorded /clock stamp (simulated time)
         self._cpu_at_first = None  # process CPU seconds when the first batch was taken (start-up excluded)
-        self.intake = RawIntake(self, self._depth, gp("batch_delay").value)
-        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.intake = RawIntake(self, self._depth, v["batch_delay"])
+        if not self.writer.fast:
+            self.get_logger().warning(f"MCAP fast path off ({mcap_compat.PROBLEM}): the mcap library's own "
+                                      "writer is used (slower, zstd level 3)")
         self.discover()
         self.get_logger().info(f"recording into {self.writer.path}")
 
-    def _on_set_parameters(self, params) -> SetParametersResult:
-        for p in params:
-            if p.name in ("flush_interval", "discovery_period") and not (0.0 < float(p.value) <= 60.0):
-                return SetParametersResult(successful=False, reason=f"{p.name}={p.value}: allowed is (0, 60] s")
-        for p in params:
-            if p.name == "batch_delay" and not (0.0 <= float(p.value) <= 1.0):
-                return SetParametersResult(successful=False, reason=f"batch_delay={p.value}: allowed is [0, 1] s")
+    def _apply(self, params: list[Parameter]) -> None:
         for p in params:
             if p.name in self._periods:
                 self._periods[p.name] = float(p.value)
             elif p.name == "batch_delay":
                 self.intake.batch_delay = float(p.value)
-        return SetParametersResult(successful=True)
 
     def wanted(self, topic: str) -> bool:
         """Selection rule: exact list or regex (all topics when both empty), minus exclusions."""
@@ -173,6 +159,8 @@ class Recorder(Node):
 
     def discover(self) -> None:
         """Subscribe to every newly visible topic that matches the selection."""
+        if self.failed:
+            return
         for topic, types in self.get_topic_names_and_types():
             if topic in self._subs or topic in self._skipped or not self.wanted(topic):
                 continue
@@ -188,7 +176,11 @@ class Recorder(Node):
                 continue
             offered = [from_attributes(p.qos_profile) for p in pubs]
             qos = qos_profile(reader_for(offered, self._depth))  # reliable / latched if every publisher is
-            self.writer.add_topic(topic, type_name, [as_dict(q) for q in offered], str(pubs[0].topic_type_hash))
+            try:
+                self.writer.add_topic(topic, type_name, [as_dict(q) for q in offered], str(pubs[0].topic_type_hash))
+            except BagWriteError:
+                self._on_write_error()
+                return
             self.gaps.add_topic(topic, stamped=starts_with_stamp(type_name))
             self._subs[topic] = self.create_subscription(
                 msg_type, topic, lambda data, info, t=topic: self._on_message(t, data, info), qos, raw=True
@@ -231,17 +223,22 @@ class Recorder(Node):
         self._store(batch, log_ns)
         return len(batch)
 
-    def spin(self, executor, stop, deadline: float | None = None) -> None:
-        """Record until ``stop`` (a list that signal handlers append to) is non-empty or ``deadline``.
+    def spin_with(self, executor, stop: list) -> None:
+        """Record until ``stop`` (the list :func:`~wing_model.nodes.common.run_node`'s signal handlers append
+        to) is non-empty or ``duration`` has passed, then :meth:`drain`.
 
         Discovery and flushing run on wall-clock periods between waits; one ``executor.spin_once(0)``
-        per housekeeping tick (at most 0.1 s apart) serves the parameter services.
+        per housekeeping tick (at most 0.1 s apart) serves the parameter services. After a write failure
+        the loop only serves the services (or ends at once with ``stop_on_write_error``).
         """
         now = time.monotonic()
+        deadline = None if self.duration is None else now + self.duration
         due = {"flush_interval": now + self._periods["flush_interval"],
                "discovery_period": now + self._periods["discovery_period"]}
         tick = now + HOUSEKEEPING_S
         while not stop and (deadline is None or now < deadline):
+            if self.failed and self.stop_on_write_error:
+                return
             self.wait_and_take(max(0.0, min(tick, *due.values()) - now))
             now = time.monotonic()
             if now >= due["discovery_period"]:
@@ -252,15 +249,56 @@ class Recorder(Node):
                 due["flush_interval"] = now + self._periods["flush_interval"]
             if now >= tick:
                 executor.spin_once(timeout_sec=0)
+                self._log_notices()
                 tick = now + HOUSEKEEPING_S
-        # drain: take what is still arriving until 5 quiet waits of 10 ms in a row
-        idle = 0
-        while idle < 5:
-            idle = 0 if self.wait_and_take(0.01) else idle + 1
+        self.drain(stop)
+
+    def drain(self, stop: list) -> None:
+        """Take what is still in flight after a stop, topic by topic, until each is done: no publisher but
+        this node's own is left (a graph being stopped: its nodes exit), or nothing came on it for
+        :data:`DRAIN_QUIET_S`, or its publishers went on sending for :data:`DRAIN_QUIET_S` after the stop (a
+        graph that runs on); at most :data:`DRAIN_MAX_S` in all, and a second signal ends it at once."""
+        if self.failed:
+            return
+        start = time.monotonic()
+        stop_wall_ns = time.time_ns()
+        signals = len(stop)
+        running_on: dict[str, float] = {}  # topic -> when its first message sent after the stop was taken
+        done: set[str] = set()
+        check = start
+        while True:
+            batch = self.intake.wait_and_take(0.05)
+            now = time.monotonic()
+            for topic, (_data, info) in batch:
+                if topic not in running_on and info.get("source_timestamp", 0) > stop_wall_ns:
+                    running_on[topic] = now
+            self._store_batch(batch)
+            if self.failed or len(stop) > signals or now - start >= DRAIN_MAX_S:
+                return
+            if now >= check:
+                for topic in self._subs:
+                    if topic in done:
+                        continue
+                    quiet = now - max(start, self._last_taken.get(topic, 0.0)) >= DRAIN_QUIET_S
+                    runs_on = now - running_on.get(topic, now) >= DRAIN_QUIET_S
+                    if quiet or runs_on or not self._foreign_publishers(topic):
+                        done.add(topic)
+                if done.issuperset(self._subs):
+                    self.take_all()  # what arrived since the last pass
+                    return
+                check = now + HOUSEKEEPING_S
+
+    def _foreign_publishers(self, topic: str) -> bool:
+        """Whether ``topic`` still has a publisher other than this node's own (its /rosout, /parameter_events)."""
+        me = (self.get_name(), self.get_namespace())
+        return any((p.node_name, p.node_namespace) != me for p in self.get_publishers_info_by_topic(topic))
 
     def _store(self, batch, log_ns: int) -> None:
         """Write taken ``(topic, (data, info))`` messages with one ``log_time`` and account their gaps."""
-        sim, on_message = self._sim, self.gaps.on_message
+        if self.failed:
+            return
+        sim, on_message, last = self._sim, self.gaps.on_message, self._last_taken
+        now = time.monotonic()
         entries = []
         for topic, (data, info) in batch:
             source, received = info.get("source_timestamp", 0), info.get("received_timestamp", 0)
@@ -271,76 +309,94 @@ class Recorder(Node):
             entries.append((topic, data, publish_ns))
             gid = info.get("publisher_gid") or {}
             on_message(topic, data, gid.get("data", b""), info.get("publication_sequence_number"))
-        self.writer.write_many(log_ns, entries)
+            last[topic] = now
+        try:
+            self.writer.write_many(log_ns, entries)
+        except BagWriteError:
+            self._on_write_error()
+            return
         self._since_flush += len(entries)
 
     def flush(self) -> None:
-        if self._since_flush:
-            self.writer.flush()
+        if self._since_flush and not self.failed:
+            try:
+                self.writer.flush()
+            except BagWriteError:
+                self._on_write_error()
+                return
             self._since_flush = 0
 
-    def finish(self) -> dict:
-        """Close the bag (summary, index, metadata.yaml) and log per-topic counts and gaps."""
+    def _log_notices(self) -> None:
+        for line in self.gaps.pop_notices():
+            self.get_logger().warning(line)
+
+    def _on_write_error(self) -> None:
+        """A write failed (the disk is full): stop recording, close the bag as far as the disk allows, say
+        so in one ``error:`` line; no subscriptions from here on (the publishers are not held up)."""
+        if self.failed:
+            return
+        self.failed = True
+        for sub in self._subs.values():
+            self.destroy_subscription(sub)
+        self._subs.clear()
+        self.intake = RawIntake(self, self._depth, self.intake.batch_delay)
+        self.close_bag()
+
+    def close_bag(self) -> dict | None:
+        """Close the bag (summary, index, metadata.yaml) and log per-topic counts and gaps; after a write
+        failure also the one ``error:`` line (stderr, for the launchers) and exit code 1."""
+        if self._closed:
+            return None
+        self._closed = True
+        self._log_notices()
         report = self.gaps.report()
-        info = self.writer.close(self.gaps.custom_data())
+        error = info = None
+        try:
+            info = self.writer.close(self.gaps.custom_data())
+        except BagWriteError as exc:
+            error = str(exc)
         log = self.get_logger()
         for t in self.writer.topics.values():
             log.info(f"{t.name}: {t.count} messages; {report.get(t.name, 'no gaps detected')}")
         cpu = time.process_time()
-        log.info(f"closed {self.writer.path} ({info['message_count']} messages, process cpu_s={cpu:.2f}, "
+        log.info(f"closed {self.writer.path} ({self.writer.message_count} messages, process cpu_s={cpu:.2f}, "
                  f"since the first message {cpu - (self._cpu_at_first or cpu):.2f}, main thread {time.thread_time():.2f})")
+        if error is not None:
+            self.exit_code = 1
+            print(f"error: recorder: {error}", file=sys.stderr, flush=True)
         return info
+
+    def on_shutdown(self) -> None:
+        """Called by :func:`~wing_model.nodes.common.run_node` after :meth:`spin_with`."""
+        self.close_bag()
 
 
 def run(args=None, parameter_overrides=None, duration: float | None = None) -> int:
-    """Run the recorder until SIGINT/SIGTERM (or ``duration`` wall seconds); return the exit code.
+    """Run the recorder until SIGINT/SIGTERM (or ``duration`` wall seconds); return the exit code (0; 2 for a
+    bad parameter or output, one ``error:`` line; 1 after a write failure: the recording stops at once).
 
-    The signal handlers only set a flag: the loop then takes what is still queued in the
-    subscriptions, closes the bag properly and returns 0.
+    For ``wing-model bag record`` (in process): the signal handlers only set a flag, the recorder drains
+    and closes its bag, and the previous handlers are restored.
     """
-    stop: list[int] = []
-
-    def on_signal(signum, _frame):
-        stop.append(signum)
-
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-    guard = ShutdownGuard(rclpy.get_default_context(), watch=False)  # bounds the DDS teardown after close
-    node = None
-    try:
-        node = Recorder(parameter_overrides=parameter_overrides or [])
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        node.spin(executor, stop, None if duration is None else time.monotonic() + duration)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    # ParameterException: a -p or parameter-file value outside a descriptor's range or type
-    except (UserError, ParameterException) as exc:
-        print(f"recorder: error: {exc}", file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.finish()
-            guard.begin_teardown("recorder", 0)
-            node.destroy_node()
-        if rclpy.ok():
-            rclpy.shutdown()
-        guard.end_teardown()
-        for s, handler in previous.items():
-            signal.signal(s, handler)
-    return 0
+    return common.run_node(lambda: Recorder(parameter_overrides, duration, stop_on_write_error=True), args,
+                           own_signals=True)
 
 
 def main(args=None) -> None:
-    """Entry point; ``WING_MODEL_RECORDER_PROFILE=FILE`` writes a cProfile of the run to FILE (main-thread
-    CPU time: the middleware's own threads are the process CPU minus that)."""
+    """Entry point (a graph's recorder: after a write failure it stays up until stopped, then exits 1).
+    ``WING_MODEL_RECORDER_PROFILE=FILE`` writes a cProfile of the run to FILE (main-thread CPU time: the
+    middleware's own threads are the process CPU minus that)."""
+
+    def node_run() -> int:
+        return common.run_node(Recorder, args, own_signals=True)
+
     profile_path = os.environ.get("WING_MODEL_RECORDER_PROFILE")
     if not profile_path:
-        sys.exit(run(args))
+        sys.exit(node_run())
     import cProfile
 
     profiler = cProfile.Profile(time.thread_time)  # CPU time: blocking waits cost nothing
-    code = profiler.runcall(run, args)
+    code = profiler.runcall(node_run)
     profiler.dump_stats(profile_path)
     sys.exit(code)
 

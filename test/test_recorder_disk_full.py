@@ -1,0 +1,178 @@
+"""A full disk while recording (issue 18), on a real small tmpfs (needs root to mount; skipped otherwise).
+
+* BagWriter on a tmpfs filled up behind its back: ENOSPC from the kernel, the bag closed as far as there is
+  room, readable, ``--recover`` restores it.
+* ``wing-model bag record`` into a 1 MiB tmpfs: it stops by itself with exit 1 and one ``error:`` line
+  (bag, reason, free space, what the bag keeps), no traceback; the bag holds a gap-free prefix.
+* A graph's recorder into a 64 KiB tmpfs: one ``error:`` line caught by the supervisor, the recorder
+  stays up without subscriptions (the run goes on to its end), exits 1 when stopped; the other nodes exit 0.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import subprocess
+import sys
+import time
+
+import pytest
+from test_bag_support import REPO
+
+from wing_model.bag import bag_info, iter_messages, recover
+from wing_model.bag.gaps import cdr_stamp_ns
+
+pytestmark = pytest.mark.timeout(180)
+
+
+@contextlib.contextmanager
+def small_tmpfs(path, size: str):
+    """A tmpfs of ``size`` mounted on ``path`` for the block (skips the test when it cannot be mounted)."""
+    if os.geteuid() != 0:
+        pytest.skip("a full disk is simulated with a small tmpfs, and mounting one needs root")
+    path.mkdir()
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(path)],
+                             capture_output=True, text=True, check=False)
+    if mounted.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs: {mounted.stderr.strip()}")
+    try:
+        yield path
+    finally:
+        if subprocess.run(["umount", str(path)], capture_output=True, check=False).returncode != 0:
+            subprocess.run(["umount", "-l", str(path)], capture_output=True, check=False)
+
+
+def _fill_up(directory) -> None:
+    """Take every free byte of ``directory``'s file system, which must be a small one (the test's tmpfs: never
+    fill a real disk, should the mount have gone)."""
+    fs = os.statvfs(directory)
+    assert fs.f_blocks * fs.f_frsize <= 64 << 20, f"{directory} is not the test's small tmpfs"
+    fd = os.open(directory / "filler", os.O_WRONLY | os.O_CREAT)
+    try:
+        for size in (1 << 16, 4096, 1):
+            with contextlib.suppress(OSError):
+                while True:
+                    os.write(fd, b"\0" * size)
+    finally:
+        os.close(fd)
+
+
+def test_bagwriter_on_a_tmpfs_filled_behind_its_back(tmp_path):
+    from test_recorder_writer import _cdr, _texts, _writer
+
+    from wing_model.bag.writer import BagWriteError
+
+    with small_tmpfs(tmp_path / "fs", "1m") as fs:
+        w = _writer(fs)
+        for k in range(30):
+            w.write("/chatter", _cdr(k) + os.urandom(3000), 1_000 + k)
+            if k % 10 == 9:
+                w.flush()
+        _fill_up(fs)
+        with pytest.raises(BagWriteError) as failure:
+            for k in range(30, 200):
+                w.write("/chatter", _cdr(k) + os.urandom(3000), 1_000 + k)
+                w.flush()
+        assert "No space left on device writing bag_0.mcap" in str(failure.value)
+        with pytest.raises(BagWriteError) as closing:
+            w.close()
+        assert f"keeps {w.message_count} messages" in str(closing.value)
+        assert w.message_count >= 30 and _texts(w.bag_dir) == list(range(w.message_count))
+        info = bag_info(w.bag_dir)
+        assert info.message_count == w.message_count
+        result = recover(w.bag_dir, tmp_path / "recovered")
+        assert result.message_count == w.message_count
+
+
+BIG_PUBLISHER = r'''
+import os, time
+from wing_model.ros_env import ensure_ros_environment
+ensure_ros_environment()
+import rclpy
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from builtin_interfaces.msg import Time
+from sensor_msgs.msg import JointState
+import numpy as np
+
+rclpy.init()
+node = rclpy.create_node("big_publisher")
+pub = node.create_publisher(JointState, "/big", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+while pub.get_subscription_count() == 0:
+    rclpy.spin_once(node, timeout_sec=0.05)
+rng = np.random.default_rng(0)
+k = 0
+while True:
+    msg = JointState(name=["roll"], position=rng.random(8000).tolist())  # 64 KB, incompressible
+    msg.header.stamp = Time(sec=k // 10, nanosec=(k % 10) * 100_000_000)
+    pub.publish(msg)
+    k += 1
+    time.sleep(0.02)
+'''
+
+
+def _one_error_line(text: str) -> str:
+    errors = [line for line in text.splitlines() if "error:" in line]
+    assert len(errors) == 1, text
+    assert "Traceback" not in text, text
+    return errors[0]
+
+
+def test_bag_record_into_a_full_tmpfs_stops_with_one_line(tmp_path, ros_env):
+    with small_tmpfs(tmp_path / "fs", "1m") as fs:
+        bag = fs / "bag"
+        pub = subprocess.Popen([sys.executable, "-c", BIG_PUBLISHER], env=ros_env, cwd=REPO,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            rec = subprocess.run([sys.executable, "-m", "wing_model.cli.main", "bag", "record", str(bag),
+                                  "--topics", "/big", "--duration", "60"], env=ros_env, cwd=REPO,
+                                 capture_output=True, text=True, timeout=90, check=False)
+        finally:
+            pub.kill()
+            pub.wait()
+        output = rec.stdout + rec.stderr
+        assert rec.returncode == 1, output
+        line = _one_error_line(output)
+        assert line.startswith("error: recorder: bag ") and str(bag) in line, line
+        assert "No space left on device" in line and " free there)" in line and "keeps" in line, line
+        ks = [cdr_stamp_ns(data) // 100_000_000 for _t, _y, _l, _p, data in iter_messages(bag)]
+        assert ks and ks == list(range(len(ks)))  # what the bag keeps: a prefix without holes
+        info = subprocess.run([sys.executable, "-m", "wing_model.cli.main", "bag", "info", str(bag), "--recover",
+                               str(tmp_path / "recovered")], env=ros_env, cwd=REPO, capture_output=True, text=True,
+                              timeout=60, check=False)
+        assert info.returncode == 0 and "Traceback" not in info.stdout + info.stderr, info.stdout + info.stderr
+        assert f"recovered {len(ks)} messages" in info.stdout
+
+
+def test_a_graphs_recorder_on_a_full_disk_stays_up_and_exits_1_when_stopped(tmp_path, ros_env):
+    from wing_model.graph import topology
+    from wing_model.graph.supervisor import ProcessSpec, Supervisor
+
+    with small_tmpfs(tmp_path / "fs", "64k") as fs:
+        bag = fs / "bag"
+        specs = [ProcessSpec("recorder", "recorder", parameters={"output": str(bag), "use_sim_time": True}),
+                 *topology.launch_specs(generator={"duration": 8.0})]
+        out = io.StringIO()
+        supervisor = Supervisor(specs, env=ros_env, output=out)
+        seen: dict[str, float] = {}
+
+        def generator_done(sup) -> bool:
+            if "recorder" in sup.errors and "error" not in seen:
+                seen["error"] = time.monotonic()
+                seen["recorder_running"] = sup.returncode("recorder") is None
+            return sup.returncode("kinematics_generator") is not None
+
+        code = supervisor.run(generator_done)
+        text = out.getvalue()
+        assert code == 1, text
+        assert supervisor.errors["recorder"].startswith(f"recorder: bag {bag}: No space left on device"), text
+        assert seen.get("recorder_running") is True, text  # up after the failure: the run went on
+        assert supervisor.returncode("recorder") == 1
+        assert {n: supervisor.returncode(n) for n in ("kinematics_generator", "force_estimator", "power_monitor")} \
+            == dict.fromkeys(("kinematics_generator", "force_estimator", "power_monitor"), 0), text
+        assert "Traceback" not in text and text.count("error: ") == 1, text
+        assert "finished: chunks=72" in text  # the graph ran to its end
+        info = bag_info(bag)
+        assert info.damaged_chunks == 0 and info.message_count > 0
+        assert recover(bag, tmp_path / "recovered").message_count == info.message_count
+
