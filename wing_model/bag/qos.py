@@ -24,6 +24,7 @@ from wing_model.interfaces.qos import (  # noqa: F401 (INFINITE_NS: part of this
     Qos,
     from_attributes,
 )
+from wing_model.interfaces.time import NS_PER_S, split_ns
 
 # libyaml's emitter (same text, ~10x faster than the pure-Python one; pure Python where libyaml is missing)
 SAFE_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
@@ -40,12 +41,13 @@ _LEGACY = {  # rosbag2 <= v8 stored enum integers
 
 def duration_dict(nanoseconds: int) -> dict:
     """``{sec, nsec}`` of a duration given in ns (int)."""
-    return {"sec": int(nanoseconds) // 1_000_000_000, "nsec": int(nanoseconds) % 1_000_000_000}
+    sec, nsec = split_ns(nanoseconds)
+    return {"sec": sec, "nsec": nsec}
 
 
 def duration_ns(value: dict) -> int:
     """Inverse of :func:`duration_dict` (ns, int)."""
-    return int(value.get("sec", 0)) * 1_000_000_000 + int(value.get("nsec", 0))
+    return int(value.get("sec", 0)) * NS_PER_S + int(value.get("nsec", 0))
 
 
 def as_dict(q: Qos) -> dict:

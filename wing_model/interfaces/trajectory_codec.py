@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import struct
 from collections.abc import Sequence
+from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -123,6 +124,11 @@ class PointOffsets(NamedTuple):
 
 def point_offsets(sizes: Sequence[int], pos: int) -> PointOffsets:
     """The offsets of a point with sequence lengths ``sizes`` (one per field) starting at payload ``pos``."""
+    return _point_offsets(tuple(int(n) for n in sizes), int(pos))
+
+
+@lru_cache(maxsize=256)
+def _point_offsets(sizes: tuple[int, ...], pos: int) -> PointOffsets:
     counts, data = [], []
     for n in sizes:
         pos += -pos % 4
@@ -189,11 +195,19 @@ def layout(buf) -> TrajectoryLayout | None:
     end = first.end + (n_points - 1) * stride
     if not 0 <= len(buf) - 4 - end < 4:
         return None  # truncated, longer (another layout or trailing data): walk it
-    if n_points > 1:
-        for count_at, n in zip(rest.counts, sizes, strict=True):
-            if np.any(strided(buf, "<u4", count_at + 4, n_points - 1, stride) != n):
-                return None
+    if n_points > 1:  # every later point's four sequence lengths, read at the strided offsets, in one pass
+        block = np.ndarray((n_points - 1, stride), dtype=np.uint8, buffer=buf, offset=4 + first.end)
+        columns, expected = _count_bytes(tuple(sizes), rest.counts, first.end)
+        if not (block[:, columns] == expected).all():
+            return None
     return TrajectoryLayout(stamp, frame_id, names, n_points, tuple(sizes), first, rest, stride, end)
+
+
+@lru_cache(maxsize=256)
+def _count_bytes(sizes: tuple[int, ...], counts: tuple[int, ...], base: int) -> tuple[np.ndarray, np.ndarray]:
+    """Byte columns (within a point's row) of the four sequence lengths and the bytes they must hold."""
+    columns = (np.asarray(counts) - base)[:, None] + np.arange(4)
+    return columns.ravel(), np.array(sizes, dtype="<u4").view(np.uint8)
 
 
 # ------------------------------------------------------------------------------------------------ decode
