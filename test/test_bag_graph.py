@@ -66,6 +66,8 @@ def _play(env, bag, *args) -> subprocess.CompletedProcess:
     return proc
 
 
+CHUNK_TOPICS = ["/setpoints", "/estimated_torques", "/joint_power", "/power_summary", "/battery", "/fluid_wrench/left",
+                "/fluid_wrench/right", "/fluid_wrench/total"]  # one message per chunk
 GRAPH_TOPICS = ["/setpoints", "/estimated_torques", "/joint_power", "/power_summary", "/battery", "/fluid_wrench/left",
                 "/fluid_wrench/right", "/fluid_wrench/total", "/diagnostics", "/clock", "/odom"]
 
@@ -104,6 +106,12 @@ def graph_bag(tmp_path_factory):
             "/diagnostics")) is not None and d.count > 0, 60.0, "the recorder to record /diagnostics")
         probe.publish_odom([0.0, DURATION], speed=19.1, altitude=25.0)
         probe.spin_until(lambda: launcher.returncode("kinematics_generator") is not None, 120.0, "the generator to finish")
+        # the generator ends once the monitor acknowledged its last chunk; the recorder is given the time to
+        # take (and flush) what is still queued for it before the graph is stopped
+        try:
+            _wait_for_counts(out, dict.fromkeys(CHUNK_TOPICS, CHUNKS), timeout=30.0)
+        except AssertionError as exc:  # with the recorder's own account of what it missed
+            raise AssertionError(f"{exc}\n{log.getvalue()}") from None
     finally:
         probe.close()
         codes = launcher.stop()
@@ -114,8 +122,7 @@ def graph_bag(tmp_path_factory):
 
 def test_graph_bag_has_every_chunk(graph_bag):
     counts = {t: i.count for t, i in bag_info(graph_bag).topics.items()}
-    for topic in ("/setpoints", "/estimated_torques", "/joint_power", "/power_summary", "/battery",
-                  "/fluid_wrench/left", "/fluid_wrench/right", "/fluid_wrench/total"):
+    for topic in CHUNK_TOPICS:
         assert counts[topic] == CHUNKS, counts
     assert counts["/clock"] >= 1
     assert counts["/odom"] == 2

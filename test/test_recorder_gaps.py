@@ -171,6 +171,7 @@ def test_bag_record_started_beside_a_running_graph_reports_what_it_missed(tmp_pa
     """The issue's case: ``wing-model bag record`` started once the graph has streamed for a while. Every
     chain topic is recorded without holes from its first recorded chunk to the end, and the chunks before
     are reported exactly (from chunk 0 at stamp 0), in the log and in ``metadata.yaml``."""
+    from graph_probe import Probe
     from test_bag_support import REPO
 
     from wing_model.bag import iter_messages
@@ -179,11 +180,14 @@ def test_bag_record_started_beside_a_running_graph_reports_what_it_missed(tmp_pa
     launch = subprocess.Popen([sys.executable, "-m", "wing_model.cli.main", "launch", "--duration", "24"],
                               env=ros_env, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     rec = None
+    probe = Probe(int(ros_env["ROS_DOMAIN_ID"]))
     try:
-        for line in launch.stdout:
-            if "estimating loads" in line:  # the chain is up: chunks flow from now on
-                break
-        time.sleep(8.0)  # the graph streams on (8 s = 72 chunks: more than the 64-chunk history)
+        # the graph streams on until its setpoints' history (64 chunks) has moved past chunk 0, however slow
+        # the machine: the recorder must join late
+        probe.spin_until(lambda: any(round(m.header.stamp.sec * 9 + m.header.stamp.nanosec * 9e-9) >= 80
+                                     for m in probe.msgs["setpoints"]), 120.0, "80 chunks of setpoints")
+        probe.close()
+        probe = None
         rec = subprocess.Popen([sys.executable, "-m", "wing_model.cli.main", "bag", "record", str(tmp_path / "bag"),
                                 "--exclude", "rosout|parameter_events"], env=ros_env, cwd=REPO,
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -191,6 +195,8 @@ def test_bag_record_started_beside_a_running_graph_reports_what_it_missed(tmp_pa
         rec.send_signal(2)
         log = rec.communicate(timeout=30)[0]
     finally:
+        if probe is not None:
+            probe.close()
         for proc in (launch, rec):
             if proc is not None and proc.poll() is None:
                 proc.kill()
