@@ -356,7 +356,7 @@ def test_progress_lines_without_a_terminal():
     """Plain lines (not a terminal) through wing_model.cli.output.Progress: the first count, every 10 %."""
     import io
 
-    from wing_model.cli.mission import MissionProgress
+    from wing_model.cli.output import MissionProgress
 
     stream = io.StringIO()
     progress = MissionProgress(stream)

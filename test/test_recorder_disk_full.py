@@ -176,3 +176,47 @@ def test_a_graphs_recorder_on_a_full_disk_stays_up_and_exits_1_when_stopped(tmp_
         assert info.damaged_chunks == 0 and info.message_count > 0
         assert recover(bag, tmp_path / "recovered").message_count == info.message_count
 
+
+
+SHORT_MISSION = """\
+mission:
+  name: full_disk
+  description: one air and one water phase
+  phases:
+    - {name: cruise, medium: air, speed: 19.1, duration: 4.0}
+    - {name: plunge, medium: water, speed: 3.0, duration: 4.0, depth: 1.0}
+"""
+
+
+def test_a_mission_recording_onto_a_full_disk_ends_with_its_report_and_one_error_line(tmp_path, ros_env):
+    """``wing-model mission --record`` into a 64 KiB tmpfs: the mission runs to its end and prints its report,
+    then one ``error:`` line that names the recorder's failure and the node log it kept (the copy into the
+    full bag directory failed too); exit 1, no traceback; the bag keeps what fitted."""
+    import re
+
+    mission = tmp_path / "mission.yaml"
+    mission.write_text(SHORT_MISSION)
+    with small_tmpfs(tmp_path / "fs", "64k") as fs:
+        bag = fs / "bag"
+        run = subprocess.run([sys.executable, "-m", "wing_model.cli.main", "mission", str(mission), "--speed", "max",
+                              "--record", str(bag)], env=ros_env, cwd=REPO, capture_output=True, text=True,
+                             timeout=170, check=False)
+        text = run.stdout + run.stderr
+        assert run.returncode == 1, text
+        assert "Traceback" not in text, text
+        assert "mission full_disk: COMPLETE" in run.stdout, text
+        last = run.stderr.strip().splitlines()[-1]
+        match = re.fullmatch(rf"wing-model mission: error: recorder: bag {re.escape(str(bag))}: No space left on "
+                             r"device.* \(node log: (\S+)\)", last)
+        assert match, last
+        assert run.stderr.count("error: ") == 1, run.stderr
+        kept = match.group(1)
+        try:
+            assert os.path.isfile(kept) and not kept.startswith(str(fs)), kept  # the work directory's copy
+            assert "No space left on device" in open(kept, encoding="utf-8").read()
+        finally:
+            import shutil
+
+            shutil.rmtree(os.path.dirname(kept), ignore_errors=True)
+        info = bag_info(bag)
+        assert info.message_count > 0 and info.damaged_chunks == 0

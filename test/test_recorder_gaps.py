@@ -13,7 +13,6 @@ from __future__ import annotations
 import struct
 import subprocess
 import sys
-import time
 
 import pytest
 import yaml

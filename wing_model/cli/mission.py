@@ -59,39 +59,11 @@ def _check_inputs(args) -> tuple[object, list[Path]]:
     return mission, extra
 
 
-class MissionProgress:
-    """The run's progress through :class:`wing_model.cli.output.Progress` (a tqdm bar on a terminal, plain
-    lines otherwise, on stderr): the count is the percentage, a plain line every 10 % and the text the
-    simulated time and the phase."""
-
-    def __init__(self, stream=None):
-        self.stream = stream
-        self._bar = None
-        self._last: tuple | None = None
-
-    def update(self, state: dict) -> None:
-        if not state or state.get("state") == "IDLE":
-            return
-        from wing_model.cli.output import Progress
-
-        if self._bar is None:
-            self._bar = Progress(f"mission {state.get('mission', '')}".strip(), 100, "%", every=10, stream=self.stream)
-        percent = min(int(100 * float(state["progress"]) + 1e-9), 100)
-        phase = f"{state['phase']} ({int(state['phase_index']) + 1}/{state['phase_count']}, {state['medium']})"
-        text = f"t={float(state['sim_time']):.1f}/{float(state['total_duration']):.1f} s, phase {phase}"
-        if (percent, phase) != self._last:  # the plain lines print on a count, not on every poll
-            self._last = (percent, phase)
-            self._bar.update(percent, text)
-
-    def close(self) -> None:
-        if self._bar is not None:
-            self._bar.close()
-
-
 def run(args: argparse.Namespace) -> int:
     mission, extra = _check_inputs(args)
     from wing_model.cli.launch import run_environment
     from wing_model.cli.mission_energy import format_table
+    from wing_model.cli.output import MissionProgress
     from wing_model.graph.domain import run_domain
     from wing_model.graph.mission_run import run_mission
 
@@ -121,14 +93,16 @@ def run(args: argparse.Namespace) -> int:
     for value, what in ((args.record, "bag and report"), (args.rerun, "rerun recording")):
         if value is not None:
             print(f"{what}: {value}")
-    if report["state"] != "COMPLETE":
+    if report["state"] != "COMPLETE" or code != 0 or outcome.save_error:
         log = outcome.settle(failed=True)
-        print(f"wing-model mission: aborted: {report['aborted']} (node log: {log})", file=sys.stderr)
-        return 1
-    if code != 0:
-        log = outcome.settle(failed=True)
-        print(f"wing-model mission: error: a node failed while stopping (launcher exit {code}); node log: {log}",
-              file=sys.stderr)
+        failure = outcome.node_failure() or outcome.save_error  # e.g. the recorder on a full disk
+        if report["state"] != "COMPLETE":
+            failure = f"aborted: {report['aborted']}"
+        elif failure is None:
+            failure = f"error: a node failed while stopping (launcher exit {code})"
+        else:
+            failure = f"error: {failure}"
+        print(f"wing-model mission: {failure} (node log: {log})", file=sys.stderr)
         return 1
     outcome.settle(failed=False)
     return 0

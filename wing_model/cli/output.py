@@ -70,3 +70,30 @@ class Progress:
     def close(self) -> None:
         if self.bar is not None:
             self.bar.close()
+
+
+class MissionProgress:
+    """A mission's progress (``mission_state`` dicts) through :class:`Progress` (a tqdm bar on a terminal, plain
+    lines otherwise, on stderr): the count is the percentage, a plain line every 10 % and the text the
+    simulated time and the phase."""
+
+    def __init__(self, stream=None):
+        self.stream = stream
+        self._bar = None
+        self._last: tuple | None = None
+
+    def update(self, state: dict) -> None:
+        if not state or state.get("state") == "IDLE":
+            return
+        if self._bar is None:
+            self._bar = Progress(f"mission {state.get('mission', '')}".strip(), 100, "%", every=10, stream=self.stream)
+        percent = min(int(100 * float(state["progress"]) + 1e-9), 100)
+        phase = f"{state['phase']} ({int(state['phase_index']) + 1}/{state['phase_count']}, {state['medium']})"
+        text = f"t={float(state['sim_time']):.1f}/{float(state['total_duration']):.1f} s, phase {phase}"
+        if (percent, phase) != self._last:  # the plain lines print on a count, not on every poll
+            self._last = (percent, phase)
+            self._bar.update(percent, text)
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()

@@ -127,8 +127,8 @@ def build_specs(args, mission, extra: list[Path], workdir: Path, run_id: str = "
 class MissionOutcome:
     """What a run left: the supervisor's exit code, the report (None if the graph stopped before the end),
     the node log, the run's work directory (holding the log and the generated parameter files), the log's
-    copy in ``--record DIR`` (None without), the run id and the nodes' one-line ``error:`` refusals with
-    their exit codes."""
+    copy in ``--record DIR`` (None without), the run id, the nodes' one-line ``error:`` lines with their exit
+    codes and why saving into ``--record DIR`` failed (None if it did not)."""
 
     code: int
     report: dict | None
@@ -137,6 +137,11 @@ class MissionOutcome:
     saved_log: Path | None = None
     run_id: str = ""
     refusals: dict[str, tuple[str, int | None]] = field(default_factory=dict)
+    save_error: str | None = None
+
+    def node_failure(self) -> str | None:
+        """The one-line ``error:`` of a node that exited non-zero (e.g. the recorder on a full disk), else None."""
+        return next((error for error, code in self.refusals.values() if code not in (0, None)), None)
 
     def log_tail(self, lines: int) -> str:
         path = self.log_path if self.log_path.is_file() else self.saved_log
@@ -204,14 +209,24 @@ def run_mission(args, mission, extra: list[Path], on_progress: Callable[[dict], 
         shutil.rmtree(workdir, ignore_errors=True)
         raise
     report = client.result()
-    saved = None
+    saved, save_error = None, None
     if args.record is not None and Path(args.record).is_dir():
-        saved = Path(args.record) / "nodes.log"
+        saved, save_error = _save_into(Path(args.record), log_path, report)
+    refusals = {name: (error, supervisor.returncode(name)) for name, error in supervisor.errors.items()}
+    return MissionOutcome(code, report, log_path, workdir, saved, run_id, refusals, save_error)
+
+
+def _save_into(record: Path, log_path: Path, report: dict | None) -> tuple[Path | None, str | None]:
+    """Copy the node log and write ``mission_report.json`` into the bag directory ``record``; returns (the
+    log's copy or None, None or why it failed, e.g. a full disk: then the work directory's log is kept)."""
+    saved = record / "nodes.log"
+    try:
         shutil.copy(log_path, saved)
         if report is not None:
-            (Path(args.record) / "mission_report.json").write_text(json.dumps(report, indent=2) + "\n")
-    refusals = {name: (error, supervisor.returncode(name)) for name, error in supervisor.errors.items()}
-    return MissionOutcome(code, report, log_path, workdir, saved, run_id, refusals)
+            (record / "mission_report.json").write_text(json.dumps(report, indent=2) + "\n")
+    except OSError as exc:
+        return None, f"could not save the node log and report into {record}: {exc.strerror or exc}"
+    return saved, None
 
 
 class _Tee:
