@@ -13,7 +13,9 @@ Checks (each returns the reason a message is refused, or None):
 * :func:`decode_problem` - run a decoder on raw bytes; a decoding error becomes a reason (kind 'other').
 * :class:`InputValidator` - per-topic stamp order (a message whose first sample is not after the previous
   accepted message's last sample is "going backwards") plus rejection counters per topic and reason kind,
-  and the key/value pairs and message for a diagnostic status.
+  and the key/value pairs and message for a diagnostic status. A topic given a
+  :class:`wing_model.interfaces.stamp_gate.StampGate` (``set_gate``) also needs its stamps on the chunk grid
+  and inside the in-flight window (``accept(..., now_ns=...)``); a refused stamp never becomes the reference.
 
 Imports no rclpy (messages are duck-typed), so it is usable from tests and tools as well as nodes.
 """
@@ -24,6 +26,8 @@ from collections import Counter
 from collections.abc import Sequence
 
 import numpy as np
+
+from wing_model.interfaces.stamp_gate import StampGate
 
 TRAJECTORY_FIELDS = ("positions", "velocities", "accelerations", "effort")
 JOINT_STATE_FIELDS = ("position", "velocity", "effort")
@@ -146,7 +150,9 @@ class InputValidator:
     ``accept(topic, problem, first_ns, last_ns)`` returns True if the message may be used: ``problem``
     is the result of a content check (None = fine); the stamps are then checked against the previous
     accepted message on that topic. A refused message increments ``rejected[topic]`` and
-    ``by_kind[(topic, kind)]`` and becomes ``last_problem``.
+    ``by_kind[(topic, kind)]`` and becomes ``last_problem``. A topic with a stamp gate (:meth:`set_gate`)
+    is also checked by it (``now_ns``: the node's simulated time, for a first stamp), and the gate's
+    reference moves only with an accepted message.
     """
 
     def __init__(self):
@@ -155,21 +161,35 @@ class InputValidator:
         self.by_kind: Counter[tuple[str, str]] = Counter()
         self.last_problem: str | None = None
         self._last_ns: dict[str, int] = {}
+        self.gates: dict[str, StampGate] = {}
+
+    def set_gate(self, topic: str, gate: StampGate | None) -> None:
+        """Check ``topic``'s first stamps with ``gate`` as well (None = order only)."""
+        if gate is None:
+            self.gates.pop(topic, None)
+        else:
+            self.gates[topic] = gate
 
     @property
     def total_rejected(self) -> int:
         return sum(self.rejected.values())
 
-    def stamp_problem(self, topic: str, first_ns: int) -> str | None:
+    def stamp_problem(self, topic: str, first_ns: int, now_ns: int | None = None) -> str | None:
+        """Why a message of ``topic`` starting at ``first_ns`` is out of order or, with a gate, off the grid
+        or outside the window (None = fine)."""
         last = self._last_ns.get(topic)
         if last is not None and first_ns <= last:
             return f"stamp {first_ns} ns going backwards (not after {last} ns)"
-        return None
+        gate = self.gates.get(topic)
+        return gate.problem(first_ns, now_ns) if gate is not None else None
 
     def accept(self, topic: str, problem: str | None, first_ns: int | None = None,
-               last_ns: int | None = None) -> bool:
+               last_ns: int | None = None, *, now_ns: int | None = None) -> bool:
+        gate = self.gates.get(topic)
         if problem is None and first_ns is not None:
-            problem = self.stamp_problem(topic, first_ns)
+            problem = self.stamp_problem(topic, first_ns, now_ns)
+            if problem is not None and gate is not None:
+                gate.rejected += 1
         if problem is not None:
             self.rejected[topic] += 1
             self.by_kind[(topic, _kind(problem))] += 1
@@ -178,6 +198,8 @@ class InputValidator:
         self.accepted[topic] += 1
         if first_ns is not None:
             self._last_ns[topic] = int(last_ns if last_ns is not None else first_ns)
+            if gate is not None:
+                gate.accept(first_ns)
         return True
 
     def reset_stamps(self, topic: str | None = None) -> None:
@@ -186,6 +208,9 @@ class InputValidator:
             self._last_ns.clear()
         else:
             self._last_ns.pop(topic, None)
+        for name, gate in self.gates.items():
+            if topic is None or name == topic:
+                gate.reset()
 
     def diagnostic_values(self) -> list[tuple[str, str]]:
         """(key, value) pairs for DiagnosticStatus.values: ``rejected/<topic>``, ``rejected/<topic>/<kind>``."""
