@@ -21,6 +21,7 @@
     duration: 0.0              # s of simulated time, 0 = forever (launcher --duration)
     wait_for_odometry: false   # true when a mission planner publishes odom
     exit_when_done: true       # exit 0 after the last chunk of `duration` is acknowledged
+    stall_timeout: 5.0         # s wall clock without acknowledgement progress (chunks in flight) -> diagnostics ERROR
     wait_for_subscribers: [""] # nodes (recorder, rerun_bridge) to be matched on setpoints before chunk 0
     use_sim_time: false        # this node is the /clock source
 /**/force_estimator:

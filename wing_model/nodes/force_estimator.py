@@ -9,13 +9,20 @@ Input validation (wing_model.interfaces.validation): a ``setpoints`` chunk that 
 joints x (positions, velocities, accelerations) in every point, holds a non-finite value, carries joint
 names other than those of the first accepted chunk, has non-increasing ``time_from_start`` or does not
 start after the previous accepted chunk's last sample is rejected whole; an ``odom`` message with a
-non-finite value or a stamp not after the previous one is rejected. Rejections are counted per topic and
-kind on /diagnostics (WARN, at once and every ``DIAGNOSTICS_PERIOD`` s) and never reach the physics or
-``estimated_torques``.
+non-finite value or a stamp not after the previous one is rejected. With the generator's chunking in the
+node's parameter files (as in every graph), a ``setpoints`` stamp must also pass the stamp gate
+(wing_model.interfaces.stamp_gate: on the chunk grid, after the last accepted chunk and at most
+``max_chunks_in_flight`` + 2 chunks ahead of it; a first chunk: 0, or near the node's ``/clock``), and an
+``odom`` stamped more than that window ahead of the node's ``/clock`` and of the last accepted chunk is
+refused with a (throttled) warning: it is not from this graph's lock-step and must not stand in for the
+flow of earlier chunks (with ``wait_for_odometry`` it would release them with an older flow). A refused
+stamp never becomes the reference. Rejections are counted per topic and kind on /diagnostics (WARN, at
+once and every ``DIAGNOSTICS_PERIOD`` s) and never reach the physics or ``estimated_torques``.
 """
 
 from __future__ import annotations
 
+import sys
 from collections import deque
 
 import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
@@ -29,7 +36,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from wing_model.interfaces import diagnostics, trajectory_codec, validation
+from wing_model.interfaces import diagnostics, stamp_gate, trajectory_codec, validation
 from wing_model.nodes import common, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.flow import FlowTimeline, medium_of
@@ -95,6 +102,9 @@ class ForceEstimator(Node):
         self._last_end = None
         self._joint_names: list[str] | None = None  # of the first accepted chunk
         self.validator = validation.InputValidator()
+        self._gate = stamp_gate.from_argv(sys.argv, self.get_namespace())
+        self.validator.set_gate("setpoints", self._gate)
+        self._sim_time = bool(self.get_parameter("use_sim_time").value)
         self.chunks = 0
         self.gaps = 0
         self._diag_pub = common.publisher(self, "/diagnostics")
@@ -116,14 +126,32 @@ class ForceEstimator(Node):
         return None
 
     # ------------------------------------------------------------------ inputs
-    def _reject(self) -> None:
-        self.get_logger().error(f"invalid input ignored: {self.validator.last_problem}", throttle_duration_sec=1.0)
+    def _reject(self, future: bool = False) -> None:
+        if future:
+            self.get_logger().warning(f"future-stamped input ignored: {self.validator.last_problem}",
+                                      throttle_duration_sec=1.0)
+        else:
+            self.get_logger().error(f"invalid input ignored: {self.validator.last_problem}",
+                                    throttle_duration_sec=1.0)
         self._publish_diagnostics()
+
+    def _now_ns(self) -> int | None:
+        """The node's simulated time from /clock, ns (None: not on sim time, or no /clock yet)."""
+        now = self.get_clock().now().nanoseconds if self._sim_time else 0
+        return now if now > 0 else None
+
+    def _future_problem(self, stamp: int) -> str | None:
+        """Why an odom stamped ``stamp`` ns is too far ahead of the clock and the last accepted chunk."""
+        if self._gate is None:
+            return None
+        return self._gate.ahead_problem(stamp, max(self._now_ns() or 0, self._gate.last_ns or 0))
 
     def _on_odom(self, msg: Odometry) -> None:
         stamp = common.stamp_ns(msg.header.stamp)
-        if not self.validator.accept("odom", validation.odometry_problem(msg), stamp):
-            self._reject()
+        problem = validation.odometry_problem(msg)
+        future = problem is None and (problem := self._future_problem(stamp)) is not None
+        if not self.validator.accept("odom", problem, stamp):
+            self._reject(future)
             return
         self._odom.add(stamp, medium_of(msg.pose.pose.position.z), msg.twist.twist.linear.x)
         self._drain()
@@ -136,7 +164,7 @@ class ForceEstimator(Node):
         first = last = None
         if problem is None:
             first, last = int(traj.times[0]), int(traj.times[-1])
-        if not self.validator.accept("setpoints", problem, first, last):
+        if not self.validator.accept("setpoints", problem, first, last, now_ns=self._now_ns()):
             self._reject()
             return
         if self._joint_names is None:
@@ -207,6 +235,7 @@ class ForceEstimator(Node):
         if self.validator.total_rejected:
             level, message = diagnostics.WARN, f"{message}; {self.validator.summary()}"
         values = [("chunks", self.chunks), ("gaps", self.gaps), ("pending", len(self._pending)),
+                  ("stamp_gate", "off" if self._gate is None else f"window {self._gate.window}+{self._gate.margin}"),
                   *self.validator.diagnostic_values()]
         stamp = self._last_end[0] if self._last_end is not None else None
         self._diag_pub.publish(common.diagnostic_array(self, "inputs", level, message, values, stamp))

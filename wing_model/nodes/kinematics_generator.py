@@ -12,9 +12,16 @@ lock-step running so the graph shows the power of the hold. Gait parameter chang
 applied while stopped; ``estop: false`` ramps from the hold to the commanded gait over ``ramp_time``.
 
 Inputs are validated (wing_model.interfaces.validation): an ``odom`` with a non-finite value or a stamp not
-after the previous one, or an undecodable ``joint_power`` acknowledgement, is rejected and counted.
+after the previous one, or a ``joint_power`` acknowledgement that does not decode or whose stamp is off the
+chunk grid (wing_model.interfaces.stamp_gate), is rejected and counted. An on-grid acknowledgement of a
+chunk not in flight (a transient-local replay, a repeat, a chunk not yet produced) is ignored and counted.
 ``/diagnostics`` (``<node>: generator``, every ``DIAGNOSTICS_PERIOD`` s wall clock and at once on a
-change) reports state, chunk counters, dropped chunks, e-stops and rejections.
+change) reports state, chunk counters, dropped chunks, e-stops and rejections; it is ERROR ("lock-step
+stalled ...": the oldest unacknowledged chunk and for how long) while chunks are in flight and no
+acknowledgement has made progress for ``stall_timeout`` wall seconds, and OK again once one does.
+
+``duration`` > 0 produces ``max(1, ceil(duration * sample_rate / samples_per_message))`` chunks: any positive
+duration ends the run, after at least one chunk.
 """
 
 from __future__ import annotations
@@ -36,7 +43,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import Bool
 
 from wing_model.gait import GaitTarget, StreamingGait
-from wing_model.interfaces import diagnostics, trajectory_codec, validation
+from wing_model.interfaces import diagnostics, stamp_gate, trajectory_codec, validation
 from wing_model.nodes import common
 from wing_model.nodes.common import ParameterSpec as P
 
@@ -79,6 +86,9 @@ PARAMETERS = [
         "Produce chunk k only once an odom message stamped >= t_k has arrived", read_only=True)),
     P("exit_when_done", Parameter.Type.BOOL, common.plain_descriptor(
         "Exit (code 0) once the last chunk of `duration` is acknowledged", read_only=True)),
+    P("stall_timeout", Parameter.Type.DOUBLE, common.float_descriptor(
+        "Wall seconds without acknowledgement progress while chunks are in flight before /diagnostics reports "
+        "the lock-step stalled (ERROR)", 0.1, 3600.0, read_only=True), common.positive),
     P("wait_for_subscribers", Parameter.Type.STRING_ARRAY, common.plain_descriptor(
         "Node names (e.g. recorder, rerun_bridge) whose setpoints subscriptions must be matched before the "
         "first chunk (at most SUBSCRIBER_TIMEOUT s); [''] = none", read_only=True)),
@@ -105,7 +115,9 @@ class KinematicsGenerator(Node):
         self._wait_names = {name for name in v["wait_for_subscribers"] if name}
         self._wait_deadline = time.monotonic() + SUBSCRIBER_TIMEOUT
         duration = float(v["duration"])
-        self._last_chunk = math.ceil(duration * self._fs / self._n - 1e-9) if duration > 0 else None
+        self._last_chunk = max(1, math.ceil(duration * self._fs / self._n - 1e-9)) if duration > 0 else None
+        self._stall_timeout = float(v["stall_timeout"])
+        self._gate = stamp_gate.StampGate.from_chunking(self._fs, self._n, self._window)
         self._gait_dirty = False
         self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
 
@@ -123,6 +135,9 @@ class KinematicsGenerator(Node):
         self._next_chunk = 0
         self._in_flight: dict[int, int] = {}  # chunk index -> stamp ns
         self._acked = 0
+        self._progress_wall = time.monotonic()  # last acknowledgement progress, or the start of the wait
+        self.stalls = 0
+        self._stalled = False
         self.dropped = 0
         self._odom_stamp = -1
         self._started = False
@@ -159,10 +174,12 @@ class KinematicsGenerator(Node):
     # ---------------------------------------------------------------- flow control
     def _on_ack(self, raw: bytes) -> None:
         stamp, problem = validation.decode_problem(trajectory_codec.decode_stamp, raw)
+        if problem is None:
+            problem = self._gate.grid_problem(stamp)
         if not self.validator.accept("joint_power", problem):
             self._reject()
             return
-        index = round(stamp * self._fs / (self._n * common.NS_PER_S))
+        index = self._gate.index(stamp)
         if index not in self._in_flight:
             self.ignored_acks += 1
             return  # a replayed (transient-local) or foreign acknowledgement
@@ -172,6 +189,11 @@ class KinematicsGenerator(Node):
             self.get_logger().warning(f"chunk {earlier} was never acknowledged (dropped)")
         del self._in_flight[index]
         self._acked += 1
+        self._progress_wall = time.monotonic()
+        if self._stalled:
+            self._stalled = False
+            self.get_logger().info(f"lock-step resumed: chunk {index} acknowledged")
+            self._publish_diagnostics()
         self._try_produce()
         self._check_done()
 
@@ -254,6 +276,8 @@ class KinematicsGenerator(Node):
         both = (np.concatenate([a, a], axis=1) for a in (chunk.angle, chunk.rate, chunk.accel))
         msg = trajectory_codec.encode(stamp, self._names, sample_ns - stamp, [*both, None])
         self._clock_pub.publish(ClockMsg(clock=common.time_msg(stamp)))
+        if not self._in_flight:
+            self._progress_wall = time.monotonic()  # the wait for an acknowledgement starts now
         self._in_flight[index] = stamp
         self._next_chunk += 1
         self._setpoint_pub.publish(msg)
@@ -274,6 +298,21 @@ class KinematicsGenerator(Node):
 
 
     # ---------------------------------------------------------------- diagnostics
+    def _stall(self) -> str | None:
+        """'lock-step stalled ...' while chunks are in flight and no acknowledgement progressed for
+        ``stall_timeout`` wall seconds (None = not stalled)."""
+        waited = time.monotonic() - self._progress_wall
+        if not self._in_flight or waited < self._stall_timeout:
+            return None
+        oldest = min(self._in_flight)
+        if not self._stalled:
+            self._stalled = True
+            self.stalls += 1
+            self.get_logger().error(f"lock-step stalled at chunk {oldest}: no acknowledgement for {waited:.1f} s")
+        return (f"lock-step stalled: chunk {oldest} (t={self._in_flight[oldest] / common.NS_PER_S:.3f} s) "
+                f"unacknowledged for {waited:.1f} s ({len(self._in_flight)} in flight, stall_timeout "
+                f"{self._stall_timeout:g} s)")
+
     def _publish_diagnostics(self) -> None:
         finished = self._last_chunk is not None and self._next_chunk >= self._last_chunk and not self._in_flight
         state = "ESTOP" if self.estopped else "DONE" if finished else "RUNNING" if self._started else "WAITING"
@@ -287,9 +326,13 @@ class KinematicsGenerator(Node):
             problems.append(self.validator.summary())
         if problems:
             level, message = diagnostics.WARN, "; ".join([message, *problems])
+        stall = self._stall()
+        if stall:
+            level, message = diagnostics.ERROR, "; ".join([stall, message, *problems])
         values = [("state", state), ("chunks", self._next_chunk), ("acknowledged", self._acked),
                   ("in_flight", len(self._in_flight)), ("dropped", self.dropped), ("estops", self.estops),
                   ("ignored_acks", self.ignored_acks), ("sim_time_s", f"{self._gait.next_time:.6f}"),
+                  ("stalled", str(bool(stall)).lower()), ("stalls", self.stalls),
                   *self.validator.diagnostic_values()]
         self._diag_pub.publish(common.diagnostic_array(self, "generator", level, message, values,
                                                        common.seconds_to_ns(self._gait.next_time)))

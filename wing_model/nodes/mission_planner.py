@@ -8,9 +8,12 @@ sets the generator's gait parameters (asynchronously, only when they change) and
 ``odom`` stamped ``t_k`` with the phase's forward speed and altitude (negative under water), which lets
 the generator produce, and the force estimator process, chunk *k*. The power monitor's ``joint_power``
 messages acknowledge chunks and carry the energy counter (read from the raw CDR bytes: only the stamp
-and the last point's total are needed); ``battery`` gives the state of charge; ``/diagnostics`` statuses
-of an actuator driver (name ending in ``actuator_status_suffix``) at ERROR or STALE, or silent for
-``actuator_timeout``, abort the mission.
+and the last point's total are needed); an acknowledgement whose stamp fails the stamp gate
+(wing_model.interfaces.stamp_gate: off the chunk grid, not after the last accepted one, beyond the in-flight
+window) is refused and logged, never counted as a chunk's energy. ``battery`` gives the state of charge;
+``/diagnostics`` statuses of an actuator driver (name ending in ``actuator_status_suffix``) at ERROR or
+STALE, or silent for ``actuator_timeout``, abort the mission, and so does the generator's own status
+(``<generator>: generator``) at ERROR: the lock-step stalled (its message is the abort reason).
 
 Publishes ``mission_state`` (latched), ``mission_events`` and ``mission_report`` (latched JSON); offers
 ``~/start`` and ``~/abort`` (std_srvs/Trigger). See docs/mission_planner.md and docs/interfaces.md.
@@ -20,7 +23,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 import time
 from collections import deque
 from pathlib import Path
@@ -40,12 +42,12 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
 from wing_model.errors import ConfigError
-from wing_model.interfaces import diagnostics, trajectory_codec, validation
-from wing_model.interfaces.parameter_files import fully_qualified_name, parameters_for, params_files_in
+from wing_model.interfaces import diagnostics, stamp_gate, trajectory_codec, validation
+from wing_model.interfaces.parameter_files import fully_qualified_name
 from wing_model.mission.model import load_mission
 from wing_model.mission.state_machine import ChunkCommand, Event, GaitCommand, MissionStateMachine, State
 from wing_model.nodes import common
-from wing_model.nodes.common import ParameterSpec as P
+from wing_model.nodes.planner_parameters import CHUNKING, PARAMETERS, declare  # noqa: F401 (CHUNKING: re-export)
 
 #: mission_state and mission_report: the latest value for late joiners (latched; wing-model mission's watcher
 #: subscribes with it). The topics and their profiles: wing_model.interfaces.topics.
@@ -55,80 +57,13 @@ LEVELS = {State.IDLE: diagnostics.OK, State.RUNNING: diagnostics.OK, State.COMPL
 ODOM_FRAME, BODY_FRAME = "odom", "base_link_frd"
 
 
-def _unit_interval(value) -> str | None:
-    return None if 0.0 <= value < 1.0 else "must be in [0, 1)"
-
-
-#: The generator's chunking, shared by the planner: set in one place, the generator's entry of the parameter
-#: files (config/graph.yaml, mission settings, user files), read from the planner's own list (_declare).
-CHUNKING = ("sample_rate", "samples_per_message", "max_chunks_in_flight")
-PARAMETERS = [
-    P("mission", Parameter.Type.STRING, common.plain_descriptor(
-        "Mission: a shipped name (config/missions/<name>.yaml) or a YAML path", read_only=True),
-      lambda v: None if v else "must not be empty"),
-    P("autostart", Parameter.Type.BOOL, common.plain_descriptor(
-        "Start the mission as soon as the generator's parameter service is up (else call ~/start)",
-        read_only=True)),
-    P("report_path", Parameter.Type.STRING, common.plain_descriptor(
-        "Write the mission report JSON here when the mission ends ('' = do not write)")),
-    P("run_id", Parameter.Type.STRING, common.plain_descriptor(
-        "Id of the run this planner belongs to, echoed in mission_state, mission_report and ~/start's answer so "
-        "a watcher acts only on its own run (wing-model mission sets one per run; '' = none)", read_only=True)),
-    P("sample_rate", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Generator sample rate, Hz (must equal the generator's)", 1.0, 100000.0, read_only=True), common.positive),
-    P("samples_per_message", Parameter.Type.INTEGER, common.int_descriptor(
-        "Generator samples per chunk (must equal the generator's)", 1, 10000, read_only=True)),
-    P("max_chunks_in_flight", Parameter.Type.INTEGER, common.int_descriptor(
-        "Chunks issued (odom sent) but not yet acknowledged on joint_power", 1, common.CHAIN_DEPTH // 2,
-        read_only=True)),
-    P("battery_reserve", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Abort when the battery state of charge (0..1) falls to or below this", 0.0, 1.0), _unit_interval),
-    P("stale_timeout", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Abort when RUNNING and no joint_power acknowledgement arrived for this long (wall clock), s",
-        0.0, 3600.0), common.positive),
-    P("safe_retraction_deg", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Retraction of the safe hold gait commanded on abort, degrees", 0.0, 90.0)),
-    P("air_altitude", Parameter.Type.DOUBLE, common.float_descriptor(
-        "odom position.z during air phases, m (> 0: the force estimator reads z >= 0 as air)", 0.0, 10000.0,
-        read_only=True), common.positive),
-    P("surface_depth", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Depth used for water phases without a depth (surface swimming, rest), m (> 0: z < 0 is water)",
-        0.0, 100.0, read_only=True), common.positive),
-    P("generator_node", Parameter.Type.STRING, common.plain_descriptor(
-        "Name of the kinematics generator whose gait parameters are set (relative to the namespace)",
-        read_only=True), lambda v: None if v else "must not be empty"),
-    P("actuator_status_suffix", Parameter.Type.STRING, common.plain_descriptor(
-        "/diagnostics statuses whose name ends with this come from an actuator driver (docs/hardware_interface"
-        ".md): ERROR or STALE aborts", read_only=True), lambda v: None if v else "must not be empty"),
-    P("actuator_timeout", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Abort when RUNNING and an actuator that has reported is silent on /diagnostics this long (wall), s",
-        0.0, 3600.0), common.positive),
-]
-
-
-def _declare(node: Node) -> dict:
-    """Declare PARAMETERS; the CHUNKING defaults to what the node's --params-file files give the generator
-    (``generator_node`` in this namespace, matched as rcl does), and a planner value must equal it."""
-    v = common.declare_all(node, [s for s in PARAMETERS if s.name not in CHUNKING])
-    fqn = fully_qualified_name(v["generator_node"], node.get_namespace())
-    found = parameters_for(params_files_in(sys.argv), fqn)
-    generator = {name: found[name] for name in CHUNKING if name in found}
-    chunk_specs = [s for s in PARAMETERS if s.name in CHUNKING]
-    v.update(common.declare_all(node, chunk_specs, {s.name: generator.get(s.name, s.ptype) for s in chunk_specs}))
-    for name, value in generator.items():
-        if v[name] != value:
-            raise ConfigError(f"{node.get_name()}: parameter '{name}' = {v[name]!r} differs from the generator's "
-                              f"{value!r}; set the chunking in the {v['generator_node']} entry only")
-    return v
-
-
 class MissionPlanner(Node):
     """Drives the graph chunk by chunk from a mission file."""
 
     def __init__(self):
         super().__init__("mission_planner")
         self.exit_code = 0
-        v = _declare(self)
+        v = declare(self)
         self._v = v
         self.mission = load_mission(v["mission"])
         dt = v["samples_per_message"] / v["sample_rate"]
@@ -138,6 +73,10 @@ class MissionPlanner(Node):
             safe_retraction=math.radians(v["safe_retraction_deg"]), mission_name=self.mission.name,
             actuator_timeout=v["actuator_timeout"])
         self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
+        self.validator = validation.InputValidator()
+        self.validator.set_gate("joint_power", stamp_gate.StampGate.from_chunking(
+            v["sample_rate"], v["samples_per_message"], v["max_chunks_in_flight"], duration=self.sm.total_duration))
+        self._generator_status = f"{fully_qualified_name(v['generator_node'], self.get_namespace())}: generator"
 
         self._odom_pub = common.publisher(self, "odom")
         self._state_pub = common.publisher(self, "mission_state")
@@ -237,8 +176,10 @@ class MissionPlanner(Node):
         traj, problem = validation.decode_problem(trajectory_codec.decode, raw)
         if problem is None:
             problem = validation.trajectory_problem(traj, required=("positions",))
-        if problem is not None:
-            self.get_logger().error(f"invalid joint_power ignored: {problem}", throttle_duration_sec=5.0)
+        now = self.get_clock().now().nanoseconds
+        if not self.validator.accept("joint_power", problem, None if problem else traj.stamp,
+                                     now_ns=now if now > 0 and self.get_parameter("use_sim_time").value else None):
+            self.get_logger().error(f"invalid input ignored: {self.validator.last_problem}", throttle_duration_sec=5.0)
             return
         names = traj.joint_names
         column = names.index("total") if "total" in names else len(names) - 1
@@ -255,7 +196,11 @@ class MissionPlanner(Node):
         suffix = self._v["actuator_status_suffix"]
         now = time.monotonic()
         for status in msg.status:
-            if status.name.endswith(suffix):
+            if (status.name == self._generator_status and diagnostics.level_of(status.level) >= diagnostics.ERROR
+                    and self.sm.state is State.RUNNING):
+                self._handle(self.sm.abort(f"kinematics generator reports ERROR: {status.message} "
+                                           f"at t={self.sm.sim_time:.3f} s"))
+            elif status.name.endswith(suffix):
                 self._handle(self.sm.on_actuator_status(status.name, diagnostics.level_of(status.level), status.message,
                                                         now))
 
