@@ -83,3 +83,47 @@ def test_an_aborted_mission_names_its_node_log(tmp_path, ros_env):
     kept = Path(match.group(1))
     assert kept.is_file() and kept.parent.parent == tmp and "[mission_planner]" in kept.read_text()
     assert [p.name for p in tmp.iterdir()] == [kept.parent.name]
+
+
+@pytest.fixture
+def read_only_dir(tmp_path):
+    """A read-only tmpfs (root only: skipped otherwise); a chmod'ed directory does not stop root."""
+    import os
+    import subprocess
+
+    if os.geteuid() != 0:
+        pytest.skip("a read-only file system is simulated with a read-only tmpfs, and mounting one needs root")
+    path = tmp_path / "ro"
+    path.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "ro,size=64k", "tmpfs", str(path)], check=False).returncode:
+        pytest.skip("cannot mount a tmpfs")
+    yield path
+    subprocess.run(["umount", "-l", str(path)], check=False)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["mission", "guillemot", "--rerun", "{ro}/x.rrd"], "--rerun '{ro}/x.rrd': directory '{ro}' is not writable"),
+    (["mission", "guillemot", "--record", "{ro}/bag"], "--record '{ro}/bag': directory '{ro}' is not writable"),
+    (["bag", "record", "{ro}/bag", "--duration", "1"],
+     "error: recorder: bag output '{ro}/bag': cannot create directory (Read-only file system)"),
+])
+def test_outputs_on_a_read_only_file_system_are_one_line_exit_2(tmp_path, read_only_dir, ros_env, argv, message):
+    run = cli([a.format(ro=read_only_dir) for a in argv], ros_env, tmp_path, timeout=60)
+    err = run.stderr.strip()
+    assert run.returncode == 2 and message.format(ro=read_only_dir) in err and len(err.splitlines()) == 1, err
+
+
+def test_the_rerun_bridge_refuses_an_output_it_cannot_write(tmp_path, read_only_dir, ros_env):
+    """The node itself (e.g. an ``output`` in a user's --params file): one ``error:`` line, exit 2."""
+    import subprocess
+    import sys
+
+    from test_bag_support import REPO
+
+    params = tmp_path / "bridge.yaml"
+    params.write_text(f"rerun_bridge:\n  ros__parameters:\n    output: {read_only_dir}/x.rrd\n")
+    run = subprocess.run([sys.executable, "-m", "wing_model.nodes.rerun_bridge", "--ros-args", "--params-file",
+                          str(params)], env=ros_env, cwd=REPO, capture_output=True, text=True, timeout=60, check=False)
+    assert run.returncode == 2, run.stdout + run.stderr
+    assert run.stderr.strip() == f"error: rerun_bridge: rerun output '{read_only_dir}/x.rrd': directory " \
+                                 f"'{read_only_dir}' is not writable", run.stderr

@@ -43,19 +43,24 @@ def add_parser(subparsers) -> None:
 def _check_inputs(args) -> tuple[object, list[Path]]:
     """Validate everything before a process starts; returns (mission, extra parameter files)."""
     from wing_model.cli.launch import check_params_file, parse_speed
+    from wing_model.cli.output import check_parent_writable
     from wing_model.mission.model import load_mission
 
     mission = load_mission(args.mission)  # ConfigError: one line naming the file / phase / key
     if args.speed is not None:
         parse_speed(args.speed)
     extra = [check_params_file(name) for name in args.params]
-    if args.record is not None and Path(args.record).exists():
-        raise UserError(f"--record {args.record!r} already exists; give a new directory (a bag is never overwritten)")
+    if args.record is not None:
+        if Path(args.record).exists():
+            raise UserError(f"--record {args.record!r} already exists; give a new directory (a bag is never "
+                            "overwritten)")
+        check_parent_writable(Path(args.record), f"--record {args.record!r}")
     if args.rerun is not None:
         if not args.rerun.endswith(".rrd"):
             raise UserError(f"--rerun {args.rerun!r}: expected a file name ending in .rrd")
         if Path(args.rerun).exists():
             raise UserError(f"--rerun {args.rerun!r} already exists; give a new file name")
+        check_parent_writable(Path(args.rerun), f"--rerun {args.rerun!r}")
     return mission, extra
 
 

@@ -3,7 +3,7 @@
 :class:`Progress` is a tqdm bar on a terminal and plain ``label: done/total ...`` lines otherwise, one
 class for every command (chart panels, optimiser generations, reproduce steps), so a log or a pipe
 gets the same kind of line everywhere. :func:`output_dir` makes an ``--out`` directory or says in one
-line why it cannot.
+line why it cannot; :func:`check_parent_writable` does the same for a file or bag about to be created.
 """
 
 from __future__ import annotations
@@ -25,6 +25,16 @@ def output_dir(text: str, flag: str = "--out") -> Path:
     if not os.access(out, os.W_OK | os.X_OK):
         raise UserError(f"{flag} {text}: directory is not writable")
     return out
+
+
+def check_parent_writable(path: Path, what: str) -> None:
+    """A one-line UserError naming ``what`` (e.g. ``"--rerun 'x.rrd'"``) unless ``path``'s directory exists and
+    is writable: checked before anything starts, not found out by a node half-way through a run."""
+    parent = path.resolve().parent
+    if not parent.is_dir():
+        raise UserError(f"{what}: directory {str(parent)!r} does not exist")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise UserError(f"{what}: directory {str(parent)!r} is not writable")
 
 
 class Progress:

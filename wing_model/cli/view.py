@@ -16,6 +16,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+from wing_model.cli.output import check_parent_writable
 from wing_model.errors import UserError
 
 #: (low, high) of the numeric flags; the rerun_bridge parameters have the same ranges.
@@ -65,6 +66,7 @@ def _check_output(out: Path) -> None:
         raise UserError(f"rerun output {str(out)!r}: directory {str(out.parent)!r} does not exist")
     if out.is_dir():
         raise UserError(f"rerun output {str(out)!r}: is a directory")
+    check_parent_writable(out, f"rerun output {str(out)!r}")
 
 
 def _convert(source: Path, out: Path, args):

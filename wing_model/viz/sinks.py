@@ -8,6 +8,7 @@ gRPC proxy and the web viewer, and the recording streams to it.
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 import sys
@@ -119,6 +120,8 @@ def open_recording(mode: str = "file", output: str | Path | None = None, *, conn
             raise UserError(f"rerun output {str(out)!r}: expected a file name ending in .rrd")
         if not out.parent.is_dir():
             raise UserError(f"rerun output {str(out)!r}: directory {str(out.parent)!r} does not exist")
+        if not os.access(out.parent, os.W_OK):  # rerun's FileSink would fail at set_sinks (RuntimeError)
+            raise UserError(f"rerun output {str(out)!r}: directory {str(out.parent)!r} is not writable")
     rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id)
     blueprint = build_blueprint()
     sinks: list = [rr.FileSink(out)] if out is not None else []
@@ -133,5 +136,8 @@ def open_recording(mode: str = "file", output: str | Path | None = None, *, conn
         server = start_web_server(grpc_port, web_port)
         sinks.append(rr.GrpcSink(f"rerun+http://{LOOPBACK}:{grpc_port}/proxy"))
         url = web_url(web_port, grpc_port)
-    rec.set_sinks(*sinks, default_blueprint=blueprint)
+    try:
+        rec.set_sinks(*sinks, default_blueprint=blueprint)
+    except RuntimeError as exc:  # e.g. the file cannot be created after all (rerun's message is one line)
+        raise UserError(f"rerun output {str(out)!r}: {str(exc).splitlines()[0]}") from None
     return RecordingTarget(rec, mode, out, url, server)
