@@ -108,9 +108,7 @@ class Recovery:
 
 def _discard(writer: BagWriter, existed: bool) -> None:
     """Remove what a failed recovery wrote (the output did not exist or was an empty directory)."""
-    stream = getattr(writer, "_stream", None)
-    if stream is not None:
-        stream.close()
+    writer.abort()
     if existed:
         for child in writer.bag_dir.iterdir():
             child.unlink()
