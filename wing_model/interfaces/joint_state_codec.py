@@ -16,9 +16,9 @@ import numpy as np
 
 from wing_model.interfaces.time import NS_PER_S
 from wing_model.interfaces.trajectory_codec import (
+    read_f64_sequence,
     read_header,
     read_strings,
-    read_u32,
     write_header,
     write_strings,
 )
@@ -45,16 +45,9 @@ def layout(buf) -> JointStateLayout:
     names, pos = read_strings(buf, pos)
     sizes, data = [], []
     for _ in FIELDS:
-        pos += -pos % 4
-        n = read_u32(buf, pos)
-        pos += 4
-        if n:
-            pos += -pos % 8
-        if pos + 4 + 8 * n > len(buf):
-            raise ValueError(f"truncated message: {len(buf)} bytes, needs {pos + 4 + 8 * n}")
+        n, start, pos = read_f64_sequence(buf, pos)
         sizes.append(n)
-        data.append(pos)
-        pos += 8 * n
+        data.append(start)
     return JointStateLayout(stamp, frame_id, names, tuple(sizes), tuple(data), pos)
 
 

@@ -83,6 +83,19 @@ def read_strings(buf, pos: int) -> tuple[list[str], int]:
     return names, pos
 
 
+def read_f64_sequence(buf, pos: int) -> tuple[int, int, int]:
+    """A sequence<double> at payload offset ``pos`` (before alignment): ``(length n, payload offset of its
+    first double, offset after it)``; ValueError when the doubles run past the end of ``buf``."""
+    pos += -pos % 4
+    n = read_u32(buf, pos)
+    pos += 4
+    if n:
+        pos += -pos % 8
+    if pos + 4 + 8 * n > len(buf):
+        raise ValueError(f"truncated message: {n} doubles at byte {pos + 4} run past its {len(buf)} bytes")
+    return n, pos, pos + 8 * n
+
+
 def write_string(out: bytearray, text: str) -> None:
     """Append a CDR string to ``out`` (which starts with the encapsulation header)."""
     out += b"\x00" * (-(len(out) - 4) % 4)
@@ -263,17 +276,8 @@ def _walk(buf) -> Trajectory:
     offsets = np.empty(n_points, dtype=np.int64)
     for i in range(n_points):
         for col in columns:
-            pos += -pos % 4
-            n = read_u32(buf, pos)
-            pos += 4
-            if n:
-                pos += -pos % 8
-                if pos + 4 + 8 * n > len(buf):
-                    raise ValueError(f"truncated message: point {i} needs {8 * n} bytes of doubles")
-                col.append(np.frombuffer(buf, dtype="<f8", count=n, offset=pos + 4))
-            else:
-                col.append(np.zeros(0))
-            pos += 8 * n
+            n, data, pos = read_f64_sequence(buf, pos)
+            col.append(np.frombuffer(buf, dtype="<f8", count=n, offset=data + 4) if n else np.zeros(0))
         pos += -pos % 4
         if pos + 12 > len(buf):
             raise ValueError(f"truncated message: point {i} has no time_from_start")
