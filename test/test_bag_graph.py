@@ -20,7 +20,8 @@ from conftest import next_domain_id
 from test_bag_support import REPO, stop
 
 from wing_model.bag import bag_info, iter_messages, recorder_command
-from wing_model.launcher import Launcher, NodeSpec, default_params_files, graph_specs
+from wing_model.graph.supervisor import ProcessSpec, Supervisor
+from wing_model.graph.topology import launch_specs
 
 DURATION = 3.0  # simulated s: chunks at k / 9 s for k = 0 .. 26
 CHUNKS = 27
@@ -83,16 +84,16 @@ def graph_bag(tmp_path_factory):
 
     out = tmp_path_factory.mktemp("graph") / "graph"
     env = _env()
-    specs = [NodeSpec("recorder", "recorder", [], {"output": str(out), "use_sim_time": True,
-                                                   "exclude": NOT_REPLAYED, "flush_interval": 0.1,
-                                                   "discovery_period": 0.05})]
-    specs += graph_specs(default_params_files(), {"duration": DURATION, "speed_factor": 0.0, "exit_when_done": True,
+    specs = [ProcessSpec("recorder", "recorder", [], {"output": str(out), "use_sim_time": True,
+                                                      "exclude": NOT_REPLAYED, "flush_interval": 0.1,
+                                                      "discovery_period": 0.05})]
+    specs += launch_specs(generator={"duration": DURATION, "speed_factor": 0.0, "exit_when_done": True,
                                                   "wait_for_odometry": True})
     for spec in specs:  # estimator and monitor pair every chunk with its odometry, as in the replay below
         if spec.name in ("force_estimator", "power_monitor"):
             spec.parameters["wait_for_odometry"] = True
     log = io.StringIO()
-    launcher = Launcher(specs, env=env, output=log)
+    launcher = Supervisor(specs, env=env, output=log)
     probe = Probe(int(env["ROS_DOMAIN_ID"]))
     try:
         launcher.start()
@@ -155,14 +156,14 @@ def test_replay_into_estimator_and_monitor_reproduces_torques_and_power(graph_ba
                          discovery_period=0.05),
         env=env, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
     )
-    specs = [s for s in graph_specs(default_params_files()) if s.name in ("force_estimator", "power_monitor")]
+    specs = [s for s in launch_specs() if s.name in ("force_estimator", "power_monitor")]
     assert len(specs) == 2
     topics = ["/setpoints", "/clock"]
     if "/odom" in bag_info(graph_bag).topics:  # the flow condition came from odometry: replay it too
         topics.append("/odom")
         for spec in specs:  # both pair each chunk with its odometry (the power monitor: eq 26 in air)
             spec.parameters["wait_for_odometry"] = True
-    launcher = Launcher(specs, env=env, output=io.StringIO())
+    launcher = Supervisor(specs, env=env, output=io.StringIO())
     try:
         launcher.start()
         play = _play(env, graph_bag, "--topics", *topics)
