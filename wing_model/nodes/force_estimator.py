@@ -12,10 +12,12 @@ start after the previous accepted chunk's last sample is rejected whole; an ``od
 non-finite value or a stamp not after the previous one is rejected. With the generator's chunking in the
 node's parameter files (as in every graph), a ``setpoints`` stamp must also pass the stamp gate
 (wing_model.interfaces.stamp_gate: on the chunk grid, after the last accepted chunk and at most
-``max_chunks_in_flight`` + 2 chunks ahead of it; a first chunk: 0, or near the node's ``/clock``), and an
-``odom`` stamped more than that window ahead of the node's ``/clock`` and of the last accepted chunk is
-refused with a (throttled) warning: it is not from this graph's lock-step and must not stand in for the
-flow of earlier chunks (with ``wait_for_odometry`` it would release them with an older flow). A refused
+``max_chunks_in_flight`` + 2 chunks ahead of it; a first chunk: 0, or near the node's ``/clock``). An
+``odom`` stamped more than that window ahead of the node's ``/clock`` and of the last accepted chunk gets a
+(throttled) warning and never becomes the odom order reference (the real stream after it is still
+accepted, so chunks keep their own flow); beyond the planned run as well (the generator's ``duration`` +
+one chunk, or a day when unbounded, e.g. a forged 1e6 s) it is refused: it cannot belong to this graph's
+lock-step and, with ``wait_for_odometry``, would release every held chunk with an older flow. A refused
 stamp never becomes the reference. Rejections are counted per topic and kind on /diagnostics (WARN, at
 once and every ``DIAGNOSTICS_PERIOD`` s) and never reach the physics or ``estimated_torques``.
 """
@@ -140,8 +142,9 @@ class ForceEstimator(Node):
         now = self.get_clock().now().nanoseconds if self._sim_time else 0
         return now if now > 0 else None
 
-    def _future_problem(self, stamp: int) -> str | None:
-        """Why an odom stamped ``stamp`` ns is too far ahead of the clock and the last accepted chunk."""
+    def _ahead(self, stamp: int) -> str | None:
+        """Why an odom stamped ``stamp`` ns is further ahead of the clock and the last accepted chunk than
+        the in-flight window (None = it is not)."""
         if self._gate is None:
             return None
         return self._gate.ahead_problem(stamp, max(self._now_ns() or 0, self._gate.last_ns or 0))
@@ -149,10 +152,16 @@ class ForceEstimator(Node):
     def _on_odom(self, msg: Odometry) -> None:
         stamp = common.stamp_ns(msg.header.stamp)
         problem = validation.odometry_problem(msg)
-        future = problem is None and (problem := self._future_problem(stamp)) is not None
-        if not self.validator.accept("odom", problem, stamp):
-            self._reject(future)
+        ahead = self._ahead(stamp) if problem is None else None
+        if ahead and stamp > self._gate.first_bound_ns:
+            problem = f"{ahead}, beyond the planned run ({self._gate.first_bound_ns} ns)"
+        # ahead of the window but within the run: used for its own time on, never the order reference
+        if not self.validator.accept("odom", problem, None if ahead else stamp):
+            self._reject(future=ahead is not None)
             return
+        if ahead:
+            self.get_logger().warning(f"future-stamped odom kept for its own time only (not the order "
+                                      f"reference): {ahead}", throttle_duration_sec=1.0)
         self._odom.add(stamp, medium_of(msg.pose.pose.position.z), msg.twist.twist.linear.x)
         self._drain()
 
