@@ -8,7 +8,7 @@ mock_actuator:
     bandwidth_hz: [40.0, 40.0, 10.0]     # Hz closed-loop natural frequency (-3 dB at damping 0.707)
     damping_ratio: 0.7071
     max_velocity: [40.0, 40.0, 5.0]      # rad/s (the 9 Hz, 31 deg aerial roll peaks at 30.6 rad/s)
-    max_effort: [2.0, 0.5, 1.0]          # N m
+    max_effort: [8.0, 2.0, 2.0]          # N m (the model wing needs 5.6 / 1.4 / 0.9 N m at most: docs/hardware_interface.md)
     inertia: [2.0e-4, 5.0e-5, 1.0e-4]    # kg m^2, rotor reflected through the gearbox + wing
     delay: 0.0                           # s transport delay (rounded to whole samples)
     noise_position: 0.0                  # rad (std dev), measured outputs only

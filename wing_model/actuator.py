@@ -8,17 +8,26 @@ position-only controller whose closed loop, without limits, is the second-order 
 so that with the default ``zeta = 1/sqrt(2)`` the measured amplitude is exactly ``1/sqrt(2)``
 (-3 dB) of the setpoint amplitude, lagging by 90 degrees, at ``bandwidth_hz``.
 
-Torque. The load on the joint (fluid, inertia of the wing) is taken as the load at the *setpoint*
-motion: ``tau_load = tau_ff - I qdd_ref`` where ``tau_ff`` is the feed-forward torque the force
-estimator computed for the setpoint (``effort`` of ``estimated_torques``; without it ``tau_ff =
-I qdd_ref``, a pure-inertia load). The motor torque needed for the controller's acceleration
-``a_des = w^2 (q_ref - q) - 2 zeta w qd`` is then ``tau = tau_ff + I (a_des - qdd_ref)``; it is
-clipped to ``+-max_effort`` and the joint accelerates with ``qdd = qdd_ref + (tau - tau_ff) / I``.
-The joint velocity is clipped to ``+-max_velocity`` (a motor's speed limit). The measured effort is
-the clipped ``tau``: joint power ``tau * qd`` then shows the effect of the limits.
+Torque. The load on the joint (fluid, inertia of the wing) at the *setpoint* motion is
+``u = tau_ff - I qdd_ref`` where ``tau_ff`` is the feed-forward torque the force estimator computed
+for the setpoint (``effort`` of ``estimated_torques``; without it ``tau_ff = I qdd_ref``, no load).
+The joint moves with the servo's response, not with the setpoint, so the load it feels is taken at
+the *measured* motion: ``L = H[u]``, the setpoint load passed through the same closed loop ``H`` as
+the position (a second state per joint, integrated with it). For a load linear in the joint state
+(inertia, added mass, a linear damper or spring) this is exactly the load at the measured motion; for
+the quadratic drag it is exact for the load's fundamental harmonic, which is the only one a harmonic
+stroke's velocity takes power from. The motor torque for the controller's acceleration
+``a_des = w^2 (q_ref - q) - 2 zeta w qd`` is ``tau = L + I a_des``, clipped to ``+-max_effort``; the
+joint accelerates with ``qdd = (tau - L) / I`` (= ``a_des`` below the limit) and its velocity is
+clipped to ``+-max_velocity``. The measured effort is ``tau`` at the sample's state, so the measured
+joint power ``tau * qd`` is the power the measured motion takes; over whole strokes it equals the
+commanded ``tau_ff * qd_ref`` times ``|H|^2`` at the stroke frequency (docs/hardware_interface.md,
+"Measured power"). At a limit the load still follows ``H[u]``, not the slowed joint: saturated
+samples are counted and their power is not comparable.
 
 Integration: Heun's method (RK2) with ``substeps`` per sample interval (chosen so that
-``w h <= 0.25``); the setpoint is held to first order inside an interval (``q_ref + s qd_ref``).
+``w h <= 0.25``); setpoint position and load are interpolated linearly inside an interval (the same
+input hold for both, so that the load keeps the motion's phase).
 
 Delay: the servo sees setpoint sample ``i - delay_samples`` at sample ``i`` (a pure transport delay;
 before enough samples exist it sees the first one). Noise: zero-mean Gaussian noise of the given
@@ -116,6 +125,8 @@ class ServoBank:
         self.tau = np.zeros(self.n)
         self.time: float | None = None  # s, time of the last sample simulated
         self._delay_line: deque[np.ndarray] = deque()  # rows [q, qd, qdd, tau_ff] of recent inputs
+        self._load = self._load_rate = self._load_in = None  # (J,) load filter: N m, N m/s, last input N m
+        self._q_in: np.ndarray | None = None  # (J,) rad, the last setpoint position (the interpolation's start)
         self._initialised = initial_position is not None
 
     def substeps(self, dt: float) -> int:
@@ -150,44 +161,56 @@ class ServoBank:
         qdd_ref = zeros if acceleration is None else np.asarray(acceleration, dtype=float).reshape(q_ref.shape)
         tau_ff = self._inertia * qdd_ref if effort is None else np.asarray(effort, dtype=float).reshape(q_ref.shape)
         ref = self._delayed(np.stack([q_ref, qd_ref, qdd_ref, tau_ff], axis=1))
+        load_ref = ref[:, 3] - self._inertia * ref[:, 2]  # (T, J) N m, the load at the setpoint motion
         if not self._initialised:  # start at rest on the first setpoint, no start-up transient
             self.q = ref[0, 0].copy()
             self._initialised = True
+        if self._load is None:  # the load filter starts at rest on the first load
+            self._load, self._load_rate, self._load_in = load_ref[0].copy(), np.zeros(self.n), load_ref[0].copy()
+            self._q_in = ref[0, 0].copy()
         if self.time is None:
             self.time = float(t[0])
         vmax, tmax = self._vmax, self._tmax
         out_q, out_qd, out_tau = (np.empty_like(q_ref) for _ in range(3))
         sat_tau = np.zeros(self.n, dtype=int)
         sat_vel = np.zeros(self.n, dtype=int)
-        q, qd = self.q, self.qd
+        q, qd, load, load_d, u0, p0 = self.q, self.qd, self._load, self._load_rate, self._load_in, self._q_in
+        w, zw2 = self._w, 2.0 * self._zeta * self._w
         for i in range(len(t)):
             dt = float(t[i]) - self.time
-            r_q, r_qd, r_qdd, r_tau = ref[i]
+            p1, u1 = ref[i, 0], load_ref[i]
             if dt > 0:
                 m = self.substeps(dt)
                 h = dt / m
-                for k in range(m):  # Heun (RK2) on the clipped dynamics, then the speed limit
-                    s = k * h  # time into the interval; the setpoint is held to first order
-                    a1, tau = self._accel(q, qd, r_q - r_qd * (dt - s), r_qdd, r_tau)
+                for k in range(m):  # Heun (RK2) on the clipped dynamics and the load filter, then the speed limit
+                    fa, fb = k / m, (k + 1) / m  # fractions of the interval; setpoint and load interpolated linearly
+                    ua, ub = u0 + (u1 - u0) * fa, u0 + (u1 - u0) * fb
+                    a1 = self._accel(q, qd, p0 + (p1 - p0) * fa, load)[0]
+                    l1 = w * w * (ua - load) - zw2 * load_d
                     q1, qd1 = q + h * qd, np.clip(qd + h * a1, -vmax, vmax)
-                    a2, tau = self._accel(q1, qd1, r_q - r_qd * (dt - s - h), r_qdd, r_tau)
+                    load1, load_d1 = load + h * load_d, load_d + h * l1
+                    a2 = self._accel(q1, qd1, p0 + (p1 - p0) * fb, load1)[0]
+                    l2 = w * w * (ub - load1) - zw2 * load_d1
                     q = q + 0.5 * h * (qd + qd1)
                     qd = np.clip(qd + 0.5 * h * (a1 + a2), -vmax, vmax)
-            else:  # the first sample ever: nothing to integrate, report the torque at rest
-                tau = self._accel(q, qd, r_q, r_qdd, r_tau)[1]
+                    load, load_d = load + 0.5 * h * (load_d + load_d1), load_d + 0.5 * h * (l1 + l2)
+            tau = self._accel(q, qd, p1, load)[1]  # the motor torque at the sample's state
+            u0, p0 = u1, p1
             sat_tau += np.abs(tau) >= tmax
             sat_vel += np.abs(qd) >= vmax
             out_q[i], out_qd[i], out_tau[i] = q, qd, tau
             self.time = float(t[i])
         self.q, self.qd, self.tau = q, qd, out_tau[-1].copy()
+        self._load, self._load_rate, self._load_in, self._q_in = load, load_d, u0, p0
         return Measured(*self._add_noise(out_q, out_qd, out_tau), sat_tau, sat_vel)
 
-    def _accel(self, q, qd, q_ref, qdd_ref, tau_ff):
-        """(joint acceleration rad/s^2, clipped motor torque N m), each (J,), for state q, qd."""
+    def _accel(self, q, qd, q_ref, load):
+        """(joint acceleration rad/s^2, clipped motor torque N m), each (J,), for state q, qd and the load
+        (N m) at the measured motion: the controller asks for the load plus I * a_des."""
         w = self._w
         a_des = w * w * (q_ref - q) - 2.0 * self._zeta * w * qd
-        tau = np.clip(tau_ff + self._inertia * (a_des - qdd_ref), -self._tmax, self._tmax)
-        return qdd_ref + (tau - tau_ff) / self._inertia, tau
+        tau = np.clip(load + self._inertia * a_des, -self._tmax, self._tmax)
+        return (tau - load) / self._inertia, tau
 
     def _add_noise(self, q, qd, tau):
         if not self.noise.enabled:

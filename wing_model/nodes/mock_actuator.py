@@ -16,6 +16,7 @@ base (setpoints are ignored and counted) until ``~/reset`` or ``estop: false``; 
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 
@@ -120,6 +121,7 @@ class MockActuator(Node):
 
         self.validator = validation.InputValidator()
         self.bank: ServoBank | None = None
+        self._held: ServoBank | None = None  # the watchdog hold's servos (a copy: see _hold_step)
         self.state = WAITING
         self._reason = "waiting for setpoints"
         self._dt = None  # s between setpoint samples (from the first chunk)
@@ -172,6 +174,7 @@ class MockActuator(Node):
             measured = self.bank.hold(times[keep], self._target)
         else:
             if self.state != TRACKING:
+                self._held = None  # the hold's copy is dropped: tracking goes on from the frozen state
                 self._set_state(TRACKING, "tracking setpoints")
             def sel(a):
                 return None if a is None else a[keep]
@@ -197,6 +200,7 @@ class MockActuator(Node):
                 and now - self._last_chunk_wall > self._v["setpoint_timeout"]):
             self.counts["timeouts"] += 1
             self._target = self._hold_target()
+            self._held = copy.deepcopy(self.bank) if self.bank is not None else None
             self._set_state(HOLD, f"no setpoints for more than {self._v['setpoint_timeout']:g} s: holding "
                                   f"{np.degrees(self._target).round(2).tolist()} deg")
         if self.state in (HOLD, ESTOP) and self.bank is not None and self._last_chunk_wall is not None:
@@ -208,13 +212,17 @@ class MockActuator(Node):
         """Advance the held servos by the wall time since the last output and publish the newest sample.
 
         Simulated time is frozen while no setpoints arrive (as /clock is), so the sample is stamped with
-        the last setpoint sample time, like a ros2_control broadcaster stamping with a stopped clock.
+        the last setpoint sample time, like a ros2_control broadcaster stamping with a stopped clock. A
+        watchdog hold moves a copy of the servos (``_held``): no simulated time passes, so the next chunk
+        continues from the state at the frozen time and the run does not depend on how long (wall time)
+        the stream stalled. An e-stop moves the servos themselves (it acts on the setpoints' time base).
         """
         elapsed = now - max(self._last_chunk_wall, self._last_hold_wall)
         n = int(min(max(round(elapsed / self._dt), 1), 1000))
-        frozen = self.bank.time
-        measured = self.bank.hold(frozen + self._dt * np.arange(1, n + 1), self._target)
-        self.bank.time = frozen
+        bank = self._held if self.state == HOLD and self._held is not None else self.bank
+        frozen = bank.time
+        measured = bank.hold(frozen + self._dt * np.arange(1, n + 1), self._target)
+        bank.time = frozen
         self._last_hold_wall = now
         last = type(measured)(*(a[-1:] for a in (measured.position, measured.velocity, measured.effort)),
                               measured.effort_saturated, measured.velocity_saturated)
@@ -224,6 +232,7 @@ class MockActuator(Node):
         if self.state == ESTOP:
             return
         self._target = self._hold_target()
+        self._held = None  # the e-stop moves the servos themselves, from the state at the frozen time
         self._set_state(ESTOP, f"e-stop ({source}): holding {np.degrees(self._target).round(2).tolist()} deg")
         if self.bank is not None and self.bank.time is not None:
             self._last_hold_wall = 0.0
