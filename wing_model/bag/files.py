@@ -8,6 +8,7 @@ structure); anything wrong is one :class:`~wing_model.errors.UserError` line nam
 
 from __future__ import annotations
 
+import os
 import stat
 from pathlib import Path
 
@@ -32,14 +33,19 @@ def _mode(st_mode: int) -> str | None:
     return None if stat.S_ISREG(st_mode) else "not a regular file"
 
 
-def _regular(path: Path, what: str) -> int:
-    """Size of ``path``; UserError unless it is a regular file (opening a FIFO would block)."""
+def _stat(path: Path, what: str, missing: str = "does not exist") -> os.stat_result:
+    """``path.stat()``; one-line UserError naming ``what`` when it is missing or unreadable."""
     try:
-        st = path.stat()
+        return path.stat()
     except FileNotFoundError:
-        raise UserError(f"{what} {str(path)!r}: does not exist") from None
+        raise UserError(f"{what} {str(path)!r}: {missing}") from None
     except OSError as exc:
         raise UserError(f"{what} {str(path)!r}: cannot read ({exc.strerror})") from None
+
+
+def _regular(path: Path, what: str) -> int:
+    """Size of ``path``; UserError unless it is a regular file (opening a FIFO would block)."""
+    st = _stat(path, what)
     if (mode := _mode(st.st_mode)) is not None:
         raise UserError(f"{what} {str(path)!r}: is {mode}, not a regular file")
     return st.st_size
@@ -63,12 +69,7 @@ def _read_metadata(meta_path: Path) -> dict:
 def resolve_bag(path: str | Path) -> tuple[list[Path], dict | None]:
     """MCAP files of a bag directory (from ``metadata.yaml``) or a plain file, and the metadata mapping."""
     path = Path(path)
-    try:
-        st = path.stat()
-    except FileNotFoundError:
-        raise UserError(f"bag {str(path)!r}: does not exist (give a bag directory or an .mcap file)") from None
-    except OSError as exc:
-        raise UserError(f"bag {str(path)!r}: cannot read ({exc.strerror})") from None
+    st = _stat(path, "bag", "does not exist (give a bag directory or an .mcap file)")
     if stat.S_ISREG(st.st_mode):
         return [path], None
     if not stat.S_ISDIR(st.st_mode):
