@@ -142,7 +142,7 @@ def test_estop_goes_to_the_safe_state_and_reset_resumes(rig):
     assert h.last("actuator")["_level"] == b"\x02"  # ERROR
     ignored = int(h.last("actuator")["ignored_in_estop"])
     n = len(h.states)
-    big = chunk(1000, value=1.0)  # far ahead in time: setpoints must be ignored while stopped
+    big = chunk(20, value=1.0)  # ahead in time (within the in-flight window): ignored while stopped
     h.pub.publish(big)
     h.spin_until(lambda: int(h.last("actuator").get("ignored_in_estop", 0)) == ignored + 1, what="ignored count")
     h.spin_until(lambda: len(h.states) >= n + N, what="states of the ignored chunk")
@@ -152,7 +152,7 @@ def test_estop_goes_to_the_safe_state_and_reset_resumes(rig):
     assert not h.call(h.estop).message == ""
     assert h.call(h.reset).success
     assert not h.call(h.reset).success  # not in e-stop any more
-    h.pub.publish(chunk(1001, value=1.0))
+    h.pub.publish(chunk(21, value=1.0))
     h.spin_until(lambda: h.last("actuator").get("state") == "TRACKING", what="TRACKING after reset")
 
 

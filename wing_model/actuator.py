@@ -42,12 +42,18 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 SQRT_HALF = 1.0 / math.sqrt(2.0)
 MAX_STEP = 0.25  # largest w * h of one integration substep (w rad/s, h s)
+MAX_INTERVAL_SUBSTEPS = 100_000  # substeps of one sample interval beyond which step() refuses it
+
+
+class Interrupted(RuntimeError):
+    """ServoBank.step stopped because its ``stop`` callable said so."""
 
 
 @dataclass(frozen=True)
@@ -145,7 +151,8 @@ class ServoBank:
             out[i] = self._delay_line.popleft()
         return out
 
-    def step(self, times, position, velocity=None, acceleration=None, effort=None) -> Measured:
+    def step(self, times, position, velocity=None, acceleration=None, effort=None, *,
+             stop: Callable[[], bool] | None = None) -> Measured:
         """Simulate the servos through one chunk of setpoints and return what the sensors measure.
 
         Args:
@@ -153,6 +160,11 @@ class ServoBank:
             position: (T, J) rad setpoint positions.
             velocity, acceleration: (T, J) rad/s, rad/s^2 setpoint derivatives (None = zeros).
             effort: (T, J) N m feed-forward torque for the setpoint motion (None = inertia * acceleration).
+            stop: asked before each sample; True raises :class:`Interrupted` (a node shutting down), the
+                state then being that of the last sample simulated.
+
+        An interval longer than ``MAX_INTERVAL_SUBSTEPS`` substeps raises ValueError before anything is
+        integrated (the caller bounds its input: the mock's stamp gate).
         """
         t = np.asarray(times, dtype=float)
         q_ref = np.asarray(position, dtype=float).reshape(len(t), self.n)
@@ -170,6 +182,9 @@ class ServoBank:
             self._q_in = ref[0, 0].copy()
         if self.time is None:
             self.time = float(t[0])
+        longest = float(np.max(np.diff(np.concatenate([[self.time], t])))) if len(t) else 0.0
+        if self.substeps(longest) > MAX_INTERVAL_SUBSTEPS:
+            raise ValueError(f"sample interval {longest:g} s needs more than {MAX_INTERVAL_SUBSTEPS} substeps")
         vmax, tmax = self._vmax, self._tmax
         out_q, out_qd, out_tau = (np.empty_like(q_ref) for _ in range(3))
         sat_tau = np.zeros(self.n, dtype=int)
@@ -177,6 +192,9 @@ class ServoBank:
         q, qd, load, load_d, u0, p0 = self.q, self.qd, self._load, self._load_rate, self._load_in, self._q_in
         w, zw2 = self._w, 2.0 * self._zeta * self._w
         for i in range(len(t)):
+            if stop is not None and stop():
+                self.q, self.qd, self._load, self._load_rate, self._load_in, self._q_in = q, qd, load, load_d, u0, p0
+                raise Interrupted(f"stopped at sample {i} of {len(t)}")
             dt = float(t[i]) - self.time
             p1, u1 = ref[i, 0], load_ref[i]
             if dt > 0:

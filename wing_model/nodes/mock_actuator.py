@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import copy
 import math
+import sys
 import time
 
 import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
@@ -31,11 +32,13 @@ from rclpy.parameter import Parameter
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 
-from wing_model.actuator import Noise, ServoBank, ServoParams
-from wing_model.interfaces import diagnostics, joint_state_codec, trajectory_codec, validation
+from wing_model.actuator import Interrupted, Noise, ServoBank, ServoParams
+from wing_model.interfaces import diagnostics, joint_state_codec, stamp_gate, trajectory_codec, validation
 from wing_model.nodes import common
 from wing_model.nodes.common import ParameterSpec as P
 
+#: The in-flight window a gate made from the first chunk assumes (the generator's largest max_chunks_in_flight).
+FALLBACK_WINDOW = 32
 WAITING, TRACKING, HOLD, ESTOP = "WAITING", "TRACKING", "HOLD", "ESTOP"
 LEVELS = {WAITING: diagnostics.OK, TRACKING: diagnostics.OK, HOLD: diagnostics.WARN, ESTOP: diagnostics.ERROR}
 
@@ -120,6 +123,11 @@ class MockActuator(Node):
         self.create_service(Trigger, "~/reset", self._srv_reset)
 
         self.validator = validation.InputValidator()
+        # setpoint stamps on the generator's chunk grid, at most its in-flight window ahead (the chunking from
+        # the generator's entry of this node's parameter files; without it, from the first chunk)
+        self._gate = stamp_gate.from_argv(sys.argv, self.get_namespace())
+        self.validator.set_gate("setpoints", self._gate)
+        self._sim_time = bool(self.get_parameter("use_sim_time").value)
         self.bank: ServoBank | None = None
         self._held: ServoBank | None = None  # the watchdog hold's servos (a copy: see _hold_step)
         self.state = WAITING
@@ -153,7 +161,9 @@ class MockActuator(Node):
         first = last = None
         if problem is None:
             first, last = int(traj.times[0]), int(traj.times[-1])
-        if not self.validator.accept("setpoints", problem, first, last):
+            if self._gate is None:
+                self._fallback_gate(traj)
+        if not self.validator.accept("setpoints", problem, first, last, now_ns=self._now_ns()):
             self.get_logger().error(f"invalid setpoints ignored: {self.validator.last_problem}", throttle_duration_sec=1.0)
             self._publish_diagnostics()
             return
@@ -178,10 +188,31 @@ class MockActuator(Node):
                 self._set_state(TRACKING, "tracking setpoints")
             def sel(a):
                 return None if a is None else a[keep]
-            measured = self.bank.step(times[keep], traj.positions[keep], sel(traj.velocities),
-                                      sel(traj.accelerations), sel(traj.effort))
+            try:
+                measured = self.bank.step(times[keep], traj.positions[keep], sel(traj.velocities),
+                                          sel(traj.accelerations), sel(traj.effort), stop=self._stopping)
+            except Interrupted:
+                return  # shutting down: SIGINT/SIGTERM end the node now, not after the chunk
         self._saturated += np.stack([measured.effort_saturated, measured.velocity_saturated])
         self._publish_states(traj.times[keep], measured)
+
+    def _now_ns(self) -> int | None:
+        """Simulated time from /clock, ns (None: not on sim time or no /clock yet)."""
+        now = self.get_clock().now().nanoseconds if self._sim_time else 0
+        return now if now > 0 else None
+
+    def _stopping(self) -> bool:
+        return not self.context.ok()
+
+    def _fallback_gate(self, traj) -> None:
+        """Without the generator's chunking in the parameter files: a gate with the first chunk's sample rate
+        and size and the largest in-flight window, so one far-off stamp is refused, never integrated."""
+        n = len(traj.times)
+        if n < 2:
+            return
+        rate = common.NS_PER_S * (n - 1) / float(traj.times[-1] - traj.times[0])
+        self._gate = stamp_gate.StampGate.from_chunking(rate, n, FALLBACK_WINDOW)
+        self.validator.set_gate("setpoints", self._gate)
 
     def _publish_states(self, times_ns, measured) -> None:
         for data in joint_state_codec.encode_joint_states(times_ns, self._names, measured.position,
