@@ -98,3 +98,37 @@ class PowerAccumulator:
             ec = energy[i - 1] + frac * (energy[i] - energy[i - 1])
             self._crossings.append((tc, ec))
         del self._crossings[:-2]
+
+
+class MeasuredStates(NamedTuple):
+    """Measured joint states at a chunk's sample times (see :func:`measured_at`)."""
+
+    position: np.ndarray  #: (T, J) rad
+    velocity: np.ndarray  #: (T, J) rad/s
+    effort: np.ndarray  #: (T, J) N m
+    gaps: int  #: sample times whose bracketing states are more than ``max_gap_ns`` apart
+
+
+def measured_at(times_ns, state_times_ns, states, max_gap_ns: int) -> MeasuredStates:
+    """Pair measured states with a chunk by stamp: each sample time takes the state stamped at that time
+    exactly, else the linear interpolation of the two states around it (a driver on its own rate).
+
+    Args:
+        times_ns: (T,) int ns, the chunk's sample times (one outside the states' span takes the nearest
+            end state and counts as a gap).
+        state_times_ns: (M,) int ns, strictly increasing stamps of the measured states (M >= 1).
+        states: (M, 3, J) position, velocity, effort of each state.
+        max_gap_ns: largest spacing of the two states around a sample time that is not counted as a gap
+            (a lost state: the interpolation across it is not a measurement).
+    """
+    t = np.asarray(times_ns, dtype=np.int64)
+    ts = np.asarray(state_times_ns, dtype=np.int64)
+    data = np.asarray(states, dtype=float)
+    hi = np.clip(np.searchsorted(ts, t, side="left"), 0, len(ts) - 1)
+    exact = ts[hi] == t
+    lo = np.clip(hi - 1, 0, len(ts) - 1)
+    span = ts[hi] - ts[lo]
+    frac = np.where(exact | (span == 0), 1.0, (t - ts[lo]) / np.where(span == 0, 1, span).astype(float))
+    at = data[lo] + (data[hi] - data[lo]) * frac[:, None, None]  # integer offsets: no float rounding of stamps
+    gaps = int(np.count_nonzero(~exact & ((span > max_gap_ns) | (t < ts[0]) | (t > ts[-1]))))
+    return MeasuredStates(at[:, 0], at[:, 1], at[:, 2], gaps)

@@ -18,6 +18,7 @@ after the previous chunk's is skipped and counted (``invalid_inputs``), as are b
 from __future__ import annotations
 
 import math
+import sys
 import time
 from collections import deque
 
@@ -32,16 +33,19 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import BatteryState, JointState
 
-from wing_model.interfaces import diagnostics, joint_state_codec, trajectory_codec, validation
+from wing_model.interfaces import diagnostics, joint_state_codec, stamp_gate, trajectory_codec, validation
 from wing_model.mission.energy import AERIAL_POWER_INPUTS, vehicle_aerial_power
 from wing_model.nodes import common, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.flow import FlowTimeline, medium_of
-from wing_model.power_stream import PowerAccumulator
+from wing_model.power_stream import PowerAccumulator, measured_at
 
 #: Fields every estimated_torques point must hold for all six joints.
 REQUIRED = ("positions", "velocities", "effort")
 POWER_SOURCES = ("commanded", "measured")
+#: joint_states reader history: more than the largest window (32 chunks) of the mission's 180-sample chunks
+#: can hold, so a burst of measured states is never dropped before the monitor takes it (docs/hardware_interface.md)
+STATES_DEPTH = 5000
 
 PARAMETERS = [
     P("power_source", Parameter.Type.STRING, common.plain_descriptor(
@@ -105,8 +109,12 @@ class PowerMonitor(Node):
         self._states: list[tuple[int, np.ndarray]] = []  # (stamp ns, (3, 6) position, velocity, effort)
         self._state_names: list[str] | None = None
         self.validator = validation.InputValidator()
+        self._gate = stamp_gate.from_argv(sys.argv, self.get_namespace())  # chunk stamps: grid and window
+        self.validator.set_gate("estimated_torques", self._gate)
+        self._sim_time = bool(self.get_parameter("use_sim_time").value)
+        self.state_gaps = 0  # chunk samples without a measured state within two sample periods
         if self._measured:
-            common.subscription(self, "joint_states", self._on_joint_state, raw=True)
+            common.subscription(self, "joint_states", self._on_joint_state, raw=True, depth=STATES_DEPTH)
 
         self._level = None  # the first chunk's level is published at once
         self._message = "waiting for estimated_torques"
@@ -135,11 +143,28 @@ class PowerMonitor(Node):
         if problem is None:
             problem = validation.trajectory_problem(traj, n_joints=validation.N_JOINTS, required=REQUIRED)
         # the stamp must be after the previous accepted chunk's stamp
-        if not self.validator.accept("estimated_torques", problem, None if problem else traj.stamp):
+        if not self.validator.accept("estimated_torques", problem, None if problem else traj.stamp,
+                                     now_ns=self._now_ns()):
             self._reject()
             return
         self._pending.append(traj)
         self._drain()
+
+    def _now_ns(self) -> int | None:
+        """Simulated time from /clock, ns (None: not on sim time or no /clock yet)."""
+        now = self.get_clock().now().nanoseconds if self._sim_time else 0
+        return now if now > 0 else None
+
+    def _state_ahead(self, stamp: int) -> str | None:
+        """Why a joint state stamped ``stamp`` ns is beyond the in-flight window ahead of the clock and the
+        last chunk (None = it is not, or no gate): such a state would end every pairing, so it is refused."""
+        if self._gate is None:
+            return None
+        reference = max(self._now_ns() or 0, self._gate.last_ns or 0)
+        if reference == 0:
+            return (f"stamp {stamp} ns beyond the planned run ({self._gate.first_bound_ns} ns)"
+                    if stamp > self._gate.first_bound_ns else None)
+        return self._gate.ahead_problem(stamp, reference)
 
     def _on_odom(self, msg: Odometry) -> None:
         stamp = common.stamp_ns(msg.header.stamp)
@@ -180,6 +205,7 @@ class PowerMonitor(Node):
             problem = validation.joint_state_problem(msg, expected_names=self._state_names,
                                                      n_joints=validation.N_JOINTS,
                                                      required=("position", "velocity", "effort"))
+            problem = problem or self._state_ahead(msg.stamp)
         stamp = None if problem else msg.stamp
         if not self.validator.accept("joint_states", problem, stamp):
             self._reject()
@@ -208,11 +234,16 @@ class PowerMonitor(Node):
                 self._set_level(diagnostics.ERROR, f"invalid input: joint_states names {self._state_names} "
                                 f"lack some of {traj.joint_names}")
                 continue
-            t = np.array([s[0] for s in self._states], dtype=float)
+            t = np.array([s[0] for s in self._states], dtype=np.int64)
             data = np.stack([s[1] for s in self._states])[:, :, order]  # (M, 3, 6)
-            at = [np.stack([np.interp(traj.times.astype(float), t, data[:, k, j]) for j in range(len(order))],
-                           axis=1) for k in range(3)]
-            traj.positions, traj.velocities, traj.effort = at
+            period = int(traj.offsets[1] - traj.offsets[0]) if len(traj.offsets) > 1 else 0
+            at = measured_at(traj.times, t, data, 2 * period)
+            if at.gaps:
+                self.state_gaps += at.gaps
+                self.get_logger().warning(f"joint_states: {at.gaps} samples of chunk {traj.stamp} ns without a "
+                                          f"state within two sample periods ({self.state_gaps} so far)",
+                                          throttle_duration_sec=1.0)
+            traj.positions, traj.velocities, traj.effort = at.position, at.velocity, at.effort
             keep = max(int(np.searchsorted(t, traj.times[-1], side="right")) - 1, 0)
             del self._states[:keep]
             self._process(traj, flow)
@@ -273,6 +304,7 @@ class PowerMonitor(Node):
         values = (("energy_used_J", f"{self._acc.total_energy:.6g}"),
                   ("cycle_mean_power_W", f"{self._acc.cycle_mean_total:.6g}"),
                   ("chunks", self._acc.chunks), ("invalid_inputs", self.invalid),
+                  ("measured_gaps", self.state_gaps),
                   ("sim_time_s", f"{self._last_stamp / common.NS_PER_S:.6f}"))
         level = diagnostics.OK if self._level is None else self._level
         self._diag_pub.publish(common.diagnostic_array(self, "power", level, self._message, values, self._last_stamp))
