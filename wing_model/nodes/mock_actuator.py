@@ -10,8 +10,13 @@ Each joint is a :class:`wing_model.actuator.ServoBank` servo. Time comes only fr
 (deterministic, seeded noise). Watchdog (wall clock, since simulated time stops with the setpoints):
 after ``setpoint_timeout`` s without a valid chunk the servos hold the last measured position (or
 ``safe_pose_deg`` when ``use_safe_pose``), publishing at ``hold_rate`` Hz stamped with the frozen
-simulated time (the last sample's), and /diagnostics turns WARN. E-stop: the servos track the safe pose on the setpoints' time
-base (setpoints are ignored and counted) until ``~/reset`` or ``estop: false``; /diagnostics ERROR.
+simulated time (the last sample's), and /diagnostics turns WARN; the hold moves a copy of the servos, so
+the next chunk goes on from the state at the frozen time (a stall's wall-clock length never changes a
+run). E-stop: the servos track the safe pose on the setpoints' time base (setpoints are ignored and
+counted) until ``~/reset`` or ``estop: false``; /diagnostics ERROR. Setpoint stamps go through the stamp
+gate (wing_model.interfaces.stamp_gate; the generator's chunking from this node's parameter files, else
+from the first chunk with a window of ``FALLBACK_WINDOW``): a chunk off the grid or beyond the in-flight
+window is refused and counted, never integrated; a shutdown stops the integration between samples.
 """
 
 from __future__ import annotations

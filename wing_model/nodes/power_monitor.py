@@ -12,7 +12,10 @@ arrived, so the numbers depend only on message contents. Inputs are validated
 (wing_model.interfaces.validation): a chunk that does not decode, lacks six joints x (positions, velocities,
 effort) in every point, holds a non-finite value, has non-increasing ``time_from_start`` or a stamp not
 after the previous chunk's is skipped and counted (``invalid_inputs``), as are bad ``odom`` and
-``joint_states`` messages.
+``joint_states`` messages; chunk stamps also go through the stamp gate (wing_model.interfaces.stamp_gate:
+on the generator's grid, within the in-flight window), and a joint state stamped beyond that window is
+refused. With ``power_source: measured`` the states are paired with a chunk by stamp
+(:func:`wing_model.power_stream.measured_at`; docs/hardware_interface.md, "Measured power").
 """
 
 from __future__ import annotations
