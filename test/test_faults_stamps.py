@@ -118,16 +118,17 @@ def test_a_stalled_lock_step_turns_the_generator_error_and_recovers(tmp_path, ro
         pid = int(_wait_log(log, r"started power_monitor \(pid (\d+)\)", proc).group(1))
         h.spin_until(lambda: int(h.last("generator").get("acknowledged", 0)) >= 5, 60.0, "5 acknowledged chunks")
         assert h.last("generator")["_level"] == OK
+        before = int(h.last("generator")["stalls"])  # (a slow start-up may have counted one)
         subprocess.run(["kill", "-STOP", str(pid)], check=True)
         h.spin_until(lambda: h.last("generator").get("_level") == ERROR, 30.0, "the generator's ERROR")
         g = h.last("generator")
         assert re.match(r"lock-step stalled: chunk \d+ \(t=[\d.]+ s\) unacknowledged for [\d.]+ s", g["_message"]), g
-        assert (g["stalled"], g["stalls"], g["state"]) == ("true", "1", "RUNNING"), g
+        assert (g["stalled"], int(g["stalls"]), g["state"]) == ("true", before + 1, "RUNNING"), g
         acked = int(g["acknowledged"])
         subprocess.run(["kill", "-CONT", str(pid)], check=True)
         h.spin_until(lambda: h.last("generator").get("_level") == OK
                      and int(h.last("generator")["acknowledged"]) > acked + 3, 30.0, "acknowledgements resumed")
-        assert h.last("generator")["stalled"] == "false" and h.last("generator")["stalls"] == "1"
+        assert h.last("generator")["stalled"] == "false" and int(h.last("generator")["stalls"]) == before + 1
     finally:
         _end(proc, *([pid] if pid else []))
         h.close()

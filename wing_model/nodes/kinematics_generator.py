@@ -18,7 +18,9 @@ chunk not in flight (a transient-local replay, a repeat, a chunk not yet produce
 ``/diagnostics`` (``<node>: generator``, every ``DIAGNOSTICS_PERIOD`` s wall clock and at once on a
 change) reports state, chunk counters, dropped chunks, e-stops and rejections; it is ERROR ("lock-step
 stalled ...": the oldest unacknowledged chunk and for how long) while chunks are in flight and no
-acknowledgement has made progress for ``stall_timeout`` wall seconds, and OK again once one does.
+acknowledgement has made progress for ``stall_timeout`` wall seconds (before the first acknowledgement
+``STARTUP_STALL_FACTOR`` times that: discovery and the chain's first chunk take seconds on a loaded
+machine), and OK again once one does.
 
 ``duration`` > 0 produces ``max(1, ceil(duration * sample_rate / samples_per_message))`` chunks: any positive
 duration ends the run, after at least one chunk.
@@ -51,6 +53,8 @@ from wing_model.nodes.common import ParameterSpec as P
 SAFE_GAIT = GaitTarget(frequency=0.0, roll_amplitude=0.0, pitch_amplitude=0.0, phase=0.0, retraction=0.0)
 #: Wall-clock period of /diagnostics, s.
 DIAGNOSTICS_PERIOD = 1.0
+#: Before the first acknowledgement a stall is reported after this many times ``stall_timeout``.
+STARTUP_STALL_FACTOR = 3.0
 SUBSCRIBER_TIMEOUT = 60.0  # s wall clock to wait for wait_for_subscribers before starting without them
 GAIT_PARAMETERS = ("frequency", "roll_amplitude_deg", "pitch_amplitude_deg", "phase_deg", "retraction_deg")
 
@@ -88,7 +92,8 @@ PARAMETERS = [
         "Exit (code 0) once the last chunk of `duration` is acknowledged", read_only=True)),
     P("stall_timeout", Parameter.Type.DOUBLE, common.float_descriptor(
         "Wall seconds without acknowledgement progress while chunks are in flight before /diagnostics reports "
-        "the lock-step stalled (ERROR)", 0.1, 3600.0, read_only=True), common.positive),
+        "the lock-step stalled (ERROR); STARTUP_STALL_FACTOR times that before the first acknowledgement",
+        0.1, 3600.0, read_only=True), common.positive),
     P("wait_for_subscribers", Parameter.Type.STRING_ARRAY, common.plain_descriptor(
         "Node names (e.g. recorder, rerun_bridge) whose setpoints subscriptions must be matched before the "
         "first chunk (at most SUBSCRIBER_TIMEOUT s); [''] = none", read_only=True)),
@@ -302,7 +307,8 @@ class KinematicsGenerator(Node):
         """'lock-step stalled ...' while chunks are in flight and no acknowledgement progressed for
         ``stall_timeout`` wall seconds (None = not stalled)."""
         waited = time.monotonic() - self._progress_wall
-        if not self._in_flight or waited < self._stall_timeout:
+        limit = self._stall_timeout * (1.0 if self._acked else STARTUP_STALL_FACTOR)
+        if not self._in_flight or waited < limit:
             return None
         oldest = min(self._in_flight)
         if not self._stalled:
@@ -310,8 +316,8 @@ class KinematicsGenerator(Node):
             self.stalls += 1
             self.get_logger().error(f"lock-step stalled at chunk {oldest}: no acknowledgement for {waited:.1f} s")
         return (f"lock-step stalled: chunk {oldest} (t={self._in_flight[oldest] / common.NS_PER_S:.3f} s) "
-                f"unacknowledged for {waited:.1f} s ({len(self._in_flight)} in flight, stall_timeout "
-                f"{self._stall_timeout:g} s)")
+                f"unacknowledged for {waited:.1f} s ({len(self._in_flight)} in flight, limit "
+                f"{limit:g} s)")
 
     def _publish_diagnostics(self) -> None:
         finished = self._last_chunk is not None and self._next_chunk >= self._last_chunk and not self._in_flight
