@@ -120,6 +120,7 @@ class ServoBank:
         p = params.arrays(self.n)
         self._w = 2.0 * math.pi * p["bandwidth_hz"]
         self._zeta = p["damping_ratio"]
+        self._w2, self._zw2 = self._w * self._w, 2.0 * self._zeta * self._w
         self._vmax = p["max_velocity"]
         self._tmax = p["max_effort"]
         self._inertia = p["inertia"]
@@ -189,38 +190,50 @@ class ServoBank:
         out_q, out_qd, out_tau = (np.empty_like(q_ref) for _ in range(3))
         sat_tau = np.zeros(self.n, dtype=int)
         sat_vel = np.zeros(self.n, dtype=int)
-        q, qd, load, load_d, u0, p0 = self.q, self.qd, self._load, self._load_rate, self._load_in, self._q_in
-        w, zw2 = self._w, 2.0 * self._zeta * self._w
+        # rows [position, load]: both follow the same closed loop y'' = w^2 (input - y) - 2 zeta w y'
+        y = np.stack([self.q, self._load])
+        yd = np.stack([self.qd, self._load_rate])
+        inp0 = np.stack([self._q_in, self._load_in])
+        inputs = np.stack([ref[:, 0], load_ref], axis=1)  # (T, 2, J)
+        lo, hi = np.stack([-vmax, np.full(self.n, -np.inf)]), np.stack([vmax, np.full(self.n, np.inf)])
         for i in range(len(t)):
             if stop is not None and stop():
-                self.q, self.qd, self._load, self._load_rate, self._load_in, self._q_in = q, qd, load, load_d, u0, p0
+                self._store(y, yd, inp0)
                 raise Interrupted(f"stopped at sample {i} of {len(t)}")
             dt = float(t[i]) - self.time
-            p1, u1 = ref[i, 0], load_ref[i]
+            inp1 = inputs[i]
             if dt > 0:
                 m = self.substeps(dt)
                 h = dt / m
+                step = (inp1 - inp0) / m
                 for k in range(m):  # Heun (RK2) on the clipped dynamics and the load filter, then the speed limit
-                    fa, fb = k / m, (k + 1) / m  # fractions of the interval; setpoint and load interpolated linearly
-                    ua, ub = u0 + (u1 - u0) * fa, u0 + (u1 - u0) * fb
-                    a1 = self._accel(q, qd, p0 + (p1 - p0) * fa, load)[0]
-                    l1 = w * w * (ua - load) - zw2 * load_d
-                    q1, qd1 = q + h * qd, np.clip(qd + h * a1, -vmax, vmax)
-                    load1, load_d1 = load + h * load_d, load_d + h * l1
-                    a2 = self._accel(q1, qd1, p0 + (p1 - p0) * fb, load1)[0]
-                    l2 = w * w * (ub - load1) - zw2 * load_d1
-                    q = q + 0.5 * h * (qd + qd1)
-                    qd = np.clip(qd + 0.5 * h * (a1 + a2), -vmax, vmax)
-                    load, load_d = load + 0.5 * h * (load_d + load_d1), load_d + 0.5 * h * (l1 + l2)
-            tau = self._accel(q, qd, p1, load)[1]  # the motor torque at the sample's state
-            u0, p0 = u1, p1
+                    # setpoint position and load interpolated linearly inside the interval
+                    a1 = self._deriv(y, yd, inp0 + step * k)
+                    y1, yd1 = y + h * yd, np.clip(yd + h * a1, lo, hi)
+                    a2 = self._deriv(y1, yd1, inp0 + step * (k + 1))
+                    y = y + 0.5 * h * (yd + yd1)
+                    yd = np.clip(yd + 0.5 * h * (a1 + a2), lo, hi)
+            tau = self._accel(y[0], yd[0], inp1[0], y[1])[1]  # the motor torque at the sample's state
+            inp0 = inp1
             sat_tau += np.abs(tau) >= tmax
-            sat_vel += np.abs(qd) >= vmax
-            out_q[i], out_qd[i], out_tau[i] = q, qd, tau
+            sat_vel += np.abs(yd[0]) >= vmax
+            out_q[i], out_qd[i], out_tau[i] = y[0], yd[0], tau
             self.time = float(t[i])
-        self.q, self.qd, self.tau = q, qd, out_tau[-1].copy()
-        self._load, self._load_rate, self._load_in, self._q_in = load, load_d, u0, p0
+        self._store(y, yd, inp0)
+        self.tau = out_tau[-1].copy()
         return Measured(*self._add_noise(out_q, out_qd, out_tau), sat_tau, sat_vel)
+
+    def _store(self, y, yd, inp) -> None:
+        self.q, self._load = y[0].copy(), y[1].copy()
+        self.qd, self._load_rate = yd[0].copy(), yd[1].copy()
+        self._q_in, self._load_in = inp[0].copy(), inp[1].copy()
+
+    def _deriv(self, y, yd, inp):
+        """Accelerations (2, J) of the rows [position, load]: the load's filter, the joint's clipped dynamics."""
+        acc = self._w2 * (inp - y) - self._zw2 * yd
+        tau = np.clip(y[1] + self._inertia * acc[0], -self._tmax, self._tmax)
+        acc[0] = (tau - y[1]) / self._inertia
+        return acc
 
     def _accel(self, q, qd, q_ref, load):
         """(joint acceleration rad/s^2, clipped motor torque N m), each (J,), for state q, qd and the load
