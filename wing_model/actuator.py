@@ -52,6 +52,11 @@ MAX_STEP = 0.25  # largest w * h of one integration substep (w rad/s, h s)
 MAX_INTERVAL_SUBSTEPS = 100_000  # substeps of one sample interval beyond which step() refuses it
 
 
+def _clip(x, lo, hi):
+    """np.clip without its Python wrapper (the servo loop calls it ~10^5 times per simulated minute)."""
+    return np.minimum(np.maximum(x, lo), hi)
+
+
 class Interrupted(RuntimeError):
     """ServoBank.step stopped because its ``stop`` callable said so."""
 
@@ -121,6 +126,7 @@ class ServoBank:
         self._w = 2.0 * math.pi * p["bandwidth_hz"]
         self._zeta = p["damping_ratio"]
         self._w2, self._zw2 = self._w * self._w, 2.0 * self._zeta * self._w
+        self._tmin = -p["max_effort"]
         self._vmax = p["max_velocity"]
         self._tmax = p["max_effort"]
         self._inertia = p["inertia"]
@@ -209,10 +215,10 @@ class ServoBank:
                 for k in range(m):  # Heun (RK2) on the clipped dynamics and the load filter, then the speed limit
                     # setpoint position and load interpolated linearly inside the interval
                     a1 = self._deriv(y, yd, inp0 + step * k)
-                    y1, yd1 = y + h * yd, np.clip(yd + h * a1, lo, hi)
+                    y1, yd1 = y + h * yd, _clip(yd + h * a1, lo, hi)
                     a2 = self._deriv(y1, yd1, inp0 + step * (k + 1))
                     y = y + 0.5 * h * (yd + yd1)
-                    yd = np.clip(yd + 0.5 * h * (a1 + a2), lo, hi)
+                    yd = _clip(yd + 0.5 * h * (a1 + a2), lo, hi)
             tau = self._accel(y[0], yd[0], inp1[0], y[1])[1]  # the motor torque at the sample's state
             inp0 = inp1
             sat_tau += np.abs(tau) >= tmax
@@ -231,7 +237,7 @@ class ServoBank:
     def _deriv(self, y, yd, inp):
         """Accelerations (2, J) of the rows [position, load]: the load's filter, the joint's clipped dynamics."""
         acc = self._w2 * (inp - y) - self._zw2 * yd
-        tau = np.clip(y[1] + self._inertia * acc[0], -self._tmax, self._tmax)
+        tau = _clip(y[1] + self._inertia * acc[0], self._tmin, self._tmax)
         acc[0] = (tau - y[1]) / self._inertia
         return acc
 
