@@ -13,11 +13,12 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
-from cli_runs import cli
 
 from wing_model.actuator import ServoBank, ServoParams
 from wing_model.power_stream import measured_at
@@ -39,8 +40,9 @@ MOCK = ServoParams(bandwidth_hz=np.array([40.0, 40.0, 10.0]), damping_ratio=0.70
 
 def _run(tmp_path: Path, env: dict, name: str, *flags: str) -> dict:
     record = tmp_path / name
-    result = cli(["mission", str(tmp_path / "mission.yaml"), "--speed", "max", "--record", str(record), *flags],
-                 env, tmp_path)
+    result = subprocess.run([sys.executable, "-m", "wing_model.cli.main", "mission", str(tmp_path / "mission.yaml"),
+                             "--speed", "max", "--record", str(record), *flags],
+                            env=env, cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr[-3000:]
     return json.loads((record / "mission_report.json").read_text())
 
