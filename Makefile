@@ -6,7 +6,7 @@ STAMP := $(VENV)/.wing_model-installed
 
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 
-.PHONY: venv demo test lint bench clean
+.PHONY: venv demo test unit lint bench clean
 
 venv: $(STAMP)
 
@@ -28,6 +28,10 @@ lint: $(STAMP)
 
 test: lint
 	$(BIN)/python -m pytest
+
+# The tests that start no ROS process (physics, codecs, parameter files, offline commands): seconds.
+unit: lint
+	$(BIN)/python -m pytest test/unit
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_physics.py

@@ -55,3 +55,11 @@ def ros_env() -> dict:
     env["PYTHONUNBUFFERED"] = "1"
     return env
 
+
+
+@pytest.fixture
+def short_mission(tmp_path):
+    """The process tests' short mission (:data:`support.missions.SHORT_MISSION_YAML`) as a file in tmp_path."""
+    from support.missions import write_mission
+
+    return write_mission(tmp_path, name="iso.yaml")

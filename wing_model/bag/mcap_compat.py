@@ -15,7 +15,7 @@ mcap/_chunk_builder.py, mcap/data_stream.py of mcap 1.6.0), and the override of 
 copies that method of mcap 1.6.0. They are used only when the installed mcap is :data:`VERIFIED_VERSION`
 and every name is there (:data:`PROBLEM` is None); otherwise :class:`BatchWriter` is the library's own
 writer (public ``add_message`` per message, the library's zstd level 3): valid bags with the same
-messages, slower, and without the all-or-nothing chunk. test/test_recorder_mcap_compat.py fails while the
+messages, slower, and without the all-or-nothing chunk. test/unit/test_recorder_mcap_compat.py fails while the
 installed or pinned (requirements/lock.txt) mcap is not :data:`VERIFIED_VERSION`, and checks the files
 against the library's own writer byte for byte; after re-reading the library's writer, update the copy
 below and :data:`VERIFIED_VERSION` together.

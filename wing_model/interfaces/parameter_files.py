@@ -26,7 +26,7 @@ every matching key in that order, a later one overwriting an earlier one's value
 * ``gen`` and ``/gen`` are two keys (rcl stores the text as written).
 
 These rules were checked against rclpy 9.1.2 / rcl 10.1.3 (the venv's ROS) with real nodes, test cases in
-``test/test_parameter_files.py``. Not modelled: ``-p name:=value`` (rcl adds it to the key ``/**``), value
+``test/unit/test_parameter_files.py``. Not modelled: ``-p name:=value`` (rcl adds it to the key ``/**``), value
 typing (PyYAML's safe loader types scalars; rcl types them itself, e.g. ``1e3`` is a string here and a
 double in rcl; the nodes' declarations check the types).
 

@@ -3,7 +3,7 @@
 The one source of the topics: the nodes create their publishers and subscriptions from it
 (``wing_model.nodes.common.publisher`` / ``subscription``), the Rerun bridge's routes take their types and
 QoS from it, and the topic table of docs/interfaces.md is :func:`markdown_table` (checked by
-test/test_interfaces_topics.py). Names are relative (resolved in the graph's namespace) except ``/clock``
+test/unit/test_interfaces_topics.py). Names are relative (resolved in the graph's namespace) except ``/clock``
 and ``/diagnostics``. ``publishers`` and ``readers`` name the graph's nodes (:data:`NODES`) and, in words,
 the parties outside it (a hardware driver, ``wing-model mission``, monitoring, an operator or a test).
 The recorder records every topic it sees (by default).
