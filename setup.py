@@ -1,20 +1,24 @@
 """ament_python build for wing_model (works with colcon and with plain pip)."""
 
+import ast
 from glob import glob
+from pathlib import Path
 
 from setuptools import find_packages, setup
 
 package_name = "wing_model"
 
-NODES = [
-    "kinematics_generator",
-    "force_estimator",
-    "power_monitor",
-    "mission_planner",
-    "recorder",
-    "rerun_bridge",
-    "mock_actuator",
-]
+
+
+def graph_nodes() -> tuple[str, ...]:
+    """The node list, read (not imported: nothing is installed yet) from its one place,
+    wing_model/interfaces/topics.py's ``NODES``; each node is a console script of its own name."""
+    source = Path(__file__).resolve().parent / "wing_model" / "interfaces" / "topics.py"
+    for node in ast.parse(source.read_text()).body:
+        if isinstance(node, ast.Assign) and getattr(node.targets[0], "id", "") == "NODES":
+            return tuple(ast.literal_eval(node.value))
+    raise RuntimeError(f"no NODES in {source}")
+
 
 setup(
     name=package_name,
@@ -62,6 +66,6 @@ setup(
     license="Apache-2.0",
     entry_points={
         "console_scripts": ["wing-model = wing_model.cli.main:main"]
-        + [f"{node} = wing_model.nodes.{node}:main" for node in NODES],
+        + [f"{node} = wing_model.nodes.{node}:main" for node in graph_nodes()],
     },
 )

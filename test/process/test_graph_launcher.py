@@ -100,17 +100,17 @@ def test_launch_and_mission_node_lists_come_from_the_one_topology(tmp_path):
 
 
 def test_the_other_node_lists_agree_with_the_topology():
-    """setup.py's console scripts and the topic table's node names are checked against the topology."""
-    import ast
+    """The topic table's node names (the list setup.py reads) are the topology's, and every node is an
+    installed console script of the package."""
+    import importlib.metadata
 
     from wing_model.graph.topology import GRAPH
+    from wing_model.interfaces import topics
 
-    tree = ast.parse((share_dir() / "setup.py").read_text())
-    setup_nodes = next(ast.literal_eval(n.value) for n in tree.body
-                       if isinstance(n, ast.Assign) and getattr(n.targets[0], "id", "") == "NODES")
-    assert set(setup_nodes) == {n.module for n in GRAPH.nodes}
-    topics = pytest.importorskip("wing_model.interfaces.topics")  # the topic table (being introduced)
-    assert set(topics.NODES) == set(GRAPH.names)
+    assert set(topics.NODES) == set(GRAPH.names) == {n.module for n in GRAPH.nodes}
+    scripts = {e.name: e.value for e in importlib.metadata.entry_points(group="console_scripts")
+               if e.value.startswith("wing_model.")}
+    assert {n: f"wing_model.nodes.{n}:main" for n in topics.NODES}.items() <= scripts.items()
 
 
 def test_the_launcher_module_is_the_graph_under_its_old_names():
