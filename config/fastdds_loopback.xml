@@ -8,6 +8,9 @@
   profile, loaded with ROS_AUTOMATIC_DISCOVERY_RANGE=SYSTEM_DEFAULT, gives the same localhost-only
   discovery (unicast initial peers on 127.0.0.1, no multicast) with shared memory plus UDP bound to
   the loopback interface only. It interoperates with nodes that use plain LOCALHOST.
+  No defaultUnicastLocatorList: with one (127.0.0.1 UDP) every sample went over UDP instead of shared
+  memory, and under load a lost datagram of a large chunk waited for the next heartbeat: a run's last
+  chunks could miss the recorder when the graph stopped.
   docs/deployment.md says how to open the graph to other hosts on purpose.
 -->
 <dds xmlns="http://www.eprosima.com">
@@ -34,9 +37,6 @@
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </initialPeersList>
         </builtin>
-        <defaultUnicastLocatorList>
-          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-        </defaultUnicastLocatorList>
         <userTransports>
           <transport_id>shm</transport_id>
           <transport_id>loopback_udp</transport_id>

@@ -146,7 +146,8 @@ def test_two_runs_with_the_domain_unset_pick_different_domains_and_stay_apart(tm
 
     for i in range(2):  # each bag holds its own run's chunks only (shared, it held both generators')
         topics = bag_info(tmp_path / f"bag{i}").topics
-        assert topics["/setpoints"].count == SHORT_MISSION_CHUNKS and topics["/odom"].count == SHORT_MISSION_CHUNKS, i
+        counts = {t: topics[t].count for t in ("/setpoints", "/estimated_torques", "/joint_power", "/odom")}
+        assert counts == dict.fromkeys(counts, SHORT_MISSION_CHUNKS), (i, counts)  # and none lost at the end
     assert not list(tmp_path.glob("wing_model_mission_*"))  # completed runs leave no work directory
 
 

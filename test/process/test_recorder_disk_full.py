@@ -122,8 +122,8 @@ def test_a_graphs_recorder_on_a_full_disk_stays_up_and_exits_1_when_stopped(tmp_
 
 def test_a_mission_recording_onto_a_full_disk_ends_with_its_report_and_one_error_line(tmp_path, ros_env, short_mission):
     """``wing-model mission --record`` into a 64 KiB tmpfs: the mission runs to its end and prints its report,
-    then one ``error:`` line that names the recorder's failure and the node log it kept (the copy into the
-    full bag directory failed too); exit 1, no traceback; the bag keeps what fitted."""
+    then one ``error:`` line that names the recorder's failure and the node log it kept (the work directory's
+    when its copy into the full bag directory failed too); exit 1, no traceback; the bag keeps what fitted."""
     import re
 
     mission = short_mission
@@ -142,12 +142,14 @@ def test_a_mission_recording_onto_a_full_disk_ends_with_its_report_and_one_error
         assert match, last
         assert run.stderr.count("error: ") == 1, run.stderr
         kept = match.group(1)
-        try:
-            assert os.path.isfile(kept) and not kept.startswith(str(fs)), kept  # the work directory's copy
+        try:  # the copy in the bag directory if it fitted after the recorder closed, else the work directory's
+            assert os.path.isfile(kept), kept
+            assert kept == str(bag / "nodes.log") or not kept.startswith(str(fs)), kept
             assert "No space left on device" in open(kept, encoding="utf-8").read()
         finally:
-            import shutil
+            if not kept.startswith(str(fs)):
+                import shutil
 
-            shutil.rmtree(os.path.dirname(kept), ignore_errors=True)
+                shutil.rmtree(os.path.dirname(kept), ignore_errors=True)
         info = bag_info(bag)
         assert info.message_count > 0 and info.damaged_chunks == 0
