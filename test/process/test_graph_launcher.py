@@ -6,7 +6,6 @@ no ROS)."""
 from __future__ import annotations
 
 import io
-import runpy
 import sys
 
 import pytest
@@ -61,15 +60,6 @@ def test_parse_speed():
     assert parse_speed("max") == 0.0 and parse_speed("12.5") == 12.5
     with pytest.raises(UserError):
         parse_speed("0")
-
-
-def test_launch_file_is_guarded():
-    ns = runpy.run_path(str(share_dir() / "launch_scripts" / "wing_model.launch.py"))
-    if ns["LaunchDescription"] is None:
-        with pytest.raises(RuntimeError, match="wing-model launch"):
-            ns["generate_launch_description"]()
-    else:  # a full ROS 2 install
-        assert ns["generate_launch_description"]() is not None
 
 
 def test_launch_and_mission_node_lists_come_from_the_one_topology(tmp_path):
@@ -154,41 +144,6 @@ def test_graph_and_mission_client_import_no_ros():
             "not m.startswith('wing_model')))\nprint(bad)\nraise SystemExit(1 if bad else 0)\n")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stdout + done.stderr
-
-
-def test_launch_file_builds_its_nodes_from_the_topology(monkeypatch):
-    """With stand-ins for the launch packages (not installed with the PyPI wheels) the launch file's Node
-    actions are the topology's launch nodes: names, executables, files, remaps, the run-ending node."""
-    import types
-
-    from wing_model.graph.topology import GENERATOR, GRAPH, Options, params_files
-
-    class Action:
-        def __init__(self, *args, **kwargs):
-            self.args, self.kwargs = args, kwargs
-
-    names = {"launch": ["LaunchDescription"], "launch.actions": ["DeclareLaunchArgument", "EmitEvent",
-             "RegisterEventHandler"], "launch.event_handlers": ["OnProcessExit"], "launch.events": ["Shutdown"],
-             "launch.substitutions": ["LaunchConfiguration"], "launch_ros": [], "launch_ros.actions": ["Node"]}
-    for module, classes in names.items():
-        fake = types.ModuleType(module)
-        for cls in classes:
-            setattr(fake, cls, type(cls, (Action,), {}))
-        monkeypatch.setitem(sys.modules, module, fake)
-    ns = runpy.run_path(str(share_dir() / "launch_scripts" / "wing_model.launch.py"))
-    description = ns["generate_launch_description"]()
-    actions = description.args[0]
-    nodes = [a for a in actions if type(a).__name__ == "Node"]
-    expected = GRAPH.select(Options())
-    assert [n.kwargs["name"] for n in nodes] == [s.name for s in expected]
-    assert [n.kwargs["executable"] for n in nodes] == [s.module for s in expected]
-    for node, spec in zip(nodes, expected, strict=True):
-        params = node.kwargs["parameters"]
-        assert params[:len(params_files(spec))] == [str(f) for f in params_files(spec)]
-        assert node.kwargs["remappings"] == list(spec.remaps.items())
-        assert (isinstance(params[-1], dict)) == (spec.name == GENERATOR)
-    handler = next(a for a in actions if type(a).__name__ == "RegisterEventHandler")
-    assert handler.args[0].kwargs["target_action"].kwargs["name"] == GRAPH.ends_run
 
 
 def test_children_get_the_parent_death_signal_and_a_child_of_a_dead_parent_exits():

@@ -9,12 +9,8 @@ import re
 from pathlib import Path
 
 from wing_model.errors import UserError
+from wing_model.graph.launch_arguments import DURATION_RANGE, SPEED_RANGE
 
-#: ``--speed`` range: slower and a chunk (0.5 s simulated in a mission) would take longer than the planner's
-#: 10 s stale timeout; the top is the generator's own limit (its ``speed_factor`` descriptor).
-SPEED_RANGE = (0.1, 1.0e6)
-#: ``--duration`` range, simulated s: at least a few samples; the top is the generator's ``duration`` limit.
-DURATION_RANGE = (1.0e-3, 1.0e7)
 #: A ROS namespace: ``/``-separated names of letters, digits and ``_``, none starting with a digit.
 NAMESPACE = re.compile(r"/?([A-Za-z_][A-Za-z0-9_]*)(/[A-Za-z_][A-Za-z0-9_]*)*")
 
