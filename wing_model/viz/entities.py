@@ -41,5 +41,6 @@ WATER_HULL_COLOR = (40, 90, 160, 255)
 WATER_COLOR = (30, 120, 200, 90)
 WING_COLOR = {"starboard": (60, 180, 75, 255), "port": (230, 25, 75, 255)}
 SIDE_COLORS = [WING_COLOR["starboard"], WING_COLOR["port"]]  # series colours of [starboard, port] plots
+SIDE_ENVELOPE_COLORS = [(150, 215, 155, 255), (240, 150, 170, 255)]  # overview min / max of those plots
 FORCE_COLOR = (255, 165, 0, 255)
 DIAG_LEVELS = {0: "INFO", 1: "WARN", 2: "ERROR", 3: "DEBUG"}

@@ -25,6 +25,7 @@ from wing_model.viz.buffer import TIMELINE, ColumnBuffer
 from wing_model.viz.decode import Columns, decode_batch
 from wing_model.viz.entities import DOFS, JOINT_INDEX
 from wing_model.viz.geometry import PLATE_TRIANGLES, SIDES, WingGeometry, point_in_body, wing_to_body
+from wing_model.viz.overview import STATS, Overview, overview_path
 from wing_model.viz.topics import ROUTES, Route, route_for
 
 __all__ = ["TIMELINE", "RunLogger"]
@@ -43,17 +44,19 @@ class RunLogger:
         flush_sim_s: rows are sent to Rerun once they span this much simulated time, s (> 0); also on
             :meth:`flush` / :meth:`close`.
         max_rows: rows per entity that trigger a send regardless of time.
+        overview_s: bin of the wingbeat-resolved ``overview/...`` series (mean, min, max per bin), s (> 0).
     """
 
     def __init__(self, recording: rr.RecordingStream, geometry: WingGeometry, *, mesh_rate_hz: float = 30.0,
                  force_scale: float = 0.02, routes: tuple[Route, ...] = ROUTES, flush_sim_s: float = 10.0,
-                 max_rows: int = 8192):
+                 max_rows: int = 8192, overview_s: float = 0.4):
         self.rec = recording
         self.geometry = geometry
         self.mesh_period_ns = max(1, int(round(1e9 / mesh_rate_hz)))
         self.force_scale = float(force_scale)
         self.routes = routes
         self.buffer = ColumnBuffer(recording, int(round(flush_sim_s * 1e9)), max_rows)
+        self.overview = Overview(self.buffer, max(1, int(round(overview_s * 1e9))))
         self.counts: dict[str, int] = {}
         self._last_bin: dict[str, int] = {}
         self._pose_t = np.zeros(0, dtype=np.int64)
@@ -91,6 +94,7 @@ class RunLogger:
     def close(self) -> None:
         """Log what still waits for a pose (force arrows past the last setpoint) and flush."""
         self._resolve_arrows(force=True)
+        self.overview.flush_all()
         self.buffer.flush()
         self.rec.flush()
 
@@ -107,13 +111,19 @@ class RunLogger:
                                                albedo_factor=ent.WING_COLOR[side]), static=True)
         for path, names in ent.SERIES_NAMES.items():
             rec.log(path, rr.SeriesLines(names=names, colors=ent.SIDE_COLORS), static=True)
+            for stat in STATS:
+                rec.log(overview_path(path, stat), rr.SeriesLines(
+                    names=[f"{n} {stat}" for n in names],
+                    colors=ent.SIDE_COLORS if stat == "mean" else ent.SIDE_ENVELOPE_COLORS), static=True)
         rec.log(ent.SURFACE, rr.Boxes3D(half_sizes=[[2.0, 2.0, 0.0005]], colors=[ent.WATER_COLOR],
                                         fill_mode="solid"), static=True)
 
     # ------------------------------------------------------------------ helpers
     def _scalars(self, path: str, t_ns, values) -> None:
-        """One row per time with ``values`` (n,) or (n, k) on ``path``."""
-        self.buffer.append(path, rr.Scalars, t_ns, scalars=np.asarray(values, dtype=float))
+        """One row per time with ``values`` (n,) or (n, k) on ``path``, and its overview bins."""
+        values = np.asarray(values, dtype=float)
+        self.buffer.append(path, rr.Scalars, t_ns, scalars=values)
+        self.overview.add(path, t_ns, values)
 
     def _decimate(self, key: str, t_ns: np.ndarray) -> np.ndarray:
         """Indices of the first sample in each new mesh period (independent of batching)."""

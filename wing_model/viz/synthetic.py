@@ -110,3 +110,44 @@ def synthetic_run(duration: float = 2.0, sample_rate: float = 200.0, samples_per
                                                                  KeyValue(key="medium", value=medium)])])
         state.header.stamp = _time(stamp)
         yield "mission_state", state
+
+
+def log_mission_shaped(logger, duration: float = 3732.0, sample_rate: float = 360.0, frequency: float = 9.0,
+                       batch_s: float = 2.0, dive_at: float = 600.0) -> int:
+    """Feed ``logger`` (a :class:`wing_model.viz.logger.RunLogger`) a run shaped like the guillemot demo
+    mission, fast: decoded columns straight into its handlers (no ROS messages), ``batch_s`` of simulated
+    time per call. Per sample (``sample_rate``): joint angles, torques, joint and total power, energy; per
+    wingbeat chunk (``frequency``): the three wrenches, power summary, battery, odometry (dives at
+    ``dive_at`` s). Same closed forms as :func:`synthetic_run`. ROS-free. Returns the samples per series.
+    """
+    from wing_model.viz.decode import Columns
+
+    n = int(round(duration * sample_rate))
+    period = int(round(NS / sample_rate))
+    per_chunk = max(1, int(round(sample_rate / frequency)))
+    per_batch = max(per_chunk, int(round(batch_s * sample_rate)) // per_chunk * per_chunk)
+    for start in range(0, n, per_batch):
+        idx = np.arange(start, min(n, start + per_batch))
+        t_ns = idx * period
+        kin = harmonic_joint_kinematics(t_ns / NS, frequency, 0.6, 0.4, retraction=0.2)
+        q = np.concatenate([kin.angle, kin.angle], axis=1)
+        logger.joint_setpoints(Columns(t=t_ns, positions=q, velocities=None, effort=None))
+        logger.joint_torques(Columns(t=t_ns, positions=q, velocities=None, effort=0.1 * q))
+        power = np.concatenate([q, q.sum(axis=1, keepdims=True)], axis=1)
+        energy = np.repeat((t_ns / NS)[:, None], 7, axis=1)
+        logger.joint_power(Columns(t=t_ns, positions=energy, velocities=power, effort=None))
+        chunk = idx[::per_chunk] // per_chunk
+        tc = t_ns[::per_chunk]
+        ones = np.ones(len(tc))
+        for name, side in (("right", 1.0), ("left", -1.0)):
+            force = np.stack([chunk.astype(float), 0.5 * side * ones, -ones], axis=1)
+            logger.fluid_wrench(Columns(t=tc, force=force), name=name, anchor="starboard" if side > 0 else "port")
+        logger.fluid_wrench(Columns(t=tc, force=np.stack([2.0 * chunk, 0 * ones, -2 * ones], axis=1)), name="total")
+        velocity = np.zeros((len(tc), 7))
+        velocity[:, 6] = chunk
+        logger.power_summary(Columns(t=tc, names=[*JOINT_NAMES, "total"], velocity=velocity))
+        logger.battery(Columns(t=tc, voltage=7.4 * ones, current=-0.5 * ones, charge=2.0 - tc / NS / 3600,
+                               percentage=1.0 - tc / NS / 7200))
+        logger.odometry(Columns(t=tc, z=np.where(tc / NS < dive_at, 1.0, -0.5), vx=1.5 * ones))
+    logger.close()
+    return n
