@@ -37,3 +37,18 @@ def free_test_domain() -> int:
     return taken.domain
 
 
+
+
+def console_script(name: str) -> Path:
+    """The installed console script ``name``: beside the interpreter (pip, a venv), on PATH, or in
+    ``<prefix>/lib/wing_model/`` of an ament prefix (colcon installs ament_python scripts there)."""
+    import shutil
+
+    candidates = [Path(sys.executable).parent / name]
+    if (found := shutil.which(name)) is not None:
+        candidates.append(Path(found))
+    candidates += [Path(p) / "lib" / "wing_model" / name for p in os.environ.get("AMENT_PREFIX_PATH", "").split(":") if p]
+    for path in candidates:
+        if path.is_file() and os.access(path, os.X_OK):
+            return path
+    raise AssertionError(f"console script {name!r} not found in {[str(c) for c in candidates]}")

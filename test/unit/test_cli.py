@@ -5,15 +5,14 @@ from __future__ import annotations
 import json
 import math
 import subprocess
-import sys
-from pathlib import Path
 
 import pytest
+from support.cli import console_script
 
 from wing_model.cli.main import main
 from wing_model.config import guillemot_defaults
 
-WING_MODEL = Path(sys.executable).parent / "wing-model"
+WING_MODEL = console_script("wing-model")  # beside the interpreter (pip) or in lib/wing_model (colcon)
 
 AQUATIC_KEYS = {"thrust_N", "power_W", "roll_power_W", "pitch_power_W", "peak_roll_torque_Nm",
                 "peak_pitch_torque_Nm", "inputs"}
