@@ -12,7 +12,10 @@ wingbeat per message: ``--samples-per-message 40 --window 8``). It prints
 * latency_median_ms / latency_p99_ms: wall time from a setpoints chunk to its joint_power chunk,
   both as received by the probe,
 * dropped: chunks the generator counted as never acknowledged, plus setpoint chunks the probe saw
-  without a joint_power chunk.
+  without a joint_power chunk,
+* cpu_s_per_sim_s: per node name, CPU seconds (user + system) of that node's process per simulated
+  second, start-up included, sampled from /proc/<pid>/stat every 0.1 s (``proc_cpu.py``: the teardown
+  after the last sample before a node exits is missed).
 
 ``--json`` makes the last line one JSON object. Example: python benchmarks/bench_graph.py --json
 """
@@ -25,10 +28,13 @@ import json
 import os
 import re
 import sys
+import tempfile
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
+import yaml
 
 import wing_model.nodes  # noqa: F401
 from wing_model.graph.mission_run import MISSION_SAMPLES_PER_MESSAGE, MISSION_WINDOW
@@ -45,6 +51,9 @@ from wing_model.graph.supervisor import Supervisor, stop_when_exited
 from wing_model.graph.topology import GRAPH, launch_specs
 from wing_model.interfaces import trajectory_codec
 from wing_model.nodes import common
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from proc_cpu import CpuSampler, per_sim_second  # noqa: E402
 
 
 class Probe(threading.Thread):
@@ -102,18 +111,29 @@ def main(argv=None) -> int:
     env = dict(os.environ)
     domain = int(env.setdefault("ROS_DOMAIN_ID", "77"))
     overrides = {"duration": args.duration, "speed_factor": 0.0, "exit_when_done": True, "wait_for_odometry": True}
-    if args.window:
-        overrides["max_chunks_in_flight"] = args.window
-    if args.samples_per_message:
-        overrides["samples_per_message"] = args.samples_per_message
-    specs = launch_specs((), overrides)
+    # the chunking goes into a parameter file every node reads (the estimator's and monitor's stamp gate take
+    # it from the generator's entries of their own files; a generator-only override made them refuse every
+    # chunk off graph.yaml's 40-sample grid)
+    chunking = {k: v for k, v in (("max_chunks_in_flight", args.window), ("samples_per_message",
+                                                                           args.samples_per_message)) if v}
+    tmp = tempfile.TemporaryDirectory(prefix="bench_graph_")
+    user = []
+    if chunking:
+        path = Path(tmp.name) / "chunking.yaml"
+        path.write_text(yaml.safe_dump({"/**/kinematics_generator": {"ros__parameters": chunking}}))
+        user.append(path)
+    specs = launch_specs(user, overrides)
     next(s for s in specs if s.name == "force_estimator").parameters["wait_for_odometry"] = True
     probe = Probe(domain, args.duration)
     probe.start()
     log = io.StringIO()
-    code = Supervisor(specs, env=env, output=log).run(stop_when_exited(GRAPH.ends_run))
+    supervisor = Supervisor(specs, env=env, output=log)
+    with CpuSampler(lambda: {n: p.pid for n, p in list(supervisor.procs.items())}) as sampler:
+        code = supervisor.run(stop_when_exited(GRAPH.ends_run))
+    cpu = sampler.stop()
     probe.stop.set()
     probe.join(timeout=10)
+    tmp.cleanup()
     text = log.getvalue()
     finished = re.search(r"finished: chunks=(\d+) .*realtime_factor=([\d.inf]+) dropped=(\d+)", text)
     if code != 0 or finished is None:
@@ -131,10 +151,14 @@ def main(argv=None) -> int:
         "simulated_s": args.duration,
         "setpoint_rate_hz": 360.0,
         "samples_per_message": args.samples_per_message or 40,
+        "cpu_s_per_sim_s": per_sim_second(cpu, args.duration),
+        "loadavg_1min": round(os.getloadavg()[0], 2),
     }
     print(f"realtime factor {result['realtime_factor']:.1f}x over {args.duration:g} s simulated, "
           f"{result['chunks']} chunks, dropped {result['dropped']}, latency setpoint->power median "
-          f"{result['latency_median_ms']:.2f} ms, p99 {result['latency_p99_ms']:.2f} ms")
+          f"{result['latency_median_ms']:.2f} ms, p99 {result['latency_p99_ms']:.2f} ms; CPU s per simulated s: "
+          + ", ".join(f"{n} {v:.4f}" for n, v in result["cpu_s_per_sim_s"].items())
+          + f"; load {result['loadavg_1min']}")
     if args.json:
         print(json.dumps(result))
     return 0
