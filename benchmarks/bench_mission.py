@@ -9,6 +9,14 @@ with --json the last line is one JSON object.
 Without --record the bag holds only the small mission_* topics (the report lands in the run directory);
 --rerun also writes a Rerun recording. The load average (1 min) before and after the run is printed:
 other processes on this 2-core machine slow the graph down.
+
+JSON (issue 15 contract, the names are kept): ``wall_s`` (the whole CLI), ``simulated_s``,
+``energy_rel_error`` (|graph total / offline ``mission-energy`` total - 1|; the worst phase is
+``worst_phase_energy_rel_error``) and ``cpu_s_per_sim_s``: per node name, CPU seconds (user + system) of
+that node's process per simulated second, start-up included, sampled from ``/proc/<pid>/stat`` every 0.1 s
+(node processes found as the CLI's children, ``proc_cpu.py``). The sampling misses what a node spends
+after the last sample before it exits (its teardown, at most one interval), so the figures are a little
+low; ``cpu_s`` (all processes, from the kernel's accounting of waited-for children) has no such gap.
 """
 
 from __future__ import annotations
@@ -17,11 +25,12 @@ import argparse
 import json
 import os
 import resource
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from proc_cpu import per_sim_second, run_sampled  # noqa: E402
 
 
 def main() -> int:
@@ -61,9 +70,7 @@ def main() -> int:
             cmd += ["--mock-hardware"]
         load_before = os.getloadavg()[0]
         cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        t0 = time.monotonic()
-        result = subprocess.run(cmd, capture_output=True, text=True)
-        wall = time.monotonic() - t0
+        result, node_cpu, wall = run_sampled(cmd)
         load_after = os.getloadavg()[0]
         cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
         # CPU of every process of the run (the launcher waits for its nodes, so they count): unlike the
@@ -86,6 +93,9 @@ def main() -> int:
         "total_energy_J": report["total_energy_J"], "offline_total_energy_J": offline["total_energy_J"],
         "worst_phase_energy_rel_error": worst,
         "total_energy_rel_error": abs(report["total_energy_J"] / offline["total_energy_J"] - 1.0),
+        "energy_rel_error": abs(report["total_energy_J"] / offline["total_energy_J"] - 1.0),
+        "cpu_s_per_sim_s": per_sim_second(node_cpu, sim),
+        "node_cpu_s": {n: round(v, 2) for n, v in sorted(node_cpu.items())},
         "loadavg_1min_before": round(load_before, 2), "loadavg_1min_after": round(load_after, 2),
         "cpus": os.cpu_count(),
     }

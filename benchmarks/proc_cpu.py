@@ -17,7 +17,10 @@ samples is not seen at all.
 from __future__ import annotations
 
 import os
+import subprocess
+import tempfile
 import threading
+import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -134,3 +137,26 @@ def per_sim_second(cpu_s: dict[str, float], simulated_s: float) -> dict[str, flo
         return {}
     return {name: round(value / simulated_s, 6) for name, value in sorted(cpu_s.items())}
 
+
+
+def run_sampled(cmd: list[str], env: dict | None = None, timeout: float = 3600.0,
+                interval: float = 0.1) -> tuple[subprocess.CompletedProcess, dict[str, float], float]:
+    """Run ``cmd`` (e.g. ``wing-model mission ...``) capturing its output while sampling the CPU of its
+    node children (:func:`node_children`); returns (completed process, node name -> CPU s, wall s)."""
+    with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
+        t0 = time.monotonic()
+        proc = subprocess.Popen(cmd, env=env, stdout=out, stderr=err, text=True)
+        sampler = CpuSampler(lambda: node_children(proc.pid), interval)
+        sampler.start()
+        try:
+            code = proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+            raise
+        finally:
+            cpu = sampler.stop()
+        wall = time.monotonic() - t0
+        out.seek(0)
+        err.seek(0)
+        return subprocess.CompletedProcess(cmd, code, out.read(), err.read()), cpu, wall
