@@ -251,8 +251,47 @@ def _dump_profile(profiler, name: str) -> None:
     profiler.dump_stats(str(out / f"{name}.prof"))
 
 
+#: The environment variable choosing the executor of nodes that do not drive it themselves, and its values.
+EXECUTOR_ENV = "WING_MODEL_EXECUTOR"
+EXECUTORS = ("events", "single")
+DEFAULT_EXECUTOR = "single"
+
+
+def executor_kind() -> str:
+    """``$WING_MODEL_EXECUTOR`` (``events``: rclpy.experimental.EventsExecutor, C++; ``single``:
+    SingleThreadedExecutor); unset or empty = DEFAULT_EXECUTOR. ConfigError (one line) for another value."""
+    import os
+
+    kind = os.environ.get(EXECUTOR_ENV, "").strip() or DEFAULT_EXECUTOR
+    if kind not in EXECUTORS:
+        raise ConfigError(f"{EXECUTOR_ENV}={kind!r}: must be one of {', '.join(EXECUTORS)}")
+    return kind
+
+
+def _make_executor(kind: str):
+    if kind == "events":
+        from rclpy.experimental import EventsExecutor
+
+        return EventsExecutor()
+    return SingleThreadedExecutor()
+
+
+def _spin_events(executor, done) -> None:
+    """EventsExecutor's spin() and spin_until_future_complete() without a timeout never run a callback
+    (rclpy 9.1, seen here): spin in bounded slices until ``done`` (None: never) completes or the context
+    shuts down."""
+    from rclpy.task import Future
+
+    future = done if done is not None else Future()
+    while rclpy.ok() and not future.done():
+        executor.spin_until_future_complete(future, timeout_sec=1.0)
+
+
 def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, *, own_signals: bool = False) -> int:
-    """rclpy.init, build the node, spin one SingleThreadedExecutor until SIGINT/SIGTERM; return 0.
+    """rclpy.init, build the node, spin one executor until SIGINT/SIGTERM; return 0.
+
+    The executor is ``$WING_MODEL_EXECUTOR`` (:func:`executor_kind`: ``events`` or ``single``); a bad value
+    prints one line and returns 2. Nodes with a ``spin_with`` loop always get a SingleThreadedExecutor.
 
     rclpy's default signal handlers cover SIGINT and SIGTERM; either shuts the context down and ends spin()
     through ExternalShutdownException, a clean exit (code 0); SIGINT raises no KeyboardInterrupt
@@ -291,6 +330,7 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, *,
     try:
         try:
             check_params_files(sys.argv if args is None else args)
+            kind = executor_kind()
             if own_signals:
                 from rclpy.signals import SignalHandlerOptions
 
@@ -306,7 +346,11 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, *,
         # The executor first: a signal that lands inside its constructor leaves a half-built object whose
         # __del__ prints a traceback, so keep that window right after rclpy.init, before the node logs
         # that it is up (tests and users signal a node once it says so).
-        executor = SingleThreadedExecutor()
+        # Nodes with their own loop (spin_with: the recorder, the Rerun bridge, through RawIntake's rcl wait
+        # set) keep the SingleThreadedExecutor whatever WING_MODEL_EXECUTOR says.
+        if own_signals or getattr(node_factory, "spin_with", None) is not None:
+            kind = "single"
+        executor = _make_executor(kind)
         guard = ShutdownGuard(rclpy.get_default_context(), watch=not own_signals)
         try:
             node = node_factory()
@@ -320,10 +364,16 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, *,
         profiler = _start_profiler()
         done = getattr(node, "done", None)  # an rclpy Future a node completes to end by itself
         spin_with = getattr(node, "spin_with", None)  # a node's own loop that drives the executor
+        if spin_with is not None and kind != "single":  # a factory that hid its node's own loop
+            executor = _make_executor(kind := "single")
+        node.executor_kind = kind
+        node.get_logger().info(f"executor: {kind}")
         if spin_with is not None and own_signals:
             spin_with(executor, stop)
         elif spin_with is not None:
             spin_with(executor)
+        elif kind == "events":
+            _spin_events(executor, done)
         elif done is not None:
             executor.spin_until_future_complete(done)
         else:

@@ -55,6 +55,8 @@ LATCHED_QOS = common.LATCHED_QOS
 LEVELS = {State.IDLE: diagnostics.OK, State.RUNNING: diagnostics.OK, State.COMPLETE: diagnostics.OK,
           State.ABORTED: diagnostics.ERROR}
 ODOM_FRAME, BODY_FRAME = "odom", "base_link_frd"
+TICK_S = 0.1  # wall period of the planner's timer
+STATE_PERIOD_S = 0.2  # wall period of mission_state while nothing changes
 
 
 class MissionPlanner(Node):
@@ -97,7 +99,9 @@ class MissionPlanner(Node):
         self._reported = False
         self._last_state_publish = -1.0
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(0.01, self._tick, clock=self._steady)
+        # 0.1 s (wall): autostart, the stale/actuator watchdogs (seconds) and the 0.2 s mission_state; a 0.01 s
+        # timer woke the node ~15,000 times per mission for nothing (issue 15)
+        self.create_timer(TICK_S, self._tick, clock=self._steady)
         self._publish_state()
         self.get_logger().info(
             f"mission {self.mission.name}: {len(self.sm.plan)} phases, {self.sm.total_chunks} chunks of "
@@ -169,7 +173,7 @@ class MissionPlanner(Node):
             self._start()
         self._handle(self.sm.check_stale(time.monotonic()))
         now = time.monotonic()
-        if now - self._last_state_publish > 0.2:  # progress for watchers; transitions publish at once
+        if now - self._last_state_publish > STATE_PERIOD_S - TICK_S / 2:  # progress for watchers; transitions publish at once
             self._publish_state()
 
     def _on_power(self, raw: bytes) -> None:
