@@ -23,9 +23,16 @@ await page.goto(url, { waitUntil: "load", timeout: timeoutMs });
 // shown. Take a screenshot every 2 s and print "SHOT <path>" until the timeout or until killed.
 await page.waitForSelector("canvas", { timeout: timeoutMs });
 const deadline = Date.now() + timeoutMs;
+// A busy page (a large recording being ingested, a loaded machine) may not answer a screenshot for a
+// while: each attempt waits up to the time left; a failed one prints "BUSY <message>" and retries.
 while (Date.now() < deadline) {
   await page.waitForTimeout(2000);
-  await page.screenshot({ path: `${out}.tmp.png` });
+  try {
+    await page.screenshot({ path: `${out}.tmp.png`, timeout: Math.max(1000, deadline - Date.now()) });
+  } catch (err) {
+    console.log(`BUSY ${String(err.message).split("\n")[0]}`);
+    continue;
+  }
   renameSync(`${out}.tmp.png`, out); // the reader never sees half a file
   console.log(`SHOT ${out}`);
 }
