@@ -47,9 +47,12 @@ from wing_model.nodes.common import qos_profile
 from wing_model.nodes.intake import RawIntake
 
 HOUSEKEEPING_S = 0.1  # wall seconds between parameter-service passes of the executor
-#: After a stop, a topic is done draining once no publisher but the recorder's own is left, once a message
-#: published after the stop was taken on it, or after this many wall seconds without a message on it...
-DRAIN_QUIET_S = 1.0
+#: After a stop, a topic is done draining once no publisher but the recorder's own is left, after this many
+#: wall seconds without a message on it (longer than Fast DDS's default 3 s heartbeat period: a sample lost
+#: on UDP, e.g. from another host, is repaired only at the writer's next heartbeat) ...
+DRAIN_QUIET_S = 3.5
+#: ... or once its publishers went on sending for this long after the stop (a graph that runs on) ...
+DRAIN_RUNS_ON_S = 1.0
 #: ... and the whole drain takes at most this long (a second SIGINT/SIGTERM ends it at once).
 DRAIN_MAX_S = 5.0
 
@@ -256,7 +259,7 @@ class Recorder(Node):
     def drain(self, stop: list) -> None:
         """Take what is still in flight after a stop, topic by topic, until each is done: no publisher but
         this node's own is left (a graph being stopped: its nodes exit), or nothing came on it for
-        :data:`DRAIN_QUIET_S`, or its publishers went on sending for :data:`DRAIN_QUIET_S` after the stop (a
+        :data:`DRAIN_QUIET_S`, or its publishers went on sending for :data:`DRAIN_RUNS_ON_S` after the stop (a
         graph that runs on); at most :data:`DRAIN_MAX_S` in all, and a second signal ends it at once."""
         if self.failed:
             return
@@ -280,7 +283,7 @@ class Recorder(Node):
                     if topic in done:
                         continue
                     quiet = now - max(start, self._last_taken.get(topic, 0.0)) >= DRAIN_QUIET_S
-                    runs_on = now - running_on.get(topic, now) >= DRAIN_QUIET_S
+                    runs_on = now - running_on.get(topic, now) >= DRAIN_RUNS_ON_S
                     if quiet or runs_on or not self._foreign_publishers(topic):
                         done.add(topic)
                 if done.issuperset(self._subs):
