@@ -151,6 +151,11 @@ class StampGate:
                     f"{self.period:g} s, tolerance {self.tolerance_ns:.0f} ns)")
         return None
 
+    def reference_ns(self, now_ns: int | None) -> int:
+        """What a per-sample stream beside the chunks (odom, joint states) is measured against: the later of
+        the node's simulated time ``now_ns`` (None = unknown) and the last accepted chunk, ns (0 = neither)."""
+        return max(now_ns or 0, self.last_ns or 0)
+
     def ahead_problem(self, stamp_ns: int, reference_ns: int) -> str | None:
         """Why ``stamp_ns`` is too far ahead of ``reference_ns`` (more than window + margin chunks)."""
         if int(stamp_ns) - int(reference_ns) > self.horizon_ns + self.tolerance_ns:

@@ -287,6 +287,12 @@ def _spin_events(executor, done) -> None:
         executor.spin_until_future_complete(future, timeout_sec=1.0)
 
 
+def sim_now_ns(node: Node, sim_time: bool) -> int | None:
+    """The node's simulated time from /clock, ns; None when it is not on sim time or has no /clock yet."""
+    now = node.get_clock().now().nanoseconds if sim_time else 0
+    return now if now > 0 else None
+
+
 def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, *, own_signals: bool = False) -> int:
     """rclpy.init, build the node, spin one executor until SIGINT/SIGTERM; return 0.
 

@@ -137,17 +137,12 @@ class ForceEstimator(Node):
                                     throttle_duration_sec=1.0)
         self._publish_diagnostics()
 
-    def _now_ns(self) -> int | None:
-        """The node's simulated time from /clock, ns (None: not on sim time, or no /clock yet)."""
-        now = self.get_clock().now().nanoseconds if self._sim_time else 0
-        return now if now > 0 else None
-
     def _ahead(self, stamp: int) -> str | None:
         """Why an odom stamped ``stamp`` ns is further ahead of the clock and the last accepted chunk than
         the in-flight window (None = it is not)."""
         if self._gate is None:
             return None
-        return self._gate.ahead_problem(stamp, max(self._now_ns() or 0, self._gate.last_ns or 0))
+        return self._gate.ahead_problem(stamp, self._gate.reference_ns(common.sim_now_ns(self, self._sim_time)))
 
     def _on_odom(self, msg: Odometry) -> None:
         stamp = common.stamp_ns(msg.header.stamp)
@@ -173,7 +168,7 @@ class ForceEstimator(Node):
         first = last = None
         if problem is None:
             first, last = int(traj.times[0]), int(traj.times[-1])
-        if not self.validator.accept("setpoints", problem, first, last, now_ns=self._now_ns()):
+        if not self.validator.accept("setpoints", problem, first, last, now_ns=common.sim_now_ns(self, self._sim_time)):
             self._reject()
             return
         if self._joint_names is None:

@@ -168,7 +168,7 @@ class MockActuator(Node):
             first, last = int(traj.times[0]), int(traj.times[-1])
             if self._gate is None:
                 self._fallback_gate(traj)
-        if not self.validator.accept("setpoints", problem, first, last, now_ns=self._now_ns()):
+        if not self.validator.accept("setpoints", problem, first, last, now_ns=common.sim_now_ns(self, self._sim_time)):
             self.get_logger().error(f"invalid setpoints ignored: {self.validator.last_problem}", throttle_duration_sec=1.0)
             self._publish_diagnostics()
             return
@@ -200,11 +200,6 @@ class MockActuator(Node):
                 return  # shutting down: SIGINT/SIGTERM end the node now, not after the chunk
         self._saturated += np.stack([measured.effort_saturated, measured.velocity_saturated])
         self._publish_states(traj.times[keep], measured)
-
-    def _now_ns(self) -> int | None:
-        """Simulated time from /clock, ns (None: not on sim time or no /clock yet)."""
-        now = self.get_clock().now().nanoseconds if self._sim_time else 0
-        return now if now > 0 else None
 
     def _stopping(self) -> bool:
         return not self.context.ok()

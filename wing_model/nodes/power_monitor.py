@@ -147,23 +147,18 @@ class PowerMonitor(Node):
             problem = validation.trajectory_problem(traj, n_joints=validation.N_JOINTS, required=REQUIRED)
         # the stamp must be after the previous accepted chunk's stamp
         if not self.validator.accept("estimated_torques", problem, None if problem else traj.stamp,
-                                     now_ns=self._now_ns()):
+                                     now_ns=common.sim_now_ns(self, self._sim_time)):
             self._reject()
             return
         self._pending.append(traj)
         self._drain()
-
-    def _now_ns(self) -> int | None:
-        """Simulated time from /clock, ns (None: not on sim time or no /clock yet)."""
-        now = self.get_clock().now().nanoseconds if self._sim_time else 0
-        return now if now > 0 else None
 
     def _state_ahead(self, stamp: int) -> str | None:
         """Why a joint state stamped ``stamp`` ns is beyond the in-flight window ahead of the clock and the
         last chunk (None = it is not, or no gate): such a state would end every pairing, so it is refused."""
         if self._gate is None:
             return None
-        reference = max(self._now_ns() or 0, self._gate.last_ns or 0)
+        reference = self._gate.reference_ns(common.sim_now_ns(self, self._sim_time))
         if reference == 0:
             return (f"stamp {stamp} ns beyond the planned run ({self._gate.first_bound_ns} ns)"
                     if stamp > self._gate.first_bound_ns else None)
