@@ -49,18 +49,19 @@ def graph_rrd(tmp_path_factory):
     finally:
         reap(bridge)
     assert bridge.returncode == 0, err
-    return out
+    return out, launch.stderr[-3000:] + err[-2000:]
 
 
 def test_graph_rrd_verifies(graph_rrd):
-    result = rrd_verify(graph_rrd)
+    result = rrd_verify(graph_rrd[0])
     assert result.returncode == 0, result.stderr
 
 
 def test_graph_rrd_holds_every_published_sample_with_the_gait_values(graph_rrd):
     """setpoints: φ = φ0 sin(2π f t) on both sides (graph.yaml gait, no ramp at t = 0), one row per
     sample at t = i / 360 s, every sample of the 3 s run (the generator waited for the bridge)."""
-    t, roll = read_scalars(graph_rrd, ent.ANGLE["roll"])
+    path, logs = graph_rrd
+    t, roll = read_scalars(path, ent.ANGLE["roll"])
     n = int(DURATION * RATE)
     i = np.rint(t * RATE / 1e9).astype(int)
     assert len(t) == n, f"{len(t)} of {n} samples logged"
@@ -68,5 +69,5 @@ def test_graph_rrd_holds_every_published_sample_with_the_gait_values(graph_rrd):
     expected = ROLL0 * np.sin(2 * math.pi * FREQ * i / RATE)  # exact sample times (stamps are ns-rounded)
     np.testing.assert_allclose(roll[:, 0], expected, atol=1e-9)
     np.testing.assert_allclose(roll[:, 1], expected, atol=1e-9)
-    _, thrust = read_scalars(graph_rrd, f"{ent.THRUST}/total")
-    assert len(thrust) >= n // 40 // 2  # one fluid wrench per 40-sample chunk
+    _, thrust = read_scalars(path, f"{ent.THRUST}/total")
+    assert len(thrust) >= n // 40 // 2, logs  # one fluid wrench per 40-sample chunk
