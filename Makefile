@@ -1,3 +1,6 @@
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
 # Two entry points on a fresh machine: `make demo` (main job) and `make test` (whole suite).
 PYTHON ?= python3.11
 VENV ?= .venv

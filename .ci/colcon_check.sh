@@ -1,4 +1,7 @@
 #!/usr/bin/env bash
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
 # The package as a ROS user meets it: colcon build and colcon test in a fresh workspace (a temporary
 # directory), with colcon and the ament pieces from PyPI in a venv of their own (.venv-colcon, next to
 # .venv: the same pinned requirements plus colcon). The unit tests run under colcon test; the process

@@ -1,10 +1,15 @@
 #!/usr/bin/env python3
-"""Benchmark the three-node graph (separate processes) at a realistic setpoint rate.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-Runs kinematics_generator, force_estimator and power_monitor through the launcher at ``--speed max`` for
-``--duration`` simulated seconds (40 samples per 9 Hz wingbeat = 360 Hz, graph.yaml) with a probe node in
-this process. Messages carry the chunk size and window that ``wing-model mission`` uses (180 samples =
-0.5 s, window 16) unless ``--samples-per-message`` / ``--window`` say otherwise (graph.yaml's one
+"""
+Benchmark the three-node graph (separate processes) at a realistic setpoint rate.
+
+Runs kinematics_generator, force_estimator and power_monitor through the launcher at ``--speed
+max`` for ``--duration`` simulated seconds (40 samples per 9 Hz wingbeat = 360 Hz, graph.yaml) with
+a probe node in this process. Messages carry the chunk size and window that ``wing-model mission``
+uses (180 samples = 0.5 s, window 16) unless ``--samples-per-message`` / ``--window`` say otherwise
+(graph.yaml's one
 wingbeat per message: ``--samples-per-message 40 --window 8``). It prints
 
 * realtime_factor: simulated seconds / wall seconds from chunk 0 to the last acknowledgement
@@ -14,8 +19,8 @@ wingbeat per message: ``--samples-per-message 40 --window 8``). It prints
 * dropped: chunks the generator counted as never acknowledged, plus setpoint chunks the probe saw
   without a joint_power chunk,
 * cpu_s_per_sim_s: per node name, CPU seconds (user + system) of that node's process per simulated
-  second, start-up included, sampled from /proc/<pid>/stat every 0.1 s (``proc_cpu.py``: the teardown
-  after the last sample before a node exits is missed).
+  second, start-up included, sampled from /proc/<pid>/stat every 0.1 s (``proc_cpu.py``: the
+  teardown after the last sample before a node exits is missed).
 
 ``--json`` makes the last line one JSON object. Example: python benchmarks/bench_graph.py --json
 """
@@ -26,34 +31,32 @@ import argparse
 import io
 import json
 import os
+from pathlib import Path
 import re
 import sys
 import tempfile
 import threading
 import time
-from pathlib import Path
 
 import numpy as np
-import yaml
-
-import wing_model.nodes  # noqa: F401
 from wing_model.graph.mission_run import MISSION_SAMPLES_PER_MESSAGE, MISSION_WINDOW
+import wing_model.nodes  # noqa: F401
+import yaml
 
 # isort: split
 
+from nav_msgs.msg import Odometry  # noqa: I100 (after the ROS environment fix)
 import rclpy
-from nav_msgs.msg import Odometry
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from trajectory_msgs.msg import JointTrajectory
-
-from wing_model.graph.supervisor import Supervisor, stop_when_exited
+from wing_model.graph.supervisor import stop_when_exited, Supervisor
 from wing_model.graph.topology import GRAPH, launch_specs
 from wing_model.interfaces import trajectory_codec
 from wing_model.nodes import common
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from proc_cpu import CpuSampler, per_sim_second  # noqa: E402
+from proc_cpu import CpuSampler, per_sim_second  # noqa: I100, E402
 
 
 class Probe(threading.Thread):
@@ -63,11 +66,15 @@ class Probe(threading.Thread):
         super().__init__(daemon=True)
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = rclpy.create_node("bench_probe", context=self.context)
-        self.seen = {"setpoints": {}, "joint_power": {}}
-        self.subs = [self.node.create_subscription(JointTrajectory, topic, self._recorder(topic), common.CHAIN_QOS,
-                                                   raw=True) for topic in self.seen]
-        self.odom = self.node.create_publisher(Odometry, "odom", common.CHAIN_QOS)
+        self.node = rclpy.create_node('bench_probe', context=self.context)
+        self.seen = {'setpoints': {}, 'joint_power': {}}
+        self.subs = [
+            self.node.create_subscription(
+                JointTrajectory, topic, self._recorder(topic), common.CHAIN_QOS, raw=True
+            )
+            for topic in self.seen
+        ]
+        self.odom = self.node.create_publisher(Odometry, 'odom', common.CHAIN_QOS)
         self.duration = duration
         self.stop = threading.Event()
 
@@ -85,7 +92,11 @@ class Probe(threading.Thread):
         sent = False
         while not self.stop.is_set():
             executor.spin_once(timeout_sec=0.05)
-            if not sent and all(s.get_publisher_count() for s in self.subs) and self.odom.get_subscription_count() >= 2:
+            if (
+                not sent
+                and all(s.get_publisher_count() for s in self.subs)
+                and self.odom.get_subscription_count() >= 2
+            ):
                 for t in (0.0, self.duration):  # start the graph only once this probe is matched
                     msg = Odometry()
                     msg.header.stamp = common.time_msg(common.seconds_to_ns(t))
@@ -100,30 +111,55 @@ class Probe(threading.Thread):
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--duration", type=float, default=120.0, help="simulated seconds (default 120)")
-    parser.add_argument("--window", type=int, default=MISSION_WINDOW,
-                        help=f"max_chunks_in_flight (default {MISSION_WINDOW}, as wing-model mission)")
-    parser.add_argument("--samples-per-message", type=int, default=MISSION_SAMPLES_PER_MESSAGE,
-                        help=f"chunk size (default {MISSION_SAMPLES_PER_MESSAGE}, as wing-model mission)")
-    parser.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    parser.add_argument(
+        '--duration', type=float, default=120.0, help='simulated seconds (default 120)'
+    )
+    parser.add_argument(
+        '--window',
+        type=int,
+        default=MISSION_WINDOW,
+        help=f'max_chunks_in_flight (default {MISSION_WINDOW}, as wing-model mission)',
+    )
+    parser.add_argument(
+        '--samples-per-message',
+        type=int,
+        default=MISSION_SAMPLES_PER_MESSAGE,
+        help=f'chunk size (default {MISSION_SAMPLES_PER_MESSAGE}, as wing-model mission)',
+    )
+    parser.add_argument(
+        '--json', action='store_true', help='print one JSON object as the last line'
+    )
     args = parser.parse_args(argv)
 
     env = dict(os.environ)
-    domain = int(env.setdefault("ROS_DOMAIN_ID", "77"))
-    overrides = {"duration": args.duration, "speed_factor": 0.0, "exit_when_done": True, "wait_for_odometry": True}
-    # the chunking goes into a parameter file every node reads (the estimator's and monitor's stamp gate take
-    # it from the generator's entries of their own files; a generator-only override made them refuse every
-    # chunk off graph.yaml's 40-sample grid)
-    chunking = {k: v for k, v in (("max_chunks_in_flight", args.window), ("samples_per_message",
-                                                                           args.samples_per_message)) if v}
-    tmp = tempfile.TemporaryDirectory(prefix="bench_graph_")
+    domain = int(env.setdefault('ROS_DOMAIN_ID', '77'))
+    overrides = {
+        'duration': args.duration,
+        'speed_factor': 0.0,
+        'exit_when_done': True,
+        'wait_for_odometry': True,
+    }
+    # the chunking goes into a parameter file every node reads (the estimator's and monitor's stamp
+    # gate take it from the generator's entries of their own files; a generator-only override made
+    # them refuse every chunk off graph.yaml's 40-sample grid)
+    chunking = {
+        k: v
+        for k, v in (
+            ('max_chunks_in_flight', args.window),
+            ('samples_per_message', args.samples_per_message),
+        )
+        if v
+    }
+    tmp = tempfile.TemporaryDirectory(prefix='bench_graph_')
     user = []
     if chunking:
-        path = Path(tmp.name) / "chunking.yaml"
-        path.write_text(yaml.safe_dump({"/**/kinematics_generator": {"ros__parameters": chunking}}))
+        path = Path(tmp.name) / 'chunking.yaml'
+        path.write_text(
+            yaml.safe_dump({'/**/kinematics_generator': {'ros__parameters': chunking}})
+        )
         user.append(path)
     specs = launch_specs(user, overrides)
-    next(s for s in specs if s.name == "force_estimator").parameters["wait_for_odometry"] = True
+    next(s for s in specs if s.name == 'force_estimator').parameters['wait_for_odometry'] = True
     probe = Probe(domain, args.duration)
     probe.start()
     log = io.StringIO()
@@ -135,34 +171,39 @@ def main(argv=None) -> int:
     probe.join(timeout=10)
     tmp.cleanup()
     text = log.getvalue()
-    finished = re.search(r"finished: chunks=(\d+) .*realtime_factor=([\d.inf]+) dropped=(\d+)", text)
+    finished = re.search(
+        r'finished: chunks=(\d+) .*realtime_factor=([\d.inf]+) dropped=(\d+)', text
+    )
     if code != 0 or finished is None:
         print(text, file=sys.stderr)
-        print(f"bench_graph: graph failed (exit {code})", file=sys.stderr)
+        print(f'bench_graph: graph failed (exit {code})', file=sys.stderr)
         return 1
-    sent, acked = probe.seen["setpoints"], probe.seen["joint_power"]
+    sent, acked = probe.seen['setpoints'], probe.seen['joint_power']
     latency = np.array([acked[s] - sent[s] for s in sent if s in acked]) * 1e3
     result = {
-        "realtime_factor": float(finished.group(2)),
-        "dropped": int(finished.group(3)) + sum(1 for s in sent if s not in acked),
-        "latency_median_ms": float(np.median(latency)),
-        "latency_p99_ms": float(np.percentile(latency, 99)),
-        "chunks": int(finished.group(1)),
-        "simulated_s": args.duration,
-        "setpoint_rate_hz": 360.0,
-        "samples_per_message": args.samples_per_message or 40,
-        "cpu_s_per_sim_s": per_sim_second(cpu, args.duration),
-        "loadavg_1min": round(os.getloadavg()[0], 2),
+        'realtime_factor': float(finished.group(2)),
+        'dropped': int(finished.group(3)) + sum(1 for s in sent if s not in acked),
+        'latency_median_ms': float(np.median(latency)),
+        'latency_p99_ms': float(np.percentile(latency, 99)),
+        'chunks': int(finished.group(1)),
+        'simulated_s': args.duration,
+        'setpoint_rate_hz': 360.0,
+        'samples_per_message': args.samples_per_message or 40,
+        'cpu_s_per_sim_s': per_sim_second(cpu, args.duration),
+        'loadavg_1min': round(os.getloadavg()[0], 2),
     }
-    print(f"realtime factor {result['realtime_factor']:.1f}x over {args.duration:g} s simulated, "
-          f"{result['chunks']} chunks, dropped {result['dropped']}, latency setpoint->power median "
-          f"{result['latency_median_ms']:.2f} ms, p99 {result['latency_p99_ms']:.2f} ms; CPU s per simulated s: "
-          + ", ".join(f"{n} {v:.4f}" for n, v in result["cpu_s_per_sim_s"].items())
-          + f"; load {result['loadavg_1min']}")
+    print(
+        f'realtime factor {result["realtime_factor"]:.1f}x over {args.duration:g} s simulated, '
+        f'{result["chunks"]} chunks, dropped {result["dropped"]}, latency setpoint->power median '
+        f'{result["latency_median_ms"]:.2f} ms, p99 '
+        f'{result["latency_p99_ms"]:.2f} ms; CPU s per simulated s: '
+        + ', '.join(f'{n} {v:.4f}' for n, v in result['cpu_s_per_sim_s'].items())
+        + f'; load {result["loadavg_1min"]}'
+    )
     if args.json:
         print(json.dumps(result))
     return 0
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

@@ -1,39 +1,46 @@
-"""Per-node CPU of a running graph, sampled from ``/proc/<pid>/stat`` (shared by the benchmarks).
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-Each node process's user + system time (``utime`` + ``stime``, fields 14 and 15 of ``/proc/<pid>/stat``,
-in clock ticks of ``os.sysconf("SC_CLK_TCK")``, usually 10 ms) is read every ``interval`` seconds
-(default 0.1 s) by a background thread; the last reading before a process disappears is kept. Nodes are
-found either from a name -> pid mapping (``Supervisor.procs`` in the benchmark's own process) or as the
-children of a CLI process (``/proc/<pid>/task/*/children``), named by their ``__node:=NAME`` remap.
+"""
+Per-node CPU of a running graph, sampled from ``/proc/<pid>/stat`` (shared by the benchmarks).
 
-What the method misses: the CPU a node spends after the last sample before it exits (its teardown: up to
-one interval of work, typically the final flush/close and interpreter shutdown), CPU of threads that
-already exited is included (the kernel folds them into the process's counters), CPU of the node's own
-children is not (nodes start none). Readings are in whole clock ticks, so a figure is accurate to
-about ±0.01 s per process plus what the last interval missed. A node that starts and exits between two
-samples is not seen at all.
+Each node process's user + system time (``utime`` + ``stime``, fields 14 and 15 of
+``/proc/<pid>/stat``, in clock ticks of ``os.sysconf("SC_CLK_TCK")``, usually 10 ms) is read every
+``interval`` seconds (default 0.1 s) by a background thread; the last reading before a process
+disappears is kept. Nodes are found either from a name -> pid mapping (``Supervisor.procs`` in the
+benchmark's own process) or as the children of a CLI process (``/proc/<pid>/task/*/children``),
+named by their ``__node:=NAME`` remap.
+
+What the method misses: the CPU a node spends after the last sample before it exits (its teardown:
+    up to
+one interval of work, typically the final flush/close and interpreter shutdown), CPU of threads
+that already exited is included (the kernel folds them into the process's counters), CPU of the
+node's own children is not (nodes start none). Readings are in whole clock ticks, so a figure is
+accurate to about ±0.01 s per process plus what the last interval missed. A node that starts and
+exits between two samples is not seen at all.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 import os
+from pathlib import Path
 import subprocess
 import tempfile
 import threading
 import time
-from collections.abc import Callable
-from pathlib import Path
 
-CLK_TCK = os.sysconf("SC_CLK_TCK")
+CLK_TCK = os.sysconf('SC_CLK_TCK')
 
 
 def parse_stat(text: str) -> tuple[int, int]:
-    """(utime, stime) in clock ticks from the text of ``/proc/<pid>/stat``.
-
-    The second field (the command name in parentheses) may hold spaces and parentheses, so the fields
-    are counted from the last ``)``.
     """
-    rest = text.rsplit(")", 1)[1].split()
+    (utime, stime) in clock ticks from the text of ``/proc/<pid>/stat``.
+
+    The second field (the command name in parentheses) may hold spaces and parentheses, so the
+    fields are counted from the last ``)``.
+    """
+    rest = text.rsplit(')', 1)[1].split()
     # rest[0] is field 3 (state); utime and stime are fields 14 and 15
     return int(rest[11]), int(rest[12])
 
@@ -41,41 +48,47 @@ def parse_stat(text: str) -> tuple[int, int]:
 def cpu_seconds(pid: int) -> float | None:
     """User + system CPU seconds of ``pid`` so far, or None if it is gone."""
     try:
-        utime, stime = parse_stat(Path(f"/proc/{pid}/stat").read_text())
+        utime, stime = parse_stat(Path(f'/proc/{pid}/stat').read_text())
     except (OSError, IndexError, ValueError):
         return None
     return (utime + stime) / CLK_TCK
 
 
 def node_name(cmdline: list[str]) -> str | None:
-    """The node name of a node's command line (its ``__node:=NAME`` remap), or None."""
+    """Return the node name of a node's command line (its ``__node:=NAME`` remap), or None."""
     for arg in cmdline:
-        if arg.startswith("__node:="):
-            return arg.split(":=", 1)[1]
+        if arg.startswith('__node:='):
+            return arg.split(':=', 1)[1]
     return None
 
 
 def children(pid: int) -> list[int]:
-    """The child pids of ``pid`` (every thread's ``children`` file)."""
+    """Return the child pids of ``pid`` (every thread's ``children`` file)."""
     out: list[int] = []
     try:
-        tasks = list(Path(f"/proc/{pid}/task").iterdir())
+        tasks = list(Path(f'/proc/{pid}/task').iterdir())
     except OSError:
         return out
     for task in tasks:
         try:
-            out += [int(c) for c in (task / "children").read_text().split()]
+            out += [int(c) for c in (task / 'children').read_text().split()]
         except OSError:
             continue
     return out
 
 
 def node_children(pid: int) -> dict[str, int]:
-    """Node name -> pid of the node processes that are children of ``pid`` (e.g. the ``wing-model`` CLI)."""
+    """
+    Node name -> pid of the node processes that are children of ``pid``.
+
+    (e.g. the ``wing-model`` CLI).
+    """
     found: dict[str, int] = {}
     for child in children(pid):
         try:
-            cmdline = Path(f"/proc/{child}/cmdline").read_bytes().decode(errors="replace").split("\0")
+            cmdline = (
+                Path(f'/proc/{child}/cmdline').read_bytes().decode(errors='replace').split('\0')
+            )
         except OSError:
             continue
         name = node_name(cmdline)
@@ -85,7 +98,8 @@ def node_children(pid: int) -> dict[str, int]:
 
 
 class CpuSampler(threading.Thread):
-    """Samples the CPU of the processes ``find()`` returns (name -> pid) every ``interval`` s.
+    """
+    Samples the CPU of the processes ``find()`` returns (name -> pid) every ``interval`` s.
 
     ``cpu_s`` holds, per name, the last reading taken while the process was alive. Use as a context
     manager (or ``start()`` / ``stop()``).
@@ -101,7 +115,10 @@ class CpuSampler(threading.Thread):
     def sample(self) -> None:
         try:
             current = dict(self.find())
-        except (OSError, RuntimeError):  # e.g. a dict changed size while the supervisor starts nodes
+        except (
+            OSError,
+            RuntimeError,
+        ):  # e.g. a dict changed size while the supervisor starts nodes
             current = {}
         for name, pid in current.items():
             if self.pids.get(name) not in (None, pid):
@@ -138,12 +155,16 @@ def per_sim_second(cpu_s: dict[str, float], simulated_s: float) -> dict[str, flo
     return {name: round(value / simulated_s, 6) for name, value in sorted(cpu_s.items())}
 
 
+def run_sampled(
+    cmd: list[str], env: dict | None = None, timeout: float = 3600.0, interval: float = 0.1
+) -> tuple[subprocess.CompletedProcess, dict[str, float], float]:
+    """
+    Run ``cmd`` (e.g. ``wing-model mission ...``) capturing its output while sampling the CPU of
+    its
 
-def run_sampled(cmd: list[str], env: dict | None = None, timeout: float = 3600.0,
-                interval: float = 0.1) -> tuple[subprocess.CompletedProcess, dict[str, float], float]:
-    """Run ``cmd`` (e.g. ``wing-model mission ...``) capturing its output while sampling the CPU of its
-    node children (:func:`node_children`); returns (completed process, node name -> CPU s, wall s)."""
-    with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
+    node children (:func:`node_children`); returns (completed process, node name -> CPU s, wall s).
+    """
+    with tempfile.TemporaryFile('w+') as out, tempfile.TemporaryFile('w+') as err:
         t0 = time.monotonic()
         proc = subprocess.Popen(cmd, env=env, stdout=out, stderr=err, text=True)
         sampler = CpuSampler(lambda: node_children(proc.pid), interval)

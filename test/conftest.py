@@ -1,10 +1,15 @@
-"""Shared test set-up: loopback-only DDS and a private ROS_DOMAIN_ID per test process and test.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-Set WING_MODEL_DOMAIN_RANGE="LO-HI" to confine the ids (e.g. when several suites run at once). Each id is
-probed as ``wing-model launch`` / ``mission`` probe a free domain (wing_model.graph.domain): no UDP socket of
-the domain's port block is bound on this host, and the suite reserves it by binding its reservation port
-(``7403 + 250 d`` on 127.0.0.1) while it uses it, so parallel suites on one machine never pick the same
-domain, and a command the suite runs on it (which checks the run claim, ``7402 + 250 d``) is not refused.
+"""
+Shared test set-up: loopback-only DDS and a private ROS_DOMAIN_ID per test process and test.
+
+Set WING_MODEL_DOMAIN_RANGE="LO-HI" to confine the ids (e.g. when several suites run at once). Each
+id is probed as ``wing-model launch`` / ``mission`` probe a free domain (wing_model.graph.domain):
+no UDP socket of the domain's port block is bound on this host, and the suite reserves it by
+binding its reservation port (``7403 + 250 d`` on 127.0.0.1) while it uses it, so parallel suites
+on one machine never pick the same domain, and a command the suite runs on it (which checks the run
+claim, ``7402 + 250 d``) is not refused.
 """
 
 from __future__ import annotations
@@ -13,29 +18,35 @@ import itertools
 import os
 
 import pytest
-
-from wing_model.graph.domain import RESERVE_CLAIM, Claim, domain_range, free_domain
+from wing_model.graph.domain import Claim, domain_range, free_domain, RESERVE_CLAIM
 from wing_model.ros_env import ensure_ros_environment
 
 ensure_ros_environment()
 
-_lo, _hi = domain_range({"WING_MODEL_DOMAIN_RANGE": os.environ.get("WING_MODEL_DOMAIN_RANGE", "1-100")})
+_lo, _hi = domain_range(
+    {'WING_MODEL_DOMAIN_RANGE': os.environ.get('WING_MODEL_DOMAIN_RANGE', '1-100')}
+)
 _ids = itertools.count(os.getpid())
-#: the reservations of the latest ids handed out (a test uses one or two; older ones are given back, and a
-#: domain whose processes still run stays unused by its bound ports alone)
+#: the reservations of the latest ids handed out (a test uses one or two; older ones are given
+#: back, and a domain whose processes still run stays unused by its bound ports alone)
 _recent: list[Claim] = []
 KEEP = 4
 
 
 def next_domain_id() -> int:
-    """A free domain id in [lo, hi], reserved for this pytest process, not handed out just before (cycles
-    through the range from a per-process start). Falls back to the next id in the cycle when every domain
-    of the range is in use."""
+    """
+    Return a free domain id in [lo, hi], reserved for this pytest process, not handed out just before.
+
+    (cycles through the range from a per-process start). Falls back to the next id in the cycle
+    when every domain of the range is in use.
+    """
     first = _lo + next(_ids) % (_hi - _lo + 1)
     taken = free_domain(_lo, _hi, RESERVE_CLAIM, first)
     if taken is None:
         return first
-    for _ in range((taken.domain - first) % (_hi - _lo + 1)):  # the cycle moves past the ids skipped
+    for _ in range(
+        (taken.domain - first) % (_hi - _lo + 1)
+    ):  # the cycle moves past the ids skipped
         next(_ids)
     _recent.append(taken)
     while len(_recent) > KEEP:
@@ -43,23 +54,28 @@ def next_domain_id() -> int:
     return taken.domain
 
 
-os.environ["ROS_DOMAIN_ID"] = str(next_domain_id())
-_process_claim = _recent.pop() if _recent else None  # this process's own domain: reserved for its whole life
+os.environ['ROS_DOMAIN_ID'] = str(next_domain_id())
+_process_claim = (
+    _recent.pop() if _recent else None
+)  # this process's own domain: reserved for its whole life
 
 
 @pytest.fixture
 def ros_env() -> dict:
     """Environment for child ROS processes of one test: its own domain id, loopback discovery."""
     env = dict(os.environ)
-    env["ROS_DOMAIN_ID"] = str(next_domain_id())
-    env["PYTHONUNBUFFERED"] = "1"
+    env['ROS_DOMAIN_ID'] = str(next_domain_id())
+    env['PYTHONUNBUFFERED'] = '1'
     return env
-
 
 
 @pytest.fixture
 def short_mission(tmp_path):
-    """The process tests' short mission (:data:`support.missions.SHORT_MISSION_YAML`) as a file in tmp_path."""
+    """
+    Return the process tests' short mission.
+
+    (:data:`support.missions.SHORT_MISSION_YAML`) as a file in tmp_path.
+    """
     from support.missions import write_mission
 
-    return write_mission(tmp_path, name="iso.yaml")
+    return write_mission(tmp_path, name='iso.yaml')

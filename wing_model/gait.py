@@ -1,4 +1,8 @@
-"""Streaming harmonic gait (paper eqs 1-2) with phase continuity and smooth ramps. No ROS import.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+Streaming harmonic gait (paper eqs 1-2) with phase continuity and smooth ramps. No ROS import.
 
 The gait is generated chunk by chunk at a fixed sample rate. Joint order is
 ``[roll, pitch, retraction]`` (radians), the same for both wings (see docs/architecture.md):
@@ -16,8 +20,8 @@ continuous; rates and accelerations are the exact time derivatives of the angles
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
+import math
 
 import numpy as np
 
@@ -26,7 +30,8 @@ TWO_PI = 2.0 * math.pi
 
 @dataclass(frozen=True)
 class GaitTarget:
-    """Harmonic gait parameters (SI, radians).
+    """
+    Harmonic gait parameters (SI, radians).
 
     frequency: wingbeat frequency f in Hz (>= 0).
     roll_amplitude: phi_0 in rad. pitch_amplitude: theta_0 in rad.
@@ -41,11 +46,15 @@ class GaitTarget:
 
     @property
     def is_still(self) -> bool:
-        """True when the wing does not move (zero frequency or both amplitudes zero)."""
-        return self.frequency == 0.0 or (self.roll_amplitude == 0.0 and self.pitch_amplitude == 0.0)
+        """Return True when the wing does not move (zero frequency or both amplitudes zero)."""
+        return self.frequency == 0.0 or (
+            self.roll_amplitude == 0.0 and self.pitch_amplitude == 0.0
+        )
 
     @classmethod
-    def from_degrees(cls, frequency, roll_amplitude_deg, pitch_amplitude_deg, phase_deg, retraction_deg):
+    def from_degrees(
+        cls, frequency, roll_amplitude_deg, pitch_amplitude_deg, phase_deg, retraction_deg
+    ):
         """Build from the degree-valued parameters used at the edges (YAML, CLI)."""
         return cls(
             float(frequency),
@@ -56,7 +65,7 @@ class GaitTarget:
         )
 
 
-_RAMPED = ("roll_amplitude", "pitch_amplitude", "phase", "retraction")
+_RAMPED = ('roll_amplitude', 'pitch_amplitude', 'phase', 'retraction')
 
 
 @dataclass
@@ -88,7 +97,8 @@ class _Ramp:
 
 @dataclass(frozen=True)
 class GaitChunk:
-    """One chunk of samples.
+    """
+    One chunk of samples.
 
     times: (T,) s, absolute simulated time of each sample.
     angle, rate, accel: (T, 3) rad, rad/s, rad/s^2; columns [roll, pitch, retraction].
@@ -101,7 +111,8 @@ class GaitChunk:
 
 
 class StreamingGait:
-    """Produces consecutive chunks of the harmonic gait; targets may change between chunks.
+    """
+    Produces consecutive chunks of the harmonic gait; targets may change between chunks.
 
     sample_rate: Hz (> 0). ramp_time: s (>= 0), duration of amplitude/phase/retraction ramps.
     The stream starts at ``t = 0`` with stroke phase 0 at the ``initial`` target (no ramp).
@@ -109,11 +120,14 @@ class StreamingGait:
 
     def __init__(self, initial: GaitTarget, sample_rate: float, ramp_time: float = 0.0):
         if sample_rate <= 0.0:
-            raise ValueError(f"sample_rate must be > 0 Hz, got {sample_rate}")
+            raise ValueError(f'sample_rate must be > 0 Hz, got {sample_rate}')
         self.sample_rate = float(sample_rate)
         self.ramp_time = float(ramp_time)
         self._target = initial
-        self._ramps = {name: _Ramp(getattr(initial, name), getattr(initial, name), 0.0, 0.0) for name in _RAMPED}
+        self._ramps = {
+            name: _Ramp(getattr(initial, name), getattr(initial, name), 0.0, 0.0)
+            for name in _RAMPED
+        }
         self._sample_index = 0  # index of the next sample to produce
         self._stroke_phase = 0.0  # P at the next sample, wrapped to [0, 2 pi)
 
@@ -144,17 +158,17 @@ class StreamingGait:
         self._target = replace(target)
 
     def next_chunk(self, n_samples: int) -> GaitChunk:
-        """The next ``n_samples`` samples (one vectorised evaluation)."""
+        """Return the next ``n_samples`` samples (one vectorised evaluation)."""
         if n_samples < 1:
-            raise ValueError(f"n_samples must be >= 1, got {n_samples}")
+            raise ValueError(f'n_samples must be >= 1, got {n_samples}')
         k = np.arange(n_samples, dtype=float)
         times = (self._sample_index + k) / self.sample_rate
         omega = TWO_PI * self._target.frequency
         stroke = self._stroke_phase + omega * k / self.sample_rate
-        a_phi, da_phi, dda_phi = self._ramps["roll_amplitude"].evaluate(times)
-        a_th, da_th, dda_th = self._ramps["pitch_amplitude"].evaluate(times)
-        psi, dpsi, ddpsi = self._ramps["phase"].evaluate(times)
-        beta, dbeta, ddbeta = self._ramps["retraction"].evaluate(times)
+        a_phi, da_phi, dda_phi = self._ramps['roll_amplitude'].evaluate(times)
+        a_th, da_th, dda_th = self._ramps['pitch_amplitude'].evaluate(times)
+        psi, dpsi, ddpsi = self._ramps['phase'].evaluate(times)
+        beta, dbeta, ddbeta = self._ramps['retraction'].evaluate(times)
 
         roll = _harmonic(a_phi, da_phi, dda_phi, stroke, omega, 0.0)
         pitch = _harmonic(a_th, da_th, dda_th, stroke + psi, omega + dpsi, ddpsi)
@@ -163,12 +177,14 @@ class StreamingGait:
         accel = np.stack([roll[2], pitch[2], ddbeta], axis=-1)
 
         self._sample_index += n_samples
-        self._stroke_phase = math.fmod(self._stroke_phase + omega * n_samples / self.sample_rate, TWO_PI)
+        self._stroke_phase = math.fmod(
+            self._stroke_phase + omega * n_samples / self.sample_rate, TWO_PI
+        )
         return GaitChunk(times, angle, rate, accel)
 
 
 def _harmonic(amp, damp, ddamp, arg, darg, ddarg):
-    """x = A sin(P) and its first two time derivatives, given A, A', A'', P, P', P''."""
+    """X = A sin(P) and its first two time derivatives, given A, A', A'', P, P', P''."""
     s, c = np.sin(arg), np.cos(arg)
     x = amp * s
     dx = damp * s + amp * darg * c

@@ -1,15 +1,23 @@
-"""Streaming joint-power bookkeeping for the power monitor: energy and wingbeat-cycle mean. No ROS import.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+Streaming joint-power bookkeeping for the power monitor: energy and wingbeat-cycle mean.
+
+No ROS import.
 
 Per sample i and joint j the mechanical power is ``P_ij = tau_ij * qdot_ij`` (W, as
-:func:`wing_model.physics.evaluate_wing` defines ``joint_power``). The power *drawn* is ``P`` in power
-mode ``net`` and ``max(P, 0)`` in mode ``positive`` (negative work not recovered). Energy is the
-trapezoidal integral of the drawn power over the sample times, carried across chunks. The wingbeat-cycle
-mean is the energy drawn between the two latest upward zero crossings of the starboard roll angle divided
-by the time between them (before two crossings: the mean since the first sample).
+:func:`wing_model.physics.evaluate_wing` defines ``joint_power``). The power *drawn* is ``P`` in
+power mode ``net`` and ``max(P, 0)`` in mode ``positive`` (negative work not recovered). Energy is
+the trapezoidal integral of the drawn power over the sample times, carried across chunks. The
+wingbeat-cycle mean is the energy drawn between the two latest upward zero crossings of the
+starboard roll angle divided by the time between them (before two crossings: the mean since the
+first sample).
 
 The total column is normally the sum over the joints. A caller with a better model of the vehicle's
-power for a chunk (the aerial model, paper eq 26, in flight) passes it as ``total_power``: the total
-column's power, energy, cycle mean and chunk mean then use it, the joint columns stay ``tau*qdot``.
+power for a chunk (the aerial model, paper eq 26, in flight) passes it as ``total_power``: the
+total column's power, energy, cycle mean and chunk mean then use it, the joint columns stay
+``tau*qdot``.
 """
 
 from __future__ import annotations
@@ -17,8 +25,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-
-from wing_model.interfaces.time import NS_PER_S
+from wing_model.interfaces.stamps import NS_PER_S
 from wing_model.physics import POWER_MODES
 
 
@@ -34,9 +41,9 @@ class ChunkPower(NamedTuple):
 class PowerAccumulator:
     """Carries energy, the previous sample and roll zero crossings from chunk to chunk."""
 
-    def __init__(self, power_mode: str = "net"):
+    def __init__(self, power_mode: str = 'net'):
         if power_mode not in POWER_MODES:
-            raise ValueError(f"power_mode={power_mode!r}: use one of {', '.join(POWER_MODES)}")
+            raise ValueError(f'power_mode={power_mode!r}: use one of {", ".join(POWER_MODES)}')
         self.power_mode = power_mode
         self.last_time_ns = -1
         self.chunks = 0
@@ -47,16 +54,22 @@ class PowerAccumulator:
         self.total_energy = 0.0
 
     def add(self, times_ns, effort, velocity, roll, total_power=None) -> ChunkPower:
-        """Add a chunk: times_ns (T,) int ns; effort (T, J) N m; velocity (T, J) rad/s; roll (T,) rad;
-        total_power: None (total = sum of the joints) or the vehicle's drawn power, W, scalar or (T,)."""
+        """
+        Add a chunk: times_ns (T,) int ns; effort (T, J) N m; velocity (T, J) rad/s.
+
+        Roll (T,) rad; total_power: None (total = sum of the joints) or the vehicle's drawn power,
+        W, scalar or (T,).
+        """
         t = np.asarray(times_ns, dtype=np.int64).astype(float) / NS_PER_S
         power = np.asarray(effort, dtype=float) * np.asarray(velocity, dtype=float)
-        joint_drawn = power if self.power_mode == "net" else np.maximum(power, 0.0)
+        joint_drawn = power if self.power_mode == 'net' else np.maximum(power, 0.0)
         if total_power is None:
             total = power.sum(axis=1, keepdims=True)
             total_drawn = joint_drawn.sum(axis=1, keepdims=True)
         else:
-            total = total_drawn = np.broadcast_to(np.asarray(total_power, dtype=float), t.shape)[:, None]
+            total = total_drawn = np.broadcast_to(np.asarray(total_power, dtype=float), t.shape)[
+                :, None
+            ]
         power = np.concatenate([power, total], axis=1)
         drawn = np.concatenate([joint_drawn, total_drawn], axis=1)
         roll = np.asarray(roll, dtype=float)
@@ -64,7 +77,9 @@ class PowerAccumulator:
             self._first_t = t[0]
             t_all, d_all, r_all, e0 = t, drawn, roll, np.zeros(drawn.shape[1])
             increments = 0.5 * (d_all[1:] + d_all[:-1]) * np.diff(t_all)[:, None]
-            energy = e0 + np.concatenate([np.zeros((1, drawn.shape[1])), np.cumsum(increments, axis=0)])
+            energy = e0 + np.concatenate(
+                [np.zeros((1, drawn.shape[1])), np.cumsum(increments, axis=0)]
+            )
             e_all = energy
         else:
             t_prev, d_prev, e_prev, r_prev = self._prev
@@ -90,7 +105,11 @@ class PowerAccumulator:
         return ChunkPower(power, energy, cycle, float(drawn[:, -1].mean()))
 
     def _record_crossings(self, t, roll, energy) -> None:
-        """Upward zero crossings (roll[i-1] < 0 <= roll[i]), time and energy linearly interpolated."""
+        """
+        Upward zero crossings (roll[i-1] < 0 <= roll[i]).
+
+        Time and energy linearly interpolated.
+        """
         idx = np.flatnonzero((roll[:-1] < 0.0) & (roll[1:] >= 0.0)) + 1
         for i in idx:
             frac = -roll[i - 1] / (roll[i] - roll[i - 1])
@@ -110,25 +129,38 @@ class MeasuredStates(NamedTuple):
 
 
 def measured_at(times_ns, state_times_ns, states, max_gap_ns: int) -> MeasuredStates:
-    """Pair measured states with a chunk by stamp: each sample time takes the state stamped at that time
-    exactly, else the linear interpolation of the two states around it (a driver on its own rate).
+    """
+    Pair measured states with a chunk by stamp.
 
-    Args:
-        times_ns: (T,) int ns, the chunk's sample times (one outside the states' span takes the nearest
-            end state and counts as a gap).
-        state_times_ns: (M,) int ns, strictly increasing stamps of the measured states (M >= 1).
-        states: (M, 3, J) position, velocity, effort of each state.
-        max_gap_ns: largest spacing of the two states around a sample time that is not counted as a gap
-            (a lost state: the interpolation across it is not a measurement).
+    Each sample time takes the state stamped at that time exactly, else the linear interpolation of
+    the two states around it (a driver on its own rate).
+
+    Parameters
+    ----------
+    times_ns
+        (T,) int ns, the chunk's sample times (one outside the states' span takes the
+        nearest end state and counts as a gap).
+    state_times_ns
+        (M,) int ns, strictly increasing stamps of the measured states (M >= 1).
+    states
+        (M, 3, J) position, velocity, effort of each state.
+    max_gap_ns
+        largest spacing of the two states around a sample time that is not counted as a
+        gap (a lost state: the interpolation across it is not a measurement).
+
     """
     t = np.asarray(times_ns, dtype=np.int64)
     ts = np.asarray(state_times_ns, dtype=np.int64)
     data = np.asarray(states, dtype=float)
-    hi = np.clip(np.searchsorted(ts, t, side="left"), 0, len(ts) - 1)
+    hi = np.clip(np.searchsorted(ts, t, side='left'), 0, len(ts) - 1)
     exact = ts[hi] == t
     lo = np.clip(hi - 1, 0, len(ts) - 1)
     span = ts[hi] - ts[lo]
-    frac = np.where(exact | (span == 0), 1.0, (t - ts[lo]) / np.where(span == 0, 1, span).astype(float))
-    at = data[lo] + (data[hi] - data[lo]) * frac[:, None, None]  # integer offsets: no float rounding of stamps
+    frac = np.where(
+        exact | (span == 0), 1.0, (t - ts[lo]) / np.where(span == 0, 1, span).astype(float)
+    )
+    at = (
+        data[lo] + (data[hi] - data[lo]) * frac[:, None, None]
+    )  # integer offsets: no float rounding of stamps
     gaps = int(np.count_nonzero(~exact & ((span > max_gap_ns) | (t < ts[0]) | (t > ts[-1]))))
     return MeasuredStates(at[:, 0], at[:, 1], at[:, 2], gaps)

@@ -1,6 +1,13 @@
-"""WING_MODEL_EXECUTOR (issue 15): run_node spins the executor it names, timers and ``done`` futures work
-with either, SIGINT still ends the node cleanly, a bad value is one line and exit 2, and the nodes with
-their own loop (the recorder) keep the SingleThreadedExecutor."""
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+WING_MODEL_EXECUTOR (issue 15).
+
+Run_node spins the executor it names, timers and ``done`` futures work with either, SIGINT still
+ends the node cleanly, a bad value is one line and exit 2, and the nodes with their own loop (the
+recorder) keep the SingleThreadedExecutor.
+"""
 
 from __future__ import annotations
 
@@ -10,12 +17,11 @@ import sys
 
 import pytest
 from support.wait import reap
-
 from wing_model.bag import recorder_command
 
 pytestmark = pytest.mark.timeout(90)
 
-NODE = r'''
+NODE = r"""
 import sys
 import rclpy
 import wing_model.nodes
@@ -40,51 +46,60 @@ class Ticker(Node):
                 self.done.set_result(True)
 
 raise SystemExit(common.run_node(Ticker, []))
-'''
+"""
 
 
 def _run(env: dict, mode: str) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-c", NODE, mode], env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
+    return subprocess.Popen(
+        [sys.executable, '-c', NODE, mode],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
 
 
-EXPECTED = {"events": "EventsExecutor", "single": "SingleThreadedExecutor", "": "SingleThreadedExecutor"}
+EXPECTED = {
+    'events': 'EventsExecutor',
+    'single': 'SingleThreadedExecutor',
+    '': 'SingleThreadedExecutor',
+}
 
 
-@pytest.mark.parametrize("kind", ["events", "single", ""], ids=["events", "single", "unset"])
+@pytest.mark.parametrize('kind', ['events', 'single', ''], ids=['events', 'single', 'unset'])
 def test_done_future_ends_the_node_on_the_chosen_executor(ros_env, kind):
     env = dict(ros_env, WING_MODEL_EXECUTOR=kind)
-    proc = _run(env, "done")
+    proc = _run(env, 'done')
     try:
         out, _ = proc.communicate(timeout=60)
     finally:
         reap(proc)
     assert proc.returncode == 3, out
-    assert f"executor: {kind or 'single'}" in out, out
-    assert f"spinning {EXPECTED[kind]}" in out, out
-    assert "Traceback" not in out
+    assert f'executor: {kind or "single"}' in out, out
+    assert f'spinning {EXPECTED[kind]}' in out, out
+    assert 'Traceback' not in out
 
 
-@pytest.mark.parametrize("kind", ["events", "single"])
+@pytest.mark.parametrize('kind', ['events', 'single'])
 def test_sigint_while_spinning_exits_zero(ros_env, kind):
-    proc = _run(dict(ros_env, WING_MODEL_EXECUTOR=kind), "spin")
+    proc = _run(dict(ros_env, WING_MODEL_EXECUTOR=kind), 'spin')
     try:
-        seen = ""
+        seen = ''
         for line in proc.stdout:
             seen += line
-            if "spinning" in line:
+            if 'spinning' in line:
                 break
-        assert f"spinning {EXPECTED[kind]}" in seen, seen
+        assert f'spinning {EXPECTED[kind]}' in seen, seen
         proc.send_signal(signal.SIGINT)
         out, _ = proc.communicate(timeout=30)
     finally:
         reap(proc)
     assert proc.returncode == 0, seen + out
-    assert "Traceback" not in seen + out
+    assert 'Traceback' not in seen + out
 
 
 def test_bad_value_is_one_line_and_exit_2(ros_env):
-    proc = _run(dict(ros_env, WING_MODEL_EXECUTOR="multi"), "spin")
+    proc = _run(dict(ros_env, WING_MODEL_EXECUTOR='multi'), 'spin')
     try:
         out, _ = proc.communicate(timeout=60)
     finally:
@@ -92,23 +107,28 @@ def test_bad_value_is_one_line_and_exit_2(ros_env):
     assert proc.returncode == 2, out
     lines = out.strip().splitlines()
     assert len(lines) == 1, out
-    assert "WING_MODEL_EXECUTOR" in lines[0] and "'multi'" in lines[0], out
-    assert "events" in lines[0] and "single" in lines[0], out
+    assert 'WING_MODEL_EXECUTOR' in lines[0] and "'multi'" in lines[0], out
+    assert 'events' in lines[0] and 'single' in lines[0], out
 
 
 def test_recorder_keeps_its_own_loop_on_the_single_executor(ros_env, tmp_path):
-    proc = subprocess.Popen(recorder_command(tmp_path / "bag"), env=dict(ros_env, WING_MODEL_EXECUTOR="events"),
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = subprocess.Popen(
+        recorder_command(tmp_path / 'bag'),
+        env=dict(ros_env, WING_MODEL_EXECUTOR='events'),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     try:
-        seen = ""
+        seen = ''
         for line in proc.stdout:
             seen += line
-            if "executor:" in line:
+            if 'executor:' in line:
                 break
-        assert "executor: single" in seen, seen
+        assert 'executor: single' in seen, seen
         proc.send_signal(signal.SIGINT)
         out, _ = proc.communicate(timeout=30)
     finally:
         reap(proc)
     assert proc.returncode == 0, seen + out
-    assert "Traceback" not in seen + out
+    assert 'Traceback' not in seen + out

@@ -1,5 +1,12 @@
-"""SIGKILL each node of a recorded mission in turn: the launcher names it, stops the rest, exits non-zero,
-and the bag stays readable (closed by the recorder, or recovered when the recorder itself was killed)."""
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+SIGKILL each node of a recorded mission in turn.
+
+The launcher names it, stops the rest, exits non-zero, and the bag stays readable (closed by the
+recorder, or recovered when the recorder itself was killed).
+"""
 
 from __future__ import annotations
 
@@ -12,24 +19,40 @@ import pytest
 from support.wait import wait_for_log
 
 pytestmark = pytest.mark.timeout(120)
-NODES = ["kinematics_generator", "force_estimator", "power_monitor", "mission_planner", "recorder"]
+NODES = ['kinematics_generator', 'force_estimator', 'power_monitor', 'mission_planner', 'recorder']
 
 
-@pytest.mark.parametrize("victim", NODES)
+@pytest.mark.parametrize('victim', NODES)
 def test_sigkill_mid_mission(tmp_path, ros_env, victim):
-    log = tmp_path / "out.log"
-    bag = tmp_path / "bag"
-    with log.open("w") as out:
+    log = tmp_path / 'out.log'
+    bag = tmp_path / 'bag'
+    with log.open('w') as out:
         proc = subprocess.Popen(
-            [sys.executable, "-m", "wing_model.cli.main", "mission", "guillemot", "--speed", "2",
-             "--record", str(bag), "--verbose"], env=ros_env, stdout=out, stderr=subprocess.STDOUT, text=True)
+            [
+                sys.executable,
+                '-m',
+                'wing_model.cli.main',
+                'mission',
+                'guillemot',
+                '--speed',
+                '2',
+                '--record',
+                str(bag),
+                '--verbose',
+            ],
+            env=ros_env,
+            stdout=out,
+            stderr=subprocess.STDOUT,
+            text=True,
+        )
     try:
-        pid = int(wait_for_log(log, rf"started {victim} \(pid (\d+)\)", proc).group(1))
-        wait_for_log(log, r"\[mission_planner\]: mission \S+ started: phase", proc)
-        # every node constructed (their publishers discovered by the recorder), so the run is mid-mission
-        for topic in ("/estimated_torques", "/joint_power", "/setpoints", "/odom"):
-            wait_for_log(log, f"subscribed to {topic} ", proc)
-        subprocess.run(["kill", "-KILL", str(pid)], check=True)
+        pid = int(wait_for_log(log, rf'started {victim} \(pid (\d+)\)', proc).group(1))
+        wait_for_log(log, r'\[mission_planner\]: mission \S+ started: phase', proc)
+        # every node constructed (their publishers discovered by the recorder), so the run is
+        # mid-mission
+        for topic in ('/estimated_torques', '/joint_power', '/setpoints', '/odom'):
+            wait_for_log(log, f'subscribed to {topic} ', proc)
+        subprocess.run(['kill', '-KILL', str(pid)], check=True)
         proc.wait(timeout=60)
     finally:
         if proc.poll() is None:
@@ -37,10 +60,14 @@ def test_sigkill_mid_mission(tmp_path, ros_env, victim):
             proc.wait(timeout=30)
     text = log.read_text()
     assert proc.returncode != 0, text
-    assert f"{victim} exited with code -9 (signal SIGKILL)" in text
-    assert "Traceback" not in text
-    info = subprocess.run([sys.executable, "-m", "wing_model.cli.main", "bag", "info", str(bag)],
-                          capture_output=True, text=True, timeout=60)
+    assert f'{victim} exited with code -9 (signal SIGKILL)' in text
+    assert 'Traceback' not in text
+    info = subprocess.run(
+        [sys.executable, '-m', 'wing_model.cli.main', 'bag', 'info', str(bag)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert info.returncode == 0, info.stdout + info.stderr
-    count = int(re.search(r"Messages:\s+(\d+)", info.stdout).group(1))
+    count = int(re.search(r'Messages:\s+(\d+)', info.stdout).group(1))
     assert count > 0

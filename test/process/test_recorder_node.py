@@ -1,10 +1,19 @@
-"""The recorder in the node framework (issue 14) and its drain after a stop (ROS processes, own domain each).
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-* Parameters are :class:`~wing_model.nodes.common.ParameterSpec`s declared through ``common.declare_all``
-  (rclpy enforces the ranges; ``validating_callback`` the rest), the node runs under ``common.run_node``.
-* A refused parameter is one ``error: recorder: ...`` line, caught by the supervisor like any node's.
-* After SIGINT the recorder takes what is still in flight until its publishers are gone (or each topic
-  is quiet / caught up, bounded): a publisher that sends its last messages after the stop loses none.
+"""
+The recorder in the node framework (issue 14) and its drain after a stop (ROS processes.
+
+Own domain each).
+
+* Parameters are :class:`~wing_model.nodes.common.ParameterSpec`s declared through
+  ``common.declare_all`` (rclpy enforces the ranges; ``validating_callback`` the rest), the node
+  runs under ``common.run_node``.
+* A refused parameter is one ``error: recorder: ...`` line, caught by the supervisor like any
+  node's.
+* After SIGINT the recorder takes what is still in flight until its publishers are gone (or each
+  topic is quiet / caught up, bounded): a publisher that sends its last messages after the stop
+  loses none.
 """
 
 from __future__ import annotations
@@ -18,7 +27,6 @@ import time
 import pytest
 from support.bags import REPO
 from support.wait import interrupt, reap
-
 from wing_model.bag import bag_info, iter_messages, recorder_command
 from wing_model.bag.gaps import cdr_stamp_ns
 
@@ -30,55 +38,77 @@ def test_parameters_are_specs_with_ranges():
 
     names = [p.name for p in recorder.PARAMETERS]
     assert names == list(recorder.DEFAULTS)
-    ranges = {p.name: (r.from_value, r.to_value) for p in recorder.PARAMETERS
-              for r in [*p.descriptor.floating_point_range, *p.descriptor.integer_range]}
-    assert ranges == {"flush_interval": (0.01, 60.0), "discovery_period": (0.02, 60.0), "batch_delay": (0.0, 1.0),
-                      "max_cache": (1, 100000), "gap_factor": (1.5, 1000.0)}
+    ranges = {
+        p.name: (r.from_value, r.to_value)
+        for p in recorder.PARAMETERS
+        for r in [*p.descriptor.floating_point_range, *p.descriptor.integer_range]
+    }
+    assert ranges == {
+        'flush_interval': (0.01, 60.0),
+        'discovery_period': (0.02, 60.0),
+        'batch_delay': (0.0, 1.0),
+        'max_cache': (1, 100000),
+        'gap_factor': (1.5, 1000.0),
+    }
     read_only = {p.name for p in recorder.PARAMETERS if p.descriptor.read_only}
-    assert read_only == {"output", "topics", "regex", "exclude", "compression", "max_cache", "gap_factor"}
+    assert read_only == {
+        'output',
+        'topics',
+        'regex',
+        'exclude',
+        'compression',
+        'max_cache',
+        'gap_factor',
+    }
 
 
 def test_live_parameters_are_checked_by_rclpy_and_applied(tmp_path):
     import rclpy
     from rclpy.parameter import Parameter
-
     from wing_model.nodes.recorder import Recorder
 
     rclpy.init(args=[])
     try:
-        node = Recorder([Parameter("output", value=str(tmp_path / "bag"))])
+        node = Recorder([Parameter('output', value=str(tmp_path / 'bag'))])
         try:
-            results = node.set_parameters([Parameter("flush_interval", value=100.0),
-                                           Parameter("batch_delay", value=0.25),
-                                           Parameter("discovery_period", value=2.0),
-                                           Parameter("max_cache", value=5)])
+            results = node.set_parameters(
+                [
+                    Parameter('flush_interval', value=100.0),
+                    Parameter('batch_delay', value=0.25),
+                    Parameter('discovery_period', value=2.0),
+                    Parameter('max_cache', value=5),
+                ]
+            )
             assert [r.successful for r in results] == [False, True, True, False]
-            assert "flush_interval" in results[0].reason or "range" in results[0].reason
-            assert node.intake.batch_delay == 0.25 and node._periods["discovery_period"] == 2.0
-            assert node._periods["flush_interval"] == 0.5
+            assert 'flush_interval' in results[0].reason or 'range' in results[0].reason
+            assert node.intake.batch_delay == 0.25 and node._periods['discovery_period'] == 2.0
+            assert node._periods['flush_interval'] == 0.5
         finally:
             node.close_bag()
             node.destroy_node()
     finally:
         rclpy.shutdown()
-    assert bag_info(tmp_path / "bag").problems == []
+    assert bag_info(tmp_path / 'bag').problems == []
 
 
 def test_a_refused_parameter_is_one_error_line_the_supervisor_catches(tmp_path, ros_env):
     from wing_model.graph.supervisor import ProcessSpec, Supervisor
 
     out = io.StringIO()
-    spec = ProcessSpec("recorder", "recorder", parameters={"output": str(tmp_path / "bag"), "regex": "(unclosed"})
+    spec = ProcessSpec(
+        'recorder', 'recorder', parameters={'output': str(tmp_path / 'bag'), 'regex': '(unclosed'}
+    )
     supervisor = Supervisor([spec], env=ros_env, output=out)
     code = supervisor.run()
     text = out.getvalue()
-    assert code == 1 and supervisor.returncode("recorder") == 2, text
-    assert supervisor.errors["recorder"].startswith("recorder: parameter 'regex' = '(unclosed': not a valid "
-                                                    "regular expression"), text
-    assert "Traceback" not in text and not (tmp_path / "bag").exists()
+    assert code == 1 and supervisor.returncode('recorder') == 2, text
+    assert supervisor.errors['recorder'].startswith(
+        "recorder: parameter 'regex' = '(unclosed': not a valid regular expression"
+    ), text
+    assert 'Traceback' not in text and not (tmp_path / 'bag').exists()
 
 
-TAIL_PUBLISHER = r'''
+TAIL_PUBLISHER = r"""
 import signal, sys, time
 from wing_model.ros_env import ensure_ros_environment
 ensure_ros_environment()
@@ -114,17 +144,29 @@ pub.wait_for_all_acked(Duration(seconds=10))
 print("sent", k, flush=True)
 node.destroy_node()
 rclpy.shutdown()
-'''
+"""
 
 
 def test_drain_takes_what_publishers_send_after_the_stop(tmp_path, ros_env):
-    out = tmp_path / "bag"
-    rec = subprocess.Popen(recorder_command(out, regex="^/tail$", discovery_period=0.05), env=ros_env, cwd=REPO,
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    pub = subprocess.Popen([sys.executable, "-c", TAIL_PUBLISHER, "5"], env=ros_env, cwd=REPO,
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    out = tmp_path / 'bag'
+    rec = subprocess.Popen(
+        recorder_command(out, regex='^/tail$', discovery_period=0.05),
+        env=ros_env,
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    pub = subprocess.Popen(
+        [sys.executable, '-c', TAIL_PUBLISHER, '5'],
+        env=ros_env,
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     try:
-        assert pub.stdout.readline().startswith("matched")
+        assert pub.stdout.readline().startswith('matched')
         time.sleep(0.5)  # a run of messages (not a wait for a condition)
         for proc in (pub, rec):  # as a supervisor stops a graph: every node at once
             proc.send_signal(signal.SIGINT)
@@ -135,19 +177,38 @@ def test_drain_takes_what_publishers_send_after_the_stop(tmp_path, ros_env):
     assert rec.returncode == 0 and pub.returncode == 0, log + sent_line
     sent = int(sent_line.split()[-1])
     ks = [cdr_stamp_ns(data) // 100_000_000 for _t, _y, _l, _p, data in iter_messages(out)]
-    assert ks == list(range(sent)), (sent, ks[-8:])  # the last 5, sent up to 0.75 s after the stop, too
+    assert ks == list(range(sent)), (
+        sent,
+        ks[-8:],
+    )  # the last 5, sent up to 0.75 s after the stop, too
     assert bag_info(out).problems == []
 
 
 def test_drain_beside_a_graph_that_runs_on_is_short(tmp_path, ros_env):
-    """A recorder stopped alone (Ctrl-C of ``wing-model bag record``) stops soon: the topic caught up."""
-    out = tmp_path / "bag"
-    rec = subprocess.Popen(recorder_command(out, regex="^/tail$", discovery_period=0.05), env=ros_env, cwd=REPO,
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    pub = subprocess.Popen([sys.executable, "-c", TAIL_PUBLISHER, "0"], env=ros_env, cwd=REPO,
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    """
+    A recorder stopped alone (Ctrl-C of ``wing-model bag record``) stops soon.
+
+    The topic caught up.
+    """
+    out = tmp_path / 'bag'
+    rec = subprocess.Popen(
+        recorder_command(out, regex='^/tail$', discovery_period=0.05),
+        env=ros_env,
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    pub = subprocess.Popen(
+        [sys.executable, '-c', TAIL_PUBLISHER, '0'],
+        env=ros_env,
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     try:
-        assert pub.stdout.readline().startswith("matched")
+        assert pub.stdout.readline().startswith('matched')
         time.sleep(0.5)
         t0 = time.monotonic()
         rec.send_signal(signal.SIGINT)

@@ -1,7 +1,13 @@
-"""Shared helpers of the test suite (imported as ``support.<module>``; test/conftest.py puts test/ on the path).
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-* :mod:`support.probe`: the one rclpy probe node (records graph topics and diagnostics, publishes odometry,
-  waits, calls services).
+"""
+Shared helpers of the test suite (imported as ``support.<module>``.
+
+Test/conftest.py puts test/ on the path).
+
+* :mod:`support.probe`: the one rclpy probe node (records graph topics and diagnostics, publishes
+  odometry, waits, calls services).
 * :mod:`support.wait`: the one wait loop for conditions outside ROS (files, processes, ports).
 * :mod:`support.missions`: the short mission the process tests run, and where to write it.
 * :mod:`support.nodes`: one node process under test (command, start, stop, ``node_under_test``).

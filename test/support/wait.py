@@ -1,26 +1,43 @@
-"""The one wait loop for conditions outside ROS (a file appears, a process ends, a port frees); ROS
-conditions are waited for with :meth:`support.probe.Probe.spin_until`, which spins while it waits."""
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+The one wait loop for conditions outside ROS (a file appears, a process ends, a port frees).
+
+ROS conditions are waited for with :meth:`support.probe.Probe.spin_until`, which spins while it
+waits.
+"""
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
+import time
 
 
-def wait(condition: Callable[[], object], timeout: float, what: str, proc=None, poll: float = 0.05):
-    """Poll ``condition`` until it returns something truthy (returned); AssertionError naming ``what`` after
-    ``timeout`` wall seconds, or at once if the process ``proc`` (a Popen) exits first."""
+def wait(
+    condition: Callable[[], object], timeout: float, what: str, proc=None, poll: float = 0.05
+):
+    """
+    Poll ``condition`` until it returns something truthy (returned).
+
+    AssertionError naming ``what`` after ``timeout`` wall seconds, or at once if the process
+    ``proc`` (a Popen) exits first.
+    """
     deadline = time.monotonic() + timeout
     while not (result := condition()):
         if proc is not None:
-            assert proc.poll() is None, f"exited early ({proc.returncode}) waiting for {what}"
-        assert time.monotonic() < deadline, f"no {what} within {timeout} s"
+            assert proc.poll() is None, f'exited early ({proc.returncode}) waiting for {what}'
+        assert time.monotonic() < deadline, f'no {what} within {timeout} s'
         time.sleep(poll)
     return result
 
 
 def reap(*procs) -> None:
-    """Kill and wait for every process in ``procs`` (Popen or None) that still runs: a test's ``finally``."""
+    """
+    Kill and wait for every process in ``procs`` (Popen or None) that still runs.
+
+    A test's ``finally``.
+    """
     for proc in procs:
         if proc is not None and proc.poll() is None:
             proc.kill()
@@ -28,18 +45,22 @@ def reap(*procs) -> None:
 
 
 def wait_for_log(path, pattern: str, proc, timeout: float = 60.0):
-    """The first match of the regex ``pattern`` in the text file ``path`` (a process's log), polled until
-    it appears; AssertionError with the log if ``proc`` ends first or after ``timeout`` wall seconds."""
+    """
+    Return the first match of the regex ``pattern`` in the text file ``path`` (a process's log).
+
+    Polled until it appears; AssertionError with the log if ``proc`` ends first or after
+    ``timeout`` wall seconds.
+    """
     import re
 
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
-        match = re.search(pattern, path.read_text(errors="replace"))
+        match = re.search(pattern, path.read_text(errors='replace'))
         if match:
             return match
-        assert proc.poll() is None, f"ended early:\n{path.read_text()}"
+        assert proc.poll() is None, f'ended early:\n{path.read_text()}'
         time.sleep(0.05)  # polling a log file for a condition (not a fixed wait)
-    raise AssertionError(f"no {pattern!r} within {timeout} s:\n{path.read_text()}")
+    raise AssertionError(f'no {pattern!r} within {timeout} s:\n{path.read_text()}')
 
 
 def interrupt(proc, timeout: float = 60.0) -> None:

@@ -1,3 +1,6 @@
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
 """ServoBank (wing_model.actuator): numbers derivable by hand from the model in its docstring."""
 
 from __future__ import annotations
@@ -6,7 +9,6 @@ import math
 
 import numpy as np
 import pytest
-
 from wing_model.actuator import Noise, ServoBank, ServoParams
 
 
@@ -17,7 +19,7 @@ def _sine_fit(t, y, f):
     return math.hypot(s, c), math.atan2(c, s)
 
 
-@pytest.mark.parametrize("ratio, gain", [(1.0, 1 / math.sqrt(2)), (0.5, None), (2.0, None)])
+@pytest.mark.parametrize('ratio, gain', [(1.0, 1 / math.sqrt(2)), (0.5, None), (2.0, None)])
 def test_frequency_response_is_the_second_order_low_pass(ratio, gain):
     # |H(j r w)| = 1 / sqrt((1 - r^2)^2 + (2 zeta r)^2), zeta = 1/sqrt(2): 1/sqrt(2) at r = 1
     zeta, bw, fs, amp = 1 / math.sqrt(2), 8.0, 2000.0, 0.4
@@ -51,7 +53,9 @@ def test_speed_limit_gives_a_constant_slope_ramp():
 def test_torque_limit_caps_effort_and_acceleration():
     # step from rest, no load (tau_ff = 0): the start accelerates at max_effort / inertia exactly
     inertia, tmax = 2e-3, 0.05
-    bank = ServoBank(1, ServoParams(bandwidth_hz=30.0, max_effort=tmax, inertia=inertia), initial_position=[0.0])
+    bank = ServoBank(
+        1, ServoParams(bandwidth_hz=30.0, max_effort=tmax, inertia=inertia), initial_position=[0.0]
+    )
     dt = 1e-4
     t = np.arange(1, 201) * dt
     out = bank.step(t, np.full((200, 1), 0.5), effort=np.zeros((200, 1)))
@@ -59,7 +63,9 @@ def test_torque_limit_caps_effort_and_acceleration():
     assert out.effort[0, 0] == pytest.approx(tmax)
     # the first sample is the start (nothing integrated), so sample 9 is 9 intervals later
     assert out.velocity[9, 0] == pytest.approx(tmax / inertia * 9 * dt, rel=1e-9)
-    unlimited = ServoBank(1, ServoParams(bandwidth_hz=30.0, inertia=inertia), initial_position=[0.0])
+    unlimited = ServoBank(
+        1, ServoParams(bandwidth_hz=30.0, inertia=inertia), initial_position=[0.0]
+    )
     free = unlimited.step(t, np.full((200, 1), 0.5), effort=np.zeros((200, 1)))
     # unclipped start torque = I w^2 * 0.5 = 2e-3 * (60 pi)^2 * 0.5 = 35.5 N m
     assert free.effort[0, 0] == pytest.approx(inertia * (60 * math.pi) ** 2 * 0.5, rel=1e-9)
@@ -86,8 +92,9 @@ def test_delay_shifts_the_response_by_whole_samples():
     ref = np.sin(2 * np.pi * 2 * t)[:, None] * np.array([[0.3, 0.1]])
     plain = ServoBank(2, ServoParams(bandwidth_hz=15.0)).step(t, ref)
     late = ServoBank(2, ServoParams(bandwidth_hz=15.0), delay_samples=7).step(t, ref)
-    # the delayed servo sees the first sample for 7 samples (at rest) then the same inputs, 7 later;
-    # the undelayed one starts at rest on the first sample too, so the outputs are shifted copies
+    # the delayed servo sees the first sample for 7 samples (at rest) then the same inputs, 7
+    # later; the undelayed one starts at rest on the first sample too, so the outputs are shifted
+    # copies
     shifted = ServoBank(2, ServoParams(bandwidth_hz=15.0)).step(t[:-7] + 7 / 400.0, ref[:-7])
     assert np.allclose(late.position[:7], ref[0])
     assert np.allclose(late.position[7:], shifted.position, atol=1e-12)
@@ -102,8 +109,10 @@ def test_chunking_does_not_change_results_and_noise_is_seeded():
     whole = ServoBank(6, params, delay_samples=3, noise=noise).step(t, ref)
     bank = ServoBank(6, params, delay_samples=3, noise=noise)
     parts = [bank.step(t[i:i + 40], ref[i:i + 40]) for i in range(0, 360, 40)]
-    for field in ("position", "velocity", "effort"):
-        assert np.array_equal(np.concatenate([getattr(p, field) for p in parts]), getattr(whole, field))
+    for field in ('position', 'velocity', 'effort'):
+        assert np.array_equal(
+            np.concatenate([getattr(p, field) for p in parts]), getattr(whole, field)
+        )
     clean = ServoBank(6, params, delay_samples=3).step(t, ref)
     err = whole.position - clean.position
     assert np.std(err) == pytest.approx(0.01, rel=0.1)
@@ -120,7 +129,9 @@ def test_hold_settles_on_the_target_with_zero_velocity():
     assert np.allclose(out.velocity[-1], 0.0, atol=1e-5)
 
 
-@pytest.mark.parametrize("field, value", [("bandwidth_hz", 0.0), ("max_effort", -1.0), ("inertia", math.nan)])
+@pytest.mark.parametrize(
+    'field, value', [('bandwidth_hz', 0.0), ('max_effort', -1.0), ('inertia', math.nan)]
+)
 def test_bad_parameters_are_refused_with_the_name(field, value):
     with pytest.raises(ValueError, match=field):
         ServoBank(6, ServoParams(**{field: value}))

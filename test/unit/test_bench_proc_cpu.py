@@ -1,4 +1,11 @@
-"""The /proc CPU parser of benchmarks/proc_cpu.py (benchmarks are not a package: imported by path)."""
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+The /proc CPU parser of benchmarks/proc_cpu.py (benchmarks are not a package.
+
+Imported by path).
+"""
 
 from __future__ import annotations
 
@@ -8,12 +15,12 @@ from pathlib import Path
 
 import pytest
 
-PATH = Path(__file__).resolve().parents[2] / "benchmarks" / "proc_cpu.py"
+PATH = Path(__file__).resolve().parents[2] / 'benchmarks' / 'proc_cpu.py'
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope='module')
 def proc_cpu():
-    spec = importlib.util.spec_from_file_location("bench_proc_cpu", PATH)
+    spec = importlib.util.spec_from_file_location('bench_proc_cpu', PATH)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -21,7 +28,7 @@ def proc_cpu():
 
 def test_parse_stat_counts_fields_after_the_last_parenthesis(proc_cpu):
     # a command name with a space and a ')' must not shift utime (14) and stime (15)
-    text = "4242 (py (x) y) S 1 4242 4242 0 -1 4194560 500 0 0 0 123 45 0 0 20 0 3 0 100 1000 50\n"
+    text = '4242 (py (x) y) S 1 4242 4242 0 -1 4194560 500 0 0 0 123 45 0 0 20 0 3 0 100 1000 50\n'
     assert proc_cpu.parse_stat(text) == (123, 45)
 
 
@@ -32,14 +39,23 @@ def test_own_process_cpu_is_read(proc_cpu):
 
 
 def test_node_name_from_remap(proc_cpu):
-    cmd = ["python", "-m", "wing_model.nodes.recorder", "--ros-args", "-r", "__node:=recorder", "-r", "__ns:=/a"]
-    assert proc_cpu.node_name(cmd) == "recorder"
-    assert proc_cpu.node_name(["python", "-c", "pass"]) is None
+    cmd = [
+        'python',
+        '-m',
+        'wing_model.nodes.recorder',
+        '--ros-args',
+        '-r',
+        '__node:=recorder',
+        '-r',
+        '__ns:=/a',
+    ]
+    assert proc_cpu.node_name(cmd) == 'recorder'
+    assert proc_cpu.node_name(['python', '-c', 'pass']) is None
 
 
 def test_sampler_keeps_last_reading(proc_cpu):
-    sampler = proc_cpu.CpuSampler(lambda: {"me": os.getpid()}, interval=0.01)
+    sampler = proc_cpu.CpuSampler(lambda: {'me': os.getpid()}, interval=0.01)
     sampler.sample()
-    assert set(sampler.stop()) == {"me"}
-    assert proc_cpu.per_sim_second({"me": 2.0}, 4.0) == {"me": 0.5}
-    assert proc_cpu.per_sim_second({"me": 2.0}, 0.0) == {}
+    assert set(sampler.stop()) == {'me'}
+    assert proc_cpu.per_sim_second({'me': 2.0}, 4.0) == {'me': 0.5}
+    assert proc_cpu.per_sim_second({'me': 2.0}, 0.0) == {}

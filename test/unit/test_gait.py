@@ -1,10 +1,12 @@
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
 """Streaming gait: the harmonic law, phase continuity across frequency changes, smooth ramps."""
 
 import math
 
 import numpy as np
 import pytest
-
 from wing_model.gait import GaitTarget, StreamingGait
 
 FS = 360.0
@@ -13,7 +15,7 @@ FS = 360.0
 def _concat(gait, n_chunks, n):
     chunks = [gait.next_chunk(n) for _ in range(n_chunks)]
     return (np.concatenate([c.times for c in chunks]),) + tuple(
-        np.concatenate([getattr(c, f) for c in chunks]) for f in ("angle", "rate", "accel")
+        np.concatenate([getattr(c, f) for c in chunks]) for f in ('angle', 'rate', 'accel')
     )
 
 
@@ -65,11 +67,15 @@ def test_amplitude_ramp_is_smooth_and_reaches_target():
     assert beta[-1] == pytest.approx(math.radians(20))
     assert np.max(np.abs(np.diff(beta))) < math.radians(20) * 1.5 / (0.25 * FS) + 1e-12
     # rates are the derivative of the angles (central differences)
-    np.testing.assert_allclose(np.gradient(beta, t)[1:-1], rate[1:-1, 2], atol=0.03)  # kink in accel
+    np.testing.assert_allclose(
+        np.gradient(beta, t)[1:-1], rate[1:-1, 2], atol=0.03
+    )  # kink in accel
 
 
 def test_ramped_roll_rate_and_accel_match_finite_differences():
-    gait = StreamingGait(GaitTarget.from_degrees(3.0, 10.0, 5.0, 60.0, 0.0), 20000.0, ramp_time=0.2)
+    gait = StreamingGait(
+        GaitTarget.from_degrees(3.0, 10.0, 5.0, 60.0, 0.0), 20000.0, ramp_time=0.2
+    )
     gait.next_chunk(100)
     gait.set_target(GaitTarget.from_degrees(3.0, 40.0, 25.0, 120.0, 0.0))
     c = gait.next_chunk(3000)

@@ -1,17 +1,23 @@
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
 """Power monitor bookkeeping (ROS-free): energy integral, cycle mean, power modes, chunking."""
 
 import math
 
 import numpy as np
 import pytest
-
 from wing_model.power_stream import PowerAccumulator
 
 FS = 360.0
 
 
 def _feed(acc, n_chunks, n, f=9.0, rate=None):
-    """tau = 1 N m on all 6 joints, qdot = ``rate(t)`` (default cos 2 pi f t), roll = sin 2 pi f t."""
+    """
+    Tau = 1 N m on all 6 joints, qdot = ``rate(t)`` (default cos 2 pi f t).
+
+    Roll = sin 2 pi f t.
+    """
     out = []
     for k in range(n_chunks):
         i = np.arange(k * n, (k + 1) * n)
@@ -26,7 +32,7 @@ def _feed(acc, n_chunks, n, f=9.0, rate=None):
 
 
 def test_constant_power_energy_and_cycle_mean():
-    acc = PowerAccumulator("net")
+    acc = PowerAccumulator('net')
     last = _feed(acc, 5, 40, rate=lambda t: np.full_like(t, 2.0))[-1]  # 2 W per joint
     t_end = (5 * 40 - 1) / FS
     assert last.energy[-1, 0] == pytest.approx(2.0 * t_end, rel=1e-6)
@@ -36,7 +42,7 @@ def test_constant_power_energy_and_cycle_mean():
 
 
 def test_positive_mode_does_not_recover_negative_work():
-    net, pos = PowerAccumulator("net"), PowerAccumulator("positive")
+    net, pos = PowerAccumulator('net'), PowerAccumulator('positive')
     a = _feed(net, 9, 40)[-1]  # tau = 1, power = cos: net energy over whole beats ~ 0
     b = _feed(pos, 9, 40)[-1]
     assert abs(a.cycle_mean[6]) < 1e-6
@@ -57,19 +63,29 @@ def test_chunking_does_not_change_energy():
 
 def test_bad_mode():
     with pytest.raises(ValueError):
-        PowerAccumulator("absolute")
+        PowerAccumulator('absolute')
 
 
 def test_total_power_override_counts_the_vehicle_power_and_keeps_joint_columns():
-    """Water chunk (joint sum 12 W) then an air chunk at a vehicle power of 20 W (eq 26 in the node)."""
-    acc = PowerAccumulator("net")
+    """
+    Water chunk (joint sum 12 W) then an air chunk at a vehicle power of 20 W.
+
+    (eq 26 in the node).
+    """
+    acc = PowerAccumulator('net')
     water = _feed(acc, 1, 40, rate=lambda t: np.full_like(t, 2.0))[-1]  # 2 W per joint
     i = np.arange(40, 80)
-    air = acc.add(np.round(i / FS * 1e9).astype(np.int64), np.ones((40, 6)), np.full((40, 6), 2.0),
-                  np.sin(2 * math.pi * 9 * i / FS), total_power=20.0)
+    air = acc.add(
+        np.round(i / FS * 1e9).astype(np.int64),
+        np.ones((40, 6)),
+        np.full((40, 6), 2.0),
+        np.sin(2 * math.pi * 9 * i / FS),
+        total_power=20.0,
+    )
     np.testing.assert_allclose(air.power[:, :6], 2.0)  # joint columns stay tau*qdot
     np.testing.assert_allclose(air.power[:, 6], 20.0)
-    # the boundary interval (sample 39 -> 40) is the trapezoid of 12 W and 20 W, then 39 intervals at 20 W
+    # the boundary interval (sample 39 -> 40) is the trapezoid of 12 W and 20 W, then 39 intervals
+    # at 20 W
     expected = water.energy[-1, 6] + (0.5 * (12.0 + 20.0) + 39 * 20.0) / FS
     assert air.energy[-1, 6] == pytest.approx(expected, rel=1e-6)
     assert air.energy[-1, 0] == pytest.approx(2.0 * 79 / FS, rel=1e-6)

@@ -1,7 +1,11 @@
-"""The interfaces codecs against the real CDR: rclpy's own serialize/deserialize and DDS wire bytes.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-JointTrajectory with 0, 1, 2, 40 and 400 points, 6 joints (and other joint counts), every mix of empty and
-full fields; JointState; malformed bytes are rejected (ValueError), never misread.
+"""
+The interfaces codecs against the real CDR: rclpy's own serialize/deserialize and DDS wire bytes.
+
+JointTrajectory with 0, 1, 2, 40 and 400 points, 6 joints (and other joint counts), every mix of
+empty and full fields; JointState; malformed bytes are rejected (ValueError), never misread.
 """
 
 from __future__ import annotations
@@ -11,23 +15,29 @@ import time
 
 import numpy as np
 import pytest
-
 import wing_model.nodes  # noqa: F401
 
 # isort: split
 
-from builtin_interfaces.msg import Duration
+from builtin_interfaces.msg import Duration  # noqa: I100 (after the ROS environment fix)
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
-
 from wing_model.interfaces import joint_state_codec, trajectory_codec
-from wing_model.interfaces.time import NS_PER_S, stamp_ns
+from wing_model.interfaces.stamps import NS_PER_S, stamp_ns
 
-SIX = ["left_wing_roll", "left_wing_pitch", "left_wing_retraction",
-       "right_wing_roll", "right_wing_pitch", "right_wing_retraction"]
+SIX = [
+    'left_wing_roll',
+    'left_wing_pitch',
+    'left_wing_retraction',
+    'right_wing_roll',
+    'right_wing_pitch',
+    'right_wing_retraction',
+]
 SIZES = (0, 1, 2, 40, 400)
-MIXES = list(itertools.product((0, 1), repeat=4))  # which of positions, velocities, accelerations, effort
+MIXES = list(
+    itertools.product((0, 1), repeat=4)
+)  # which of positions, velocities, accelerations, effort
 
 
 def _fields(n_points, n_joints, mix, seed):
@@ -35,12 +45,14 @@ def _fields(n_points, n_joints, mix, seed):
     return [rng.normal(size=(n_points, n_joints)) if present else None for present in mix]
 
 
-def _message(stamp, names, offsets, fields, frame=""):
+def _message(stamp, names, offsets, fields, frame=''):
     msg = JointTrajectory(joint_names=list(names))
     msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(int(stamp), NS_PER_S)
     msg.header.frame_id = frame
     for i, off in enumerate(offsets):
-        p = JointTrajectoryPoint(time_from_start=Duration(sec=int(off) // NS_PER_S, nanosec=int(off) % NS_PER_S))
+        p = JointTrajectoryPoint(
+            time_from_start=Duration(sec=int(off) // NS_PER_S, nanosec=int(off) % NS_PER_S)
+        )
         for name, values in zip(trajectory_codec.FIELDS, fields, strict=True):
             if values is not None:
                 setattr(p, name, values[i].tolist())
@@ -48,7 +60,7 @@ def _message(stamp, names, offsets, fields, frame=""):
     return msg
 
 
-def _assert_same(traj, stamp, names, offsets, fields, frame=""):
+def _assert_same(traj, stamp, names, offsets, fields, frame=''):
     assert (traj.stamp, traj.frame_id, traj.joint_names) == (stamp, frame, list(names))
     np.testing.assert_array_equal(traj.offsets, offsets)
     for name, values in zip(trajectory_codec.FIELDS, fields, strict=True):
@@ -59,14 +71,20 @@ def _assert_same(traj, stamp, names, offsets, fields, frame=""):
             np.testing.assert_array_equal(got, values)
 
 
-@pytest.mark.parametrize("n_points", SIZES)
-@pytest.mark.parametrize("frame", ["", "base_link_frd"])
+@pytest.mark.parametrize('n_points', SIZES)
+@pytest.mark.parametrize('frame', ['', 'base_link_frd'])
 def test_rclpy_round_trips_every_field_mix(n_points, frame):
-    """encode -> rclpy deserialize gives the message; rclpy serialize -> decode gives the arrays, also
-    through the vectorised path once rclpy's size-estimate tail is cut to the message's own length."""
+    """
+    Encode -> rclpy deserialize gives the message.
+
+    Rclpy serialize -> decode gives the arrays, also through the vectorised path once rclpy's
+    size-estimate tail is cut to the message's own length.
+    """
     for mix in MIXES:
         fields = _fields(n_points, 6, mix, seed=n_points + sum(mix))
-        offsets = np.arange(n_points, dtype=np.int64) * 2_777_778 + 3 * NS_PER_S  # crosses whole seconds
+        offsets = (
+            np.arange(n_points, dtype=np.int64) * 2_777_778 + 3 * NS_PER_S
+        )  # crosses whole seconds
         stamp = 12 * NS_PER_S + 345
         ours = trajectory_codec.encode(stamp, SIX, offsets, fields, frame)
         msg = deserialize_message(ours, JointTrajectory)
@@ -81,39 +99,49 @@ def test_rclpy_round_trips_every_field_mix(n_points, frame):
                 np.testing.assert_array_equal(np.array(got).reshape(values.shape), values)
         theirs = serialize_message(_message(stamp, SIX, offsets, fields, frame))
         _assert_same(trajectory_codec.decode(theirs), stamp, SIX, offsets, fields, frame)
-        exact = theirs[:len(ours)]  # rclpy's buffer is its size estimate; the message is as long as ours
+        exact = theirs[
+            : len(ours)
+        ]  # rclpy's buffer is its size estimate; the message is as long as ours
         assert trajectory_codec.layout(exact) is not None, mix
         _assert_same(trajectory_codec.decode(exact), stamp, SIX, offsets, fields, frame)
 
 
-@pytest.mark.parametrize("n_joints", [0, 1, 7])
+@pytest.mark.parametrize('n_joints', [0, 1, 7])
 def test_other_joint_counts(n_joints):
-    names = [f"j{i}" * (i + 1) for i in range(n_joints)]
-    for n_points, mix in itertools.product((0, 1, 2, 3), [(1, 1, 1, 1), (1, 0, 0, 0), (0, 0, 0, 0), (0, 1, 0, 1)]):
+    names = [f'j{i}' * (i + 1) for i in range(n_joints)]
+    for n_points, mix in itertools.product(
+        (0, 1, 2, 3), [(1, 1, 1, 1), (1, 0, 0, 0), (0, 0, 0, 0), (0, 1, 0, 1)]
+    ):
         fields = _fields(n_points, n_joints, mix, seed=n_points)
         offsets = np.arange(n_points) * 10
-        ours = trajectory_codec.encode(5, names, offsets, fields, "f")
+        ours = trajectory_codec.encode(5, names, offsets, fields, 'f')
         msg = deserialize_message(ours, JointTrajectory)
         assert list(msg.joint_names) == names and len(msg.points) == n_points
-        _assert_same(trajectory_codec.decode(ours), 5, names, offsets, fields, "f")
-        _assert_same(trajectory_codec.decode(serialize_message(msg)), 5, names, offsets, fields, "f")
+        _assert_same(trajectory_codec.decode(ours), 5, names, offsets, fields, 'f')
+        _assert_same(
+            trajectory_codec.decode(serialize_message(msg)), 5, names, offsets, fields, 'f'
+        )
 
 
 def test_wire_bytes_of_rclpy_publishers(ros_env):
-    """Messages an rclpy publisher puts on DDS (raw subscription): the codec's length and values."""
+    """
+    Messages an rclpy publisher puts on DDS (raw subscription).
+
+    The codec's length and values.
+    """
     import rclpy
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
 
     context = Context()
-    rclpy.init(context=context, domain_id=int(ros_env["ROS_DOMAIN_ID"]))
+    rclpy.init(context=context, domain_id=int(ros_env['ROS_DOMAIN_ID']))
     try:
-        node = rclpy.create_node("codec_probe", context=context)
+        node = rclpy.create_node('codec_probe', context=context)
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
         got: list[bytes] = []
-        pub = node.create_publisher(JointTrajectory, "codec_check", 50)
-        node.create_subscription(JointTrajectory, "codec_check", got.append, 50, raw=True)
+        pub = node.create_publisher(JointTrajectory, 'codec_check', 50)
+        node.create_subscription(JointTrajectory, 'codec_check', got.append, 50, raw=True)
         deadline = time.monotonic() + 30
         while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.05)
@@ -139,36 +167,38 @@ def test_wire_bytes_of_rclpy_publishers(ros_env):
 
 def test_truncated_and_corrupted_messages_are_rejected():
     fields = _fields(3, 6, (1, 1, 1, 0), seed=3)
-    data = trajectory_codec.encode(NS_PER_S, SIX, [0, 10, 20], fields, "frd")
+    data = trajectory_codec.encode(NS_PER_S, SIX, [0, 10, 20], fields, 'frd')
     for cut in range(len(data)):
         with pytest.raises(ValueError):
             trajectory_codec.decode(data[:cut])
-    big = trajectory_codec.encode(NS_PER_S, SIX, np.arange(40), _fields(40, 6, (1, 1, 1, 0), seed=4))
+    big = trajectory_codec.encode(
+        NS_PER_S, SIX, np.arange(40), _fields(40, 6, (1, 1, 1, 0), seed=4)
+    )
     for cut in range(0, len(big), 97):
         with pytest.raises(ValueError):
             trajectory_codec.decode(big[:cut])
     with pytest.raises(ValueError):
-        trajectory_codec.decode(b"\x00\x01\x00\x00" + b"\xff" * 40)  # absurd counts
+        trajectory_codec.decode(b'\x00\x01\x00\x00' + b'\xff' * 40)  # absurd counts
     with pytest.raises(ValueError):
-        trajectory_codec.decode_stamp(b"\x00\x01\x00\x00\x01\x02")
-    # a later point's sequence length changed: the strided check refuses the layout; read exactly, never
-    # as if every point repeated point 1
+        trajectory_codec.decode_stamp(b'\x00\x01\x00\x00\x01\x02')
+    # a later point's sequence length changed: the strided check refuses the layout; read exactly,
+    # never as if every point repeated point 1
     lay = trajectory_codec.layout(big)
     at = 4 + lay.rest.counts[1] + 5 * lay.stride  # point 6's velocities length
     bad = bytearray(big)
-    bad[at:at + 4] = (5).to_bytes(4, "little")
+    bad[at:at + 4] = (5).to_bytes(4, 'little')
     assert trajectory_codec.layout(bytes(bad)) is None
     try:
         traj = trajectory_codec.decode(bytes(bad))
     except ValueError:
         pass
     else:
-        assert traj.velocities is None or traj.lengths["velocities"] != (6,)
+        assert traj.velocities is None or traj.lengths['velocities'] != (6,)
 
 
-@pytest.mark.parametrize("n_joints", [0, 1, 6, 7])
+@pytest.mark.parametrize('n_joints', [0, 1, 6, 7])
 def test_joint_state_round_trips(n_joints):
-    names = [f"joint_{i}" * (i % 2 + 1) for i in range(n_joints)]
+    names = [f'joint_{i}' * (i % 2 + 1) for i in range(n_joints)]
     rng = np.random.default_rng(n_joints)
     k = 5
     for mix in itertools.product((0, 1), repeat=3):

@@ -1,8 +1,14 @@
-"""Inertia tensors: flat plate (closed form, brute force), added-mass strips, body-axis transform."""
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+Inertia tensors: flat plate (closed form, brute force), added-mass strips.
+
+Body-axis transform.
+"""
 
 import numpy as np
 import pytest
-
 from wing_model.physics import (
     added_mass_inertia,
     body_inertia,
@@ -29,10 +35,12 @@ def test_flat_plate_matches_brute_force_point_masses():
     n = 40  # midpoint rule: exact for the linear (product) terms, O(1/n²) for the squares
     a = 0.25
     g = (np.arange(n) + 0.5) / n
-    x, y, z = np.meshgrid((a - 1 + g) * C, g * S, (g - 0.5) * T, indexing="ij")
+    x, y, z = np.meshgrid((a - 1 + g) * C, g * S, (g - 0.5) * T, indexing='ij')
     pts = np.stack([x.ravel(), y.ravel(), z.ravel()], axis=-1)
     m = np.full(len(pts), RHO * S * C * T / len(pts))
-    assert np.allclose(point_mass_tensor(m, pts), flat_plate_inertia(S, C, T, RHO, a), rtol=1e-3, atol=1e-9)
+    assert np.allclose(
+        point_mass_tensor(m, pts), flat_plate_inertia(S, C, T, RHO, a), rtol=1e-3, atol=1e-9
+    )
 
 
 def test_added_mass_closed_form_and_strip_sum():
@@ -54,4 +62,6 @@ def test_inertia_broadcasts_and_body_transform():
     R = rotation_matrix(np.array([0.3, -0.2, 0.5]))
     inertia_body = body_inertia(inertia, R)
     assert np.allclose(inertia_body, np.swapaxes(R, -1, -2) @ inertia @ R)
-    assert np.allclose(np.trace(inertia_body, axis1=-2, axis2=-1), np.trace(inertia, axis1=-2, axis2=-1))
+    assert np.allclose(
+        np.trace(inertia_body, axis1=-2, axis2=-1), np.trace(inertia, axis1=-2, axis2=-1)
+    )

@@ -1,13 +1,15 @@
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
 """Kinematics: rotation matrices, corrected eqs 10-11 against finite differences of R(t)."""
 
 import numpy as np
 import pytest
-
 from wing_model.physics import (
-    JointKinematics,
     body_angular_velocity,
     harmonic_joint_kinematics,
     joint_axes_wing,
+    JointKinematics,
     rotation_matrix,
     wing_angular_acceleration,
     wing_angular_velocity,
@@ -34,8 +36,9 @@ def test_rotation_matrix_is_proper_orthonormal():
 
 
 def test_rotation_matrix_sign_conventions():
-    # positive roll moves the starboard tip (wing +y) down (+Z); positive pitch puts the leading edge
-    # (wing +x) down; positive retraction sweeps the tip aft (-X). Row i of R = wing axis i in body axes.
+    # positive roll moves the starboard tip (wing +y) down (+Z); positive pitch puts the leading
+    # edge (wing +x) down; positive retraction sweeps the tip aft (-X). Row i of R = wing axis i in
+    # body axes.
     a = 0.3
     assert np.allclose(rotation_matrix([a, 0, 0])[1], [0, np.cos(a), np.sin(a)])
     assert np.allclose(rotation_matrix([0, a, 0])[0], [np.cos(a), 0, np.sin(a)])
@@ -58,13 +61,17 @@ def test_angular_velocity_and_acceleration_match_finite_differences_of_R():
 
 
 def test_angular_velocity_is_sum_of_joint_rates_on_joint_axes():
-    kin = _quadratic_trajectory(*(RNG.uniform(-2, 2, size=(30, 3)) for _ in range(3)), np.array([0.0]))
-    via_axes = np.einsum("...ki,...k->...i", joint_axes_wing(kin.angle), kin.rate)
+    kin = _quadratic_trajectory(
+        *(RNG.uniform(-2, 2, size=(30, 3)) for _ in range(3)), np.array([0.0])
+    )
+    via_axes = np.einsum('...ki,...k->...i', joint_axes_wing(kin.angle), kin.rate)
     assert np.allclose(wing_angular_velocity(kin), via_axes)
 
 
 def test_pure_roll_body_rate_is_along_x():
-    kin = JointKinematics(np.array([[0.4, 0.0, 0.0]]), np.array([[2.0, 0.0, 0.0]]), np.zeros((1, 3)))
+    kin = JointKinematics(
+        np.array([[0.4, 0.0, 0.0]]), np.array([[2.0, 0.0, 0.0]]), np.zeros((1, 3))
+    )
     assert np.allclose(body_angular_velocity(kin), [[2.0, 0.0, 0.0]])
 
 
@@ -77,12 +84,17 @@ def test_harmonic_kinematics_eq3_and_derivatives():
     assert np.allclose(kin.angle[:, 1], th0 * np.cos(w * t))  # ψ = 90° → eq 3
     assert np.allclose(kin.angle[:, 2], beta) and np.all(kin.rate[:, 2] == 0)
     dt = t[1] - t[0]
-    assert np.allclose(np.gradient(kin.angle[:, :2], dt, axis=0)[1:-1], kin.rate[1:-1, :2], atol=2e-3)
-    assert np.allclose(np.gradient(kin.rate[:, :2], dt, axis=0)[1:-1], kin.accel[1:-1, :2], atol=2e-2)
+    assert np.allclose(
+        np.gradient(kin.angle[:, :2], dt, axis=0)[1:-1], kin.rate[1:-1, :2], atol=2e-3
+    )
+    assert np.allclose(
+        np.gradient(kin.rate[:, :2], dt, axis=0)[1:-1], kin.accel[1:-1, :2], atol=2e-2
+    )
 
 
 def test_harmonic_kinematics_broadcasts_design_batch():
-    kin = harmonic_joint_kinematics(np.linspace(0, 1, 7), np.array([1.0, 2.0])[:, None],
-                                    np.array([0.1, 0.2, 0.3]), 0.2)
+    kin = harmonic_joint_kinematics(
+        np.linspace(0, 1, 7), np.array([1.0, 2.0])[:, None], np.array([0.1, 0.2, 0.3]), 0.2
+    )
     assert kin.angle.shape == (2, 3, 7, 3)
     assert kin.angle[1, 2, 1, 0] == pytest.approx(0.3 * np.sin(2 * np.pi * 2.0 / 6))

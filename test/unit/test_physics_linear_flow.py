@@ -1,11 +1,17 @@
-"""The moment-based blade loads (linear_flow_loads) against the element-by-element reference formula."""
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+The moment-based blade loads.
+
+(linear_flow_loads) against the element-by-element reference formula.
+"""
 
 import numpy as np
 import pytest
-
 from wing_model.physics.blade_element import (
-    ElementFlow,
     element_forces,
+    ElementFlow,
     inverse_speed_moments,
     linear_flow_loads,
 )
@@ -14,18 +20,27 @@ S, C, X_CP, RHO, CL, CD, E = 0.4, 0.1, 0.01, 1025.0, 1.8, 1.7, 20
 
 
 def _reference(a_x, b_x, a_z, b_z):
-    """Loads summed element by element with element_forces (the module formula, V from its own sqrt)."""
+    """
+    Loads summed element by element with element_forces (the module formula.
+
+    V from its own sqrt).
+    """
     xi = (np.arange(E) + 0.5) / E
-    flow = ElementFlow(a_x[..., None] + b_x[..., None] * xi, a_z[..., None] + b_z[..., None] * xi, S * xi, X_CP)
+    flow = ElementFlow(
+        a_x[..., None] + b_x[..., None] * xi, a_z[..., None] + b_z[..., None] * xi, S * xi, X_CP
+    )
     dfx, dfz = element_forces(flow, C, S / E, RHO, CL, CD)
     r = S * xi
-    return np.array([dfx.sum(-1), dfz.sum(-1), (r * dfz).sum(-1), -X_CP * dfz.sum(-1), -(r * dfx).sum(-1)])
+    return np.array(
+        [dfx.sum(-1), dfz.sum(-1), (r * dfz).sum(-1), -X_CP * dfz.sum(-1), -(r * dfx).sum(-1)]
+    )
 
 
 def _fast(a_x, b_x, a_z, b_z, rows_per_chunk=4096):
     xi = (np.arange(E) + 0.5) / E
-    (fx, fy, fz), (mx, my, mz) = linear_flow_loads(a_x, b_x, a_z, b_z, xi, S, C, X_CP, RHO, CL, CD,
-                                                   rows_per_chunk=rows_per_chunk)
+    (fx, fy, fz), (mx, my, mz) = linear_flow_loads(
+        a_x, b_x, a_z, b_z, xi, S, C, X_CP, RHO, CL, CD, rows_per_chunk=rows_per_chunk
+    )
     assert fy == 0.0
     return np.array([fx, fz, mx, my, mz])
 
@@ -62,10 +77,13 @@ def test_steady_flow_at_pitch_by_hand():
     w_x, w_z = -U * np.cos(theta), U * np.sin(theta)
     fast = _fast(np.array([w_x]), np.zeros(1), np.array([w_z]), np.zeros(1))[:, 0]
     k = RHO * C * S
-    # element formula per unit ρ c dr, summed: F_x = k (C_D − C_L) w_x w_z²/U, F_z = k w_z (C_L w_x² + C_D w_z²)/U
+    # element formula per unit ρ c dr, summed: F_x = k (C_D − C_L) w_x w_z²/U, F_z = k w_z (C_L
+    #     w_x² + C_D w_z²)/U
     assert fast[0] == pytest.approx(k * (CD - CL) * w_x * w_z**2 / U, rel=1e-13)
     assert fast[1] == pytest.approx(k * w_z * (CL * w_x**2 + CD * w_z**2) / U, rel=1e-13)
-    assert fast[2] == pytest.approx(S / 2 * fast[1], rel=1e-13)  # uniform load: centre of pressure at mid-span
+    assert fast[2] == pytest.approx(
+        S / 2 * fast[1], rel=1e-13
+    )  # uniform load: centre of pressure at mid-span
 
 
 def test_inverse_speed_moments_by_hand():
@@ -93,12 +111,26 @@ def test_threaded_chunks_equal_single_thread():
 
     rng = np.random.default_rng(5)
     n = 1500  # three chunks at 64 steps
-    args = (rng.uniform(0.1, 0.5, n), 0.1, rng.uniform(0, 0.8, n), rng.uniform(0.1, 0.8, n), rng.uniform(0, 1, n),
-            np.pi / 2, 1.5, rng.uniform(0.5, 2, n))
-    water = dict(fluid_density=RHO, cl_max=CL, cd_max=CD, wing_thickness=0.005, wing_density=1200.0)
+    args = (
+        rng.uniform(0.1, 0.5, n),
+        0.1,
+        rng.uniform(0, 0.8, n),
+        rng.uniform(0.1, 0.8, n),
+        rng.uniform(0, 1, n),
+        np.pi / 2,
+        1.5,
+        rng.uniform(0.5, 2, n),
+    )
+    water = {
+        'fluid_density': RHO,
+        'cl_max': CL,
+        'cd_max': CD,
+        'wing_thickness': 0.005,
+        'wing_density': 1200.0,
+    }
     one = cycle_performance(*args, **water, workers=1)
     two = cycle_performance(*args, **water, workers=2)
     for x, y in zip(one, two, strict=True):
         assert np.array_equal(x, y)
-    with pytest.raises(ValueError, match="workers=0"):
+    with pytest.raises(ValueError, match='workers=0'):
         cycle_performance(*args, **water, workers=0)

@@ -1,3 +1,6 @@
+// Copyright 2026 wing_model developers
+// SPDX-License-Identifier: Apache-2.0
+
 // Open the Rerun web viewer in headless Chromium (Debian's /usr/bin/chromium, SwiftShader rendering),
 // save a screenshot every 2 s (printing "SHOT <path>") for the caller to inspect.
 // Usage: node screenshot.mjs URL OUT.png [TIMEOUT_S]   (never downloads a browser)

@@ -1,4 +1,8 @@
-"""MCAP bags in rosbag2 layout: write, read, inspect, recover (ROS-free; play lives in ``play``).
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+MCAP bags in rosbag2 layout: write, read, inspect, recover (ROS-free; play lives in ``play``).
 
 Public API::
 
@@ -9,17 +13,17 @@ Public API::
 
 from wing_model.bag.info import format_info, recover
 from wing_model.bag.launch import recorder_command
-from wing_model.bag.reader import BagInfo, bag_info, deserialize, iter_messages, message_class
+from wing_model.bag.reader import bag_info, BagInfo, deserialize, iter_messages, message_class
 from wing_model.bag.writer import BagWriter
 
 __all__ = [
-    "BagInfo",
-    "BagWriter",
-    "bag_info",
-    "deserialize",
-    "format_info",
-    "iter_messages",
-    "message_class",
-    "recorder_command",
-    "recover",
+    'BagInfo',
+    'BagWriter',
+    'bag_info',
+    'deserialize',
+    'format_info',
+    'iter_messages',
+    'message_class',
+    'recorder_command',
+    'recover',
 ]

@@ -1,29 +1,34 @@
-"""Read rosbag2-layout MCAP bags (directory or plain ``.mcap``), bounded and checked (ROS-free).
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-A cleanly closed file is read through its summary: chunk by chunk from the chunk indexes. A file without
-a usable summary (recorder killed) is read record by record up to the first broken record. Every chunk
-goes through :mod:`wing_model.bag.mcapfile`: size-bounded decompression, CRC checked. A damaged chunk is
-skipped and the rest of the file read; what was lost is reported in :attr:`BagScan.damage` (one line
-each) instead of raising, so callers can still use what was readable. Invalid input (not a bag, a FIFO,
-an unreadable ``metadata.yaml``, not MCAP) raises :class:`~wing_model.errors.UserError` (one line).
+"""
+Read rosbag2-layout MCAP bags (directory or plain ``.mcap``), bounded and checked (ROS-free).
+
+A cleanly closed file is read through its summary: chunk by chunk from the chunk indexes. A file
+    without
+a usable summary (recorder killed) is read record by record up to the first broken record. Every
+chunk goes through :mod:`wing_model.bag.mcapfile`: size-bounded decompression, CRC checked. A
+damaged chunk is skipped and the rest of the file read; what was lost is reported in
+:attr:`BagScan.damage` (one line each) instead of raising, so callers can still use what was
+readable. Invalid input (not a bag, a FIFO, an unreadable ``metadata.yaml``, not MCAP) raises
+:class:`~wing_model.errors.UserError` (one line).
 """
 
 from __future__ import annotations
 
-import heapq
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
+import heapq
 from pathlib import Path
 
-import yaml
 from mcap.opcode import Opcode
 from mcap.records import Channel, Message, Schema
-
 from wing_model.bag import mcapfile
 from wing_model.bag.files import check_magic, printable, resolve_bag
-from wing_model.bag.mcapfile import MAGIC, Damaged
+from wing_model.bag.mcapfile import Damaged, MAGIC
 from wing_model.bag.qos import parse_profiles
 from wing_model.errors import UserError
+import yaml
 
 _KEEP = frozenset({Opcode.SCHEMA, Opcode.CHANNEL, Opcode.MESSAGE, Opcode.CHUNK, Opcode.HEADER})
 
@@ -36,13 +41,17 @@ class TopicInfo:
     type_name: str
     count: int
     offered_qos_profiles: list[dict]
-    type_hash: str = ""
-    definition: str = ""
+    type_hash: str = ''
+    definition: str = ''
 
 
 @dataclass
 class Damage:
-    """One unreadable part of a file: a chunk (skipped, the file read on) or the tail (reading stopped)."""
+    """
+    One unreadable part of a file.
+
+    A chunk (skipped, the file read on) or the tail (reading stopped).
+    """
 
     line: str  #: for ``bag info`` / play / view warnings
     dropped: str  #: for ``--recover``: what was dropped and why
@@ -56,14 +65,16 @@ class BagScan:
 
     path: Path
     size_bytes: int
-    library: str = ""
-    profile: str = ""
+    library: str = ''
+    profile: str = ''
     topics: dict[str, TopicInfo] = field(default_factory=dict)
     start_ns: int | None = None
     end_ns: int | None = None
     compression: set[str] = field(default_factory=set)
     damage: list[Damage] = field(default_factory=list)
-    notes: list[str] = field(default_factory=list)  # warnings that lost nothing (e.g. summary unusable)
+    notes: list[str] = field(
+        default_factory=list
+    )  # warnings that lost nothing (e.g. summary unusable)
     readable_bytes: int = 0
     channels: dict[int, tuple[Schema | None, Channel]] = field(default_factory=dict)
 
@@ -87,21 +98,21 @@ class BagScan:
 def _topic(channel: Channel, schema: Schema | None) -> TopicInfo:
     md = channel.metadata or {}
     try:
-        qos = parse_profiles(md.get("offered_qos_profiles", ""))
+        qos = parse_profiles(md.get('offered_qos_profiles', ''))
     except (yaml.YAMLError, TypeError, ValueError, AttributeError, RecursionError):
         qos = []
     return TopicInfo(
         name=channel.topic,
-        type_name=schema.name if schema else "",
+        type_name=schema.name if schema else '',
         count=0,
         offered_qos_profiles=qos,
-        type_hash=md.get("topic_type_hash", ""),
-        definition=schema.data.decode("utf-8", "replace") if schema else "",
+        type_hash=md.get('topic_type_hash', ''),
+        definition=schema.data.decode('utf-8', 'replace') if schema else '',
     )
 
 
 def _span(start: int, end: int) -> str:
-    return f"log time {start / 1e9:.3f}-{end / 1e9:.3f} s"
+    return f'log time {start / 1e9:.3f}-{end / 1e9:.3f} s'
 
 
 class _FileReader:
@@ -125,10 +136,15 @@ class _FileReader:
 
     def _bad_chunk(self, k: int, of: str, pos: int, end: int, span: str, why: str) -> None:
         n = mcapfile.indexed_messages(self.f, end, self.scan.size_bytes)
-        lost = f"its {n} messages are skipped" if n is not None else "its messages are skipped"
-        where = f"chunk {k}{of} at byte {pos}{span}"
-        self.scan.damage.append(Damage(f"{self.name}: {where} is corrupt ({why}); {lost}",
-                                       f"{self.name}: {where}: {'its' if n is None else n} messages ({why})", n))
+        lost = f'its {n} messages are skipped' if n is not None else 'its messages are skipped'
+        where = f'chunk {k}{of} at byte {pos}{span}'
+        self.scan.damage.append(
+            Damage(
+                f'{self.name}: {where} is corrupt ({why}); {lost}',
+                f'{self.name}: {where}: {"its" if n is None else n} messages ({why})',
+                n,
+            )
+        )
 
     def indexed(self, summary: mcapfile.Summary, log_time_order: bool) -> Iterator:
         scan, f = self.scan, self.f
@@ -136,12 +152,20 @@ class _FileReader:
         for cid, ch in summary.channels.items():
             scan.channels[cid] = (summary.schemas.get(ch.schema_id), ch)
         chunks = sorted(summary.chunk_indexes, key=lambda ci: ci.chunk_start_offset)
-        scan.compression.update(ci.compression or "none" for ci in chunks)
-        wanted = None if self.topics is None else {c for c, (_s, ch) in scan.channels.items() if ch.topic in self.topics}
+        scan.compression.update(ci.compression or 'none' for ci in chunks)
+        wanted = (
+            None
+            if self.topics is None
+            else {c for c, (_s, ch) in scan.channels.items() if ch.topic in self.topics}
+        )
 
         def load(k: int) -> list:
             ci = chunks[k]
-            if wanted is not None and ci.message_index_offsets and not wanted & set(ci.message_index_offsets):
+            if (
+                wanted is not None
+                and ci.message_index_offsets
+                and not wanted & set(ci.message_index_offsets)
+            ):
                 return []
             out: list = []
             try:
@@ -149,8 +173,14 @@ class _FileReader:
                 self._take(mcapfile.chunk_records(body)[1], out)
             except Damaged as exc:
                 end = ci.chunk_start_offset + ci.chunk_length
-                self._bad_chunk(k + 1, f" of {len(chunks)}", ci.chunk_start_offset, end,
-                                f" ({_span(ci.message_start_time, ci.message_end_time)})", str(exc))
+                self._bad_chunk(
+                    k + 1,
+                    f' of {len(chunks)}',
+                    ci.chunk_start_offset,
+                    end,
+                    f' ({_span(ci.message_start_time, ci.message_end_time)})',
+                    str(exc),
+                )
                 return []
             return out
 
@@ -162,7 +192,9 @@ class _FileReader:
         order = sorted(range(len(chunks)), key=lambda k: (chunks[k].message_start_time, k))
         heap: list = []
         i = 0
-        while i < len(order) or heap:  # merge: load a chunk once the heap's head is not before its start
+        while (
+            i < len(order) or heap
+        ):  # merge: load a chunk once the heap's head is not before its start
             if i < len(order) and (not heap or chunks[order[i]].message_start_time <= heap[0][0]):
                 k = order[i]
                 i += 1
@@ -175,56 +207,73 @@ class _FileReader:
         scan, f, k = self.scan, self.f, 0
         complete = False
         try:
-            for pos, opcode, body, end in mcapfile.file_records(f, len(MAGIC), scan.size_bytes, _KEEP):
+            for pos, opcode, body, end in mcapfile.file_records(
+                f, len(MAGIC), scan.size_bytes, _KEEP
+            ):
                 out: list = []
                 if opcode == Opcode.CHUNK:
                     k += 1
                     try:
                         if body is None:
-                            raise Damaged(f"chunk record of {end - pos} bytes is over the "
-                                          f"{mcapfile.MAX_RECORD_BYTES >> 20} MiB limit")
+                            raise Damaged(
+                                f'chunk record of {end - pos} bytes is over the '
+                                f'{mcapfile.MAX_RECORD_BYTES >> 20} MiB limit'
+                            )
                         chunk, records = mcapfile.chunk_records(body)
                     except Damaged as exc:
-                        self._bad_chunk(k, "", pos, end, "", str(exc))
+                        self._bad_chunk(k, '', pos, end, '', str(exc))
                         continue
-                    scan.compression.add(chunk.compression or "none")
+                    scan.compression.add(chunk.compression or 'none')
                     self._take(records, out)
                 elif opcode in (Opcode.DATA_END, Opcode.FOOTER):  # the data section is complete
                     complete = True
                     scan.readable_bytes = scan.size_bytes
                     break
-                elif opcode in (Opcode.SCHEMA, Opcode.CHANNEL, Opcode.MESSAGE) and body is not None:
+                elif (
+                    opcode in (Opcode.SCHEMA, Opcode.CHANNEL, Opcode.MESSAGE) and body is not None
+                ):
                     self._take([mcapfile.parse_body(opcode, body)], out)
                 scan.readable_bytes = end
                 yield from out
             if not complete:
-                raise Damaged("no data end or footer: the writer did not close the file")
+                raise Damaged('no data end or footer: the writer did not close the file')
         except Damaged as exc:
-            kind = "corrupt" if _ends_with_magic(f, scan.size_bytes) else "truncated"
-            scan.damage.append(Damage(
-                f"{self.name} is {kind} ({exc}); readable data ends near byte {scan.readable_bytes} of {scan.size_bytes}",
-                f"{self.name}: everything after byte {scan.readable_bytes} ({kind}: {exc})", None, chunk=False))
+            kind = 'corrupt' if _ends_with_magic(f, scan.size_bytes) else 'truncated'
+            scan.damage.append(
+                Damage(
+                    f'{self.name} is {kind} ({exc}); readable data ends near byte '
+                    f'{scan.readable_bytes} of {scan.size_bytes}',
+                    f'{self.name}: everything after byte {scan.readable_bytes} ({kind}: {exc})',
+                    None,
+                    chunk=False,
+                )
+            )
 
 
 def _ends_with_magic(f, size: int) -> bool:
-    """A file that still ends with the MCAP magic was closed; a failure inside it is corruption."""
+    """Return a file that still ends with the MCAP magic was closed; a failure inside it is corruption."""
     f.seek(max(0, size - len(MAGIC)))
     return f.read() == MAGIC
 
 
-def _file_messages(path: Path, scan: BagScan, topics: set[str] | None, log_time_order: bool,
-                   summary_out: list | None = None) -> Iterator[tuple[Schema | None, Channel, Message]]:
-    with open(path, "rb") as f:
+def _file_messages(
+    path: Path,
+    scan: BagScan,
+    topics: set[str] | None,
+    log_time_order: bool,
+    summary_out: list | None = None,
+) -> Iterator[tuple[Schema | None, Channel, Message]]:
+    with open(path, 'rb') as f:
         reader = _FileReader(f, scan, topics)
         try:
             header = mcapfile.read_header(f, scan.size_bytes)
             scan.library, scan.profile = printable(header.library), printable(header.profile)
         except Damaged as exc:
-            scan.notes.append(f"{reader.name}: {exc}")
+            scan.notes.append(f'{reader.name}: {exc}')
         try:
             summary = mcapfile.read_summary(f, scan.size_bytes)
         except Damaged as exc:
-            scan.notes.append(f"{reader.name}: summary unusable ({exc}); read record by record")
+            scan.notes.append(f'{reader.name}: summary unusable ({exc}); read record by record')
             summary = None
         if summary_out is not None:
             summary_out.append(summary)
@@ -236,7 +285,7 @@ def _file_messages(path: Path, scan: BagScan, topics: set[str] | None, log_time_
 
 def _quick_scan(path: Path, scan: BagScan) -> bool:
     """Fill ``scan`` from the summary statistics alone (chunks unread); False if there are none."""
-    with open(path, "rb") as f:
+    with open(path, 'rb') as f:
         try:
             header = mcapfile.read_header(f, scan.size_bytes)
             summary = mcapfile.read_summary(f, scan.size_bytes)
@@ -248,20 +297,23 @@ def _quick_scan(path: Path, scan: BagScan) -> bool:
     stats = summary.statistics
     for cid, channel in summary.channels.items():
         info = scan.topics.get(channel.topic) or scan.topics.setdefault(
-            channel.topic, _topic(channel, summary.schemas.get(channel.schema_id)))
+            channel.topic, _topic(channel, summary.schemas.get(channel.schema_id))
+        )
         info.count += stats.channel_message_counts.get(cid, 0)
     if stats.message_count:
         scan.start_ns, scan.end_ns = stats.message_start_time, stats.message_end_time
-    scan.compression.update(ci.compression or "none" for ci in summary.chunk_indexes)
+    scan.compression.update(ci.compression or 'none' for ci in summary.chunk_indexes)
     scan.readable_bytes = scan.size_bytes
     return True
 
 
 def scan_file(path: str | Path, verify: bool = True) -> BagScan:
-    """Topics, counts, times and damage of one MCAP file.
+    """
+    Topics, counts, times and damage of one MCAP file.
 
-    ``verify`` (default): every chunk is read, decompressed (bounded) and CRC-checked, and the counts are
-    the messages actually readable. ``verify=False``: a closed file's summary statistics only.
+    ``verify`` (default): every chunk is read, decompressed (bounded) and CRC-checked, and the
+    counts are the messages actually readable. ``verify=False``: a closed file's summary statistics
+    only.
     """
     path = Path(path)
     scan = BagScan(path=path, size_bytes=check_magic(path))
@@ -274,21 +326,30 @@ def scan_file(path: str | Path, verify: bool = True) -> BagScan:
         scan.start_ns = msg.log_time if scan.start_ns is None else min(scan.start_ns, msg.log_time)
         scan.end_ns = msg.log_time if scan.end_ns is None else max(scan.end_ns, msg.log_time)
     for cid, (schema, channel) in scan.channels.items():
-        info = scan.topics.get(channel.topic) or scan.topics.setdefault(channel.topic, _topic(channel, schema))
+        info = scan.topics.get(channel.topic) or scan.topics.setdefault(
+            channel.topic, _topic(channel, schema)
+        )
         info.count += counts.get(cid, 0)
     stats = summary[0].statistics if summary and summary[0] is not None else None
     if stats is not None and not scan.damage and stats.message_count != scan.message_count:
-        scan.notes.append(f"{printable(path.name)}: its statistics count {stats.message_count} messages, "
-                          f"{scan.message_count} were read")
+        scan.notes.append(
+            f'{printable(path.name)}: its statistics count {stats.message_count} messages, '
+            f'{scan.message_count} were read'
+        )
     return scan
 
 
 def iter_messages(
-    bag_path: str | Path, topics: list[str] | None = None, *, log_time_order: bool = True,
+    bag_path: str | Path,
+    topics: list[str] | None = None,
+    *,
+    log_time_order: bool = True,
     on_problem: Callable[[str], None] | None = None,
 ) -> Iterator[tuple[str, str, int, int, bytes]]:
-    """Yield ``(topic, type_name, log_time_ns, publish_time_ns, raw_cdr_bytes)``, per file in log-time
-    order (``log_time_order=False``: file order, no merge).
+    """
+    Yield ``(topic, type_name, log_time_ns, publish_time_ns, raw_cdr_bytes)``.
+
+    Per file in log-time order (``log_time_order=False``: file order, no merge).
 
     Damaged chunks are skipped and a truncated file is read up to its first unreadable record;
     ``on_problem`` gets one line for each (after that file). ``topics``: keep only these.
@@ -298,7 +359,13 @@ def iter_messages(
     for path in files:
         scan = BagScan(path=path, size_bytes=check_magic(path))
         for schema, channel, msg in _file_messages(path, scan, wanted, log_time_order):
-            yield channel.topic, schema.name if schema else "", msg.log_time, msg.publish_time, msg.data
+            yield (
+                channel.topic,
+                schema.name if schema else '',
+                msg.log_time,
+                msg.publish_time,
+                msg.data,
+            )
         if on_problem is not None:
             for line in scan.problems:
                 on_problem(line)
@@ -352,29 +419,41 @@ class BagInfo:
 
 
 def bag_info(path: str | Path, verify: bool = True) -> BagInfo:
-    """Scan a bag directory or ``.mcap`` file; never raises for damage (see ``BagInfo.problems``).
-    ``verify=False`` trusts a closed file's summary (see :func:`scan_file`)."""
+    """
+    Scan a bag directory or ``.mcap`` file; never raises for damage (see ``BagInfo.problems``).
+
+    ``verify=False`` trusts a closed file's summary (see :func:`scan_file`).
+    """
     files, metadata = resolve_bag(path)
     return BagInfo(Path(path), [scan_file(f, verify) for f in files], metadata)
 
 
 def deserialize(type_name: str, data: bytes):
-    """ROS message object from CDR bytes (imports the installed Python type; UserError if missing)."""
+    """
+    ROS message object from CDR bytes (imports the installed Python type.
+
+    UserError if missing).
+    """
     from rclpy.serialization import deserialize_message
 
     return deserialize_message(data, message_class(type_name))
 
 
 def message_class(type_name: str):
-    """The installed Python class of ``pkg/msg/Type``; UserError naming the type if it is not installed."""
+    """
+    Return the installed Python class of ``pkg/msg/Type``.
+
+    UserError naming the type if it is not installed.
+    """
     import importlib
 
     from wing_model.bag.msgdefs import split_type
 
     pkg, name = split_type(type_name)
     try:
-        return getattr(importlib.import_module(f"{pkg}.msg"), name)
+        return getattr(importlib.import_module(f'{pkg}.msg'), name)
     except (ImportError, AttributeError):
         raise UserError(
-            f"message type {type_name!r}: not installed in this Python environment (pip install ros-{pkg.replace('_', '-')})"
+            f'message type {type_name!r}: not installed in this Python '
+            f'environment (pip install ros-{pkg.replace("_", "-")})'
         ) from None

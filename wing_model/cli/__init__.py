@@ -1,1 +1,4 @@
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
 """The ``wing-model`` command line."""

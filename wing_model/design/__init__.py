@@ -1,1 +1,4 @@
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
 """Design tools: parametric performance charts and mission optimisation."""

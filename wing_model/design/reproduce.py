@@ -1,5 +1,11 @@
-"""``wing-model reproduce``: every quantitative or directional statement of the paper (sections IV-VI)
-measured on this model, one row per claim with a computed status.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+``wing-model reproduce``.
+
+Every quantitative or directional statement of the paper (sections IV-VI) measured on this model,
+one row per claim with a computed status.
 
 This module measures; :mod:`wing_model.design.paper_claims` (Figs 6-8) and
 :mod:`wing_model.design.conclusions` (secs. V-VI) state each claim and apply its rule from
@@ -9,43 +15,49 @@ This module measures; :mod:`wing_model.design.paper_claims` (Figs 6-8) and
   ``cycle_performance`` batch (``per_panel=False``), plus two Fig 6 grids with the semi-span or the
   chord 10 % larger (semi-span against chord);
 * aerial: the Fig 8 grid (mass x hull x chord x span) and the guillemot's own geometry through
-  :mod:`wing_model.physics.aerial`, under both profile-power conventions ``paper`` and ``pennycuick``;
-* missions: the genetic design search :func:`wing_model.design.optimize.optimize_design` on the four
-  shipped missions, with the gait free and with the bird's gait fixed (as ``optimize --fix-gait``),
-  and :func:`wing_model.mission.energy.evaluate_batch` for a span sweep of the bird's stroke.
+  :mod:`wing_model.physics.aerial`, under both profile-power conventions ``paper`` and
+  ``pennycuick``;
+* missions: the genetic design search :func:`wing_model.design.optimize.optimize_design` on the
+  four shipped missions, with the gait free and with the bird's gait fixed (as ``optimize
+  --fix-gait``), and :func:`wing_model.mission.energy.evaluate_batch` for a span sweep of the
+  bird's stroke.
 
 Everything is SI inside; degrees appear only in the report text.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import math
 from collections.abc import Callable
+import dataclasses
 from dataclasses import dataclass
+import math
 
 import numpy as np
-
 from wing_model.design import charts
 from wing_model.design.claims import Claim, to_markdown
 
-MISSIONS = ("guillemot", "ship_inspection", "oil_platform", "littoral_sar")
-PROFILE_CONVENTIONS = ("paper", "pennycuick")
-GEOMETRY_STEP = 0.10  # relative change of semi-span or chord in the span-against-chord comparison [-]
+MISSIONS = ('guillemot', 'ship_inspection', 'oil_platform', 'littoral_sar')
+PROFILE_CONVENTIONS = ('paper', 'pennycuick')
+GEOMETRY_STEP = (
+    0.10  # relative change of semi-span or chord in the span-against-chord comparison [-]
+)
 ELASTICITY_STEP = 0.01  # relative step of the aerial sensitivities at the guillemot design [-]
-BIRD_SWEEP_SEMI_SPANS = np.linspace(0.15, 0.60, 10)  # semi-spans of the bird's-stroke span sweep [m]
-#: differential evolution settings: the optimiser's defaults (full) and a smaller run (quick, tests)
-GA_FULL = {"popsize": 15, "maxiter": 300}
-GA_QUICK = {"popsize": 5, "maxiter": 12}
+BIRD_SWEEP_SEMI_SPANS = np.linspace(
+    0.15, 0.60, 10
+)  # semi-spans of the bird's-stroke span sweep [m]
+#: differential evolution settings: the optimiser's defaults (full) and a smaller run (quick,
+#:     tests)
+GA_FULL = {'popsize': 15, 'maxiter': 300}
+GA_QUICK = {'popsize': 5, 'maxiter': 12}
 
 Progress = Callable[[str], object]  # called with the name of each finished step
 
 
 def step_names(missions=MISSIONS) -> list[str]:
     """Names of the measurement steps in order (one progress call each)."""
-    names = ["fig6 grids", "fig7 grid", "fig8 grids", "bird's-stroke span sweep"]
+    names = ['fig6 grids', 'fig7 grid', 'fig8 grids', "bird's-stroke span sweep"]
     for k, mission in enumerate(missions):
-        names += [f"GA {mission} (free gait)", f"GA {mission} (bird's gait)"]
+        names += [f'GA {mission} (free gait)', f"GA {mission} (bird's gait)"]
         if k == 0:
             names.append(f"GA {mission} (bird's gait, β 0)")
     return names
@@ -59,11 +71,11 @@ class Report:
     inputs: dict
 
     def as_dict(self) -> dict:
-        """The ``reproduce --json`` object: ``{"claims": [...], "inputs": {...}}``."""
-        return {"claims": [c.as_dict() for c in self.claims], "inputs": dict(self.inputs)}
+        """Return the ``reproduce --json`` object: ``{"claims": [...], "inputs": {...}}``."""
+        return {'claims': [c.as_dict() for c in self.claims], 'inputs': dict(self.inputs)}
 
     def markdown(self, command: str) -> str:
-        """The report as markdown (``reproduce --out``), ``command`` named in the header."""
+        """Return the report as markdown (``reproduce --out``), ``command`` named in the header."""
         from wing_model.design.paper_claims import NOTES
 
         return to_markdown(self.claims, self.inputs, command, NOTES)
@@ -76,36 +88,53 @@ def _tick(progress: Progress | None, name: str) -> None:
 
 # --------------------------------------------------------------------------------------- aquatic
 
+
 def measure_aquatic(constants: dict, *, retraction_model: str, resolution: int = 25) -> dict:
-    """Fig 6 chart and its +10 % semi-span and +10 % chord variants, one physics batch each.
-
-    Args:
-        constants: :func:`wing_model.design.charts.chart_constants` of the defaults.
-        retraction_model: ``"fold"`` or ``"sweep"``, passed to ``cycle_performance``.
-        resolution: roll and pitch amplitudes per inner axis (0..45 deg).
-
-    Returns:
-        dict with NestedCharts ``fig6``, ``fig6_span``, ``fig6_chord``.
     """
-    opts = {"resolution": resolution, "per_panel": False, "retraction_model": retraction_model}
+    Fig 6 chart and its +10 % semi-span and +10 % chord variants, one physics batch each.
+
+    Parameters
+    ----------
+    constants
+        :func:`wing_model.design.charts.chart_constants` of the defaults.
+    retraction_model
+        ``"fold"`` or ``"sweep"``, passed to ``cycle_performance``.
+    resolution
+        roll and pitch amplitudes per inner axis (0..45 deg).
+
+    Returns
+    -------
+        dict with NestedCharts ``fig6``, ``fig6_span``, ``fig6_chord``.
+
+    """
+    opts = {'resolution': resolution, 'per_panel': False, 'retraction_model': retraction_model}
     return {
-        "fig6": charts.fig6_chart(constants, **opts),
-        "fig6_span": charts.fig6_chart(constants, semi_span=charts.FIG6_SEMI_SPAN * (1 + GEOMETRY_STEP), **opts),
-        "fig6_chord": charts.fig6_chart(constants, chord=charts.FIG6_CHORD * (1 + GEOMETRY_STEP), **opts),
+        'fig6': charts.fig6_chart(constants, **opts),
+        'fig6_span': charts.fig6_chart(
+            constants, semi_span=charts.FIG6_SEMI_SPAN * (1 + GEOMETRY_STEP), **opts
+        ),
+        'fig6_chord': charts.fig6_chart(
+            constants, chord=charts.FIG6_CHORD * (1 + GEOMETRY_STEP), **opts
+        ),
     }
 
 
 def measure_fig7(constants: dict, *, retraction_model: str, resolution: int = 25) -> dict:
-    """Fig 7 chart and the retraction cuts of every β > 0 row against β = 0, per semi-span.
+    """
+    Fig 7 chart and the retraction cuts of every β > 0 row against β = 0, per semi-span.
 
     The cut of row β at semi-span s is 1 − ΣX(β)/ΣX(0) over the cells (φ0, θ0) with positive thrust
     at both β and 0, for X = thrust and X = power.
 
-    Returns:
+    Returns
+    -------
         dict: ``fig7`` (NestedChart), ``thrust_cut``, ``power_cut`` (fractions, shape (n_beta − 1,
         n_span), rows β > 0), ``common_cells`` (same shape).
+
     """
-    fig7 = charts.fig7_chart(constants, resolution=resolution, per_panel=False, retraction_model=retraction_model)
+    fig7 = charts.fig7_chart(
+        constants, resolution=resolution, per_panel=False, retraction_model=retraction_model
+    )
     thrust, power = fig7.thrust, fig7.power
     positive = thrust > 0.0
     n_beta, n_span = fig7.shape[:2]
@@ -119,15 +148,21 @@ def measure_fig7(constants: dict, *, retraction_model: str, resolution: int = 25
             if cells.any():
                 thrust_cut[i - 1, j] = 1.0 - thrust[i, j][cells].sum() / thrust[0, j][cells].sum()
                 power_cut[i - 1, j] = 1.0 - power[i, j][cells].sum() / power[0, j][cells].sum()
-    return {"fig7": fig7, "thrust_cut": thrust_cut, "power_cut": power_cut, "common_cells": common}
+    return {'fig7': fig7, 'thrust_cut': thrust_cut, 'power_cut': power_cut, 'common_cells': common}
 
 
 # ---------------------------------------------------------------------------------------- aerial
 
+
 def _aerial_kwargs(defaults) -> dict:
     m, e = defaults.model, defaults.environment
-    return {"k_induced": m.k_induced, "cd_profile": m.cd_profile, "cd_body": m.cd_body, "rho_air": e.rho_air,
-            "g": e.g}
+    return {
+        'k_induced': m.k_induced,
+        'cd_profile': m.cd_profile,
+        'cd_body': m.cd_body,
+        'rho_air': e.rho_air,
+        'g': e.g,
+    }
 
 
 def _min_power(geometry, kwargs: dict, profile_power: str):
@@ -139,21 +174,28 @@ def _min_power(geometry, kwargs: dict, profile_power: str):
 
 
 def measure_aerial(defaults, *, resolution: int = 25) -> dict:
-    """Fig 8 grid and the guillemot's aerial figures under each profile-power convention.
+    """
+    Fig 8 grid and the guillemot's aerial figures under each profile-power convention.
 
-    Returns:
-        dict keyed by convention (:data:`PROFILE_CONVENTIONS`), each with ``total``, ``induced`` (W,
-        shape (mass, hull, chord, span) as Fig 8), ``masses``, ``hulls`` (axes), ``speed_mp``,
-        ``speed_mr`` (m/s, the guillemot), ``elasticity`` (d ln P_min / d ln x at the guillemot for x
-        in mass, span, chord, hull_diameter).
+    Returns
+    -------
+        dict keyed by convention (:data:`PROFILE_CONVENTIONS`), each with ``total``, ``induced``
+        (W, shape (mass, hull, chord, span) as Fig 8), ``masses``, ``hulls`` (axes), ``speed_mp``,
+        ``speed_mr`` (m/s, the guillemot), ``elasticity`` (d ln P_min / d ln x at the guillemot for
+        x in mass, span, chord, hull_diameter).
+
     """
     from wing_model.physics.aerial import max_range_speed
 
     kwargs = _aerial_kwargs(defaults)
     masses = np.asarray(charts.FIG8_MASSES, dtype=float)
     hulls = np.asarray(charts.FIG8_HULL_DIAMETERS, dtype=float)
-    grid = (masses[:, None, None, None], np.linspace(*charts.FIG8_SPAN_RANGE, resolution)[None, None, None, :],
-            np.linspace(*charts.FIG8_CHORD_RANGE, resolution)[None, None, :, None], hulls[None, :, None, None])
+    grid = (
+        masses[:, None, None, None],
+        np.linspace(*charts.FIG8_SPAN_RANGE, resolution)[None, None, None, :],
+        np.linspace(*charts.FIG8_CHORD_RANGE, resolution)[None, None, :, None],
+        hulls[None, :, None, None],
+    )
     v = defaults.vehicle
     bird = np.array([v.mass, v.span, v.chord, v.hull_diameter])
     out = {}
@@ -161,45 +203,70 @@ def measure_aerial(defaults, *, resolution: int = 25) -> dict:
         _, power = _min_power(grid, kwargs, convention)
         speed_mp, base = _min_power(tuple(bird), kwargs, convention)
         elasticity = {}
-        for k, name in enumerate(("mass", "span", "chord", "hull_diameter")):
+        for k, name in enumerate(('mass', 'span', 'chord', 'hull_diameter')):
             x = bird.copy()
             x[k] *= 1.0 + ELASTICITY_STEP
-            elasticity[name] = float(np.log(_min_power(tuple(x), kwargs, convention)[1].total / base.total)
-                                     / np.log1p(ELASTICITY_STEP))
+            elasticity[name] = float(
+                np.log(_min_power(tuple(x), kwargs, convention)[1].total / base.total)
+                / np.log1p(ELASTICITY_STEP)
+            )
         out[convention] = {
-            "total": np.asarray(power.total), "induced": np.asarray(power.induced), "masses": masses,
-            "hulls": hulls, "speed_mp": float(speed_mp),
-            "speed_mr": float(max_range_speed(*bird, **kwargs, profile_power=convention)),
-            "elasticity": elasticity,
+            'total': np.asarray(power.total),
+            'induced': np.asarray(power.induced),
+            'masses': masses,
+            'hulls': hulls,
+            'speed_mp': float(speed_mp),
+            'speed_mr': float(max_range_speed(*bird, **kwargs, profile_power=convention)),
+            'elasticity': elasticity,
         }
     return out
 
 
 # -------------------------------------------------------------------------------------- missions
 
+
 def _with_retraction_model(constants, retraction_model: str):
-    return dataclasses.replace(constants, model=dataclasses.replace(constants.model,
-                                                                    retraction_model=retraction_model))
+    return dataclasses.replace(
+        constants, model=dataclasses.replace(constants.model, retraction_model=retraction_model)
+    )
 
 
-def measure_missions(defaults, *, retraction_model: str, seed: int = 0, quick: bool = False,
-                     missions=MISSIONS, progress: Progress | None = None) -> dict:
-    """GA optimum per mission (free gait and the bird's gait fixed) and the bird's-stroke span sweep.
+def measure_missions(
+    defaults,
+    *,
+    retraction_model: str,
+    seed: int = 0,
+    quick: bool = False,
+    missions=MISSIONS,
+    progress: Progress | None = None,
+) -> dict:
+    """
+    GA optimum per mission (free gait and the bird's gait fixed) and the bird's-stroke span sweep.
 
-    Args:
-        defaults: :class:`wing_model.config.Defaults`.
-        retraction_model: written to ``model.retraction_model`` of the mission constants.
-        seed: differential-evolution seed.
-        quick: :data:`GA_QUICK` instead of :data:`GA_FULL` (fewer designs, for tests).
-        missions: shipped mission names; the first is the guillemot's.
-        progress: called after the sweep and after each GA run.
+    Parameters
+    ----------
+    defaults
+        :class:`wing_model.config.Defaults`.
+    retraction_model
+        written to ``model.retraction_model`` of the mission constants.
+    seed
+        differential-evolution seed.
+    quick
+        :data:`GA_QUICK` instead of :data:`GA_FULL` (fewer designs, for tests).
+    missions
+        shipped mission names; the first is the guillemot's.
+    progress
+        called after the sweep and after each GA run.
 
-    Returns:
-        dict: ``bird_span`` (m), ``ga`` {mission: {"free"|"fixed"(|"fixed_spread" for the first mission:
-        the bird's gait with β pinned to 0): {span_m, semi_span_m, chord_m,
-        retraction_deg, total_J, aerial_J, aquatic_J, at_bound, generations}}}, ``sweep`` {semi_span, span, aerial_J,
-        aquatic_J, infeasible} (guillemot mission, bird's chord and gait, only the spans whose thrust
-        covers the body drag; ``infeasible`` counts the others), ``ga_settings``.
+    Returns
+    -------
+        dict: ``bird_span`` (m), ``ga`` {mission: {"free"|"fixed"(|"fixed_spread" for the first
+        mission: the bird's gait with β pinned to 0): {span_m, semi_span_m, chord_m,
+        retraction_deg, total_J, aerial_J, aquatic_J, at_bound, generations}}}, ``sweep``
+        {semi_span, span, aerial_J, aquatic_J, infeasible} (guillemot mission, bird's chord and
+        gait, only the spans whose thrust covers the body drag; ``infeasible`` counts the others),
+        ``ga_settings``.
+
     """
     from wing_model.design.optimize import DesignBounds, optimize_design
     from wing_model.mission import load_mission
@@ -209,51 +276,95 @@ def measure_missions(defaults, *, retraction_model: str, seed: int = 0, quick: b
     loaded = {}
     for name in missions:
         mission = load_mission(name, defaults=defaults)
-        loaded[name] = (mission, _with_retraction_model(mission_constants(mission, defaults), retraction_model))
+        loaded[name] = (
+            mission,
+            _with_retraction_model(mission_constants(mission, defaults), retraction_model),
+        )
 
     mission, constants = loaded[missions[0]]
     gait, vehicle = constants.gait_water, constants.vehicle
     s = BIRD_SWEEP_SEMI_SPANS
-    sweep = evaluate_batch(mission, Design(s, vehicle.chord, gait.retraction, gait.roll_amplitude,
-                                           gait.pitch_amplitude, gait.frequency), constants=constants)
-    feasible = np.all(sweep.thrust >= sweep.drag, axis=0)  # thrust >= body drag at every swimming speed
-    out = {"bird_span": float(vehicle.span), "ga_settings": {**settings, "seed": seed},
-           "sweep": {"semi_span": s[feasible], "span": 2.0 * s[feasible] + vehicle.hull_diameter,
-                     "aerial_J": sweep.aerial[feasible], "aquatic_J": sweep.aquatic[feasible],
-                     "infeasible": int((~feasible).sum())}, "ga": {}}
+    sweep = evaluate_batch(
+        mission,
+        Design(
+            s,
+            vehicle.chord,
+            gait.retraction,
+            gait.roll_amplitude,
+            gait.pitch_amplitude,
+            gait.frequency,
+        ),
+        constants=constants,
+    )
+    feasible = np.all(
+        sweep.thrust >= sweep.drag, axis=0
+    )  # thrust >= body drag at every swimming speed
+    out = {
+        'bird_span': float(vehicle.span),
+        'ga_settings': {**settings, 'seed': seed},
+        'sweep': {
+            'semi_span': s[feasible],
+            'span': 2.0 * s[feasible] + vehicle.hull_diameter,
+            'aerial_J': sweep.aerial[feasible],
+            'aquatic_J': sweep.aquatic[feasible],
+            'infeasible': int((~feasible).sum()),
+        },
+        'ga': {},
+    }
     _tick(progress, "bird's-stroke span sweep")
 
     base = DesignBounds()
     for k, (name, (mission, constants)) in enumerate(loaded.items()):
         g = constants.gait_water
-        fixed = dataclasses.replace(base, roll_amplitude=(g.roll_amplitude,) * 2,
-                                    pitch_amplitude=(g.pitch_amplitude,) * 2, frequency=(g.frequency,) * 2)
-        cases = [("free", base, "free gait"), ("fixed", fixed, "bird's gait")]
+        fixed = dataclasses.replace(
+            base,
+            roll_amplitude=(g.roll_amplitude,) * 2,
+            pitch_amplitude=(g.pitch_amplitude,) * 2,
+            frequency=(g.frequency,) * 2,
+        )
+        cases = [('free', base, 'free gait'), ('fixed', fixed, "bird's gait")]
         if k == 0:  # the bird's stroke with the wing spread: what retraction adds under fold
-            cases.append(("fixed_spread", dataclasses.replace(fixed, retraction=(0.0, 0.0)), "bird's gait, β 0"))
+            cases.append(
+                (
+                    'fixed_spread',
+                    dataclasses.replace(fixed, retraction=(0.0, 0.0)),
+                    "bird's gait, β 0",
+                )
+            )
         runs = {}
         for label, bounds, step in cases:
             result = optimize_design(mission, constants, bounds=bounds, seed=seed, **settings)
             design = result.design.as_report(constants.vehicle.hull_diameter)
-            air = sum(p.energy_J for p in result.energy.phases if p.medium == "air")
+            air = sum(p.energy_J for p in result.energy.phases if p.medium == 'air')
             runs[label] = {
-                "span_m": design["span_m"], "semi_span_m": design["semi_span_m"], "chord_m": design["chord_m"],
-                "retraction_deg": design["retraction_deg"],
-                "total_J": result.energy.total_energy_J, "aerial_J": air,
-                "aquatic_J": result.energy.total_energy_J - air, "generations": result.generations,
-                "feasible": result.feasible,
-                "at_bound": bool(math.isclose(design["semi_span_m"], bounds.semi_span[1], rel_tol=1e-3)
-                                 or math.isclose(design["semi_span_m"], bounds.semi_span[0], rel_tol=1e-3)),
+                'span_m': design['span_m'],
+                'semi_span_m': design['semi_span_m'],
+                'chord_m': design['chord_m'],
+                'retraction_deg': design['retraction_deg'],
+                'total_J': result.energy.total_energy_J,
+                'aerial_J': air,
+                'aquatic_J': result.energy.total_energy_J - air,
+                'generations': result.generations,
+                'feasible': result.feasible,
+                'at_bound': bool(
+                    math.isclose(design['semi_span_m'], bounds.semi_span[1], rel_tol=1e-3)
+                    or math.isclose(design['semi_span_m'], bounds.semi_span[0], rel_tol=1e-3)
+                ),
             }
-            _tick(progress, f"GA {name} ({step})")
-        out["ga"][name] = runs
+            _tick(progress, f'GA {name} ({step})')
+        out['ga'][name] = runs
     return out
 
 
 # ---------------------------------------------------------------------------------------- report
 
+
 def _shown_path(path) -> str:
-    """``path`` relative to the working directory when inside it (reports stay machine-independent)."""
+    """
+    ``path`` relative to the working directory when inside it.
+
+    (reports stay machine-independent).
+    """
     from pathlib import Path
 
     resolved = Path(path).resolve()
@@ -264,41 +375,78 @@ def _shown_path(path) -> str:
 
 
 def report_inputs(defaults, *, seed: int, quick: bool, resolution: int) -> dict:
-    """The constants and options of a run, SI (the ``inputs`` key of the JSON, the markdown header)."""
+    """
+    Return the constants and options of a run, SI (the ``inputs`` key of the JSON.
+
+    The markdown header).
+    """
     v, m, e = defaults.vehicle, defaults.model, defaults.environment
     settings = GA_QUICK if quick else GA_FULL
     return {
-        "params_file": _shown_path(defaults.source),
-        "retraction_model": m.retraction_model,
-        "profile_power": m.profile_power,  # Fig 8 statuses and the GA's air phases
-        "power_mode": m.power_mode,
-        "cl_max": m.cl_max, "cd_max": m.cd_max, "n_steps": m.n_steps, "n_elements": m.n_elements,
-        "rho_water_kg_m3": e.rho_water, "rho_air_kg_m3": e.rho_air, "g_m_s2": e.g,
-        "wing_thickness_m": v.wing_thickness, "wing_density_kg_m3": v.wing_density,
-        "k_induced": m.k_induced, "cd_profile": m.cd_profile, "cd_body": m.cd_body,
-        "mass_kg": v.mass, "semi_span_m": v.semi_span, "chord_m": v.chord, "hull_diameter_m": v.hull_diameter,
-        "span_m": v.span,
-        "resolution": resolution,
-        "ga": (f"scipy differential evolution (optimize_design), seed {seed}, popsize {settings['popsize']}, "
-               f"maxiter {settings['maxiter']}" + (" (quick: reduced)" if quick else " (the optimiser's defaults)")),
-        "missions": ", ".join(MISSIONS),
+        'params_file': _shown_path(defaults.source),
+        'retraction_model': m.retraction_model,
+        'profile_power': m.profile_power,  # Fig 8 statuses and the GA's air phases
+        'power_mode': m.power_mode,
+        'cl_max': m.cl_max,
+        'cd_max': m.cd_max,
+        'n_steps': m.n_steps,
+        'n_elements': m.n_elements,
+        'rho_water_kg_m3': e.rho_water,
+        'rho_air_kg_m3': e.rho_air,
+        'g_m_s2': e.g,
+        'wing_thickness_m': v.wing_thickness,
+        'wing_density_kg_m3': v.wing_density,
+        'k_induced': m.k_induced,
+        'cd_profile': m.cd_profile,
+        'cd_body': m.cd_body,
+        'mass_kg': v.mass,
+        'semi_span_m': v.semi_span,
+        'chord_m': v.chord,
+        'hull_diameter_m': v.hull_diameter,
+        'span_m': v.span,
+        'resolution': resolution,
+        'ga': (
+            'scipy differential evolution (optimize_design), seed '
+            f'{seed}, popsize {settings["popsize"]}, '
+            f'maxiter {settings["maxiter"]}'
+            + (' (quick: reduced)' if quick else " (the optimiser's defaults)")
+        ),
+        'missions': ', '.join(MISSIONS),
     }
 
 
-def reproduce(defaults, *, retraction_model: str | None = None, seed: int = 0, quick: bool = False,
-              resolution: int = 25, progress: Progress | None = None) -> Report:
-    """Measure every claim of the paper on this model.
+def reproduce(
+    defaults,
+    *,
+    retraction_model: str | None = None,
+    seed: int = 0,
+    quick: bool = False,
+    resolution: int = 25,
+    progress: Progress | None = None,
+) -> Report:
+    """
+    Measure every claim of the paper on this model.
 
-    Args:
-        defaults: :class:`wing_model.config.Defaults` (e.g. ``guillemot_defaults()``).
-        retraction_model: ``"fold"`` or ``"sweep"``; None takes ``defaults.model.retraction_model``.
-        seed: GA seed.
-        quick: smaller GA runs (:data:`GA_QUICK`); the aquatic and aerial grids are unchanged.
-        resolution: points per inner chart axis.
-        progress: called with each step name of :func:`step_names` when it finishes.
+    Parameters
+    ----------
+    defaults
+        :class:`wing_model.config.Defaults` (e.g. ``guillemot_defaults()``).
+    retraction_model
+        ``"fold"`` or ``"sweep"``; None takes
+        ``defaults.model.retraction_model``.
+    seed
+        GA seed.
+    quick
+        smaller GA runs (:data:`GA_QUICK`); the aquatic and aerial grids are unchanged.
+    resolution
+        points per inner chart axis.
+    progress
+        called with each step name of :func:`step_names` when it finishes.
 
-    Returns:
+    Returns
+    -------
         Report with one Claim per statement and the inputs used.
+
     """
     from wing_model.design.conclusions import build_claims
 
@@ -306,12 +454,14 @@ def reproduce(defaults, *, retraction_model: str | None = None, seed: int = 0, q
     defaults = _with_retraction_model(defaults, model)
     constants = charts.chart_constants(defaults)
     aquatic = measure_aquatic(constants, retraction_model=model, resolution=resolution)
-    _tick(progress, "fig6 grids")
+    _tick(progress, 'fig6 grids')
     aquatic.update(measure_fig7(constants, retraction_model=model, resolution=resolution))
-    _tick(progress, "fig7 grid")
+    _tick(progress, 'fig7 grid')
     aerial = measure_aerial(defaults, resolution=resolution)
-    _tick(progress, "fig8 grids")
-    missions = measure_missions(defaults, retraction_model=model, seed=seed, quick=quick, progress=progress)
+    _tick(progress, 'fig8 grids')
+    missions = measure_missions(
+        defaults, retraction_model=model, seed=seed, quick=quick, progress=progress
+    )
     claims = build_claims(aquatic, aerial, missions, profile_power=defaults.model.profile_power)
     inputs = report_inputs(defaults, seed=seed, quick=quick, resolution=resolution)
     return Report(tuple(claims), inputs)

@@ -1,10 +1,18 @@
-"""CDR codec for sensor_msgs/JointState, the graph's per-sample joint messages (numpy in and out; no ROS).
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-A JointState is std_msgs/Header, ``name`` (sequence<string>) and ``position`` / ``velocity`` / ``effort``
-(sequence<float64>), each empty or one value per joint. The mock actuator publishes one message per
-setpoint sample: :func:`encode_joint_states` serializes a whole chunk of samples at once (one layout, the
-rows differ only in the stamp and the values), and :func:`decode_joint_state` / :func:`layout` read them
-back with the checks of :mod:`wing_model.interfaces.trajectory_codec` (the same primitives).
+"""
+CDR codec for sensor_msgs/JointState, the graph's per-sample joint messages (numpy in and out.
+
+No ROS).
+
+A JointState is std_msgs/Header, ``name`` (sequence<string>) and ``position`` / ``velocity`` /
+``effort`` (sequence<float64>), each empty or one value per joint. The mock actuator publishes one
+message per
+setpoint sample: :func:`encode_joint_states` serializes a whole chunk of samples at once (one
+    layout, the
+rows differ only in the stamp and the values), and :func:`decode_joint_state` / :func:`layout` read
+them back with the checks of :mod:`wing_model.interfaces.trajectory_codec` (the same primitives).
 """
 
 from __future__ import annotations
@@ -13,8 +21,7 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
-
-from wing_model.interfaces.time import NS_PER_S
+from wing_model.interfaces.stamps import NS_PER_S
 from wing_model.interfaces.trajectory_codec import (
     read_f64_sequence,
     read_header,
@@ -23,13 +30,16 @@ from wing_model.interfaces.trajectory_codec import (
     write_strings,
 )
 
-FIELDS = ("position", "velocity", "effort")
-_U32 = np.dtype("<u4")
+FIELDS = ('position', 'velocity', 'effort')
+_U32 = np.dtype('<u4')
 
 
 class JointStateLayout(NamedTuple):
-    """Payload offsets (buffer index = offset + 4) of one JointState message: ``data[f]`` = first double of
-    field f, ``sizes[f]`` = its length; ``end`` = end of the message."""
+    """
+    Payload offsets (buffer index = offset + 4) of one JointState message.
+
+    ``data[f]`` = first double of field f, ``sizes[f]`` = its length; ``end`` = end of the message.
+    """
 
     stamp: int
     frame_id: str
@@ -40,7 +50,11 @@ class JointStateLayout(NamedTuple):
 
 
 def layout(buf) -> JointStateLayout:
-    """Walk serialized JointState bytes; ValueError when they are not one (trailing bytes are ignored)."""
+    """
+    Walk serialized JointState bytes.
+
+    ValueError when they are not one (trailing bytes are ignored).
+    """
     stamp, frame_id, pos = read_header(buf)
     names, pos = read_strings(buf, pos)
     sizes, data = [], []
@@ -52,10 +66,14 @@ def layout(buf) -> JointStateLayout:
 
 
 class JointStateArrays:
-    """A decoded JointState: ``stamp`` ns, ``frame_id``, ``name`` (list) and ``position`` / ``velocity`` /
-    ``effort`` float arrays (possibly empty), the attribute names of the message."""
+    """
+    A decoded JointState.
 
-    __slots__ = ("stamp", "frame_id", "name", *FIELDS)
+    ``stamp`` ns, ``frame_id``, ``name`` (list) and ``position`` / ``velocity`` / ``effort`` float
+    arrays (possibly empty), the attribute names of the message.
+    """
+
+    __slots__ = ('stamp', 'frame_id', 'name', *FIELDS)
 
     def __init__(self, stamp, frame_id, name, position, velocity, effort):
         self.stamp, self.frame_id, self.name = int(stamp), frame_id, list(name)
@@ -65,22 +83,32 @@ class JointStateArrays:
 def decode_joint_state(buf) -> JointStateArrays:
     """Parse one serialized JointState (ValueError when the bytes are not one)."""
     lay = layout(buf)
-    values = [np.frombuffer(buf, dtype="<f8", count=n, offset=at + 4).copy() if n else np.zeros(0)
-              for n, at in zip(lay.sizes, lay.data, strict=True)]
+    values = [
+        np.frombuffer(buf, dtype='<f8', count=n, offset=at + 4).copy() if n else np.zeros(0)
+        for n, at in zip(lay.sizes, lay.data, strict=True)
+    ]
     return JointStateArrays(lay.stamp, lay.frame_id, lay.name, *values)
 
 
-def encode_joint_states(stamps_ns, names: Sequence[str], position=None, velocity=None, effort=None,
-                        frame_id: str = "") -> list[bytes]:
-    """Serialize k JointState messages that share ``names`` and ``frame_id``.
+def encode_joint_states(
+    stamps_ns, names: Sequence[str], position=None, velocity=None, effort=None, frame_id: str = ''
+) -> list[bytes]:
+    """
+    Serialize k JointState messages that share ``names`` and ``frame_id``.
 
-    Args:
-        stamps_ns: (k,) header stamps, ns (int).
-        names: joint names (J).
-        position, velocity, effort: (k, J) arrays (SI units) or None (the field is empty).
+    Parameters
+    ----------
+    stamps_ns
+        (k,) header stamps, ns (int).
+    names
+        joint names (J).
+    position, velocity, effort
+        (k, J) arrays (SI units) or None (the field is empty).
 
-    Returns:
+    Returns
+    -------
         k messages (bytes), exactly as a DDS writer serializes them (padding zeroed).
+
     """
     stamps = np.asarray(stamps_ns, dtype=np.int64).reshape(-1)
     k = len(stamps)
@@ -90,18 +118,18 @@ def encode_joint_states(stamps_ns, names: Sequence[str], position=None, velocity
     write_strings(template, names)
     rows, offsets = [], []
     for values in (position, velocity, effort):
-        a = None if values is None else np.ascontiguousarray(values, dtype="<f8").reshape(k, -1)
+        a = None if values is None else np.ascontiguousarray(values, dtype='<f8').reshape(k, -1)
         n = 0 if a is None else a.shape[1]
-        template += b"\x00" * (-(len(template) - 4) % 4)
+        template += b'\x00' * (-(len(template) - 4) % 4)
         template += np.array([n], dtype=_U32).tobytes()
         if n:
-            template += b"\x00" * (-(len(template) - 4) % 8)
+            template += b'\x00' * (-(len(template) - 4) % 8)
         offsets.append(len(template))
         template += bytes(8 * n)
         rows.append(a if n else None)
     arr = np.tile(np.frombuffer(bytes(template), dtype=np.uint8), (k, 1))
-    stamp = np.empty(k, dtype=[("sec", "<i4"), ("nanosec", "<u4")])
-    stamp["sec"], stamp["nanosec"] = stamps // NS_PER_S, stamps % NS_PER_S
+    stamp = np.empty(k, dtype=[('sec', '<i4'), ('nanosec', '<u4')])
+    stamp['sec'], stamp['nanosec'] = stamps // NS_PER_S, stamps % NS_PER_S
     arr[:, 4:12] = stamp.view(np.uint8).reshape(k, 8)
     for at, a in zip(offsets, rows, strict=True):
         if a is not None:

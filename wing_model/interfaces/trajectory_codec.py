@@ -1,81 +1,98 @@
-"""The graph's one CDR codec for trajectory_msgs/JointTrajectory (numpy in, numpy out; no ROS import).
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-Chunks of samples travel as standard JointTrajectory CDR (XCDR1 little endian, as rmw_fastrtps writes it):
-nodes publish the bytes made here (``Publisher.publish(bytes)``) and subscribe with ``raw=True``; any ROS 2
-subscriber, bag or tool reads them as normal messages. sensor_msgs/JointState is in
-:mod:`wing_model.interfaces.joint_state_codec` (same primitives).
+"""
+The graph's one CDR codec for trajectory_msgs/JointTrajectory (numpy in, numpy out; no ROS import).
 
-Layout from two points and a stride: CDR aligns every item to at most 8 bytes (relative to the end of the
-4-byte encapsulation header) and the padding before a point's first ``float64`` block absorbs the point's
-start alignment, so every point *ends* at the same alignment (a point without doubles is 24 bytes, a
-multiple of 8). Point 0 may therefore differ, but points 1, 2, ... repeat point 1's layout with one
-constant stride. :func:`layout` walks only points 0 and 1, then checks every point's four sequence lengths
-at the strided offsets and that the points end the message exactly (a wire message has no trailing
-bytes; fewer than 4 are tolerated as alignment padding). Values are then read and written as strided
+Chunks of samples travel as standard JointTrajectory CDR (XCDR1 little endian, as rmw_fastrtps
+writes it): nodes publish the bytes made here (``Publisher.publish(bytes)``) and subscribe with
+``raw=True``; any ROS 2 subscriber, bag or tool reads them as normal messages.
+sensor_msgs/JointState is in :mod:`wing_model.interfaces.joint_state_codec` (same primitives).
+
+Layout from two points and a stride: CDR aligns every item to at most 8 bytes (relative to the end
+    of the
+4-byte encapsulation header) and the padding before a point's first ``float64`` block absorbs the
+point's start alignment, so every point *ends* at the same alignment (a point without doubles is 24
+bytes, a multiple of 8). Point 0 may therefore differ, but points 1, 2, ... repeat point 1's layout
+with one constant stride. :func:`layout` walks only points 0 and 1, then checks every point's four
+sequence lengths at the strided offsets and that the points end the message exactly (a wire message
+has no trailing bytes; fewer than 4 are tolerated as alignment padding). Values are then read and
+written as strided
 numpy views: no per-point Python loop.
 
-A message that does not repeat one layout (points with differing sequence lengths) is walked point by
-point with bounds checks (:func:`decode` gives the same :class:`Trajectory`); bytes that are not a
-JointTrajectory (truncated, garbage, big endian) raise ``ValueError``. Trailing bytes after the last
-point are ignored on that path as DDS readers ignore them (``rclpy.serialization.serialize_message``
-returns a buffer of its size estimate, longer than the message).
+A message that does not repeat one layout (points with differing sequence lengths) is walked point
+by point with bounds checks (:func:`decode` gives the same :class:`Trajectory`); bytes that are not
+a JointTrajectory (truncated, garbage, big endian) raise ``ValueError``. Trailing bytes after the
+last point are ignored on that path as DDS readers ignore them
+(``rclpy.serialization.serialize_message`` returns a buffer of its size estimate, longer than the
+message).
 """
 
 from __future__ import annotations
 
-import struct
 from collections.abc import Sequence
 from functools import lru_cache
+import struct
 from typing import NamedTuple
 
 import numpy as np
-
-from wing_model.interfaces.time import NS_PER_S
+from wing_model.interfaces.stamps import NS_PER_S
 
 #: Point fields in message order.
-FIELDS = ("positions", "velocities", "accelerations", "effort")
-ENCAPSULATION = b"\x00\x01\x00\x00"  # CDR_LE, options 0
-_U32 = struct.Struct("<I")
-_TIME = struct.Struct("<iI")
-_DURATION = np.dtype([("sec", "<i4"), ("nanosec", "<u4")])
+FIELDS = ('positions', 'velocities', 'accelerations', 'effort')
+ENCAPSULATION = b'\x00\x01\x00\x00'  # CDR_LE, options 0
+_U32 = struct.Struct('<I')
+_TIME = struct.Struct('<iI')
+_DURATION = np.dtype([('sec', '<i4'), ('nanosec', '<u4')])
 _MIN_POINT = 4 * 4 + 8  # four empty sequences and time_from_start
 
 
 # ------------------------------------------------------------------------------------------------ primitives
-# Offsets below are payload offsets (bytes after the encapsulation header): buffer index = offset + 4.
+# Offsets below are payload offsets (bytes after the encapsulation header): buffer index = offset +
+#     4.
 def read_u32(buf, pos: int) -> int:
-    """The uint32 at payload offset ``pos`` (4-aligned); ValueError past the end of ``buf``."""
+    """Return the uint32 at payload offset ``pos`` (4-aligned); ValueError past the end of ``buf``."""
     if pos + 8 > len(buf):
-        raise ValueError(f"truncated message: {len(buf)} bytes, needs more than {pos + 8}")
+        raise ValueError(f'truncated message: {len(buf)} bytes, needs more than {pos + 8}')
     return _U32.unpack_from(buf, pos + 4)[0]
 
 
 def read_string(buf, pos: int) -> tuple[str, int]:
-    """The CDR string starting at payload offset ``pos`` (before alignment) and the offset after it."""
+    """
+    Return the CDR string starting at payload offset ``pos``.
+
+    (before alignment) and the offset after it.
+    """
     pos += -pos % 4
     n = read_u32(buf, pos)
     start = pos + 8
     if n < 1 or start + n > len(buf) or buf[start + n - 1] != 0:
-        raise ValueError(f"malformed string at byte {pos + 4} (length {n})")
+        raise ValueError(f'malformed string at byte {pos + 4} (length {n})')
     return bytes(buf[start:start + n - 1]).decode(), pos + 4 + n
 
 
 def read_header(buf) -> tuple[int, str, int]:
-    """``(stamp ns, frame_id, offset after frame_id)`` of a message starting with std_msgs/Header."""
+    """
+    ``(stamp ns, frame_id.
+
+    Offset after frame_id)`` of a message starting with std_msgs/Header.
+    """
     if len(buf) < 16 or bytes(buf[:2]) != ENCAPSULATION[:2]:
-        raise ValueError("not a little-endian CDR message (encapsulation 00 01) of at least 16 bytes")
+        raise ValueError(
+            'not a little-endian CDR message (encapsulation 00 01) of at least 16 bytes'
+        )
     sec, nsec = _TIME.unpack_from(buf, 4)
     frame_id, pos = read_string(buf, 8)
     return sec * NS_PER_S + nsec, frame_id, pos
 
 
 def read_strings(buf, pos: int) -> tuple[list[str], int]:
-    """A sequence<string> at payload offset ``pos`` (before alignment) and the offset after it."""
+    """Return a sequence<string> at payload offset ``pos`` (before alignment) and the offset after it."""
     pos += -pos % 4
     n = read_u32(buf, pos)
     pos += 4
     if n * 5 > len(buf) - 4 - pos:
-        raise ValueError(f"{n} strings cannot fit in the {len(buf) - 4 - pos} bytes left")
+        raise ValueError(f'{n} strings cannot fit in the {len(buf) - 4 - pos} bytes left')
     names = []
     for _ in range(n):
         name, pos = read_string(buf, pos)
@@ -84,22 +101,28 @@ def read_strings(buf, pos: int) -> tuple[list[str], int]:
 
 
 def read_f64_sequence(buf, pos: int) -> tuple[int, int, int]:
-    """A sequence<double> at payload offset ``pos`` (before alignment): ``(length n, payload offset of its
-    first double, offset after it)``; ValueError when the doubles run past the end of ``buf``."""
+    """
+    Return a sequence<double> at payload offset ``pos`` (before alignment).
+
+    ``(length n, payload offset of its first double, offset after it)``; ValueError when the
+    doubles run past the end of ``buf``.
+    """
     pos += -pos % 4
     n = read_u32(buf, pos)
     pos += 4
     if n:
         pos += -pos % 8
     if pos + 4 + 8 * n > len(buf):
-        raise ValueError(f"truncated message: {n} doubles at byte {pos + 4} run past its {len(buf)} bytes")
+        raise ValueError(
+            f'truncated message: {n} doubles at byte {pos + 4} run past its {len(buf)} bytes'
+        )
     return n, pos, pos + 8 * n
 
 
 def write_string(out: bytearray, text: str) -> None:
     """Append a CDR string to ``out`` (which starts with the encapsulation header)."""
-    out += b"\x00" * (-(len(out) - 4) % 4)
-    data = text.encode() + b"\x00"
+    out += b'\x00' * (-(len(out) - 4) % 4)
+    data = text.encode() + b'\x00'
     out += _U32.pack(len(data))
     out += data
 
@@ -113,21 +136,32 @@ def write_header(stamp: int, frame_id: str) -> bytearray:
 
 
 def write_strings(out: bytearray, names: Sequence[str]) -> None:
-    out += b"\x00" * (-(len(out) - 4) % 4)
+    out += b'\x00' * (-(len(out) - 4) % 4)
     out += _U32.pack(len(names))
     for name in names:
         write_string(out, name)
 
 
-def strided(buf, dtype: str, offset: int, n: int, stride: int, width: int | None = None) -> np.ndarray:
-    """(n,) (or (n, width)) read-only view of ``dtype`` items at buffer index ``offset`` + k ``stride``."""
-    shape, strides = ((n,), (stride,)) if width is None else ((n, width), (stride, np.dtype(dtype).itemsize))
+def strided(
+    buf, dtype: str, offset: int, n: int, stride: int, width: int | None = None
+) -> np.ndarray:
+    """
+    (n,) (or (n, width)) read-only view of ``dtype`` items at buffer index ``offset`` + k
+    ``stride``.
+    """
+    shape, strides = (
+        ((n,), (stride,)) if width is None else ((n, width), (stride, np.dtype(dtype).itemsize))
+    )
     return np.ndarray(shape, dtype=dtype, buffer=buf, offset=offset, strides=strides)
 
 
 # ------------------------------------------------------------------------------------------------ layout
 class PointOffsets(NamedTuple):
-    """Payload offsets of one point: each field's sequence length and first double, time_from_start."""
+    """
+    Payload offsets of one point.
+
+    Each field's sequence length and first double, time_from_start.
+    """
 
     counts: tuple[int, int, int, int]
     data: tuple[int, int, int, int]
@@ -136,7 +170,11 @@ class PointOffsets(NamedTuple):
 
 
 def point_offsets(sizes: Sequence[int], pos: int) -> PointOffsets:
-    """The offsets of a point with sequence lengths ``sizes`` (one per field) starting at payload ``pos``."""
+    """
+    Return the offsets of a point with sequence lengths ``sizes``.
+
+    (one per field) starting at payload ``pos``.
+    """
     return _point_offsets(tuple(int(n) for n in sizes), int(pos))
 
 
@@ -156,10 +194,14 @@ def _point_offsets(sizes: tuple[int, ...], pos: int) -> PointOffsets:
 
 
 class TrajectoryLayout(NamedTuple):
-    """Where everything of one JointTrajectory message is (payload offsets; buffer index = offset + 4).
+    """
+    Where everything of one JointTrajectory message is (payload offsets.
 
-    Point 0 at ``first``; point k >= 1 at ``rest`` + (k - 1) ``stride`` (``rest`` = ``first`` and stride 0
-    with one point). ``sizes``: every point's sequence length per field. ``end``: end of the message.
+    Buffer index = offset + 4).
+
+    Point 0 at ``first``; point k >= 1 at ``rest`` + (k - 1) ``stride`` (``rest`` = ``first`` and
+    stride 0 with one point). ``sizes``: every point's sequence length per field. ``end``: end of
+    the message.
     """
 
     stamp: int
@@ -180,20 +222,26 @@ def _points_start(buf) -> tuple[int, str, list[str], int, int]:
     n_points = read_u32(buf, pos)
     pos += 4
     if n_points * _MIN_POINT > len(buf) - 4 - pos:
-        raise ValueError(f"{n_points} points cannot fit in the {len(buf) - 4 - pos} bytes left")
+        raise ValueError(f'{n_points} points cannot fit in the {len(buf) - 4 - pos} bytes left')
     return stamp, frame_id, names, n_points, pos
 
 
 def layout(buf) -> TrajectoryLayout | None:
-    """The layout of serialized JointTrajectory bytes if every point repeats one layout (see the module
-    docstring) and the points end the message; None if not (walk it with :func:`decode`). ValueError for
-    bytes that are not a JointTrajectory header."""
-    buf = memoryview(buf).cast("B") if not isinstance(buf, bytes | bytearray) else buf
+    """
+    Return the layout of serialized JointTrajectory bytes if every point repeats one layout.
+
+    (see the module docstring) and the points end the message; None if not (walk it with
+    :func:`decode`). ValueError for bytes that are not a JointTrajectory header.
+    """
+    buf = memoryview(buf).cast('B') if not isinstance(buf, bytes | bytearray) else buf
     stamp, frame_id, names, n_points, pos = _points_start(buf)
     if n_points == 0:
         empty = PointOffsets((pos,) * 4, (pos,) * 4, pos, pos)
-        return TrajectoryLayout(stamp, frame_id, names, 0, (0, 0, 0, 0), empty, empty, 0, pos) \
-            if len(buf) - 4 - pos < 4 else None
+        return (
+            TrajectoryLayout(stamp, frame_id, names, 0, (0, 0, 0, 0), empty, empty, 0, pos)
+            if len(buf) - 4 - pos < 4
+            else None
+        )
     sizes, at = [], pos
     for _ in FIELDS:  # point 0's sequence lengths decide every point's layout
         at += -at % 4
@@ -208,29 +256,43 @@ def layout(buf) -> TrajectoryLayout | None:
     end = first.end + (n_points - 1) * stride
     if not 0 <= len(buf) - 4 - end < 4:
         return None  # truncated, longer (another layout or trailing data): walk it
-    if n_points > 1:  # every later point's four sequence lengths, read at the strided offsets, in one pass
-        block = np.ndarray((n_points - 1, stride), dtype=np.uint8, buffer=buf, offset=4 + first.end)
+    if (
+        n_points > 1
+    ):  # every later point's four sequence lengths, read at the strided offsets, in one pass
+        block = np.ndarray(
+            (n_points - 1, stride), dtype=np.uint8, buffer=buf, offset=4 + first.end
+        )
         columns, expected = _count_bytes(tuple(sizes), rest.counts, first.end)
         if not (block[:, columns] == expected).all():
             return None
-    return TrajectoryLayout(stamp, frame_id, names, n_points, tuple(sizes), first, rest, stride, end)
+    return TrajectoryLayout(
+        stamp, frame_id, names, n_points, tuple(sizes), first, rest, stride, end
+    )
 
 
 @lru_cache(maxsize=256)
-def _count_bytes(sizes: tuple[int, ...], counts: tuple[int, ...], base: int) -> tuple[np.ndarray, np.ndarray]:
-    """Byte columns (within a point's row) of the four sequence lengths and the bytes they must hold."""
+def _count_bytes(
+    sizes: tuple[int, ...], counts: tuple[int, ...], base: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Byte columns (within a point's row) of the four sequence lengths and the bytes they must hold.
+    """
     columns = (np.asarray(counts) - base)[:, None] + np.arange(4)
-    return columns.ravel(), np.array(sizes, dtype="<u4").view(np.uint8)
+    return columns.ravel(), np.array(sizes, dtype='<u4').view(np.uint8)
 
 
 # ------------------------------------------------------------------------------------------------ decode
 class Trajectory:
-    """A decoded JointTrajectory: ``stamp`` (ns), ``frame_id``, ``joint_names``, ``offsets`` (T,) ns from the
-    stamp, ``times`` (T,) ns absolute, and ``positions`` / ``velocities`` / ``accelerations`` / ``effort`` as
-    (T, J) float arrays (None unless every point has one value per joint); ``lengths[field]`` = the distinct
-    per-point sequence lengths of that field (sorted tuple; () without points)."""
+    """
+    A decoded JointTrajectory.
 
-    __slots__ = ("stamp", "frame_id", "joint_names", "offsets", "times", "lengths", *FIELDS)
+    ``stamp`` (ns), ``frame_id``, ``joint_names``, ``offsets`` (T,) ns from the stamp, ``times``
+    (T,) ns absolute, and ``positions`` / ``velocities`` / ``accelerations`` / ``effort`` as (T, J)
+    float arrays (None unless every point has one value per joint); ``lengths[field]`` = the
+    distinct per-point sequence lengths of that field (sorted tuple; () without points).
+    """
+
+    __slots__ = ('stamp', 'frame_id', 'joint_names', 'offsets', 'times', 'lengths', *FIELDS)
 
     def __init__(self, stamp, frame_id, joint_names, offsets, fields, lengths):
         self.stamp = int(stamp)
@@ -243,8 +305,12 @@ class Trajectory:
 
 
 def decode(buf) -> Trajectory:
-    """Parse serialized JointTrajectory bytes (``raw=True`` subscription, bag): vectorised over points when
-    they repeat one layout, else walked point by point. ValueError when the bytes are not a JointTrajectory."""
+    """
+    Parse serialized JointTrajectory bytes (``raw=True`` subscription, bag).
+
+    Vectorised over points when they repeat one layout, else walked point by point. ValueError when
+    the bytes are not a JointTrajectory.
+    """
     lay = layout(buf)
     if lay is None:
         return _walk(buf)
@@ -256,15 +322,16 @@ def decode(buf) -> Trajectory:
         offsets[0] = sec * NS_PER_S + nsec
         for values, at in zip(fields, lay.first.data, strict=True):
             if values is not None:
-                values[0] = np.frombuffer(buf, dtype="<f8", count=j, offset=at + 4)
+                values[0] = np.frombuffer(buf, dtype='<f8', count=j, offset=at + 4)
     if t > 1:
         rest, stride = t - 1, lay.stride
         for values, at in zip(fields, lay.rest.data, strict=True):
             if values is not None:
-                values[1:] = strided(buf, "<f8", at + 4, rest, stride, j)
+                values[1:] = strided(buf, '<f8', at + 4, rest, stride, j)
         d1 = lay.rest.duration + 4
-        offsets[1:] = (strided(buf, "<i4", d1, rest, stride).astype(np.int64) * NS_PER_S
-                       + strided(buf, "<u4", d1 + 4, rest, stride))
+        offsets[1:] = strided(buf, '<i4', d1, rest, stride).astype(np.int64) * NS_PER_S + strided(
+            buf, '<u4', d1 + 4, rest, stride
+        )
     lengths = [(n,) if t else () for n in lay.sizes]
     return Trajectory(lay.stamp, lay.frame_id, lay.joint_names, offsets, fields, lengths)
 
@@ -277,10 +344,12 @@ def _walk(buf) -> Trajectory:
     for i in range(n_points):
         for col in columns:
             n, data, pos = read_f64_sequence(buf, pos)
-            col.append(np.frombuffer(buf, dtype="<f8", count=n, offset=data + 4) if n else np.zeros(0))
+            col.append(
+                np.frombuffer(buf, dtype='<f8', count=n, offset=data + 4) if n else np.zeros(0)
+            )
         pos += -pos % 4
         if pos + 12 > len(buf):
-            raise ValueError(f"truncated message: point {i} has no time_from_start")
+            raise ValueError(f'truncated message: point {i} has no time_from_start')
         sec, nsec = _TIME.unpack_from(buf, pos + 4)
         offsets[i] = sec * NS_PER_S + nsec
         pos += 8
@@ -289,7 +358,9 @@ def _walk(buf) -> Trajectory:
     for col in columns:
         sizes = tuple(sorted({len(a) for a in col}))
         lengths.append(sizes)
-        fields.append(np.array(col, dtype=float).reshape(n_points, j) if sizes == (j,) and j else None)
+        fields.append(
+            np.array(col, dtype=float).reshape(n_points, j) if sizes == (j,) and j else None
+        )
     return Trajectory(stamp, frame_id, names, offsets, fields, lengths)
 
 
@@ -299,27 +370,41 @@ def decode_stamp(buf) -> int:
 
 
 # ------------------------------------------------------------------------------------------------ encode
-def encode(stamp: int, joint_names: Sequence[str], offsets_ns, fields: Sequence[np.ndarray | None],
-           frame_id: str = "") -> bytes:
-    """Serialize a JointTrajectory (exactly the bytes a DDS writer puts on the wire, padding zeroed).
+def encode(
+    stamp: int,
+    joint_names: Sequence[str],
+    offsets_ns,
+    fields: Sequence[np.ndarray | None],
+    frame_id: str = '',
+) -> bytes:
+    """
+    Serialize a JointTrajectory (exactly the bytes a DDS writer puts on the wire, padding zeroed).
 
-    Args:
-        stamp: header stamp, ns.
-        joint_names: the names (J of them).
-        offsets_ns: (T,) time_from_start of each point, ns (int).
-        fields: [positions, velocities, accelerations, effort], each (T, n) (SI units) or None (empty).
-        frame_id: header frame id.
+    Parameters
+    ----------
+    stamp
+        header stamp, ns.
+    joint_names
+        the names (J of them).
+    offsets_ns
+        (T,) time_from_start of each point, ns (int).
+    fields
+        [positions, velocities, accelerations, effort], each (T, n) (SI units) or None
+        (empty).
+    frame_id
+        header frame id.
+
     """
     out = write_header(stamp, frame_id)
     write_strings(out, joint_names)
-    out += b"\x00" * (-(len(out) - 4) % 4)
+    out += b'\x00' * (-(len(out) - 4) % 4)
     offsets = np.asarray(offsets_ns, dtype=np.int64).reshape(-1)
     t = len(offsets)
     out += _U32.pack(t)
-    rows = [None if f is None else np.ascontiguousarray(f, dtype="<f8") for f in fields]
+    rows = [None if f is None else np.ascontiguousarray(f, dtype='<f8') for f in fields]
     for f in rows:
         if f is not None and (f.ndim != 2 or f.shape[0] != t):
-            raise ValueError(f"field has shape {f.shape} for {t} points")
+            raise ValueError(f'field has shape {f.shape} for {t} points')
     if t == 0:
         return bytes(out)
     sizes = [0 if f is None else f.shape[1] for f in rows]
@@ -328,12 +413,14 @@ def encode(stamp: int, joint_names: Sequence[str], offsets_ns, fields: Sequence[
     stride = rest.end - first.end
     end = first.end + (t - 1) * stride
     buf = np.zeros(4 + end, dtype=np.uint8)
-    buf[:len(out)] = np.frombuffer(bytes(out), dtype=np.uint8)
+    buf[: len(out)] = np.frombuffer(bytes(out), dtype=np.uint8)
     durations = np.empty(t, dtype=_DURATION)
-    durations["sec"], durations["nanosec"] = offsets // NS_PER_S, offsets % NS_PER_S
+    durations['sec'], durations['nanosec'] = offsets // NS_PER_S, offsets % NS_PER_S
     durations = durations.view(np.uint8).reshape(t, 8)
-    counts = np.array(sizes, dtype="<u4").view(np.uint8).reshape(4, 4)
-    for p, (count_at, data_at, n, f) in enumerate(zip(first.counts, first.data, sizes, rows, strict=True)):
+    counts = np.array(sizes, dtype='<u4').view(np.uint8).reshape(4, 4)
+    for p, (count_at, data_at, n, f) in enumerate(
+        zip(first.counts, first.data, sizes, rows, strict=True)
+    ):
         buf[4 + count_at:8 + count_at] = counts[p]
         if n:
             buf[4 + data_at:4 + data_at + 8 * n] = f[0].view(np.uint8)
@@ -341,9 +428,13 @@ def encode(stamp: int, joint_names: Sequence[str], offsets_ns, fields: Sequence[
     if t > 1:
         block = buf[4 + first.end:4 + end].reshape(t - 1, stride)  # points 1.. as rows
         base = first.end
-        for p, (count_at, data_at, n, f) in enumerate(zip(rest.counts, rest.data, sizes, rows, strict=True)):
+        for p, (count_at, data_at, n, f) in enumerate(
+            zip(rest.counts, rest.data, sizes, rows, strict=True)
+        ):
             block[:, count_at - base:count_at - base + 4] = counts[p]
             if n:
-                block[:, data_at - base:data_at - base + 8 * n] = f[1:].view(np.uint8).reshape(t - 1, 8 * n)
+                block[:, data_at - base:data_at - base + 8 * n] = (
+                    f[1:].view(np.uint8).reshape(t - 1, 8 * n)
+                )
         block[:, rest.duration - base:rest.duration - base + 8] = durations[1:]
     return buf.tobytes()

@@ -1,14 +1,20 @@
-"""Plain data of the mission planner: gaits as commanded, chunk commands, events, the phase plan, and the
-pure planning rules (chunks per phase, where gait ramps go). No ROS.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+Plain data of the mission planner.
+
+Gaits as commanded, chunk commands, events, the phase plan, and the pure planning rules (chunks per
+phase, where gait ramps go). No ROS.
 
 Split from :mod:`wing_model.mission.state_machine`, which re-exports every name here.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+import math
 from typing import Protocol
 
 
@@ -23,7 +29,11 @@ class GaitLike(Protocol):
 
 
 class PhaseLike(Protocol):
-    """A mission phase (``wing_model.mission.model.Phase`` fits): speed m/s, duration s, distance m."""
+    """
+    A mission phase (``wing_model.mission.model.Phase`` fits).
+
+    Speed m/s, duration s, distance m.
+    """
 
     name: str
     medium: str
@@ -46,31 +56,44 @@ class GaitCommand:
 
     @classmethod
     def of(cls, gait: GaitLike) -> GaitCommand:
-        return cls(float(gait.frequency), float(gait.roll_amplitude), float(gait.pitch_amplitude),
-                   float(gait.phase), float(gait.retraction))
+        return cls(
+            float(gait.frequency),
+            float(gait.roll_amplitude),
+            float(gait.pitch_amplitude),
+            float(gait.phase),
+            float(gait.retraction),
+        )
 
     def as_parameters(self) -> dict[str, float]:
-        """The generator's parameter names and values (degrees at this edge)."""
+        """Return the generator's parameter names and values (degrees at this edge)."""
         return {
-            "frequency": self.frequency,
-            "roll_amplitude_deg": math.degrees(self.roll_amplitude),
-            "pitch_amplitude_deg": math.degrees(self.pitch_amplitude),
-            "phase_deg": math.degrees(self.phase),
-            "retraction_deg": math.degrees(self.retraction),
+            'frequency': self.frequency,
+            'roll_amplitude_deg': math.degrees(self.roll_amplitude),
+            'pitch_amplitude_deg': math.degrees(self.pitch_amplitude),
+            'phase_deg': math.degrees(self.phase),
+            'retraction_deg': math.degrees(self.retraction),
         }
 
     def safe_hold(self, retraction: float) -> GaitCommand:
-        """Same frequency and phase, no flapping (roll and pitch amplitudes 0), given retraction (rad)."""
+        """
+        Return the same frequency and phase, no flapping (roll and pitch amplitudes 0), given retraction.
+
+        (rad).
+        """
         return replace(self, roll_amplitude=0.0, pitch_amplitude=0.0, retraction=float(retraction))
 
 
 @dataclass(frozen=True)
 class ChunkCommand:
-    """What the planner tells the graph for chunk ``index``.
+    """
+    What the planner tells the graph for chunk ``index``.
 
-    stamp: chunk start t_k (s). distance: along-track distance at t_k (m). speed: forward speed (m/s).
-    depth: phase depth (m) or None. gait_changed: the gait differs from the previous chunk's (or this is
-    the first chunk), so the generator's parameters must be set before this chunk's odometry is sent.
+    stamp: chunk start t_k (s). distance: along-track distance at t_k (m). speed: forward speed
+        (m/s).
+    depth: phase depth (m) or None. gait_changed: the gait differs from the previous chunk's (or
+        this is
+    the first chunk), so the generator's parameters must be set before this chunk's odometry is
+    sent.
     """
 
     index: int
@@ -106,30 +129,39 @@ class PhasePlan:
 
 
 def chunks_for_phase(phase: PhaseLike, chunk_duration: float) -> int:
-    """Chunks of a phase ending at the boundary nearest its exact end (at least one).
+    """
+    Chunks of a phase ending at the boundary nearest its exact end (at least one).
 
-    Args:
-        phase: with ``duration`` (s) > 0.
-        chunk_duration: dt (s) > 0.
+    Parameters
+    ----------
+    phase
+        with ``duration`` (s) > 0.
+    chunk_duration
+        dt (s) > 0.
 
-    Returns:
+    Returns
+    -------
         round(duration / dt), ties to the later boundary, at least 1.
+
     """
     ratio = float(phase.duration) / float(chunk_duration)
     return max(1, int(math.floor(ratio + 0.5 + 1e-9)))
 
 
 #: :func:`ramp_placement` results: command the incoming gait before the phase boundary, or at it.
-BEFORE, AT = "before", "at"
+BEFORE, AT = 'before', 'at'
 
 
 def _still(gait: GaitLike) -> bool:
-    """The wing does not flap: zero frequency or zero roll and pitch amplitude."""
+    """Return the wing does not flap: zero frequency or zero roll and pitch amplitude."""
     return gait.frequency == 0.0 or (gait.roll_amplitude == 0.0 and gait.pitch_amplitude == 0.0)
 
 
 def ramp_placement(previous: PhaseLike, following: PhaseLike) -> str:
-    """Where the gait ramp between two consecutive phases goes: :data:`BEFORE` or :data:`AT` the boundary.
+    """
+    Where the gait ramp between two consecutive phases goes.
+
+    :data:`BEFORE` or :data:`AT` the boundary.
 
     The ramp goes where it does not change the per-phase energy of the offline model:
 
@@ -137,37 +169,51 @@ def ramp_placement(previous: PhaseLike, following: PhaseLike) -> str:
       air -> water BEFORE the boundary, water -> air AT it (ramp at the start of the air phase);
     * else a still side (zero roll and pitch amplitude, or 0 Hz) gives it to the moving side:
       moving -> still BEFORE, still -> moving AT;
-    * else (both moving, both still, air -> air) AT the boundary: the ramp is in the incoming phase.
+    * else (both moving, both still, air -> air) AT the boundary: the ramp is in the incoming
+      phase.
 
-    Args:
-        previous, following: the phases before and after the boundary (``medium``, ``gait``).
+    Parameters
+    ----------
+    previous, following
+        the phases before and after the boundary (``medium``, ``gait``).
+
     """
-    if previous.medium == "air" or following.medium == "air":
-        return BEFORE if previous.medium == "air" and following.medium != "air" else AT
+    if previous.medium == 'air' or following.medium == 'air':
+        return BEFORE if previous.medium == 'air' and following.medium != 'air' else AT
     if _still(following.gait) and not _still(previous.gait):
         return BEFORE
     return AT
 
 
 def lead_chunks(ramp_time: float, chunk_duration: float) -> int:
-    """Chunks a BEFORE gait change precedes its boundary: ``ceil(ramp_time / dt)`` (0 without ramps).
+    """
+    Chunks a BEFORE gait change precedes its boundary: ``ceil(ramp_time / dt)`` (0 without ramps).
 
-    Args:
-        ramp_time: generator ramp duration (s, >= 0). chunk_duration: dt (s, > 0).
+    Parameters
+    ----------
+    ramp_time
+        generator ramp duration (s, >= 0). chunk_duration: dt (s, > 0).
+
     """
     return max(0, math.ceil(float(ramp_time) / float(chunk_duration) - 1e-9))
 
 
 def gait_switch_chunks(plan: Sequence[PhasePlan], lead: int) -> list[int]:
-    """First chunk commanded with each phase's gait (non-decreasing; phase 0 from chunk 0).
+    """
+    First chunk commanded with each phase's gait (non-decreasing; phase 0 from chunk 0).
 
-    A boundary whose :func:`ramp_placement` is BEFORE moves the switch ``lead`` chunks earlier, but never
-    before the start of the outgoing phase nor before the previous switch (a phase shorter than the lead
-    may then never have its own gait commanded: it is an air or moving phase, whose offline energy does
+    A boundary whose :func:`ramp_placement` is BEFORE moves the switch ``lead`` chunks earlier, but
+    never before the start of the outgoing phase nor before the previous switch (a phase shorter
+    than the lead
+    may then never have its own gait commanded: it is an air or moving phase, whose offline energy
+        does
     not depend on it or which is dominated by the ramp anyway).
 
-    Args:
-        plan: the phases as run (``first_chunk``, ``phase``). lead: chunks, >= 0.
+    Parameters
+    ----------
+    plan
+        the phases as run (``first_chunk``, ``phase``). lead: chunks, >= 0.
+
     """
     switches = [0]
     for i in range(1, len(plan)):

@@ -1,8 +1,14 @@
-"""Mission planner logic on simulated time, free of ROS (the node in ``nodes/mission_planner.py`` is a shell).
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+Mission planner logic on simulated time, free of ROS.
+
+(the node in ``nodes/mission_planner.py`` is a shell).
 
 The planner drives the node graph chunk by chunk. Simulated time is cut into chunks of
-``chunk_duration`` seconds (``samples_per_message / sample_rate`` of the kinematics generator); chunk
-*k* covers ``[k dt, (k+1) dt)``. States::
+``chunk_duration`` seconds (``samples_per_message / sample_rate`` of the kinematics generator);
+chunk *k* covers ``[k dt, (k+1) dt)``. States::
 
     IDLE --start()--> RUNNING(phase i) --last chunk acknowledged--> COMPLETE
                           |
@@ -10,50 +16,52 @@ The planner drives the node graph chunk by chunk. Simulated time is cut into chu
                           |  diagnostics ERROR, STALE or silent for actuator_timeout / abort()--> ABORTED
 
 * Phases switch only at chunk boundaries: a phase of nominal duration ``T`` (a distance phase has
-  ``T = distance / speed``) gets ``n = round(T / dt)`` chunks (at least one), i.e. it ends at the boundary
-  nearest its exact end. The report gives the ACTUAL simulated duration ``n dt`` and distance ``n dt U``.
-* Gait changes (the generator ramps amplitudes, phase offset and retraction over ``ramp_time`` from the
-  chunk it is commanded on) are PLACED so the ramp does not distort the per-phase energy:
-  :func:`ramp_placement` says, per phase boundary, whether the new gait is commanded ``lead`` chunks
-  (``ceil(ramp_time / dt)``) BEFORE the boundary (ramp at the end of the outgoing phase) or AT it; the
-  medium and speed (odom) always change exactly at the boundary. :func:`gait_switch_chunks` turns that
-  into the first chunk of each phase's gait.
+  ``T = distance / speed``) gets ``n = round(T / dt)`` chunks (at least one), i.e. it ends at the
+  boundary nearest its exact end. The report gives the ACTUAL simulated duration ``n dt`` and
+  distance ``n dt U``.
+* Gait changes (the generator ramps amplitudes, phase offset and retraction over ``ramp_time`` from
+  the chunk it is commanded on) are PLACED so the ramp does not distort the per-phase energy:
+  :func:`ramp_placement` says, per phase boundary, whether the new gait is commanded ``lead``
+  chunks (``ceil(ramp_time / dt)``) BEFORE the boundary (ramp at the end of the outgoing phase) or
+  AT it; the medium and speed (odom) always change exactly at the boundary.
+  :func:`gait_switch_chunks` turns that into the first chunk of each phase's gait.
 * Window: chunk *k* may be issued once chunk ``k - W`` is acknowledged by the power monitor
-  (``W = max_chunks_in_flight``). A chunk whose gait differs from the previous chunk's waits until chunk
-  ``k - 1`` is acknowledged, so the generator has produced every earlier chunk before its gait parameters
+  (``W = max_chunks_in_flight``). A chunk whose gait differs from the previous chunk's waits until
+  chunk ``k - 1`` is acknowledged, so the generator has produced every earlier chunk before its
+  gait parameters
   change: the gait of every chunk is then fixed by the plan, independent of scheduling.
-* Energy: each acknowledgement carries the power monitor's energy counter (J, cumulative since the first
-  chunk). A phase's energy is the counter after its last chunk minus the counter after the previous
-  phase's last chunk (0 before the first chunk); mean power = energy / actual duration.
+* Energy: each acknowledgement carries the power monitor's energy counter (J, cumulative since the
+  first chunk). A phase's energy is the counter after its last chunk minus the counter after the
+  previous phase's last chunk (0 before the first chunk); mean power = energy / actual duration.
 
 * Battery: a ``battery`` message belongs to the chunk whose last sample it is stamped with. A low
   battery aborts once that chunk is also acknowledged (``joint_power`` and ``battery`` travel on
   separate topics, in either order), so the report always includes the chunk that drained it.
 
-Wall time enters only the stale-input checks (``check_stale(now)``), passed in by the caller, so the
-whole machine is testable with a fake clock.
+Wall time enters only the stale-input checks (``check_stale(now)``), passed in by the caller, so
+the whole machine is testable with a fake clock.
 """
 
 from __future__ import annotations
 
 import bisect
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
+import math
 
 from wing_model.mission.commands import (  # noqa: F401  (re-exported)
     AT,
     BEFORE,
     ChunkCommand,
+    chunks_for_phase,
     Event,
+    gait_switch_chunks,
     GaitCommand,
     GaitLike,
+    lead_chunks,
     PhaseLike,
     PhasePlan,
-    chunks_for_phase,
-    gait_switch_chunks,
-    lead_chunks,
     ramp_placement,
 )
 
@@ -62,10 +70,10 @@ LEVEL_ERROR, LEVEL_STALE = 2, 3
 
 
 class State(StrEnum):
-    IDLE = "IDLE"
-    RUNNING = "RUNNING"
-    COMPLETE = "COMPLETE"
-    ABORTED = "ABORTED"
+    IDLE = 'IDLE'
+    RUNNING = 'RUNNING'
+    COMPLETE = 'COMPLETE'
+    ABORTED = 'ABORTED'
 
 
 @dataclass
@@ -76,33 +84,55 @@ class _Progress:
 
 
 class MissionStateMachine:
-    """The planner: which chunk to issue next, phase switching, abort, the report.
+    """
+    The planner: which chunk to issue next, phase switching, abort, the report.
 
-    Args:
-        phases: ordered mission phases (``Mission.phases``).
-        chunk_duration: s per chunk (> 0).
-        max_chunks_in_flight: W >= 1.
-        battery_reserve: abort when the battery state of charge (0..1) is <= this (0 disables: empty
-            battery, percentage 0, still aborts).
-        stale_timeout: abort when RUNNING and no acknowledgement arrived for this many wall seconds
-            (<= 0 or inf disables).
-        safe_retraction: retraction (rad) of the safe hold gait commanded on abort.
-        mission_name: shown in the report.
-        actuator_timeout: abort when RUNNING and an actuator that has reported diagnostics has been
-            silent for this many wall seconds (<= 0 or inf disables).
-        ramp_time: the generator's gait ramp (s, >= 0); sets where gait changes are placed
-            (:func:`gait_switch_chunks`). May be changed until :meth:`start`.
+    Parameters
+    ----------
+    phases
+        ordered mission phases (``Mission.phases``).
+    chunk_duration
+        s per chunk (> 0).
+    max_chunks_in_flight
+        W >= 1.
+    battery_reserve
+        abort when the battery state of charge (0..1) is <= this (0 disables:
+        empty battery, percentage 0, still aborts).
+    stale_timeout
+        abort when RUNNING and no acknowledgement arrived for this many wall seconds
+        (<= 0 or inf disables).
+    safe_retraction
+        retraction (rad) of the safe hold gait commanded on abort.
+    mission_name
+        shown in the report.
+    actuator_timeout
+        abort when RUNNING and an actuator that has reported diagnostics has been
+        silent for this many wall seconds (<= 0 or inf disables).
+    ramp_time
+        the generator's gait ramp (s, >= 0); sets where gait changes are placed
+        (:func:`gait_switch_chunks`). May be changed until :meth:`start`.
+
     """
 
-    def __init__(self, phases: Sequence[PhaseLike], chunk_duration: float, *, max_chunks_in_flight: int = 1,
-                 battery_reserve: float = 0.0, stale_timeout: float = math.inf, safe_retraction: float = 0.0,
-                 mission_name: str = "mission", actuator_timeout: float = math.inf, ramp_time: float = 0.0):
+    def __init__(
+        self,
+        phases: Sequence[PhaseLike],
+        chunk_duration: float,
+        *,
+        max_chunks_in_flight: int = 1,
+        battery_reserve: float = 0.0,
+        stale_timeout: float = math.inf,
+        safe_retraction: float = 0.0,
+        mission_name: str = 'mission',
+        actuator_timeout: float = math.inf,
+        ramp_time: float = 0.0,
+    ):
         if not phases:
-            raise ValueError("a mission needs at least one phase")
+            raise ValueError('a mission needs at least one phase')
         if not chunk_duration > 0.0:
-            raise ValueError(f"chunk_duration must be > 0 s, got {chunk_duration}")
+            raise ValueError(f'chunk_duration must be > 0 s, got {chunk_duration}')
         if max_chunks_in_flight < 1:
-            raise ValueError(f"max_chunks_in_flight must be >= 1, got {max_chunks_in_flight}")
+            raise ValueError(f'max_chunks_in_flight must be >= 1, got {max_chunks_in_flight}')
         self.dt = float(chunk_duration)
         self.window = int(max_chunks_in_flight)
         self.battery_reserve = float(battery_reserve)
@@ -111,12 +141,16 @@ class MissionStateMachine:
         self.mission_name = mission_name
         self.actuator_timeout = float(actuator_timeout)
         if not ramp_time >= 0.0:
-            raise ValueError(f"ramp_time must be >= 0 s, got {ramp_time}")
+            raise ValueError(f'ramp_time must be >= 0 s, got {ramp_time}')
         self.ramp_time = float(ramp_time)
         self._switches: list[int] = []  # gait_switch_chunks, fixed at start()
-        self._actuators: dict[str, float] = {}  # actuator status name -> wall time of its last report
+        self._actuators: dict[
+            str, float
+        ] = {}  # actuator status name -> wall time of its last report
         self._actuator_fault: str | None = None  # latest ERROR/STALE report, if any
-        self._battery_low: tuple[int, float] | None = None  # (chunk index, percentage) awaiting its ack
+        self._battery_low: tuple[int, float] | None = (
+            None  # (chunk index, percentage) awaiting its ack
+        )
         self.plan: list[PhasePlan] = []
         first = 0
         for phase in phases:
@@ -178,7 +212,7 @@ class MissionStateMachine:
 
     @property
     def safe_gait(self) -> GaitCommand:
-        """The hold gait commanded on abort."""
+        """Return the hold gait commanded on abort."""
         base = self._last_gait or GaitCommand.of(self.plan[0].phase.gait)
         return base.safe_hold(self.safe_retraction)
 
@@ -187,7 +221,11 @@ class MissionStateMachine:
         return max(0, bisect.bisect_right(self._firsts, index) - 1)
 
     def gait_phase_of_chunk(self, index: int) -> int:
-        """Index of the phase whose gait chunk ``index`` is commanded with (after :meth:`start`)."""
+        """
+        Index of the phase whose gait chunk ``index`` is commanded with.
+
+        (after :meth:`start`).
+        """
         return max(0, bisect.bisect_right(self._switches or self._firsts, index) - 1)
 
     def chunk_index(self, stamp: float) -> int:
@@ -199,13 +237,21 @@ class MissionStateMachine:
     def start(self, now: float) -> list[Event]:
         """IDLE -> RUNNING at wall time ``now`` (s). Raises RuntimeError in any other state."""
         if self.state is not State.IDLE:
-            raise RuntimeError(f"mission is {self.state.value}, it can only start when IDLE")
+            raise RuntimeError(f'mission is {self.state.value}, it can only start when IDLE')
         self.state = State.RUNNING
         self._switches = gait_switch_chunks(self.plan, self.lead_chunks)
         self._last_ack_wall = now
         self._actuators = dict.fromkeys(self._actuators, now)  # silence counts from the start
         first = self.plan[0].phase
-        events = [Event("started", 0.0, 0, first.name, f"mission {self.mission_name} started: phase {first.name}")]
+        events = [
+            Event(
+                'started',
+                0.0,
+                0,
+                first.name,
+                f'mission {self.mission_name} started: phase {first.name}',
+            )
+        ]
         if self._actuator_fault is not None:
             events += self.abort(self._actuator_fault)
         return events
@@ -216,10 +262,21 @@ class MissionStateMachine:
             return []
         self.state = State.ABORTED
         self.abort_reason = reason
-        return [Event("aborted", self.sim_time, self._current_phase, self.phase.name, f"mission aborted: {reason}")]
+        return [
+            Event(
+                'aborted',
+                self.sim_time,
+                self._current_phase,
+                self.phase.name,
+                f'mission aborted: {reason}',
+            )
+        ]
 
     def next_commands(self) -> tuple[list[ChunkCommand], list[Event]]:
-        """Chunks that may be issued now (window and gait-change rule) and the phase events they start.
+        """
+        Chunks that may be issued now.
+
+        (window and gait-change rule) and the phase events they start.
 
         Each returned chunk counts as issued: the caller must send them in order.
         """
@@ -238,22 +295,42 @@ class MissionStateMachine:
                 break  # drain: the generator must have produced chunk k-1 before its gait changes
             local = k - plan.first_chunk
             distance = self._distance_before(phase_index) + local * self.dt * plan.phase.speed
-            commands.append(ChunkCommand(k, k * self.dt, phase_index, plan.phase.name, plan.phase.medium,
-                                         float(plan.phase.speed), distance, plan.phase.depth, gait, changed))
+            commands.append(
+                ChunkCommand(
+                    k,
+                    k * self.dt,
+                    phase_index,
+                    plan.phase.name,
+                    plan.phase.medium,
+                    float(plan.phase.speed),
+                    distance,
+                    plan.phase.depth,
+                    gait,
+                    changed,
+                )
+            )
             if phase_index != self._current_phase:
                 previous = self.plan[self._current_phase].phase.name
-                events.append(Event("phase", k * self.dt, phase_index, plan.phase.name,
-                                    f"phase {previous} -> {plan.phase.name} at t={k * self.dt:.3f} s"))
+                events.append(
+                    Event(
+                        'phase',
+                        k * self.dt,
+                        phase_index,
+                        plan.phase.name,
+                        f'phase {previous} -> {plan.phase.name} at t={k * self.dt:.3f} s',
+                    )
+                )
                 self._current_phase = phase_index
             self._last_gait = gait
             p.issued += 1
         return commands, events
 
     def on_power(self, stamp: float, energy: float, now: float) -> list[Event]:
-        """A power-monitor acknowledgement of the chunk stamped ``stamp`` (s), counter ``energy`` (J).
+        """
+        Return a power-monitor acknowledgement of the chunk stamped ``stamp`` (s), counter ``energy`` (J).
 
-        Acknowledgements of chunks not issued, or repeated ones, are ignored. Returns the 'complete'
-        event when the last chunk is acknowledged.
+        Acknowledgements of chunks not issued, or repeated ones, are ignored. Returns the
+        'complete' event when the last chunk is acknowledged.
         """
         if self.state is not State.RUNNING:
             return []
@@ -270,14 +347,23 @@ class MissionStateMachine:
         if p.acked == self.total_chunks:
             self.state = State.COMPLETE
             last = self.plan[-1].phase
-            return [Event("complete", self.sim_time, len(self.plan) - 1, last.name,
-                          f"mission {self.mission_name} complete at t={self.sim_time:.3f} s")]
+            return [
+                Event(
+                    'complete',
+                    self.sim_time,
+                    len(self.plan) - 1,
+                    last.name,
+                    f'mission {self.mission_name} complete at t={self.sim_time:.3f} s',
+                )
+            ]
         return []
 
     def on_battery(self, percentage: float, stamp: float | None = None) -> list[Event]:
-        """Battery state of charge (0..1) after the chunk whose last sample is at ``stamp`` (s).
+        """
+        Battery state of charge (0..1) after the chunk whose last sample is at ``stamp`` (s).
 
-        At or below the reserve a RUNNING mission aborts: at once when ``stamp`` is None or that chunk
+        At or below the reserve a RUNNING mission aborts: at once when ``stamp`` is None or that
+            chunk
         is already acknowledged, else as soon as it is (see :meth:`on_power`).
         """
         self.battery_percentage = float(percentage)
@@ -292,18 +378,26 @@ class MissionStateMachine:
         return self._abort_battery(percentage)
 
     def _abort_battery(self, percentage: float) -> list[Event]:
-        return self.abort(f"battery exhausted: charge {100.0 * percentage:.1f} % <= reserve "
-                          f"{100.0 * self.battery_reserve:.1f} % at t={self.sim_time:.3f} s")
+        return self.abort(
+            f'battery exhausted: charge {100.0 * percentage:.1f} % <= reserve '
+            f'{100.0 * self.battery_reserve:.1f} % at t={self.sim_time:.3f} s'
+        )
 
     def on_actuator_status(self, name: str, level: int, message: str, now: float) -> list[Event]:
-        """A driver's /diagnostics status (``level`` as diagnostic_msgs: 2 ERROR, 3 STALE) at wall ``now``.
+        """
+        Return a driver's /diagnostics status (``level`` as diagnostic_msgs.
 
-        ERROR or STALE aborts a RUNNING mission (and, reported before the start, aborts it at start).
+        2 ERROR, 3 STALE) at wall ``now``.
+
+        ERROR or STALE aborts a RUNNING mission (and, reported before the start, aborts it at
+        start).
         """
         self._actuators[name] = now
         if level >= LEVEL_ERROR:
-            kind = "STALE" if level >= LEVEL_STALE else "ERROR"
-            self._actuator_fault = f"actuator {name} reports {kind}: {message} at t={self.sim_time:.3f} s"
+            kind = 'STALE' if level >= LEVEL_STALE else 'ERROR'
+            self._actuator_fault = (
+                f'actuator {name} reports {kind}: {message} at t={self.sim_time:.3f} s'
+            )
             if self.state is State.RUNNING:
                 return self.abort(self._actuator_fault)
         else:
@@ -311,18 +405,26 @@ class MissionStateMachine:
         return []
 
     def check_stale(self, now: float) -> list[Event]:
-        """Abort a RUNNING mission whose last acknowledgement is older than stale_timeout, or whose
-        actuator's last diagnostics are older than actuator_timeout (wall s)."""
+        """
+        Abort a RUNNING mission whose last acknowledgement is older than stale_timeout.
+
+        Or whose actuator's last diagnostics are older than actuator_timeout (wall s).
+        """
         if self.state is not State.RUNNING:
             return []
         if 0.0 < self.stale_timeout < math.inf and now - self._last_ack_wall > self.stale_timeout:
-            return self.abort(f"stale input: no power acknowledgement for {now - self._last_ack_wall:.1f} s "
-                              f"(stale_timeout {self.stale_timeout:g} s) at t={self.sim_time:.3f} s")
+            return self.abort(
+                f'stale input: no power acknowledgement for {now - self._last_ack_wall:.1f} s '
+                f'(stale_timeout {self.stale_timeout:g} s) at t={self.sim_time:.3f} s'
+            )
         if 0.0 < self.actuator_timeout < math.inf:
             for name, last in self._actuators.items():
                 if now - last > self.actuator_timeout:
-                    return self.abort(f"actuator {name} stale: no diagnostics for {now - last:.1f} s "
-                                      f"(actuator_timeout {self.actuator_timeout:g} s) at t={self.sim_time:.3f} s")
+                    return self.abort(
+                        f'actuator {name} stale: no diagnostics for {now - last:.1f} s '
+                        f'(actuator_timeout {self.actuator_timeout:g} s) at '
+                        f't={self.sim_time:.3f} s'
+                    )
         return []
 
     # ------------------------------------------------------------------ report
@@ -334,11 +436,12 @@ class MissionStateMachine:
         return 0.0 if k < 0 else self._p.energy_after[k]
 
     def report(self) -> dict:
-        """The mission report: phases run so far (acknowledged chunks only) and totals.
+        """
+        Return the mission report: phases run so far (acknowledged chunks only) and totals.
 
-        Shape shared with ``mission-energy --json``: ``total_energy_J`` and ``phases`` (name, medium,
-        duration_s, distance_m, mean_power_W, energy_J), plus mission, state, aborted (reason or None),
-        total_duration_s, total_distance_m, chunk_duration_s.
+        Shape shared with ``mission-energy --json``: ``total_energy_J`` and ``phases`` (name,
+        medium, duration_s, distance_m, mean_power_W, energy_J), plus mission, state, aborted
+        (reason or None), total_duration_s, total_distance_m, chunk_duration_s.
         """
         phases = []
         acked = self._p.acked
@@ -346,23 +449,27 @@ class MissionStateMachine:
             done = min(plan.n_chunks, acked - plan.first_chunk)
             if done <= 0:
                 break
-            energy = self._counter_after(plan.first_chunk + done - 1) - self._counter_after(plan.first_chunk - 1)
+            energy = self._counter_after(plan.first_chunk + done - 1) - self._counter_after(
+                plan.first_chunk - 1
+            )
             duration = done * self.dt
-            phases.append({
-                "name": plan.phase.name,
-                "medium": plan.phase.medium,
-                "duration_s": duration,
-                "distance_m": duration * float(plan.phase.speed),
-                "mean_power_W": energy / duration,
-                "energy_J": energy,
-            })
+            phases.append(
+                {
+                    'name': plan.phase.name,
+                    'medium': plan.phase.medium,
+                    'duration_s': duration,
+                    'distance_m': duration * float(plan.phase.speed),
+                    'mean_power_W': energy / duration,
+                    'energy_J': energy,
+                }
+            )
         return {
-            "mission": self.mission_name,
-            "state": self.state.value,
-            "aborted": self.abort_reason,
-            "chunk_duration_s": self.dt,
-            "total_duration_s": math.fsum(ph["duration_s"] for ph in phases),
-            "total_distance_m": math.fsum(ph["distance_m"] for ph in phases),
-            "total_energy_J": self._counter_after(acked - 1),
-            "phases": phases,
+            'mission': self.mission_name,
+            'state': self.state.value,
+            'aborted': self.abort_reason,
+            'chunk_duration_s': self.dt,
+            'total_duration_s': math.fsum(ph['duration_s'] for ph in phases),
+            'total_distance_m': math.fsum(ph['distance_m'] for ph in phases),
+            'total_energy_J': self._counter_after(acked - 1),
+            'phases': phases,
         }

@@ -1,29 +1,48 @@
-"""Helpers shared by the node modules: QoS profiles, topics, parameter descriptors, stamps, diagnostics, main().
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-Import this module only from node modules (it imports rclpy); ``import wing_model.nodes`` has already
-fixed the environment by then. The contract itself (topics, QoS, codecs, validation, diagnostics content)
-is ROS-free in :mod:`wing_model.interfaces`; this module converts it to rclpy objects.
+"""
+Helpers shared by the node modules.
+
+QoS profiles, topics, parameter descriptors, stamps, diagnostics, main().
+
+Import this module only from node modules (it imports rclpy); ``import wing_model.nodes`` has
+already fixed the environment by then. The contract itself (topics, QoS, codecs, validation,
+diagnostics content) is ROS-free in :mod:`wing_model.interfaces`; this module converts it to rclpy
+objects.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 import importlib
 import sys
-from collections.abc import Callable, Sequence
 
-import rclpy
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    IntegerRange,
+    ParameterDescriptor,
+    SetParametersResult,
+)
+import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
-
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    LivelinessPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+)
 from wing_model.errors import ConfigError
 from wing_model.interfaces import diagnostics, qos, topics
-from wing_model.interfaces.time import NS_PER_S, seconds_to_ns, split_ns, stamp_ns  # noqa: F401 (for the nodes)
+
+# the nodes' time helpers, re-exported
+from wing_model.interfaces.stamps import NS_PER_S, seconds_to_ns, split_ns, stamp_ns  # noqa: F401
 from wing_model.nodes.shutdown import ShutdownGuard
 
 # --------------------------------------------------------------------------------------------------
@@ -31,23 +50,33 @@ from wing_model.nodes.shutdown import ShutdownGuard
 
 
 def qos_profile(profile: qos.Qos) -> QoSProfile:
-    """The one conversion of a :class:`wing_model.interfaces.qos.Qos` to an rclpy ``QoSProfile``. Infinite
-    durations and automatic liveliness are left to the RMW default (which they are)."""
-    kwargs = {"history": HistoryPolicy[profile.history.upper()], "depth": profile.depth,
-              "reliability": ReliabilityPolicy[profile.reliability.upper()],
-              "durability": DurabilityPolicy[profile.durability.upper()]}
-    for key, ns in (("deadline", profile.deadline_ns), ("lifespan", profile.lifespan_ns),
-                    ("liveliness_lease_duration", profile.liveliness_lease_duration_ns)):
+    """
+    Return the one conversion of a :class:`wing_model.interfaces.qos.Qos` to an rclpy ``QoSProfile``.
+
+    Infinite durations and automatic liveliness are left to the RMW default (which they are).
+    """
+    kwargs = {
+        'history': HistoryPolicy[profile.history.upper()],
+        'depth': profile.depth,
+        'reliability': ReliabilityPolicy[profile.reliability.upper()],
+        'durability': DurabilityPolicy[profile.durability.upper()],
+    }
+    for key, ns in (
+        ('deadline', profile.deadline_ns),
+        ('lifespan', profile.lifespan_ns),
+        ('liveliness_lease_duration', profile.liveliness_lease_duration_ns),
+    ):
         if ns != qos.INFINITE_NS:
             kwargs[key] = Duration(nanoseconds=ns)
-    if profile.liveliness != "automatic":
-        kwargs["liveliness"] = LivelinessPolicy[profile.liveliness.upper()]
+    if profile.liveliness != 'automatic':
+        kwargs['liveliness'] = LivelinessPolicy[profile.liveliness.upper()]
     if profile.avoid_ros_namespace_conventions:
-        kwargs["avoid_ros_namespace_conventions"] = True
+        kwargs['avoid_ros_namespace_conventions'] = True
     return QoSProfile(**kwargs)
 
 
-#: The graph's profiles as rclpy objects, for code that publishes or subscribes by hand (tests, tools).
+#: The graph's profiles as rclpy objects, for code that publishes or subscribes by hand (tests,
+#: tools).
 CHAIN_DEPTH = qos.CHAIN.depth
 CHAIN_QOS = qos_profile(qos.CHAIN)
 STATUS_QOS = qos_profile(qos.STATUS)
@@ -59,9 +88,9 @@ JOINT_STATES_QOS = qos_profile(qos.JOINT_STATES)
 
 
 def message_type(type_name: str):
-    """The message class of ``pkg/msg/Type``."""
-    package, kind, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{package}.{kind}"), name)
+    """Return the message class of ``pkg/msg/Type``."""
+    package, kind, name = type_name.split('/')
+    return getattr(importlib.import_module(f'{package}.{kind}'), name)
 
 
 def _profile(topic: topics.Topic, depth: int | None) -> QoSProfile:
@@ -69,56 +98,90 @@ def _profile(topic: topics.Topic, depth: int | None) -> QoSProfile:
 
 
 def publisher(node: Node, name: str, *, depth: int | None = None):
-    """``node``'s publisher of the table's topic ``name`` (its type and QoS; ``depth`` overrides the history)."""
+    """
+    ``node``'s publisher of the table's topic ``name`` (its type and QoS.
+
+    ``depth`` overrides the history).
+    """
     t = topics.topic(name)
     return node.create_publisher(message_type(t.type), t.name, _profile(t, depth))
 
 
-def subscription(node: Node, name: str, callback: Callable, *, raw: bool = False, depth: int | None = None):
-    """``node``'s subscription to the table's topic ``name`` (its type and QoS; ``raw``: the callback gets the
-    serialized bytes; ``depth``: the reader's own history, e.g. an observer taking its queue in batches)."""
+def subscription(
+    node: Node, name: str, callback: Callable, *, raw: bool = False, depth: int | None = None
+):
+    """
+    ``node``'s subscription to the table's topic ``name`` (its type and QoS; ``raw``.
+
+    The callback gets the serialized bytes; ``depth``: the reader's own history, e.g. an observer
+    taking its queue in batches).
+    """
     t = topics.topic(name)
-    return node.create_subscription(message_type(t.type), t.name, callback, _profile(t, depth), raw=raw)
+    return node.create_subscription(
+        message_type(t.type), t.name, callback, _profile(t, depth), raw=raw
+    )
 
 
 # --------------------------------------------------------------------------------------------------
 # parameters
 
 
-def float_descriptor(description: str, lo: float, hi: float, *, read_only: bool = False) -> ParameterDescriptor:
+def float_descriptor(
+    description: str, lo: float, hi: float, *, read_only: bool = False
+) -> ParameterDescriptor:
     return ParameterDescriptor(
-        description=description, read_only=read_only,
-        floating_point_range=[FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)],
+        description=description,
+        read_only=read_only,
+        floating_point_range=[
+            FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)
+        ],
     )
 
 
-def int_descriptor(description: str, lo: int, hi: int, *, read_only: bool = False) -> ParameterDescriptor:
+def int_descriptor(
+    description: str, lo: int, hi: int, *, read_only: bool = False
+) -> ParameterDescriptor:
     return ParameterDescriptor(
-        description=description, read_only=read_only,
+        description=description,
+        read_only=read_only,
         integer_range=[IntegerRange(from_value=int(lo), to_value=int(hi), step=1)],
     )
 
 
-def plain_descriptor(description: str, *, read_only: bool = False, choices: Sequence[str] = ()) -> ParameterDescriptor:
-    constraints = f"one of {', '.join(repr(c) for c in choices)}" if choices else ""
-    return ParameterDescriptor(description=description, read_only=read_only, additional_constraints=constraints)
+def plain_descriptor(
+    description: str, *, read_only: bool = False, choices: Sequence[str] = ()
+) -> ParameterDescriptor:
+    constraints = f'one of {", ".join(repr(c) for c in choices)}' if choices else ''
+    return ParameterDescriptor(
+        description=description, read_only=read_only, additional_constraints=constraints
+    )
 
 
 class ParameterSpec:
-    """One declared parameter: name, rclpy type, descriptor and an optional extra validator.
+    """
+    One declared parameter: name, rclpy type, descriptor and an optional extra validator.
 
     ``check(value) -> str | None`` returns the reason a value is refused (None = fine).
     Ranges in the descriptor are also enforced by rclpy itself.
     """
 
-    def __init__(self, name: str, ptype: Parameter.Type, descriptor: ParameterDescriptor,
-                 check: Callable[[object], str | None] | None = None):
+    def __init__(
+        self,
+        name: str,
+        ptype: Parameter.Type,
+        descriptor: ParameterDescriptor,
+        check: Callable[[object], str | None] | None = None,
+    ):
         self.name, self.ptype, self.descriptor, self.check = name, ptype, descriptor, check
 
 
-def declare_all(node: Node, specs: Sequence[ParameterSpec], defaults: dict | None = None) -> dict[str, object]:
-    """Declare every parameter, without a code default (they come from config/*.yaml) unless ``defaults``
-    maps each name to one.
+def declare_all(
+    node: Node, specs: Sequence[ParameterSpec], defaults: dict | None = None
+) -> dict[str, object]:
+    """
+    Declare every parameter, without a code default.
+
+    (they come from config/*.yaml) unless ``defaults`` maps each name to one.
 
     Raises ConfigError naming the first parameter that no parameter file set or whose value is bad.
     """
@@ -132,17 +195,21 @@ def declare_all(node: Node, specs: Sequence[ParameterSpec], defaults: dict | Non
         if param.type_ == Parameter.Type.NOT_SET or param.value is None:
             raise ConfigError(
                 f"{node.get_name()}: parameter '{spec.name}' is not set: pass --params-file "
-                "config/guillemot.yaml --params-file config/graph.yaml (or -p name:=value)"
+                'config/guillemot.yaml --params-file config/graph.yaml (or -p name:=value)'
             )
         reason = spec.check(param.value) if spec.check else None
         if reason:
-            raise ConfigError(f"{node.get_name()}: parameter '{spec.name}' = {param.value!r}: {reason}")
+            raise ConfigError(
+                f"{node.get_name()}: parameter '{spec.name}' = {param.value!r}: {reason}"
+            )
         values[spec.name] = param.value
     return values
 
 
-def validating_callback(specs: Sequence[ParameterSpec], extra: Callable[[list], str | None] | None = None):
-    """A set-parameters callback refusing values a ParameterSpec.check rejects, with the reason."""
+def validating_callback(
+    specs: Sequence[ParameterSpec], extra: Callable[[list], str | None] | None = None
+):
+    """Return a set-parameters callback refusing values a ParameterSpec.check rejects, with the reason."""
     by_name = {s.name: s for s in specs}
 
     def callback(params: list[Parameter]) -> SetParametersResult:
@@ -152,7 +219,9 @@ def validating_callback(specs: Sequence[ParameterSpec], extra: Callable[[list], 
                 continue
             reason = spec.check(p.value)
             if reason:
-                return SetParametersResult(successful=False, reason=f"{p.name} = {p.value!r}: {reason}")
+                return SetParametersResult(
+                    successful=False, reason=f'{p.name} = {p.value!r}: {reason}'
+                )
         if extra is not None:
             reason = extra(params)
             if reason:
@@ -163,15 +232,16 @@ def validating_callback(specs: Sequence[ParameterSpec], extra: Callable[[list], 
 
 
 def positive(value) -> str | None:
-    return None if value > 0 else "must be > 0"
+    return None if value > 0 else 'must be > 0'
 
 
 def non_negative(value) -> str | None:
-    return None if value >= 0 else "must be >= 0"
+    return None if value >= 0 else 'must be >= 0'
 
 
 # --------------------------------------------------------------------------------------------------
-# time (NS_PER_S, seconds_to_ns, stamp_ns: wing_model.interfaces.time, imported above for the nodes)
+# time (NS_PER_S, seconds_to_ns, stamp_ns: wing_model.interfaces.stamps, imported above for the
+# nodes)
 
 
 def time_msg(ns: int) -> Time:
@@ -185,26 +255,50 @@ def time_msg(ns: int) -> Time:
 
 
 def diagnostic_msg(status: diagnostics.Status) -> DiagnosticArray:
-    """The one conversion of a :class:`wing_model.interfaces.diagnostics.Status` to a one-status
-    diagnostic_msgs/DiagnosticArray (header stamp = ``status.stamp_ns``, unset when None)."""
-    msg = DiagnosticArray(status=[DiagnosticStatus(
-        level=bytes([status.level]), name=status.name, message=status.message, hardware_id=status.hardware_id,
-        values=[KeyValue(key=k, value=v) for k, v in status.values])])
+    """
+    Return the one conversion of a :class:`wing_model.interfaces.diagnostics.Status` to a one-status
+
+    diagnostic_msgs/DiagnosticArray (header stamp = ``status.stamp_ns``, unset when None).
+    """
+    msg = DiagnosticArray(
+        status=[
+            DiagnosticStatus(
+                level=bytes([status.level]),
+                name=status.name,
+                message=status.message,
+                hardware_id=status.hardware_id,
+                values=[KeyValue(key=k, value=v) for k, v in status.values],
+            )
+        ]
+    )
     if status.stamp_ns is not None:
         msg.header.stamp = time_msg(status.stamp_ns)
     return msg
 
 
-def diagnostic_array(node: Node, aspect: str, level: int, message: str, values: Sequence[tuple[object, object]] = (),
-                     stamp: int | None = None) -> DiagnosticArray:
-    """``node``'s status about ``aspect`` (:func:`wing_model.interfaces.diagnostics.status`: name
-    ``<fully qualified node name>: <aspect>``, hardware_id ``wing_model/<node name>``) as a DiagnosticArray.
+def diagnostic_array(
+    node: Node,
+    aspect: str,
+    level: int,
+    message: str,
+    values: Sequence[tuple[object, object]] = (),
+    stamp: int | None = None,
+) -> DiagnosticArray:
+    """
+    ``node``'s status about ``aspect`` (:func:`wing_model.interfaces.diagnostics.status`.
 
-    level: ``diagnostics.OK`` / ``WARN`` / ``ERROR`` / ``STALE``. values: (key, value) pairs (``str``-ed).
+    Name ``<fully qualified node name>: <aspect>``, hardware_id ``wing_model/<node name>``) as a
+    DiagnosticArray.
+
+    level: ``diagnostics.OK`` / ``WARN`` / ``ERROR`` / ``STALE``. values: (key, value) pairs
+        (``str``-ed).
     stamp: header stamp in ns (simulated time of the node's data; None = unset).
     """
-    return diagnostic_msg(diagnostics.status(node.get_fully_qualified_name(), node.get_name(), aspect, level,
-                                             message, values, stamp))
+    return diagnostic_msg(
+        diagnostics.status(
+            node.get_fully_qualified_name(), node.get_name(), aspect, level, message, values, stamp
+        )
+    )
 
 
 # --------------------------------------------------------------------------------------------------
@@ -212,23 +306,36 @@ def diagnostic_array(node: Node, aspect: str, level: int, message: str, values: 
 
 
 def check_params_files(argv: Sequence[str]) -> None:
-    """ConfigError (one line) for a ``--params-file F`` in ``argv`` that is missing, is not valid YAML or is
-    not a ROS 2 parameter file (``<node>: {ros__parameters: {...}}``); rcl's own error is a C backtrace.
-    Only the structure is checked: which nodes the keys match is rcl's business."""
-    from wing_model.interfaces.parameter_files import ParameterFileError, params_files_in, read_parameter_file
+    """
+    ConfigError (one line) for a ``--params-file F`` in ``argv`` that is missing.
+
+    Is not valid YAML or is not a ROS 2 parameter file (``<node>: {ros__parameters: {...}}``);
+    rcl's
+    own error is a C backtrace. Only the structure is checked: which nodes the keys match is rcl's
+    business.
+    """
+    from wing_model.interfaces.parameter_files import (
+        ParameterFileError,
+        params_files_in,
+        read_parameter_file,
+    )
 
     for path in params_files_in(list(argv)):
         try:
             read_parameter_file(path)
         except ParameterFileError as exc:
-            raise ConfigError(f"--params-file {path!r}: {exc}") from None
+            raise ConfigError(f'--params-file {path!r}: {exc}') from None
 
 
 def _start_profiler():
-    """A CPU-time cProfile of the node's run when ``WING_MODEL_PROFILE_DIR`` is set (a developer aid)."""
+    """
+    Return a CPU-time cProfile of the node's run when ``WING_MODEL_PROFILE_DIR`` is set.
+
+    (a developer aid).
+    """
     import os
 
-    if not os.environ.get("WING_MODEL_PROFILE_DIR"):
+    if not os.environ.get('WING_MODEL_PROFILE_DIR'):
         return None
     import cProfile
     import time
@@ -246,30 +353,35 @@ def _dump_profile(profiler, name: str) -> None:
     from pathlib import Path
 
     profiler.disable()
-    out = Path(os.environ["WING_MODEL_PROFILE_DIR"])
+    out = Path(os.environ['WING_MODEL_PROFILE_DIR'])
     out.mkdir(parents=True, exist_ok=True)
-    profiler.dump_stats(str(out / f"{name}.prof"))
+    profiler.dump_stats(str(out / f'{name}.prof'))
 
 
-#: The environment variable choosing the executor of nodes that do not drive it themselves, and its values.
-EXECUTOR_ENV = "WING_MODEL_EXECUTOR"
-EXECUTORS = ("events", "single")
-DEFAULT_EXECUTOR = "single"
+#: The environment variable choosing the executor of nodes that do not drive it themselves, and its
+#: values.
+EXECUTOR_ENV = 'WING_MODEL_EXECUTOR'
+EXECUTORS = ('events', 'single')
+DEFAULT_EXECUTOR = 'single'
 
 
 def executor_kind() -> str:
-    """``$WING_MODEL_EXECUTOR`` (``events``: rclpy.experimental.EventsExecutor, C++; ``single``:
-    SingleThreadedExecutor); unset or empty = DEFAULT_EXECUTOR. ConfigError (one line) for another value."""
+    """
+    ``$WING_MODEL_EXECUTOR`` (``events``: rclpy.experimental.EventsExecutor, C++; ``single``.
+
+    SingleThreadedExecutor); unset or empty = DEFAULT_EXECUTOR. ConfigError (one line) for another
+    value.
+    """
     import os
 
-    kind = os.environ.get(EXECUTOR_ENV, "").strip() or DEFAULT_EXECUTOR
+    kind = os.environ.get(EXECUTOR_ENV, '').strip() or DEFAULT_EXECUTOR
     if kind not in EXECUTORS:
-        raise ConfigError(f"{EXECUTOR_ENV}={kind!r}: must be one of {', '.join(EXECUTORS)}")
+        raise ConfigError(f'{EXECUTOR_ENV}={kind!r}: must be one of {", ".join(EXECUTORS)}')
     return kind
 
 
 def _make_executor(kind: str):
-    if kind == "events":
+    if kind == 'events':
         from rclpy.experimental import EventsExecutor
 
         return EventsExecutor()
@@ -277,9 +389,12 @@ def _make_executor(kind: str):
 
 
 def _spin_events(executor, done) -> None:
-    """EventsExecutor's spin() and spin_until_future_complete() without a timeout never run a callback
-    (rclpy 9.1, seen here): spin in bounded slices until ``done`` (None: never) completes or the context
-    shuts down."""
+    """
+    EventsExecutor's spin() and spin_until_future_complete() without a timeout never run a callback
+
+    (rclpy 9.1, seen here): spin in bounded slices until ``done`` (None: never) completes or the
+    context shuts down.
+    """
     from rclpy.task import Future
 
     future = done if done is not None else Future()
@@ -288,37 +403,46 @@ def _spin_events(executor, done) -> None:
 
 
 def sim_now_ns(node: Node, sim_time: bool) -> int | None:
-    """The node's simulated time from /clock, ns; None when it is not on sim time or has no /clock yet."""
+    """
+    Return the node's simulated time from /clock, ns.
+
+    None when it is not on sim time or has no /clock yet.
+    """
     now = node.get_clock().now().nanoseconds if sim_time else 0
     return now if now > 0 else None
 
 
-def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, *, own_signals: bool = False) -> int:
-    """rclpy.init, build the node, spin one executor until SIGINT/SIGTERM; return 0.
+def run_node(
+    node_factory: Callable[[], Node], args: list[str] | None = None, *, own_signals: bool = False
+) -> int:
+    """
+    rclpy.init, build the node, spin one executor until SIGINT/SIGTERM; return 0.
 
-    The executor is ``$WING_MODEL_EXECUTOR`` (:func:`executor_kind`: ``events`` or ``single``); a bad value
-    prints one line and returns 2. Nodes with a ``spin_with`` loop always get a SingleThreadedExecutor.
+    The executor is ``$WING_MODEL_EXECUTOR`` (:func:`executor_kind`: ``events`` or ``single``); a
+    bad value prints one line and returns 2. Nodes with a ``spin_with`` loop always get a
+    SingleThreadedExecutor.
 
-    rclpy's default signal handlers cover SIGINT and SIGTERM; either shuts the context down and ends spin()
-    through ExternalShutdownException, a clean exit (code 0); SIGINT raises no KeyboardInterrupt
-    (:func:`wing_model.nodes.signals_for_rclpy`), so it never interrupts a callback half-way. A ConfigError while
-    building the node prints one line and returns 2. Signals that arrive before rclpy.init are handled by
-    :func:`wing_model.nodes.quiet_early_exit` (exit 0, no traceback); a signal that shuts the context down
+    rclpy's default signal handlers cover SIGINT and SIGTERM; either shuts the context down and
+    ends spin() through ExternalShutdownException, a clean exit (code 0); SIGINT raises no
+    KeyboardInterrupt (:func:`wing_model.nodes.signals_for_rclpy`), so it never interrupts a
+    callback half-way. A ConfigError while building the node prints one line and returns 2. Signals
+    that arrive before rclpy.init are handled by :func:`wing_model.nodes.quiet_early_exit` (exit 0,
+    no traceback); a signal that shuts the context down
     while the node is being built makes the construction fail: that is a clean exit too.
 
-    A node may drive the executor itself with a ``spin_with(executor)`` method (the Rerun bridge takes
-    its queues in bulk), or end by itself by completing a ``done`` Future; ``on_shutdown()`` runs
-    before ``destroy_node``. Exits are bounded (:mod:`wing_model.nodes.shutdown`): a node stuck before
-    its outputs are closed dumps its stacks and exits 1 after ``SHUTDOWN_DEADLINE_S``; one stuck in the
-    ROS/DDS teardown afterwards warns, dumps its stacks and exits with its own code after
-    ``TEARDOWN_DEADLINE_S``.
+    A node may drive the executor itself with a ``spin_with(executor)`` method (the Rerun bridge
+    takes its queues in bulk), or end by itself by completing a ``done`` Future; ``on_shutdown()``
+    runs before ``destroy_node``. Exits are bounded (:mod:`wing_model.nodes.shutdown`): a node
+    stuck before its outputs are closed dumps its stacks and exits 1 after ``SHUTDOWN_DEADLINE_S``;
+    one stuck in the ROS/DDS teardown afterwards warns, dumps its stacks and exits with its own
+    code after ``TEARDOWN_DEADLINE_S``.
 
-    ``own_signals`` (the recorder, which must still take what is in flight after a stop): SIGINT and SIGTERM
-    only append their number to a list that the node's ``spin_with(executor, stop)`` watches; rclpy gets
-    no signal handlers, so the context stays up until the node returns, and the shutdown deadline starts
-    only then (``on_shutdown``). The handlers before the call are restored at the end (``wing-model bag
-    record`` runs the recorder in its own process). The node's ``exit_code`` attribute, if any, is the
-    return value.
+    ``own_signals`` (the recorder, which must still take what is in flight after a stop): SIGINT
+    and SIGTERM only append their number to a list that the node's ``spin_with(executor, stop)``
+    watches; rclpy gets no signal handlers, so the context stays up until the node returns, and the
+    shutdown deadline starts only then (``on_shutdown``). The handlers before the call are restored
+    at the end (``wing-model bag record`` runs the recorder in its own process). The node's
+    ``exit_code`` attribute, if any, is the return value.
     """
     import signal
 
@@ -327,8 +451,10 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, *,
     stop: list[int] = []
     previous = {}
     if own_signals:
-        previous = {s: signal.signal(s, lambda signum, _frame: stop.append(signum))
-                    for s in (signal.SIGINT, signal.SIGTERM)}
+        previous = {
+            s: signal.signal(s, lambda signum, _frame: stop.append(signum))
+            for s in (signal.SIGINT, signal.SIGTERM)
+        }
     else:
         wing_model.nodes.signals_for_rclpy()  # rclpy.init installs its handlers on top of these
     node = guard = profiler = None
@@ -344,18 +470,21 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, *,
             else:
                 rclpy.init(args=args)
         except ConfigError as exc:
-            print(f"error: {exc}", file=sys.stderr, flush=True)
+            print(f'error: {exc}', file=sys.stderr, flush=True)
             return 2
-        except RuntimeError as exc:  # rclpy's RCLError: bad --ros-args (e.g. a parameter file rcl cannot parse)
-            print(f"error: {str(exc).splitlines()[0]}", file=sys.stderr, flush=True)
+        except (
+            RuntimeError
+        ) as exc:  # rclpy's RCLError: bad --ros-args (e.g. a parameter file rcl cannot parse)
+            print(f'error: {str(exc).splitlines()[0]}', file=sys.stderr, flush=True)
             return 2
-        # The executor first: a signal that lands inside its constructor leaves a half-built object whose
-        # __del__ prints a traceback, so keep that window right after rclpy.init, before the node logs
-        # that it is up (tests and users signal a node once it says so).
-        # Nodes with their own loop (spin_with: the recorder, the Rerun bridge, through RawIntake's rcl wait
-        # set) keep the SingleThreadedExecutor whatever WING_MODEL_EXECUTOR says.
-        if own_signals or getattr(node_factory, "spin_with", None) is not None:
-            kind = "single"
+        # The executor first: a signal that lands inside its constructor leaves a half-built object
+        #     whose
+        # __del__ prints a traceback, so keep that window right after rclpy.init, before the node
+        # logs that it is up (tests and users signal a node once it says so).
+        # Nodes with their own loop (spin_with: the recorder, the Rerun bridge, through RawIntake's
+        # rcl wait set) keep the SingleThreadedExecutor whatever WING_MODEL_EXECUTOR says.
+        if own_signals or getattr(node_factory, 'spin_with', None) is not None:
+            kind = 'single'
         executor = _make_executor(kind)
         guard = ShutdownGuard(rclpy.get_default_context(), watch=not own_signals)
         try:
@@ -368,17 +497,17 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, *,
             return 0  # interrupted while building (the context is already shut down)
         executor.add_node(node)
         profiler = _start_profiler()
-        done = getattr(node, "done", None)  # an rclpy Future a node completes to end by itself
-        spin_with = getattr(node, "spin_with", None)  # a node's own loop that drives the executor
-        if spin_with is not None and kind != "single":  # a factory that hid its node's own loop
-            executor = _make_executor(kind := "single")
+        done = getattr(node, 'done', None)  # an rclpy Future a node completes to end by itself
+        spin_with = getattr(node, 'spin_with', None)  # a node's own loop that drives the executor
+        if spin_with is not None and kind != 'single':  # a factory that hid its node's own loop
+            executor = _make_executor(kind := 'single')
         node.executor_kind = kind
-        node.get_logger().info(f"executor: {kind}")
+        node.get_logger().info(f'executor: {kind}')
         if spin_with is not None and own_signals:
             spin_with(executor, stop)
         elif spin_with is not None:
             spin_with(executor)
-        elif kind == "events":
+        elif kind == 'events':
             _spin_events(executor, done)
         elif done is not None:
             executor.spin_until_future_complete(done)
@@ -387,23 +516,25 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, *,
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except RuntimeError:
-        # rclpy can fail a take with a pybind "Unable to convert call argument" error when a signal shuts the
-        # context down in the middle of it: a clean shutdown, not a crash. Anything else is re-raised.
+        # rclpy can fail a take with a pybind "Unable to convert call argument" error when a signal
+        # shuts the
+        # context down in the middle of it: a clean shutdown, not a crash. Anything else is
+        #     re-raised.
         if rclpy.ok() and not wing_model.nodes.INTERRUPTS:
             raise
     except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr, flush=True)
+        print(f'error: {exc}', file=sys.stderr, flush=True)
         exit_code = 2
         return 2
     finally:
         if guard is not None:
             guard.arm()
         if node is not None:
-            finish = getattr(node, "on_shutdown", None)
+            finish = getattr(node, 'on_shutdown', None)
             if finish is not None:
                 finish()
             _dump_profile(profiler, node.get_name())
-            guard.begin_teardown(node.get_name(), exit_code or getattr(node, "exit_code", 0) or 0)
+            guard.begin_teardown(node.get_name(), exit_code or getattr(node, 'exit_code', 0) or 0)
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
@@ -411,4 +542,4 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, *,
             guard.end_teardown()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
-    return getattr(node, "exit_code", 0) or 0
+    return getattr(node, 'exit_code', 0) or 0

@@ -1,4 +1,8 @@
-"""The flow condition (medium, forward speed) over simulated time, from ``odom`` messages.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+The flow condition (medium, forward speed) over simulated time, from ``odom`` messages.
 
 The force estimator and the power monitor pair every chunk with the same odometry by one rule: the
 latest ``odom`` stamped at or before the chunk; with ``wait`` they also hold the chunk until an
@@ -12,7 +16,7 @@ import bisect
 
 def medium_of(altitude: float) -> str:
     """'water' below the surface (odom z < 0), else 'air'."""
-    return "water" if altitude < 0.0 else "air"
+    return 'water' if altitude < 0.0 else 'air'
 
 
 class FlowTimeline:
@@ -33,7 +37,11 @@ class FlowTimeline:
         return not self._stamps
 
     def at(self, stamp: int) -> tuple[str, float] | None:
-        """(medium, speed) for a chunk stamped ``stamp`` ns; None = keep waiting (or nothing known yet)."""
+        """
+        (medium, speed) for a chunk stamped ``stamp`` ns.
+
+        None = keep waiting (or nothing known yet).
+        """
         if not self._stamps or (self.wait and self._stamps[-1] < stamp):
             return None
         i = bisect.bisect_right(self._stamps, stamp) - 1

@@ -1,174 +1,258 @@
-"""force_estimator: fluid loads and motor torques for each setpoint chunk (one physics call per chunk).
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-Subscribes ``setpoints`` and ``odom``; publishes ``estimated_torques`` (the setpoints plus ``effort`` =
-motor torque) and the fluid wrenches ``fluid_wrench/left``, ``fluid_wrench/right`` (window means) and
-``fluid_wrench/total`` (chunk mean of both wings) and ``/diagnostics`` (``<node>: inputs``). See
-docs/interfaces.md.
+"""
+force_estimator: fluid loads and motor torques for each setpoint chunk.
 
-Input validation (wing_model.interfaces.validation): a ``setpoints`` chunk that does not decode, lacks six
-joints x (positions, velocities, accelerations) in every point, holds a non-finite value, carries joint
-names other than those of the first accepted chunk, has non-increasing ``time_from_start`` or does not
-start after the previous accepted chunk's last sample is rejected whole; an ``odom`` message with a
-non-finite value or a stamp not after the previous one is rejected. With the generator's chunking in the
-node's parameter files (as in every graph), a ``setpoints`` stamp must also pass the stamp gate
-(wing_model.interfaces.stamp_gate: on the chunk grid, after the last accepted chunk and at most
-``max_chunks_in_flight`` + 2 chunks ahead of it; a first chunk: 0, or near the node's ``/clock``). An
-``odom`` stamped more than that window ahead of the node's ``/clock`` and of the last accepted chunk gets a
-(throttled) warning and never becomes the odom order reference (the real stream after it is still
-accepted, so chunks keep their own flow); beyond the planned run as well (the generator's ``duration`` +
-one chunk, or a day when unbounded, e.g. a forged 1e6 s) it is refused: it cannot belong to this graph's
-lock-step and, with ``wait_for_odometry``, would release every held chunk with an older flow. A refused
-stamp never becomes the reference. Rejections are counted per topic and kind on /diagnostics (WARN, at
-once and every ``DIAGNOSTICS_PERIOD`` s) and never reach the physics or ``estimated_torques``.
+(one physics call per chunk).
+
+Subscribes ``setpoints`` and ``odom``; publishes ``estimated_torques`` (the setpoints plus
+``effort`` = motor torque) and the fluid wrenches ``fluid_wrench/left``, ``fluid_wrench/right``
+(window means) and ``fluid_wrench/total`` (chunk mean of both wings) and ``/diagnostics``
+(``<node>: inputs``). See docs/interfaces.md.
+
+Input validation (wing_model.interfaces.validation): a ``setpoints`` chunk that does not decode,
+    lacks six
+joints x (positions, velocities, accelerations) in every point, holds a non-finite value, carries
+joint names other than those of the first accepted chunk, has non-increasing ``time_from_start`` or
+does not start after the previous accepted chunk's last sample is rejected whole; an ``odom``
+message with a non-finite value or a stamp not after the previous one is rejected. With the
+generator's chunking in the node's parameter files (as in every graph), a ``setpoints`` stamp must
+also pass the stamp gate (wing_model.interfaces.stamp_gate: on the chunk grid, after the last
+accepted chunk and at most ``max_chunks_in_flight`` + 2 chunks ahead of it; a first chunk: 0, or
+near the node's ``/clock``). An ``odom`` stamped more than that window ahead of the node's
+``/clock`` and of the last accepted chunk gets a (throttled) warning and never becomes the odom
+order reference (the real stream after it is still accepted, so chunks keep their own flow); beyond
+the planned run as well (the generator's ``duration`` + one chunk, or a day when unbounded, e.g. a
+forged 1e6 s) it is refused: it cannot belong to this graph's lock-step and, with
+``wait_for_odometry``, would release every held chunk with an older flow. A refused stamp never
+becomes the reference. Rejections are counted per topic and kind on /diagnostics (WARN, at once and
+every ``DIAGNOSTICS_PERIOD`` s) and never reach the physics or ``estimated_torques``.
 """
 
 from __future__ import annotations
 
-import sys
 from collections import deque
+import sys
 
 import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 # isort: split
 
-import numpy as np
-from geometry_msgs.msg import WrenchStamped
+from geometry_msgs.msg import WrenchStamped  # noqa: I100 (after the ROS environment fix)
 from nav_msgs.msg import Odometry
+import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-
 from wing_model.interfaces import diagnostics, stamp_gate, trajectory_codec, validation
 from wing_model.nodes import common, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.flow import FlowTimeline, medium_of
-from wing_model.physics import JointKinematics, evaluate_wing, mirror_to_port
+from wing_model.physics import evaluate_wing, JointKinematics, mirror_to_port
 
-MEDIA = ("air", "water")
-REQUIRED = ("positions", "velocities", "accelerations")
+MEDIA = ('air', 'water')
+REQUIRED = ('positions', 'velocities', 'accelerations')
 #: Wall-clock period of /diagnostics, s (also sent at once after a rejection).
 DIAGNOSTICS_PERIOD = 1.0
 
 
 def _medium(value) -> str | None:
-    return None if value in MEDIA else f"use one of {', '.join(MEDIA)}"
+    return None if value in MEDIA else f'use one of {", ".join(MEDIA)}'
 
 
 def _f(name, description, lo, hi, read_only=True, check=common.positive):
-    return P(name, Parameter.Type.DOUBLE, common.float_descriptor(description, lo, hi, read_only=read_only), check)
+    return P(
+        name,
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(description, lo, hi, read_only=read_only),
+        check,
+    )
 
 
 PARAMETERS = vehicle_parameters.constants(
-    "vehicle.semi_span", "vehicle.chord", "vehicle.wing_thickness", "vehicle.wing_density", "model.cl_max",
-    "model.cd_max", "model.n_elements", "model.retraction_model", "environment.rho_water", "environment.rho_air",
+    'vehicle.semi_span',
+    'vehicle.chord',
+    'vehicle.wing_thickness',
+    'vehicle.wing_density',
+    'model.cl_max',
+    'model.cd_max',
+    'model.n_elements',
+    'model.retraction_model',
+    'environment.rho_water',
+    'environment.rho_air',
 ) + [
-    P("medium", Parameter.Type.STRING, common.plain_descriptor(
-        "Fluid when no odom is used: 'air' or 'water'", choices=MEDIA), _medium),
-    _f("forward_speed", "Forward speed through the fluid when no odom is used, m/s", -100.0, 100.0,
-       read_only=False, check=None),
-    P("added_mass", Parameter.Type.BOOL, common.plain_descriptor(
-        "Include the added-mass inertia (eq 8)", read_only=True)),
-    P("gyroscopic", Parameter.Type.BOOL, common.plain_descriptor(
-        "Include the gyroscopic term w x (I w) in the torques", read_only=True)),
-    P("wait_for_odometry", Parameter.Type.BOOL, common.plain_descriptor(
-        "Hold each chunk until an odom stamped >= its stamp arrives; take the flow from the latest odom "
-        "stamped <= the chunk stamp", read_only=True)),
-    P("wrench_decimation", Parameter.Type.INTEGER, common.int_descriptor(
-        "Samples averaged per fluid_wrench/left|right message (1 = every sample); must divide the chunk",
-        1, 10000)),
-    P("frame_id", Parameter.Type.STRING, common.plain_descriptor(
-        "Body frame of the wrenches (FRD)", read_only=True)),
+    P(
+        'medium',
+        Parameter.Type.STRING,
+        common.plain_descriptor("Fluid when no odom is used: 'air' or 'water'", choices=MEDIA),
+        _medium,
+    ),
+    _f(
+        'forward_speed',
+        'Forward speed through the fluid when no odom is used, m/s',
+        -100.0,
+        100.0,
+        read_only=False,
+        check=None,
+    ),
+    P(
+        'added_mass',
+        Parameter.Type.BOOL,
+        common.plain_descriptor('Include the added-mass inertia (eq 8)', read_only=True),
+    ),
+    P(
+        'gyroscopic',
+        Parameter.Type.BOOL,
+        common.plain_descriptor(
+            'Include the gyroscopic term w x (I w) in the torques', read_only=True
+        ),
+    ),
+    P(
+        'wait_for_odometry',
+        Parameter.Type.BOOL,
+        common.plain_descriptor(
+            'Hold each chunk until an odom stamped >= its stamp arrives; '
+            'take the flow from the latest odom '
+            'stamped <= the chunk stamp',
+            read_only=True,
+        ),
+    ),
+    P(
+        'wrench_decimation',
+        Parameter.Type.INTEGER,
+        common.int_descriptor(
+            'Samples averaged per fluid_wrench/left|right message (1 = '
+            'every sample); must divide the chunk',
+            1,
+            10000,
+        ),
+    ),
+    P(
+        'frame_id',
+        Parameter.Type.STRING,
+        common.plain_descriptor('Body frame of the wrenches (FRD)', read_only=True),
+    ),
 ]
 
 
 class ForceEstimator(Node):
-    """Thin shell over :func:`wing_model.physics.evaluate_wing`: both wings in one vectorised call."""
+    """
+    Thin shell over :func:`wing_model.physics.evaluate_wing`.
+
+    Both wings in one vectorised call.
+    """
 
     def __init__(self):
-        super().__init__("force_estimator")
+        super().__init__('force_estimator')
         v = common.declare_all(self, PARAMETERS)
         self._v = v
-        self._medium = v["medium"]
-        self._speed = float(v["forward_speed"])
-        self._decimation = int(v["wrench_decimation"])
-        self._wait_odom = bool(v["wait_for_odometry"])
-        self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
+        self._medium = v['medium']
+        self._speed = float(v['forward_speed'])
+        self._decimation = int(v['wrench_decimation'])
+        self._wait_odom = bool(v['wait_for_odometry'])
+        self.add_on_set_parameters_callback(
+            common.validating_callback(PARAMETERS, self._accept_changes)
+        )
 
-        self._torque_pub = common.publisher(self, "estimated_torques")
-        self._wrench_pubs = [common.publisher(self, "fluid_wrench/left"), common.publisher(self, "fluid_wrench/right"),
-                             common.publisher(self, "fluid_wrench/total")]
-        common.subscription(self, "setpoints", self._on_setpoints, raw=True)
-        common.subscription(self, "odom", self._on_odom)
+        self._torque_pub = common.publisher(self, 'estimated_torques')
+        self._wrench_pubs = [
+            common.publisher(self, 'fluid_wrench/left'),
+            common.publisher(self, 'fluid_wrench/right'),
+            common.publisher(self, 'fluid_wrench/total'),
+        ]
+        common.subscription(self, 'setpoints', self._on_setpoints, raw=True)
+        common.subscription(self, 'odom', self._on_odom)
         self._odom = FlowTimeline(wait=self._wait_odom)
         self._pending: deque[trajectory_codec.Trajectory] = deque()
         self._last_end = None
         self._joint_names: list[str] | None = None  # of the first accepted chunk
         self.validator = validation.InputValidator()
         self._gate = stamp_gate.from_argv(sys.argv, self.get_namespace())
-        self.validator.set_gate("setpoints", self._gate)
-        self._sim_time = bool(self.get_parameter("use_sim_time").value)
+        self.validator.set_gate('setpoints', self._gate)
+        self._sim_time = bool(self.get_parameter('use_sim_time').value)
         self.chunks = 0
         self.gaps = 0
-        self._diag_pub = common.publisher(self, "/diagnostics")
+        self._diag_pub = common.publisher(self, '/diagnostics')
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(DIAGNOSTICS_PERIOD, self._publish_diagnostics, clock=self._steady)
         self.get_logger().info(
-            f"estimating loads of {v['model.n_elements']} blade elements per wing "
-            f"(retraction model {v['model.retraction_model']}); "
-            f"{'waiting for odom' if self._wait_odom else f'{self._medium} at {self._speed:g} m/s'}")
+            f'estimating loads of {v["model.n_elements"]} blade elements per wing '
+            f'(retraction model {v["model.retraction_model"]}); '
+            f'{"waiting for odom" if self._wait_odom else f"{self._medium} at {self._speed:g} m/s"}'
+        )
 
     def _accept_changes(self, params) -> str | None:
         for p in params:
-            if p.name == "medium":
+            if p.name == 'medium':
                 self._medium = p.value
-            elif p.name == "forward_speed":
+            elif p.name == 'forward_speed':
                 self._speed = float(p.value)
-            elif p.name == "wrench_decimation":
+            elif p.name == 'wrench_decimation':
                 self._decimation = int(p.value)
         return None
 
     # ------------------------------------------------------------------ inputs
     def _reject(self, future: bool = False) -> None:
         if future:
-            self.get_logger().warning(f"future-stamped input ignored: {self.validator.last_problem}",
-                                      throttle_duration_sec=1.0)
+            self.get_logger().warning(
+                f'future-stamped input ignored: {self.validator.last_problem}',
+                throttle_duration_sec=1.0,
+            )
         else:
-            self.get_logger().error(f"invalid input ignored: {self.validator.last_problem}",
-                                    throttle_duration_sec=1.0)
+            self.get_logger().error(
+                f'invalid input ignored: {self.validator.last_problem}', throttle_duration_sec=1.0
+            )
         self._publish_diagnostics()
 
     def _ahead(self, stamp: int) -> str | None:
-        """Why an odom stamped ``stamp`` ns is further ahead of the clock and the last accepted chunk than
-        the in-flight window (None = it is not)."""
+        """
+        Why an odom stamped ``stamp`` ns is further ahead of the clock and the last accepted chunk
+        than
+
+        the in-flight window (None = it is not).
+        """
         if self._gate is None:
             return None
-        return self._gate.ahead_problem(stamp, self._gate.reference_ns(common.sim_now_ns(self, self._sim_time)))
+        return self._gate.ahead_problem(
+            stamp, self._gate.reference_ns(common.sim_now_ns(self, self._sim_time))
+        )
 
     def _on_odom(self, msg: Odometry) -> None:
         stamp = common.stamp_ns(msg.header.stamp)
         problem = validation.odometry_problem(msg)
         ahead = self._ahead(stamp) if problem is None else None
         if ahead and stamp > self._gate.first_bound_ns:
-            problem = f"{ahead}, beyond the planned run ({self._gate.first_bound_ns} ns)"
-        # ahead of the window but within the run: used for its own time on, never the order reference
-        if not self.validator.accept("odom", problem, None if ahead else stamp):
+            problem = f'{ahead}, beyond the planned run ({self._gate.first_bound_ns} ns)'
+        # ahead of the window but within the run: used for its own time on, never the order
+        #     reference
+        if not self.validator.accept('odom', problem, None if ahead else stamp):
             self._reject(future=ahead is not None)
             return
         if ahead:
-            self.get_logger().warning(f"future-stamped odom kept for its own time only (not the order "
-                                      f"reference): {ahead}", throttle_duration_sec=1.0)
+            self.get_logger().warning(
+                f'future-stamped odom kept for its own time only (not the order '
+                f'reference): {ahead}',
+                throttle_duration_sec=1.0,
+            )
         self._odom.add(stamp, medium_of(msg.pose.pose.position.z), msg.twist.twist.linear.x)
         self._drain()
 
     def _on_setpoints(self, raw: bytes) -> None:
         traj, problem = validation.decode_problem(trajectory_codec.decode, raw)
         if problem is None:
-            problem = validation.trajectory_problem(traj, expected_names=self._joint_names,
-                                                    n_joints=validation.N_JOINTS, required=REQUIRED)
+            problem = validation.trajectory_problem(
+                traj,
+                expected_names=self._joint_names,
+                n_joints=validation.N_JOINTS,
+                required=REQUIRED,
+            )
         first = last = None
         if problem is None:
             first, last = int(traj.times[0]), int(traj.times[-1])
-        if not self.validator.accept("setpoints", problem, first, last, now_ns=common.sim_now_ns(self, self._sim_time)):
+        if not self.validator.accept(
+            'setpoints', problem, first, last, now_ns=common.sim_now_ns(self, self._sim_time)
+        ):
             self._reject()
             return
         if self._joint_names is None:
@@ -195,54 +279,84 @@ class ForceEstimator(Node):
         self.chunks += 1
         if self._last_end is not None and traj.stamp - self._last_end[0] > 1.5 * self._last_end[1]:
             self.gaps += 1
-            self.get_logger().warning(f"setpoints gap before stamp {traj.stamp} ns (chunk missing)")
+            self.get_logger().warning(
+                f'setpoints gap before stamp {traj.stamp} ns (chunk missing)'
+            )
         step = int(traj.offsets[1] - traj.offsets[0]) if n > 1 else 0
         self._last_end = (int(traj.times[-1]), step or traj.stamp - (self._last_end or (0, 0))[0])
 
         def sides(a):  # (T, 6) -> (2, T, 3): [left, right]
             return a.reshape(n, 2, 3).transpose(1, 0, 2)
 
-        kin = JointKinematics(sides(traj.positions), sides(traj.velocities), sides(traj.accelerations))
+        kin = JointKinematics(
+            sides(traj.positions), sides(traj.velocities), sides(traj.accelerations)
+        )
         v = self._v
-        rho = v["environment.rho_water"] if medium == "water" else v["environment.rho_air"]
+        rho = v['environment.rho_water'] if medium == 'water' else v['environment.rho_air']
         loads = evaluate_wing(
-            kin, v["vehicle.semi_span"], v["vehicle.chord"], speed, rho,
-            cl_max=v["model.cl_max"], cd_max=v["model.cd_max"], wing_thickness=v["vehicle.wing_thickness"],
-            wing_density=v["vehicle.wing_density"], n_elements=v["model.n_elements"],
-            added_mass=v["added_mass"], gyroscopic=v["gyroscopic"], retraction_model=v["model.retraction_model"])
+            kin,
+            v['vehicle.semi_span'],
+            v['vehicle.chord'],
+            speed,
+            rho,
+            cl_max=v['model.cl_max'],
+            cd_max=v['model.cd_max'],
+            wing_thickness=v['vehicle.wing_thickness'],
+            wing_density=v['vehicle.wing_density'],
+            n_elements=v['model.n_elements'],
+            added_mass=v['added_mass'],
+            gyroscopic=v['gyroscopic'],
+            retraction_model=v['model.retraction_model'],
+        )
         effort = loads.joint_torque.transpose(1, 0, 2).reshape(n, 6)
-        out = trajectory_codec.encode(traj.stamp, traj.joint_names, traj.offsets,
-                                      [traj.positions, traj.velocities, traj.accelerations, effort])
+        out = trajectory_codec.encode(
+            traj.stamp,
+            traj.joint_names,
+            traj.offsets,
+            [traj.positions, traj.velocities, traj.accelerations, effort],
+        )
         self._torque_pub.publish(out)
         self._publish_wrenches(traj, loads)
 
     def _publish_wrenches(self, traj: trajectory_codec.Trajectory, loads) -> None:
         # index 0 of the batch is the port (left) wing, evaluated as a starboard wing then mirrored
         force = np.stack([mirror_to_port(loads.force_body[0]), loads.force_body[1]])  # (2, T, 3)
-        moment = np.stack([mirror_to_port(loads.moment_body[0], pseudo=True), loads.moment_body[1]])
+        moment = np.stack(
+            [mirror_to_port(loads.moment_body[0], pseudo=True), loads.moment_body[1]]
+        )
         n = force.shape[1]
-        frame = self._v["frame_id"]
+        frame = self._v['frame_id']
         d = self._decimation if n % self._decimation == 0 else n
         f_win = force.reshape(2, n // d, d, 3).mean(axis=2)
         m_win = moment.reshape(2, n // d, d, 3).mean(axis=2)
         for side in (0, 1):
             for w in range(n // d):
-                self._wrench_pubs[side].publish(_wrench(int(traj.times[w * d]), frame, f_win[side, w], m_win[side, w]))
+                self._wrench_pubs[side].publish(
+                    _wrench(int(traj.times[w * d]), frame, f_win[side, w], m_win[side, w])
+                )
         total_f = force.sum(axis=0).mean(axis=0)
         total_m = moment.sum(axis=0).mean(axis=0)
         self._wrench_pubs[2].publish(_wrench(traj.stamp, frame, total_f, total_m))
 
-
     # ------------------------------------------------------------------ diagnostics
     def _publish_diagnostics(self) -> None:
-        level, message = diagnostics.OK, f"{self.chunks} chunks estimated"
+        level, message = diagnostics.OK, f'{self.chunks} chunks estimated'
         if self.validator.total_rejected:
-            level, message = diagnostics.WARN, f"{message}; {self.validator.summary()}"
-        values = [("chunks", self.chunks), ("gaps", self.gaps), ("pending", len(self._pending)),
-                  ("stamp_gate", "off" if self._gate is None else f"window {self._gate.window}+{self._gate.margin}"),
-                  *self.validator.diagnostic_values()]
+            level, message = diagnostics.WARN, f'{message}; {self.validator.summary()}'
+        values = [
+            ('chunks', self.chunks),
+            ('gaps', self.gaps),
+            ('pending', len(self._pending)),
+            (
+                'stamp_gate',
+                'off' if self._gate is None else f'window {self._gate.window}+{self._gate.margin}',
+            ),
+            *self.validator.diagnostic_values(),
+        ]
         stamp = self._last_end[0] if self._last_end is not None else None
-        self._diag_pub.publish(common.diagnostic_array(self, "inputs", level, message, values, stamp))
+        self._diag_pub.publish(
+            common.diagnostic_array(self, 'inputs', level, message, values, stamp)
+        )
 
 
 def _wrench(stamp: int, frame: str, force, moment) -> WrenchStamped:
@@ -260,5 +374,5 @@ def main(args=None) -> int:
     return common.run_node(ForceEstimator, args)
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     raise SystemExit(main())

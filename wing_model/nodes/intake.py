@@ -1,10 +1,17 @@
-"""RawIntake: take every queued message of a node's raw subscriptions through one reused rcl wait set.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+RawIntake: take every queued message of a node's raw subscriptions through one reused rcl wait set.
 
 Observer nodes (recorder, rerun_bridge) receive thousands of messages per wall second at ``--speed
-max``. rclpy's executor spends 0.2-0.7 ms per callback rebuilding a wait set over every subscription,
-QoS event handler, timer, guard condition and parameter service (rclpy 9): for these nodes that pass,
-not their own work, was most of their CPU. RawIntake waits on the subscriptions alone, then takes each
-one's queue until empty in one pass (optionally after a short delay so that a burst is taken at once).
+max``. rclpy's executor spends 0.2-0.7 ms per callback rebuilding a wait set over every
+subscription,
+QoS event handler, timer, guard condition and parameter service (rclpy 9): for these nodes that
+    pass,
+not their own work, was most of their CPU. RawIntake waits on the subscriptions alone, then takes
+each one's queue until empty in one pass (optionally after a short delay so that a burst is taken
+at once).
 
 The node's other subscriptions (the TimeSource's ``/clock``) are served in the same pass with their
 callbacks, as the executor would; the executor stays in charge of timers and services (the caller
@@ -35,13 +42,19 @@ def serve_callbacks(sub: Subscription, limit: int = 100) -> None:
 
 
 class RawIntake:
-    """The raw subscriptions of ``node`` registered with :meth:`add`, drained without the executor.
+    """
+    The raw subscriptions of ``node`` registered with :meth:`add`, drained without the executor.
 
-    Args:
-        node: the owning node (its other subscriptions are served by callback in each pass).
-        depth: most messages taken per subscription per pass (its history depth).
-        batch_delay: wall seconds to sleep after a wake-up before taking, so that the rest of a burst
-            arrives first (fewer wake-ups, less CPU); 0 takes at once.
+    Parameters
+    ----------
+    node
+        the owning node (its other subscriptions are served by callback in each pass).
+    depth
+        most messages taken per subscription per pass (its history depth).
+    batch_delay
+        wall seconds to sleep after a wake-up before taking, so that the rest of a
+        burst arrives first (fewer wake-ups, less CPU); 0 takes at once.
+
     """
 
     def __init__(self, node: Node, depth: int, batch_delay: float = 0.0):
@@ -60,8 +73,11 @@ class RawIntake:
         self._waitset = None
 
     def take(self, names=None) -> list[Taken]:
-        """Everything queued on the subscriptions ``names`` (default all), in order per topic; then the
-        node's other subscriptions are served."""
+        """
+        Everything queued on the subscriptions ``names`` (default all), in order per topic.
+
+        Then the node's other subscriptions are served.
+        """
         batch: list[Taken] = []
         for name in self.subscriptions if names is None else names:
             sub = self.subscriptions[name]
@@ -84,8 +100,12 @@ class RawIntake:
         self._waitset = _rclpy.WaitSet(len(subs), 0, 0, 0, 0, 0, self.node.context.handle)
 
     def wait_and_take(self, timeout_s: float) -> list[Taken]:
-        """Block until a subscription has data (or ``timeout_s`` wall seconds), then take what is queued
-        (on every subscription after ``batch_delay``, else on the ready ones)."""
+        """
+        Block until a subscription has data (or ``timeout_s`` wall seconds).
+
+        Then take what is queued (on every subscription after ``batch_delay``, else on the ready
+        ones).
+        """
         if self._waitset is None or len(self._handles) != sum(1 for _ in self.node.subscriptions):
             self._build_waitset()
         if not self._handles:
@@ -96,7 +116,7 @@ class RawIntake:
         for handle in self._handles:
             ws.add_subscription(handle)
         ws.wait(int(max(0.0, timeout_s) * 1e9))
-        ready = [self._by_pointer[p] for p in ws.get_ready_entities("subscription")]
+        ready = [self._by_pointer[p] for p in ws.get_ready_entities('subscription')]
         names = [name for name in ready if name is not None]
         if not names:
             for sub in self._foreign:

@@ -1,4 +1,8 @@
-"""kinematics_generator: owns simulated time; streams wing joint setpoints from the harmonic gait.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+kinematics_generator: owns simulated time; streams wing joint setpoints from the harmonic gait.
 
 Publishes ``/clock`` and ``setpoints`` (trajectory_msgs/JointTrajectory, one chunk of
 ``samples_per_message`` samples per message) and subscribes to ``joint_power`` (the power monitor's
@@ -6,24 +10,27 @@ per-chunk output, the lock-step acknowledgement), ``odom`` and ``estop`` (std_ms
 See docs/interfaces.md.
 
 E-stop: on ``estop: true`` the generator stops producing motion at once: from the next chunk on it
-streams the safe gait :data:`SAFE_GAIT` (frequency 0, zero amplitudes and retraction: wings level and
-unswept, held still; the mock actuator's default ``safe_pose_deg``), keeping simulated time and the
-lock-step running so the graph shows the power of the hold. Gait parameter changes are stored but not
-applied while stopped; ``estop: false`` ramps from the hold to the commanded gait over ``ramp_time``.
+streams the safe gait :data:`SAFE_GAIT` (frequency 0, zero amplitudes and retraction: wings level
+and unswept, held still; the mock actuator's default ``safe_pose_deg``), keeping simulated time and
+the lock-step running so the graph shows the power of the hold. Gait parameter changes are stored
+but not applied while stopped; ``estop: false`` ramps from the hold to the commanded gait over
+``ramp_time``.
 
-Inputs are validated (wing_model.interfaces.validation): an ``odom`` with a non-finite value or a stamp not
-after the previous one, or a ``joint_power`` acknowledgement that does not decode or whose stamp is off the
-chunk grid (wing_model.interfaces.stamp_gate), is rejected and counted. An on-grid acknowledgement of a
-chunk not in flight (a transient-local replay, a repeat, a chunk not yet produced) is ignored and counted.
-``/diagnostics`` (``<node>: generator``, every ``DIAGNOSTICS_PERIOD`` s wall clock and at once on a
-change) reports state, chunk counters, dropped chunks, e-stops and rejections; it is ERROR ("lock-step
-stalled ...": the oldest unacknowledged chunk and for how long) while chunks are in flight and no
-acknowledgement has made progress for ``stall_timeout`` wall seconds (before the first acknowledgement
-``STARTUP_STALL_FACTOR`` times that: discovery and the chain's first chunk take seconds on a loaded
-machine), and OK again once one does.
+Inputs are validated (wing_model.interfaces.validation): an ``odom`` with a non-finite value or a
+    stamp not
+after the previous one, or a ``joint_power`` acknowledgement that does not decode or whose stamp is
+off the chunk grid (wing_model.interfaces.stamp_gate), is rejected and counted. An on-grid
+acknowledgement of a chunk not in flight (a transient-local replay, a repeat, a chunk not yet
+produced) is ignored and counted. ``/diagnostics`` (``<node>: generator``, every
+``DIAGNOSTICS_PERIOD`` s wall clock and at once on a change) reports state, chunk counters, dropped
+chunks, e-stops and rejections; it is ERROR ("lock-step stalled ...": the oldest unacknowledged
+chunk and for how long) while chunks are in flight and no acknowledgement has made progress for
+``stall_timeout`` wall seconds (before the first acknowledgement ``STARTUP_STALL_FACTOR`` times
+that: discovery and the chain's first chunk take seconds on a loaded machine), and OK again once
+    one does.
 
-``duration`` > 0 produces ``max(1, ceil(duration * sample_rate / samples_per_message))`` chunks: any positive
-duration ends the run, after at least one chunk.
+``duration`` > 0 produces ``max(1, ceil(duration * sample_rate / samples_per_message))`` chunks:
+any positive duration ends the run, after at least one chunk.
 """
 
 from __future__ import annotations
@@ -35,68 +42,164 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 # isort: split
 
+from nav_msgs.msg import Odometry  # noqa: I100 (after the ROS environment fix)
 import numpy as np
-from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import Bool
-
 from wing_model.gait import GaitTarget, StreamingGait
 from wing_model.interfaces import diagnostics, stamp_gate, trajectory_codec, validation
 from wing_model.nodes import common
 from wing_model.nodes.common import ParameterSpec as P
 
 #: Streamed while e-stopped: no flapping, wings level and unswept (rad, Hz).
-SAFE_GAIT = GaitTarget(frequency=0.0, roll_amplitude=0.0, pitch_amplitude=0.0, phase=0.0, retraction=0.0)
+SAFE_GAIT = GaitTarget(
+    frequency=0.0, roll_amplitude=0.0, pitch_amplitude=0.0, phase=0.0, retraction=0.0
+)
 #: Wall-clock period of /diagnostics, s.
 DIAGNOSTICS_PERIOD = 1.0
 #: Before the first acknowledgement a stall is reported after this many times ``stall_timeout``.
 STARTUP_STALL_FACTOR = 3.0
-SUBSCRIBER_TIMEOUT = 60.0  # s wall clock to wait for wait_for_subscribers before starting without them
-GAIT_PARAMETERS = ("frequency", "roll_amplitude_deg", "pitch_amplitude_deg", "phase_deg", "retraction_deg")
+SUBSCRIBER_TIMEOUT = (
+    60.0  # s wall clock to wait for wait_for_subscribers before starting without them
+)
+GAIT_PARAMETERS = (
+    'frequency',
+    'roll_amplitude_deg',
+    'pitch_amplitude_deg',
+    'phase_deg',
+    'retraction_deg',
+)
 
 
 PARAMETERS = [
-    P("joint_names", Parameter.Type.STRING_ARRAY, common.plain_descriptor(
-        "Joint names: [left roll, left pitch, left retraction, right roll, right pitch, right retraction]",
-        read_only=True), validation.joint_names_problem),
-    P("sample_rate", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Setpoint sample rate, Hz", 1.0, 100000.0, read_only=True), common.positive),
-    P("samples_per_message", Parameter.Type.INTEGER, common.int_descriptor(
-        "Samples per setpoints message (chunk)", 1, 10000, read_only=True)),
-    P("frequency", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Wingbeat frequency f, Hz; the stroke phase stays continuous when it changes", 0.0, 50.0)),
-    P("roll_amplitude_deg", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Roll amplitude phi_0, degrees (ramped over ramp_time)", 0.0, 90.0)),
-    P("pitch_amplitude_deg", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Pitch amplitude theta_0, degrees (ramped over ramp_time)", 0.0, 90.0)),
-    P("phase_deg", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Pitch lead psi over roll, degrees (ramped over ramp_time)", -180.0, 180.0)),
-    P("retraction_deg", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Wing retraction (sweep) angle, degrees (ramped over ramp_time)", -90.0, 90.0)),
-    P("ramp_time", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Duration of amplitude, phase and retraction ramps, s", 0.0, 60.0)),
-    P("max_chunks_in_flight", Parameter.Type.INTEGER, common.int_descriptor(
-        "Lock-step window: chunks published but not yet acknowledged on joint_power", 1,
-        common.CHAIN_DEPTH // 2)),
-    P("speed_factor", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Simulated seconds per wall second; 0 = as fast as the window allows", 0.0, 1.0e6)),
-    P("duration", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Simulated seconds to produce, then stop; 0 = forever", 0.0, 1.0e7, read_only=True)),
-    P("wait_for_odometry", Parameter.Type.BOOL, common.plain_descriptor(
-        "Produce chunk k only once an odom message stamped >= t_k has arrived", read_only=True)),
-    P("exit_when_done", Parameter.Type.BOOL, common.plain_descriptor(
-        "Exit (code 0) once the last chunk of `duration` is acknowledged", read_only=True)),
-    P("stall_timeout", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Wall seconds without acknowledgement progress while chunks are in flight before /diagnostics reports "
-        "the lock-step stalled (ERROR); STARTUP_STALL_FACTOR times that before the first acknowledgement",
-        0.1, 3600.0, read_only=True), common.positive),
-    P("wait_for_subscribers", Parameter.Type.STRING_ARRAY, common.plain_descriptor(
-        "Node names (e.g. recorder, rerun_bridge) whose setpoints subscriptions must be matched before the "
-        "first chunk (at most SUBSCRIBER_TIMEOUT s); [''] = none", read_only=True)),
+    P(
+        'joint_names',
+        Parameter.Type.STRING_ARRAY,
+        common.plain_descriptor(
+            'Joint names: [left roll, left pitch, left retraction, right '
+            'roll, right pitch, right retraction]',
+            read_only=True,
+        ),
+        validation.joint_names_problem,
+    ),
+    P(
+        'sample_rate',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor('Setpoint sample rate, Hz', 1.0, 100000.0, read_only=True),
+        common.positive,
+    ),
+    P(
+        'samples_per_message',
+        Parameter.Type.INTEGER,
+        common.int_descriptor('Samples per setpoints message (chunk)', 1, 10000, read_only=True),
+    ),
+    P(
+        'frequency',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Wingbeat frequency f, Hz; the stroke phase stays continuous when it changes',
+            0.0,
+            50.0,
+        ),
+    ),
+    P(
+        'roll_amplitude_deg',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Roll amplitude phi_0, degrees (ramped over ramp_time)', 0.0, 90.0
+        ),
+    ),
+    P(
+        'pitch_amplitude_deg',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Pitch amplitude theta_0, degrees (ramped over ramp_time)', 0.0, 90.0
+        ),
+    ),
+    P(
+        'phase_deg',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Pitch lead psi over roll, degrees (ramped over ramp_time)', -180.0, 180.0
+        ),
+    ),
+    P(
+        'retraction_deg',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Wing retraction (sweep) angle, degrees (ramped over ramp_time)', -90.0, 90.0
+        ),
+    ),
+    P(
+        'ramp_time',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor('Duration of amplitude, phase and retraction ramps, s', 0.0, 60.0),
+    ),
+    P(
+        'max_chunks_in_flight',
+        Parameter.Type.INTEGER,
+        common.int_descriptor(
+            'Lock-step window: chunks published but not yet acknowledged on joint_power',
+            1,
+            common.CHAIN_DEPTH // 2,
+        ),
+    ),
+    P(
+        'speed_factor',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Simulated seconds per wall second; 0 = as fast as the window allows', 0.0, 1.0e6
+        ),
+    ),
+    P(
+        'duration',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Simulated seconds to produce, then stop; 0 = forever', 0.0, 1.0e7, read_only=True
+        ),
+    ),
+    P(
+        'wait_for_odometry',
+        Parameter.Type.BOOL,
+        common.plain_descriptor(
+            'Produce chunk k only once an odom message stamped >= t_k has arrived', read_only=True
+        ),
+    ),
+    P(
+        'exit_when_done',
+        Parameter.Type.BOOL,
+        common.plain_descriptor(
+            'Exit (code 0) once the last chunk of `duration` is acknowledged', read_only=True
+        ),
+    ),
+    P(
+        'stall_timeout',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Wall seconds without acknowledgement progress while chunks '
+            'are in flight before /diagnostics reports '
+            'the lock-step stalled (ERROR); STARTUP_STALL_FACTOR times '
+            'that before the first acknowledgement',
+            0.1,
+            3600.0,
+            read_only=True,
+        ),
+        common.positive,
+    ),
+    P(
+        'wait_for_subscribers',
+        Parameter.Type.STRING_ARRAY,
+        common.plain_descriptor(
+            'Node names (e.g. recorder, rerun_bridge) whose setpoints '
+            'subscriptions must be matched before the '
+            "first chunk (at most SUBSCRIBER_TIMEOUT s); [''] = none",
+            read_only=True,
+        ),
+    ),
 ]
 
 
@@ -104,34 +207,38 @@ class KinematicsGenerator(Node):
     """Streams the harmonic gait in acknowledged chunks on simulated time."""
 
     def __init__(self):
-        super().__init__("kinematics_generator")
+        super().__init__('kinematics_generator')
         self.exit_code = 0
         self.done = Future()
         v = common.declare_all(self, PARAMETERS)
-        self._names = list(v["joint_names"])
-        self._n = int(v["samples_per_message"])
-        self._fs = float(v["sample_rate"])
+        self._names = list(v['joint_names'])
+        self._n = int(v['samples_per_message'])
+        self._fs = float(v['sample_rate'])
         self._gait_values = {k: float(v[k]) for k in GAIT_PARAMETERS}
-        self._gait = StreamingGait(self._target(), self._fs, float(v["ramp_time"]))
-        self._window = int(v["max_chunks_in_flight"])
-        self._speed = float(v["speed_factor"])
-        self._wait_odom = bool(v["wait_for_odometry"])
-        self._exit_when_done = bool(v["exit_when_done"])
-        self._wait_names = {name for name in v["wait_for_subscribers"] if name}
+        self._gait = StreamingGait(self._target(), self._fs, float(v['ramp_time']))
+        self._window = int(v['max_chunks_in_flight'])
+        self._speed = float(v['speed_factor'])
+        self._wait_odom = bool(v['wait_for_odometry'])
+        self._exit_when_done = bool(v['exit_when_done'])
+        self._wait_names = {name for name in v['wait_for_subscribers'] if name}
         self._wait_deadline = time.monotonic() + SUBSCRIBER_TIMEOUT
-        duration = float(v["duration"])
-        self._last_chunk = max(1, math.ceil(duration * self._fs / self._n - 1e-9)) if duration > 0 else None
-        self._stall_timeout = float(v["stall_timeout"])
+        duration = float(v['duration'])
+        self._last_chunk = (
+            max(1, math.ceil(duration * self._fs / self._n - 1e-9)) if duration > 0 else None
+        )
+        self._stall_timeout = float(v['stall_timeout'])
         self._gate = stamp_gate.StampGate.from_chunking(self._fs, self._n, self._window)
         self._gait_dirty = False
-        self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
+        self.add_on_set_parameters_callback(
+            common.validating_callback(PARAMETERS, self._accept_changes)
+        )
 
-        self._clock_pub = common.publisher(self, "/clock")
-        self._setpoint_pub = common.publisher(self, "setpoints")
-        self._ack_sub = common.subscription(self, "joint_power", self._on_ack, raw=True)
-        self._odom_sub = common.subscription(self, "odom", self._on_odom)
-        self._estop_sub = common.subscription(self, "estop", self._on_estop)
-        self._diag_pub = common.publisher(self, "/diagnostics")
+        self._clock_pub = common.publisher(self, '/clock')
+        self._setpoint_pub = common.publisher(self, 'setpoints')
+        self._ack_sub = common.subscription(self, 'joint_power', self._on_ack, raw=True)
+        self._odom_sub = common.subscription(self, 'odom', self._on_odom)
+        self._estop_sub = common.subscription(self, 'estop', self._on_estop)
+        self._diag_pub = common.publisher(self, '/diagnostics')
         self.validator = validation.InputValidator()
         self.estopped = False
         self.estops = 0
@@ -140,7 +247,9 @@ class KinematicsGenerator(Node):
         self._next_chunk = 0
         self._in_flight: dict[int, int] = {}  # chunk index -> stamp ns
         self._acked = 0
-        self._progress_wall = time.monotonic()  # last acknowledgement progress, or the start of the wait
+        self._progress_wall = (
+            time.monotonic()
+        )  # last acknowledgement progress, or the start of the wait
         self.stalls = 0
         self._stalled = False
         self.dropped = 0
@@ -148,32 +257,44 @@ class KinematicsGenerator(Node):
         self._started = False
         self._wall_start = 0.0
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self._timer = self.create_timer(0.002 if self._speed > 0 else 0.02, self._try_produce, clock=self._steady)
-        self._diag_timer = self.create_timer(DIAGNOSTICS_PERIOD, self._publish_diagnostics, clock=self._steady)
+        self._timer = self.create_timer(
+            0.002 if self._speed > 0 else 0.02, self._try_produce, clock=self._steady
+        )
+        self._diag_timer = self.create_timer(
+            DIAGNOSTICS_PERIOD, self._publish_diagnostics, clock=self._steady
+        )
         self.get_logger().info(
-            f"{self._n} samples/message at {self._fs:g} Hz, window {self._window}, "
-            f"speed {'max' if self._speed == 0 else f'{self._speed:g}x'}, "
-            f"duration {'forever' if self._last_chunk is None else f'{duration:g} s'}")
+            f'{self._n} samples/message at {self._fs:g} Hz, window {self._window}, '
+            f'speed {"max" if self._speed == 0 else f"{self._speed:g}x"}, '
+            f'duration {"forever" if self._last_chunk is None else f"{duration:g} s"}'
+        )
 
     # ---------------------------------------------------------------- parameters
     def _target(self) -> GaitTarget:
         g = self._gait_values
-        return GaitTarget.from_degrees(g["frequency"], g["roll_amplitude_deg"], g["pitch_amplitude_deg"],
-                                       g["phase_deg"], g["retraction_deg"])
+        return GaitTarget.from_degrees(
+            g['frequency'],
+            g['roll_amplitude_deg'],
+            g['pitch_amplitude_deg'],
+            g['phase_deg'],
+            g['retraction_deg'],
+        )
 
     def _accept_changes(self, params) -> str | None:
         for p in params:
             if p.name in GAIT_PARAMETERS:
                 self._gait_values[p.name] = float(p.value)
                 self._gait_dirty = True
-            elif p.name == "ramp_time":
+            elif p.name == 'ramp_time':
                 self._gait.ramp_time = float(p.value)
-            elif p.name == "max_chunks_in_flight":
+            elif p.name == 'max_chunks_in_flight':
                 self._window = int(p.value)
-            elif p.name == "speed_factor":
+            elif p.name == 'speed_factor':
                 # re-anchor pacing so the new factor applies from the current simulated time
                 self._speed = float(p.value)
-                self._wall_start = time.monotonic() - (self._gait.next_time / self._speed if self._speed else 0)
+                self._wall_start = time.monotonic() - (
+                    self._gait.next_time / self._speed if self._speed else 0
+                )
         return None
 
     # ---------------------------------------------------------------- flow control
@@ -181,7 +302,7 @@ class KinematicsGenerator(Node):
         stamp, problem = validation.decode_problem(trajectory_codec.decode_stamp, raw)
         if problem is None:
             problem = self._gate.grid_problem(stamp)
-        if not self.validator.accept("joint_power", problem):
+        if not self.validator.accept('joint_power', problem):
             self._reject()
             return
         index = self._gate.index(stamp)
@@ -191,27 +312,29 @@ class KinematicsGenerator(Node):
         for earlier in [k for k in self._in_flight if k < index]:
             self.dropped += 1
             del self._in_flight[earlier]
-            self.get_logger().warning(f"chunk {earlier} was never acknowledged (dropped)")
+            self.get_logger().warning(f'chunk {earlier} was never acknowledged (dropped)')
         del self._in_flight[index]
         self._acked += 1
         self._progress_wall = time.monotonic()
         if self._stalled:
             self._stalled = False
-            self.get_logger().info(f"lock-step resumed: chunk {index} acknowledged")
+            self.get_logger().info(f'lock-step resumed: chunk {index} acknowledged')
             self._publish_diagnostics()
         self._try_produce()
         self._check_done()
 
     def _on_odom(self, msg: Odometry) -> None:
         stamp = common.stamp_ns(msg.header.stamp)
-        if not self.validator.accept("odom", validation.odometry_problem(msg), stamp):
+        if not self.validator.accept('odom', validation.odometry_problem(msg), stamp):
             self._reject()
             return
         self._odom_stamp = max(self._odom_stamp, stamp)
         self._try_produce()
 
     def _reject(self) -> None:
-        self.get_logger().error(f"invalid input ignored: {self.validator.last_problem}", throttle_duration_sec=1.0)
+        self.get_logger().error(
+            f'invalid input ignored: {self.validator.last_problem}', throttle_duration_sec=1.0
+        )
         self._publish_diagnostics()
 
     # ---------------------------------------------------------------- e-stop
@@ -224,18 +347,26 @@ class KinematicsGenerator(Node):
             ramp = self._gait.ramp_time
             self._gait.set_target(SAFE_GAIT, ramp_time=0.0)  # at once, from the next chunk
             self._gait.ramp_time = ramp
-            self.get_logger().error(f"e-stop: streaming the safe gait from t = {self._gait.next_time:.3f} s")
+            self.get_logger().error(
+                f'e-stop: streaming the safe gait from t = {self._gait.next_time:.3f} s'
+            )
         else:
             self._gait_dirty = True  # ramp back to the commanded gait over ramp_time
-            self.get_logger().warning(f"e-stop released: ramping to the commanded gait from t = "
-                                      f"{self._gait.next_time:.3f} s")
+            self.get_logger().warning(
+                f'e-stop released: ramping to the commanded gait from t = '
+                f'{self._gait.next_time:.3f} s'
+            )
         self._publish_diagnostics()
 
     def _subscribers_matched(self) -> bool:
-        """Every node of ``wait_for_subscribers`` subscribes to setpoints and this writer has matched every
-        subscription it sees. The writer's own match count is what counts: an observer visible to another
-        process can still be unknown here, and a chunk published before the match would reach it only
-        through the 64-chunk transient-local history."""
+        """
+        Every node of ``wait_for_subscribers`` subscribes to setpoints and this writer has matched
+        every
+
+        subscription it sees. The writer's own match count is what counts: an observer visible to
+        another process can still be unknown here, and a chunk published before the match would
+        reach it only through the 64-chunk transient-local history.
+        """
         if not self._wait_names:
             return True
         infos = self.get_subscriptions_info_by_topic(self._setpoint_pub.topic_name)
@@ -243,8 +374,10 @@ class KinematicsGenerator(Node):
         if self._wait_names <= seen and self._setpoint_pub.get_subscription_count() >= len(infos):
             return True
         if time.monotonic() > self._wait_deadline:
-            self.get_logger().warning(f"starting without {sorted(self._wait_names - seen)}: not subscribed to "
-                                      f"setpoints after {SUBSCRIBER_TIMEOUT:g} s")
+            self.get_logger().warning(
+                f'starting without {sorted(self._wait_names - seen)}: not subscribed to '
+                f'setpoints after {SUBSCRIBER_TIMEOUT:g} s'
+            )
             self._wait_names = set()
             return True
         return False
@@ -274,9 +407,13 @@ class KinematicsGenerator(Node):
         chunk = self._gait.next_chunk(self._n)
         index = self._next_chunk
         if index == 0:
-            self._wall_start = time.monotonic()  # pacing and the realtime factor count from chunk 0
+            self._wall_start = (
+                time.monotonic()
+            )  # pacing and the realtime factor count from chunk 0
         first_sample = index * self._n
-        sample_ns = common.seconds_to_ns(np.arange(first_sample, first_sample + self._n) / self._fs)
+        sample_ns = common.seconds_to_ns(
+            np.arange(first_sample, first_sample + self._n) / self._fs
+        )
         stamp = int(sample_ns[0])
         both = (np.concatenate([a, a], axis=1) for a in (chunk.angle, chunk.rate, chunk.accel))
         msg = trajectory_codec.encode(stamp, self._names, sample_ns - stamp, [*both, None])
@@ -288,24 +425,33 @@ class KinematicsGenerator(Node):
         self._setpoint_pub.publish(msg)
 
     def _check_done(self) -> None:
-        if self._last_chunk is None or self._next_chunk < self._last_chunk or self._in_flight or self.done.done():
+        if (
+            self._last_chunk is None
+            or self._next_chunk < self._last_chunk
+            or self._in_flight
+            or self.done.done()
+        ):
             return
         wall = time.monotonic() - self._wall_start
         sim = self._last_chunk * self._n / self._fs
         self._clock_pub.publish(ClockMsg(clock=common.time_msg(common.seconds_to_ns(sim))))
         self.get_logger().info(
-            f"finished: chunks={self._last_chunk} samples={self._last_chunk * self._n} simulated={sim:.3f} s "
-            f"wall={wall:.3f} s realtime_factor={sim / wall if wall > 0 else float('inf'):.1f} "
-            f"dropped={self.dropped}")
+            f'finished: chunks={self._last_chunk} '
+            f'samples={self._last_chunk * self._n} simulated={sim:.3f} s '
+            f'wall={wall:.3f} s realtime_factor={sim / wall if wall > 0 else float("inf"):.1f} '
+            f'dropped={self.dropped}'
+        )
         self._publish_diagnostics()
         if self._exit_when_done:
             self.done.set_result(True)
 
-
     # ---------------------------------------------------------------- diagnostics
     def _stall(self) -> str | None:
-        """'lock-step stalled ...' while chunks are in flight and no acknowledgement progressed for
-        ``stall_timeout`` wall seconds (None = not stalled)."""
+        """
+        'lock-step stalled ...' while chunks are in flight and no acknowledgement progressed for
+
+        ``stall_timeout`` wall seconds (None = not stalled).
+        """
         waited = time.monotonic() - self._progress_wall
         limit = self._stall_timeout * (1.0 if self._acked else STARTUP_STALL_FACTOR)
         if not self._in_flight or waited < limit:
@@ -314,39 +460,72 @@ class KinematicsGenerator(Node):
         if not self._stalled:
             self._stalled = True
             self.stalls += 1
-            self.get_logger().error(f"lock-step stalled at chunk {oldest}: no acknowledgement for {waited:.1f} s")
-        return (f"lock-step stalled: chunk {oldest} (t={self._in_flight[oldest] / common.NS_PER_S:.3f} s) "
-                f"unacknowledged for {waited:.1f} s ({len(self._in_flight)} in flight, limit "
-                f"{limit:g} s)")
+            self.get_logger().error(
+                f'lock-step stalled at chunk {oldest}: no acknowledgement for {waited:.1f} s'
+            )
+        return (
+            f'lock-step stalled: chunk {oldest} '
+            f'(t={self._in_flight[oldest] / common.NS_PER_S:.3f} s) '
+            f'unacknowledged for {waited:.1f} s ({len(self._in_flight)} in flight, limit '
+            f'{limit:g} s)'
+        )
 
     def _publish_diagnostics(self) -> None:
-        finished = self._last_chunk is not None and self._next_chunk >= self._last_chunk and not self._in_flight
-        state = "ESTOP" if self.estopped else "DONE" if finished else "RUNNING" if self._started else "WAITING"
-        level, message = diagnostics.OK, f"{state.lower()}: {self._next_chunk} chunks published"
+        finished = (
+            self._last_chunk is not None
+            and self._next_chunk >= self._last_chunk
+            and not self._in_flight
+        )
+        state = (
+            'ESTOP'
+            if self.estopped
+            else 'DONE'
+            if finished
+            else 'RUNNING'
+            if self._started
+            else 'WAITING'
+        )
+        level, message = diagnostics.OK, f'{state.lower()}: {self._next_chunk} chunks published'
         problems = []
         if self.estopped:
-            problems.append("e-stop: streaming the safe gait")
+            problems.append('e-stop: streaming the safe gait')
         if self.dropped:
-            problems.append(f"{self.dropped} chunk(s) never acknowledged")
+            problems.append(f'{self.dropped} chunk(s) never acknowledged')
         if self.validator.total_rejected:
             problems.append(self.validator.summary())
         if problems:
-            level, message = diagnostics.WARN, "; ".join([message, *problems])
+            level, message = diagnostics.WARN, '; '.join([message, *problems])
         stall = self._stall()
         if stall:
-            level, message = diagnostics.ERROR, "; ".join([stall, message, *problems])
-        values = [("state", state), ("chunks", self._next_chunk), ("acknowledged", self._acked),
-                  ("in_flight", len(self._in_flight)), ("dropped", self.dropped), ("estops", self.estops),
-                  ("ignored_acks", self.ignored_acks), ("sim_time_s", f"{self._gait.next_time:.6f}"),
-                  ("stalled", str(bool(stall)).lower()), ("stalls", self.stalls),
-                  *self.validator.diagnostic_values()]
-        self._diag_pub.publish(common.diagnostic_array(self, "generator", level, message, values,
-                                                       common.seconds_to_ns(self._gait.next_time)))
+            level, message = diagnostics.ERROR, '; '.join([stall, message, *problems])
+        values = [
+            ('state', state),
+            ('chunks', self._next_chunk),
+            ('acknowledged', self._acked),
+            ('in_flight', len(self._in_flight)),
+            ('dropped', self.dropped),
+            ('estops', self.estops),
+            ('ignored_acks', self.ignored_acks),
+            ('sim_time_s', f'{self._gait.next_time:.6f}'),
+            ('stalled', str(bool(stall)).lower()),
+            ('stalls', self.stalls),
+            *self.validator.diagnostic_values(),
+        ]
+        self._diag_pub.publish(
+            common.diagnostic_array(
+                self,
+                'generator',
+                level,
+                message,
+                values,
+                common.seconds_to_ns(self._gait.next_time),
+            )
+        )
 
 
 def main(args=None) -> int:
     return common.run_node(KinematicsGenerator, args)
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     raise SystemExit(main())

@@ -1,13 +1,21 @@
-"""An exit timer that fires while the GIL is held: a POSIX timer whose expiry calls libc ``_exit(code)``.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+An exit timer that fires while the GIL is held.
+
+A POSIX timer whose expiry calls libc ``_exit(code)``.
 
 Why: Fast DDS can deadlock inside participant destruction (``rmw_destroy_node`` ->
-``DomainParticipant::set_listener`` spinning against a discovery callback of a peer that exits at the same
-moment). rclpy makes that call without releasing the GIL, so no Python thread (a watchdog, a signal handler)
-ever runs again; only native threads do (faulthandler's, and this timer's). glibc runs a ``SIGEV_THREAD``
-timer's function on a thread of its own, with the timer's ``sigval`` as the one argument: with ``_exit`` as
-the function and the exit code as the value, the process ends with that code however stuck its main thread is.
+``DomainParticipant::set_listener`` spinning against a discovery callback of a peer that exits at
+the same moment). rclpy makes that call without releasing the GIL, so no Python thread (a watchdog,
+a signal handler) ever runs again; only native threads do (faulthandler's, and this timer's). glibc
+runs a ``SIGEV_THREAD`` timer's function on a thread of its own, with the timer's ``sigval`` as the
+one argument: with ``_exit`` as the function and the exit code as the value, the process ends with
+    that code however stuck its main thread is.
 
-Linux/glibc only; :func:`arm_exit_timer` returns None elsewhere and the caller falls back to faulthandler.
+Linux/glibc only; :func:`arm_exit_timer` returns None elsewhere and the caller falls back to
+faulthandler.
 """
 
 from __future__ import annotations
@@ -19,30 +27,42 @@ _CLOCK_MONOTONIC = 1
 
 
 class _SigevThread(ctypes.Structure):
-    _fields_ = [("function", ctypes.c_void_p), ("attribute", ctypes.c_void_p)]
+    _fields_ = [('function', ctypes.c_void_p), ('attribute', ctypes.c_void_p)]
 
 
 class _SigevUnion(ctypes.Union):
-    _fields_ = [("pad", ctypes.c_int * 12), ("thread", _SigevThread)]
+    _fields_ = [('pad', ctypes.c_int * 12), ('thread', _SigevThread)]
 
 
 class _Sigevent(ctypes.Structure):
-    """``struct sigevent`` (64 bytes on 64-bit Linux): sigval, signo, notify, then the notify union."""
+    """
+    ``struct sigevent`` (64 bytes on 64-bit Linux).
 
-    _fields_ = [("value", ctypes.c_void_p), ("signo", ctypes.c_int), ("notify", ctypes.c_int),
-                ("un", _SigevUnion)]
+    Sigval, signo, notify, then the notify union.
+    """
+
+    _fields_ = [
+        ('value', ctypes.c_void_p),
+        ('signo', ctypes.c_int),
+        ('notify', ctypes.c_int),
+        ('un', _SigevUnion),
+    ]
 
 
 class _Timespec(ctypes.Structure):
-    _fields_ = [("sec", ctypes.c_long), ("nsec", ctypes.c_long)]
+    _fields_ = [('sec', ctypes.c_long), ('nsec', ctypes.c_long)]
 
 
 class _Itimerspec(ctypes.Structure):
-    _fields_ = [("interval", _Timespec), ("value", _Timespec)]
+    _fields_ = [('interval', _Timespec), ('value', _Timespec)]
 
 
 class ExitTimer:
-    """An armed timer: the process ``_exit``s with ``code`` when it expires, unless :meth:`cancel` ran first."""
+    """
+    An armed timer: the process ``_exit``s with ``code`` when it expires.
+
+    Unless :meth:`cancel` ran first.
+    """
 
     def __init__(self, libc, timer_id: ctypes.c_void_p):
         self._libc, self._timer_id = libc, timer_id
@@ -55,16 +75,20 @@ class ExitTimer:
 
 def _libc():
     libc = ctypes.CDLL(None, use_errno=True)
-    for name in ("timer_create", "timer_settime", "timer_delete", "_exit"):
+    for name in ('timer_create', 'timer_settime', 'timer_delete', '_exit'):
         if not hasattr(libc, name):  # glibc < 2.34 keeps the timer calls in librt
-            libc = ctypes.CDLL("librt.so.1", use_errno=True)
+            libc = ctypes.CDLL('librt.so.1', use_errno=True)
             break
     return libc
 
 
 def arm_exit_timer(seconds: float, code: int) -> ExitTimer | None:
-    """End the process with exit status ``code`` after ``seconds`` wall seconds (monotonic clock), from a
-    native thread, GIL or not. Returns the timer (keep it to cancel) or None where it cannot be armed."""
+    """
+    End the process with exit status ``code`` after ``seconds`` wall seconds (monotonic clock).
+
+    From a native thread, GIL or not. Returns the timer (keep it to cancel) or None where it cannot
+    be armed.
+    """
     if ctypes.sizeof(_Sigevent) != 64:
         return None
     try:

@@ -1,131 +1,212 @@
-"""power_monitor: joint power, wingbeat-cycle mean, energy and a battery model from estimated torques.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-Subscribes ``estimated_torques`` and ``odom``; publishes ``joint_power`` (per chunk; also the generator's
-lock-step acknowledgement), ``power_summary``, ``battery`` and ``/diagnostics``. See docs/interfaces.md.
+"""
+power_monitor: joint power, wingbeat-cycle mean, energy and a battery model from estimated torques.
+
+Subscribes ``estimated_torques`` and ``odom``; publishes ``joint_power`` (per chunk; also the
+generator's lock-step acknowledgement), ``power_summary``, ``battery`` and ``/diagnostics``. See
+docs/interfaces.md.
 
 The joint columns are always the blade-element ``tau*qdot``. The ``total`` column (energy counter,
-battery) is the vehicle's power: in a chunk whose ``odom`` says air it is the aerial model (paper eq 26,
-:func:`wing_model.mission.energy.aerial_phase_power`) at the odom speed, in water (or without odom) the
-sum of the joint powers. Odometry pairing is the force estimator's rule: the latest ``odom`` stamped at
-or before the chunk; with ``wait_for_odometry`` a chunk is held until an ``odom`` stamped at or after it
-arrived, so the numbers depend only on message contents. Inputs are validated
-(wing_model.interfaces.validation): a chunk that does not decode, lacks six joints x (positions, velocities,
-effort) in every point, holds a non-finite value, has non-increasing ``time_from_start`` or a stamp not
-after the previous chunk's is skipped and counted (``invalid_inputs``), as are bad ``odom`` and
-``joint_states`` messages; chunk stamps also go through the stamp gate (wing_model.interfaces.stamp_gate:
-on the generator's grid, within the in-flight window), and a joint state stamped beyond that window is
-refused. With ``power_source: measured`` the states are paired with a chunk by stamp
-(:func:`wing_model.power_stream.measured_at`; docs/hardware_interface.md, "Measured power").
+battery) is the vehicle's power: in a chunk whose ``odom`` says air it is the aerial model (paper
+eq 26, :func:`wing_model.mission.energy.aerial_phase_power`) at the odom speed, in water (or
+without odom) the sum of the joint powers. Odometry pairing is the force estimator's rule: the
+latest ``odom`` stamped at or before the chunk; with ``wait_for_odometry`` a chunk is held until an
+``odom`` stamped at or after it arrived, so the numbers depend only on message contents. Inputs are
+validated (wing_model.interfaces.validation): a chunk that does not decode, lacks six joints x
+    (positions, velocities,
+effort) in every point, holds a non-finite value, has non-increasing ``time_from_start`` or a stamp
+not after the previous chunk's is skipped and counted (``invalid_inputs``), as are bad ``odom`` and
+``joint_states`` messages; chunk stamps also go through the stamp gate
+(wing_model.interfaces.stamp_gate: on the generator's grid, within the in-flight window), and a
+joint state stamped beyond that window is refused. With ``power_source: measured`` the states are
+paired with a chunk by stamp (:func:`wing_model.power_stream.measured_at`;
+docs/hardware_interface.md, "Measured power").
 """
 
 from __future__ import annotations
 
+from collections import deque
 import math
 import sys
 import time
-from collections import deque
 
 import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 # isort: split
 
+from nav_msgs.msg import Odometry  # noqa: I100 (after the ROS environment fix)
 import numpy as np
-from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import BatteryState, JointState
-
-from wing_model.interfaces import diagnostics, joint_state_codec, stamp_gate, trajectory_codec, validation
+from wing_model.interfaces import (
+    diagnostics,
+    joint_state_codec,
+    stamp_gate,
+    trajectory_codec,
+    validation,
+)
 from wing_model.mission.energy import AERIAL_POWER_INPUTS, vehicle_aerial_power
 from wing_model.nodes import common, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.flow import FlowTimeline, medium_of
-from wing_model.power_stream import PowerAccumulator, measured_at
+from wing_model.power_stream import measured_at, PowerAccumulator
 
 #: Fields every estimated_torques point must hold for all six joints.
-REQUIRED = ("positions", "velocities", "effort")
-POWER_SOURCES = ("commanded", "measured")
-#: joint_states reader history: more than the largest window (32 chunks) of the mission's 180-sample chunks
-#: can hold, so a burst of measured states is never dropped before the monitor takes it (docs/hardware_interface.md)
+REQUIRED = ('positions', 'velocities', 'effort')
+POWER_SOURCES = ('commanded', 'measured')
+#: joint_states reader history: more than the largest window (32 chunks) of the mission's
+#:     180-sample chunks
+#: can hold, so a burst of measured states is never dropped before the monitor takes it
+#: (docs/hardware_interface.md)
 STATES_DEPTH = 5000
 
 PARAMETERS = [
-    P("power_source", Parameter.Type.STRING, common.plain_descriptor(
-        "'commanded': tau*qdot of estimated_torques; 'measured': velocity and effort of joint_states (the "
-        "actuators or mock_actuator) interpolated at the chunk's sample times", read_only=True,
-        choices=POWER_SOURCES), lambda v: None if v in POWER_SOURCES else f"use one of {', '.join(POWER_SOURCES)}"),
-    P("battery_capacity", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Battery capacity, Ah", 0.0, 1000.0, read_only=True), common.positive),
-    P("battery_voltage", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Battery nominal voltage, V (constant-voltage model)", 0.0, 1000.0, read_only=True), common.positive),
-    P("drivetrain_efficiency", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Battery energy per joint energy drawn = 1 / efficiency", 0.0, 1.0, read_only=True), common.positive),
-    P("power_limit", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Diagnostics WARN when the cycle-mean total power exceeds this, W", 0.0, 1.0e6)),
-    P("stale_timeout", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Diagnostics ERROR when no estimated_torques arrived for this long (wall clock), s", 0.0, 3600.0),
-      common.positive),
-    P("diagnostics_period", Parameter.Type.DOUBLE, common.float_descriptor(
-        "Wall-clock period of /diagnostics, s (also sent at once on a level change)", 0.0, 60.0),
-      common.positive),
-    P("wait_for_odometry", Parameter.Type.BOOL, common.plain_descriptor(
-        "Hold each chunk until an odom stamped >= its stamp arrives; the medium and speed are those of the "
-        "latest odom stamped <= the chunk stamp (as the force estimator)", read_only=True)),
+    P(
+        'power_source',
+        Parameter.Type.STRING,
+        common.plain_descriptor(
+            "'commanded': tau*qdot of estimated_torques; 'measured': "
+            'velocity and effort of joint_states (the '
+            "actuators or mock_actuator) interpolated at the chunk's sample times",
+            read_only=True,
+            choices=POWER_SOURCES,
+        ),
+        lambda v: None if v in POWER_SOURCES else f'use one of {", ".join(POWER_SOURCES)}',
+    ),
+    P(
+        'battery_capacity',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor('Battery capacity, Ah', 0.0, 1000.0, read_only=True),
+        common.positive,
+    ),
+    P(
+        'battery_voltage',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Battery nominal voltage, V (constant-voltage model)', 0.0, 1000.0, read_only=True
+        ),
+        common.positive,
+    ),
+    P(
+        'drivetrain_efficiency',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Battery energy per joint energy drawn = 1 / efficiency', 0.0, 1.0, read_only=True
+        ),
+        common.positive,
+    ),
+    P(
+        'power_limit',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Diagnostics WARN when the cycle-mean total power exceeds this, W', 0.0, 1.0e6
+        ),
+    ),
+    P(
+        'stale_timeout',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Diagnostics ERROR when no estimated_torques arrived for this long (wall clock), s',
+            0.0,
+            3600.0,
+        ),
+        common.positive,
+    ),
+    P(
+        'diagnostics_period',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Wall-clock period of /diagnostics, s (also sent at once on a level change)', 0.0, 60.0
+        ),
+        common.positive,
+    ),
+    P(
+        'wait_for_odometry',
+        Parameter.Type.BOOL,
+        common.plain_descriptor(
+            'Hold each chunk until an odom stamped >= its stamp arrives; '
+            'the medium and speed are those of the '
+            'latest odom stamped <= the chunk stamp (as the force estimator)',
+            read_only=True,
+        ),
+    ),
 ]
 
 
-#: The keyword arguments of ``vehicle_aerial_power`` (eq 26) -> the shared constants (config/guillemot.yaml,
-#: key /**) that give them.
-AERIAL_PARAMETER_OF = {"mass": "vehicle.mass", "hull_diameter": "vehicle.hull_diameter",
-                       "k_induced": "model.k_induced", "cd_profile": "model.cd_profile",
-                       "cd_body": "model.cd_body", "rho_air": "environment.rho_air", "g": "environment.g",
-                       "profile_power": "model.profile_power"}
+#: The keyword arguments of ``vehicle_aerial_power`` (eq 26) -> the shared constants
+#: (config/guillemot.yaml, key /**) that give them.
+AERIAL_PARAMETER_OF = {
+    'mass': 'vehicle.mass',
+    'hull_diameter': 'vehicle.hull_diameter',
+    'k_induced': 'model.k_induced',
+    'cd_profile': 'model.cd_profile',
+    'cd_body': 'model.cd_body',
+    'rho_air': 'environment.rho_air',
+    'g': 'environment.g',
+    'profile_power': 'model.profile_power',
+}
 assert set(AERIAL_PARAMETER_OF) == set(AERIAL_POWER_INPUTS)
-PARAMETERS += vehicle_parameters.constants("model.power_mode", "vehicle.semi_span", "vehicle.chord",
-                                           *AERIAL_PARAMETER_OF.values())
+PARAMETERS += vehicle_parameters.constants(
+    'model.power_mode', 'vehicle.semi_span', 'vehicle.chord', *AERIAL_PARAMETER_OF.values()
+)
 
 
 class PowerMonitor(Node):
     """Integrates joint power per chunk (numbers from message stamps only: deterministic)."""
 
     def __init__(self):
-        super().__init__("power_monitor")
+        super().__init__('power_monitor')
         v = common.declare_all(self, PARAMETERS)
         self._v = v
-        self._acc = PowerAccumulator(v["model.power_mode"])
-        self._capacity_j = v["battery_capacity"] * 3600.0 * v["battery_voltage"]
-        self.add_on_set_parameters_callback(common.validating_callback(PARAMETERS, self._accept_changes))
+        self._acc = PowerAccumulator(v['model.power_mode'])
+        self._capacity_j = v['battery_capacity'] * 3600.0 * v['battery_voltage']
+        self.add_on_set_parameters_callback(
+            common.validating_callback(PARAMETERS, self._accept_changes)
+        )
 
-        self._power_pub = common.publisher(self, "joint_power")
-        self._summary_pub = common.publisher(self, "power_summary")
-        self._battery_pub = common.publisher(self, "battery")
-        self._diag_pub = common.publisher(self, "/diagnostics")
-        common.subscription(self, "estimated_torques", self._on_torques, raw=True)
-        common.subscription(self, "odom", self._on_odom)
-        self._wait_odom = bool(v["wait_for_odometry"])
+        self._power_pub = common.publisher(self, 'joint_power')
+        self._summary_pub = common.publisher(self, 'power_summary')
+        self._battery_pub = common.publisher(self, 'battery')
+        self._diag_pub = common.publisher(self, '/diagnostics')
+        common.subscription(self, 'estimated_torques', self._on_torques, raw=True)
+        common.subscription(self, 'odom', self._on_odom)
+        self._wait_odom = bool(v['wait_for_odometry'])
         self._aerial = {kw: v[name] for kw, name in AERIAL_PARAMETER_OF.items()}
         self._aerial_power: dict[float, float] = {}  # speed m/s -> eq 26 total W
         self._odom = FlowTimeline(wait=self._wait_odom)
-        self._measured = v["power_source"] == "measured"
-        self._pending: deque = deque()  # chunks waiting for odom and/or joint_states up to their last sample
-        self._states: list[tuple[int, np.ndarray]] = []  # (stamp ns, (3, 6) position, velocity, effort)
+        self._measured = v['power_source'] == 'measured'
+        self._pending: deque = (
+            deque()
+        )  # chunks waiting for odom and/or joint_states up to their last sample
+        self._states: list[
+            tuple[int, np.ndarray]
+        ] = []  # (stamp ns, (3, 6) position, velocity, effort)
         self._state_names: list[str] | None = None
         self.validator = validation.InputValidator()
-        self._gate = stamp_gate.from_argv(sys.argv, self.get_namespace())  # chunk stamps: grid and window
-        self.validator.set_gate("estimated_torques", self._gate)
-        self._sim_time = bool(self.get_parameter("use_sim_time").value)
+        self._gate = stamp_gate.from_argv(
+            sys.argv, self.get_namespace()
+        )  # chunk stamps: grid and window
+        self.validator.set_gate('estimated_torques', self._gate)
+        self._sim_time = bool(self.get_parameter('use_sim_time').value)
         self.state_gaps = 0  # chunk samples without a measured state within two sample periods
         if self._measured:
-            common.subscription(self, "joint_states", self._on_joint_state, raw=True, depth=STATES_DEPTH)
+            common.subscription(
+                self, 'joint_states', self._on_joint_state, raw=True, depth=STATES_DEPTH
+            )
 
         self._level = None  # the first chunk's level is published at once
-        self._message = "waiting for estimated_torques"
+        self._message = 'waiting for estimated_torques'
         self._last_input = None
         self._last_stamp = 0
         self.invalid = 0
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self._timer = self.create_timer(v["diagnostics_period"], self._publish_diagnostics, clock=self._steady)
+        self._timer = self.create_timer(
+            v['diagnostics_period'], self._publish_diagnostics, clock=self._steady
+        )
 
     def _accept_changes(self, params) -> str | None:
         for p in params:
@@ -135,86 +216,129 @@ class PowerMonitor(Node):
 
     # ------------------------------------------------------------------ chunks
     def _reject(self) -> None:
-        """Count the input the validator just refused and report it (ERROR until the next good chunk)."""
+        """
+        Count the input the validator just refused and report it.
+
+        (ERROR until the next good chunk).
+        """
         self.invalid += 1
-        self.get_logger().error(f"invalid input ignored: {self.validator.last_problem}", throttle_duration_sec=1.0)
-        self._set_level(diagnostics.ERROR, f"invalid input: {self.validator.last_problem}")
+        self.get_logger().error(
+            f'invalid input ignored: {self.validator.last_problem}', throttle_duration_sec=1.0
+        )
+        self._set_level(diagnostics.ERROR, f'invalid input: {self.validator.last_problem}')
 
     def _on_torques(self, raw: bytes) -> None:
         self._last_input = time.monotonic()
         traj, problem = validation.decode_problem(trajectory_codec.decode, raw)
         if problem is None:
-            problem = validation.trajectory_problem(traj, n_joints=validation.N_JOINTS, required=REQUIRED)
+            problem = validation.trajectory_problem(
+                traj, n_joints=validation.N_JOINTS, required=REQUIRED
+            )
         # the stamp must be after the previous accepted chunk's stamp
-        if not self.validator.accept("estimated_torques", problem, None if problem else traj.stamp,
-                                     now_ns=common.sim_now_ns(self, self._sim_time)):
+        if not self.validator.accept(
+            'estimated_torques',
+            problem,
+            None if problem else traj.stamp,
+            now_ns=common.sim_now_ns(self, self._sim_time),
+        ):
             self._reject()
             return
         self._pending.append(traj)
         self._drain()
 
     def _state_ahead(self, stamp: int) -> str | None:
-        """Why a joint state stamped ``stamp`` ns is beyond the in-flight window ahead of the clock and the
-        last chunk (None = it is not, or no gate): such a state would end every pairing, so it is refused."""
+        """
+        Why a joint state stamped ``stamp`` ns is beyond the in-flight window ahead of the clock
+        and the
+
+        last chunk (None = it is not, or no gate): such a state would end every pairing, so it is
+            refused.
+        """
         if self._gate is None:
             return None
         reference = self._gate.reference_ns(common.sim_now_ns(self, self._sim_time))
         if reference == 0:
-            return (f"stamp {stamp} ns beyond the planned run ({self._gate.first_bound_ns} ns)"
-                    if stamp > self._gate.first_bound_ns else None)
+            return (
+                f'stamp {stamp} ns beyond the planned run ({self._gate.first_bound_ns} ns)'
+                if stamp > self._gate.first_bound_ns
+                else None
+            )
         return self._gate.ahead_problem(stamp, reference)
 
     def _on_odom(self, msg: Odometry) -> None:
         stamp = common.stamp_ns(msg.header.stamp)
-        # Same checks as the force estimator: a bad flow condition must never reach the energy counter.
-        if not self.validator.accept("odom", validation.odometry_problem(msg), stamp):
+        # Same checks as the force estimator: a bad flow condition must never reach the energy
+        #     counter.
+        if not self.validator.accept('odom', validation.odometry_problem(msg), stamp):
             self._reject()
             return
         self._odom.add(stamp, medium_of(msg.pose.pose.position.z), msg.twist.twist.linear.x)
         self._drain()
 
     def _flow(self, stamp: int) -> tuple[str, float] | None | bool:
-        """(medium, speed) of the chunk stamped ``stamp`` ns; False = no odometry known (joint sum);
-        None = wait for odometry."""
+        """
+        (medium, speed) of the chunk stamped ``stamp`` ns; False = no odometry known (joint sum).
+
+        None = wait for odometry.
+        """
         if self._odom.empty and not self._wait_odom:
             return False
         return self._odom.at(stamp)
 
     def _total_power(self, flow) -> float | None:
-        """Vehicle power for a chunk in ``flow``: eq 26 in air (W), None = the sum of the joint powers."""
-        if not flow or flow[0] != "air":
+        """
+        Vehicle power for a chunk in ``flow``.
+
+        Eq 26 in air (W), None = the sum of the joint powers.
+        """
+        if not flow or flow[0] != 'air':
             return None
         speed = flow[1]
         if speed not in self._aerial_power:
             if speed <= 0.0:
-                self.get_logger().warning(f"odom in air with forward speed {speed:g} m/s: eq 26 needs > 0; "
-                                          "counting the joint power", throttle_duration_sec=5.0)
+                self.get_logger().warning(
+                    f'odom in air with forward speed {speed:g} m/s: eq 26 needs > 0; '
+                    'counting the joint power',
+                    throttle_duration_sec=5.0,
+                )
                 return None
             v = self._v
-            self._aerial_power[speed] = float(vehicle_aerial_power(speed, v["vehicle.semi_span"], v["vehicle.chord"],
-                                                                   **self._aerial).total)
+            self._aerial_power[speed] = float(
+                vehicle_aerial_power(
+                    speed, v['vehicle.semi_span'], v['vehicle.chord'], **self._aerial
+                ).total
+            )
         return self._aerial_power[speed]
 
     def _on_joint_state(self, raw: bytes) -> None:
         msg, problem = validation.decode_problem(joint_state_codec.decode_joint_state, raw)
         if problem is None:
             if self._states and msg.stamp == self._states[-1][0]:
-                return  # a held state re-sent at frozen simulated time (docs/hardware_interface.md)
-            problem = validation.joint_state_problem(msg, expected_names=self._state_names,
-                                                     n_joints=validation.N_JOINTS,
-                                                     required=("position", "velocity", "effort"))
+                # a held state re-sent at frozen simulated time (docs/hardware_interface.md)
+                return
+            problem = validation.joint_state_problem(
+                msg,
+                expected_names=self._state_names,
+                n_joints=validation.N_JOINTS,
+                required=('position', 'velocity', 'effort'),
+            )
             problem = problem or self._state_ahead(msg.stamp)
         stamp = None if problem else msg.stamp
-        if not self.validator.accept("joint_states", problem, stamp):
+        if not self.validator.accept('joint_states', problem, stamp):
             self._reject()
             return
         self._state_names = self._state_names or list(msg.name)
-        self._states.append((stamp, np.array([msg.position, msg.velocity, msg.effort], dtype=float)))
+        self._states.append(
+            (stamp, np.array([msg.position, msg.velocity, msg.effort], dtype=float))
+        )
         self._drain()
 
     def _drain(self) -> None:
-        """Process pending chunks in order once their odometry is known and, with measured power, once the
-        joint states cover their sample times."""
+        """
+        Process pending chunks in order once their odometry is known and, with measured power.
+
+        Once the joint states cover their sample times.
+        """
         while self._pending:
             flow = self._flow(self._pending[0].stamp)
             if flow is None:
@@ -229,8 +353,11 @@ class PowerMonitor(Node):
                 order = [self._state_names.index(n) for n in traj.joint_names]
             except ValueError:
                 self.invalid += 1
-                self._set_level(diagnostics.ERROR, f"invalid input: joint_states names {self._state_names} "
-                                f"lack some of {traj.joint_names}")
+                self._set_level(
+                    diagnostics.ERROR,
+                    f'invalid input: joint_states names {self._state_names} '
+                    f'lack some of {traj.joint_names}',
+                )
                 continue
             t = np.array([s[0] for s in self._states], dtype=np.int64)
             data = np.stack([s[1] for s in self._states])[:, :, order]  # (M, 3, 6)
@@ -238,18 +365,25 @@ class PowerMonitor(Node):
             at = measured_at(traj.times, t, data, 2 * period)
             if at.gaps:
                 self.state_gaps += at.gaps
-                self.get_logger().warning(f"joint_states: {at.gaps} samples of chunk {traj.stamp} ns without a "
-                                          f"state within two sample periods ({self.state_gaps} so far)",
-                                          throttle_duration_sec=1.0)
+                self.get_logger().warning(
+                    f'joint_states: {at.gaps} samples of chunk {traj.stamp} ns without a '
+                    f'state within two sample periods ({self.state_gaps} so far)',
+                    throttle_duration_sec=1.0,
+                )
             traj.positions, traj.velocities, traj.effort = at.position, at.velocity, at.effort
-            keep = max(int(np.searchsorted(t, traj.times[-1], side="right")) - 1, 0)
+            keep = max(int(np.searchsorted(t, traj.times[-1], side='right')) - 1, 0)
             del self._states[:keep]
             self._process(traj, flow)
 
     def _process(self, traj, flow) -> None:
-        chunk = self._acc.add(traj.times, traj.effort, traj.velocities, roll=traj.positions[:, 3],
-                              total_power=self._total_power(flow))
-        names = [*traj.joint_names, "total"]
+        chunk = self._acc.add(
+            traj.times,
+            traj.effort,
+            traj.velocities,
+            roll=traj.positions[:, 3],
+            total_power=self._total_power(flow),
+        )
+        names = [*traj.joint_names, 'total']
         end_ns = int(traj.times[-1])
         self._last_stamp = end_ns
         summary = JointState(name=names)
@@ -258,33 +392,42 @@ class PowerMonitor(Node):
         summary.velocity = chunk.cycle_mean.tolist()
         self._summary_pub.publish(summary)
         self._battery_pub.publish(self._battery(end_ns, chunk))
-        # joint_power last: it is the generator's acknowledgement, so everything above is out before
-        self._power_pub.publish(trajectory_codec.encode(
-            traj.stamp, names, traj.offsets, [chunk.energy, chunk.power, None, None]))
+        # joint_power last: it is the generator's acknowledgement, so everything above is out
+        #     before
+        self._power_pub.publish(
+            trajectory_codec.encode(
+                traj.stamp, names, traj.offsets, [chunk.energy, chunk.power, None, None]
+            )
+        )
         total_mean = float(chunk.cycle_mean[-1])
-        if total_mean > self._v["power_limit"]:
-            self._set_level(diagnostics.WARN,
-                            f"cycle-mean power {total_mean:.3f} W above limit {self._v['power_limit']:g} W")
+        if total_mean > self._v['power_limit']:
+            self._set_level(
+                diagnostics.WARN,
+                f'cycle-mean power {total_mean:.3f} W above limit {self._v["power_limit"]:g} W',
+            )
         else:
-            self._set_level(diagnostics.OK, f"cycle-mean power {total_mean:.3f} W")
+            self._set_level(diagnostics.OK, f'cycle-mean power {total_mean:.3f} W')
 
     def _battery(self, stamp: int, chunk) -> BatteryState:
-        used = float(chunk.energy[-1, -1]) / self._v["drivetrain_efficiency"]
-        volts = float(self._v["battery_voltage"])
+        used = float(chunk.energy[-1, -1]) / self._v['drivetrain_efficiency']
+        volts = float(self._v['battery_voltage'])
         msg = BatteryState()
         msg.header.stamp = common.time_msg(stamp)
         msg.voltage = volts
-        msg.current = -float(chunk.chunk_mean_total) / self._v["drivetrain_efficiency"] / volts
-        msg.capacity = msg.design_capacity = float(self._v["battery_capacity"])
+        msg.current = -float(chunk.chunk_mean_total) / self._v['drivetrain_efficiency'] / volts
+        msg.capacity = msg.design_capacity = float(self._v['battery_capacity'])
         msg.charge = max(self._capacity_j - used, 0.0) / (3600.0 * volts)
         msg.percentage = msg.charge / msg.capacity
         msg.power_supply_status = BatteryState.POWER_SUPPLY_STATUS_DISCHARGING
-        msg.power_supply_health = (BatteryState.POWER_SUPPLY_HEALTH_GOOD if msg.charge > 0
-                                   else BatteryState.POWER_SUPPLY_HEALTH_DEAD)
+        msg.power_supply_health = (
+            BatteryState.POWER_SUPPLY_HEALTH_GOOD
+            if msg.charge > 0
+            else BatteryState.POWER_SUPPLY_HEALTH_DEAD
+        )
         msg.power_supply_technology = BatteryState.POWER_SUPPLY_TECHNOLOGY_UNKNOWN
         msg.present = True
         msg.temperature = math.nan  # not modelled
-        msg.location = "hull"
+        msg.location = 'hull'
         return msg
 
     # ------------------------------------------------------------------ diagnostics
@@ -295,22 +438,32 @@ class PowerMonitor(Node):
             self._publish_diagnostics()
 
     def _publish_diagnostics(self) -> None:
-        if (self._last_input is not None and time.monotonic() - self._last_input > self._v["stale_timeout"]
-                and self._level != diagnostics.ERROR):
-            self._level, self._message = diagnostics.ERROR, (
-                f"stale: no estimated_torques for more than {self._v['stale_timeout']:g} s")
-        values = (("energy_used_J", f"{self._acc.total_energy:.6g}"),
-                  ("cycle_mean_power_W", f"{self._acc.cycle_mean_total:.6g}"),
-                  ("chunks", self._acc.chunks), ("invalid_inputs", self.invalid),
-                  ("measured_gaps", self.state_gaps),
-                  ("sim_time_s", f"{self._last_stamp / common.NS_PER_S:.6f}"))
+        if (
+            self._last_input is not None
+            and time.monotonic() - self._last_input > self._v['stale_timeout']
+            and self._level != diagnostics.ERROR
+        ):
+            self._level, self._message = (
+                diagnostics.ERROR,
+                (f'stale: no estimated_torques for more than {self._v["stale_timeout"]:g} s'),
+            )
+        values = (
+            ('energy_used_J', f'{self._acc.total_energy:.6g}'),
+            ('cycle_mean_power_W', f'{self._acc.cycle_mean_total:.6g}'),
+            ('chunks', self._acc.chunks),
+            ('invalid_inputs', self.invalid),
+            ('measured_gaps', self.state_gaps),
+            ('sim_time_s', f'{self._last_stamp / common.NS_PER_S:.6f}'),
+        )
         level = diagnostics.OK if self._level is None else self._level
-        self._diag_pub.publish(common.diagnostic_array(self, "power", level, self._message, values, self._last_stamp))
+        self._diag_pub.publish(
+            common.diagnostic_array(self, 'power', level, self._message, values, self._last_stamp)
+        )
 
 
 def main(args=None) -> int:
     return common.run_node(PowerMonitor, args)
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     raise SystemExit(main())

@@ -1,8 +1,13 @@
-"""Joint kinematics, rotation matrices and wing angular velocity / acceleration (paper eqs 1-3, 9-13).
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+Joint kinematics, rotation matrices and wing angular velocity / acceleration (paper eqs 1-3, 9-13).
 
 Conventions (see docs/model.md):
 
-* Body axes XYZ: X forward, Y starboard, Z down. Wing axes xyz coincide with XYZ at zero joint angles.
+* Body axes XYZ: X forward, Y starboard, Z down. Wing axes xyz coincide with XYZ at zero joint
+  angles.
 * Joint vector q = [roll φ, pitch θ, retraction β] on the last axis.
 * ``R = Rβ Rθ Rφ`` maps body components to wing components, ``v_wing = R @ v_body``:
   Rφ is a frame rotation about X by +φ (positive roll moves the starboard tip down: a downstroke),
@@ -16,7 +21,6 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-
 from wing_model.physics.scratch import fresh, give
 
 
@@ -28,26 +32,39 @@ class JointKinematics(NamedTuple):
     accel: np.ndarray  #: (..., T, 3) rad/s^2
 
 
-def harmonic_joint_kinematics(t, frequency, roll_amplitude, pitch_amplitude, phase=np.pi / 2,
-                              retraction=0.0) -> JointKinematics:
-    """Harmonic flapping (eqs 1-3): φ = φ0 sin ωt, θ = θ0 sin(ωt + ψ), β constant, ω = 2πf.
+def harmonic_joint_kinematics(
+    t, frequency, roll_amplitude, pitch_amplitude, phase=np.pi / 2, retraction=0.0
+) -> JointKinematics:
+    """
+    Harmonic flapping (eqs 1-3): φ = φ0 sin ωt, θ = θ0 sin(ωt + ψ), β constant, ω = 2πf.
 
     With the default ψ = π/2 this is the paper's eq 3, θ = θ0 cos ωt.
 
-    Args:
-        t: sample times, s, shape (..., T) or (T,).
-        frequency: flapping frequency f, Hz, broadcastable to the batch shape (...).
-        roll_amplitude: φ0, rad, broadcastable to (...).
-        pitch_amplitude: θ0, rad, broadcastable to (...).
-        phase: ψ, pitch lead over roll, rad, broadcastable to (...).
-        retraction: constant β, rad, broadcastable to (...).
+    Parameters
+    ----------
+    t
+        sample times, s, shape (..., T) or (T,).
+    frequency
+        flapping frequency f, Hz, broadcastable to the batch shape (...).
+    roll_amplitude
+        φ0, rad, broadcastable to (...).
+    pitch_amplitude
+        θ0, rad, broadcastable to (...).
+    phase
+        ψ, pitch lead over roll, rad, broadcastable to (...).
+    retraction
+        constant β, rad, broadcastable to (...).
 
-    Returns:
+    Returns
+    -------
         JointKinematics with analytic angle, rate and accel, each (..., T, 3).
+
     """
     t = np.asarray(t, dtype=float)
-    f, phi0, th0, psi, beta = (np.asarray(x, dtype=float)[..., None]
-                               for x in (frequency, roll_amplitude, pitch_amplitude, phase, retraction))
+    f, phi0, th0, psi, beta = (
+        np.asarray(x, dtype=float)[..., None]
+        for x in (frequency, roll_amplitude, pitch_amplitude, phase, retraction)
+    )
     w = 2.0 * np.pi * f
     wt = w * t
     s_r, c_r = np.sin(wt), np.cos(wt)
@@ -61,11 +78,15 @@ def harmonic_joint_kinematics(t, frequency, roll_amplitude, pitch_amplitude, pha
 
 
 def sin_cos(x, take=None):
-    """(sin x, cos x) of a float64 array; large arrays from t = tan(x/2): sin = 2t/(1+t²), cos = (1−t²)/(1+t²).
+    """
+    (sin x, cos x) of a float64 array; large arrays from t = tan(x/2).
 
-    numpy's float64 tan is vectorised and several times faster than its sin and cos, and the half-angle
-    form agrees with them to a few ulp for every x (|t| stays below ~1e16). Arrays under 4096 entries
-    use np.sin / np.cos (fewer calls). ``take``: optional factory of work arrays of x's shape.
+    Sin = 2t/(1+t²), cos = (1−t²)/(1+t²).
+
+    numpy's float64 tan is vectorised and several times faster than its sin and cos, and the
+    half-angle form agrees with them to a few ulp for every x (|t| stays below ~1e16). Arrays under
+    4096 entries use np.sin / np.cos (fewer calls). ``take``: optional factory of work arrays of
+    x's shape.
     """
     x = np.asarray(x, dtype=float)
     if x.size < 4096:
@@ -84,22 +105,33 @@ def sin_cos(x, take=None):
 
 def _sincos(angle):
     angle = np.asarray(angle, dtype=float)
-    return np.sin(angle[..., 0]), np.cos(angle[..., 0]), np.sin(angle[..., 1]), np.cos(angle[..., 1]), \
-        np.sin(angle[..., 2]), np.cos(angle[..., 2])
+    return (
+        np.sin(angle[..., 0]),
+        np.cos(angle[..., 0]),
+        np.sin(angle[..., 1]),
+        np.cos(angle[..., 1]),
+        np.sin(angle[..., 2]),
+        np.cos(angle[..., 2]),
+    )
 
 
 def rotation_matrix(angle) -> np.ndarray:
-    """R = Rβ Rθ Rφ (eq 9): maps body XYZ components to wing xyz components.
+    """
+    R = Rβ Rθ Rφ (eq 9): maps body XYZ components to wing xyz components.
 
-    Args:
-        angle: joint angles [φ, θ, β], rad, shape (..., 3).
+    Parameters
+    ----------
+    angle
+        joint angles [φ, θ, β], rad, shape (..., 3).
 
-    Returns:
+    Returns
+    -------
         R, shape (..., 3, 3), proper orthonormal. Row i is wing axis i in body components.
+
     """
     sf, cf, st, ct, sb, cb = _sincos(angle)
-    # Rφ = [[1,0,0],[0,cf,sf],[0,-sf,cf]]; Rθ = [[ct,0,st],[0,1,0],[-st,0,ct]] (rotation by -θ about y);
-    # Rβ = [[cb,sb,0],[-sb,cb,0],[0,0,1]].  A = Rθ Rφ:
+    # Rφ = [[1,0,0],[0,cf,sf],[0,-sf,cf]]; Rθ = [[ct,0,st],[0,1,0],[-st,0,ct]] (rotation by -θ
+    # about y); Rβ = [[cb,sb,0],[-sb,cb,0],[0,0,1]].  A = Rθ Rφ:
     a0 = (ct, -st * sf, st * cf)
     a1 = (np.zeros_like(cf), cf, sf)
     a2 = (-st, -ct * sf, ct * cf)
@@ -112,35 +144,53 @@ def rotation_matrix(angle) -> np.ndarray:
 
 
 def joint_axes_wing(angle) -> np.ndarray:
-    """Unit joint axes e_i in wing components, such that ω = Σ q̇_i e_i.
+    """
+    Return the unit joint axes e_i in wing components, such that ω = Σ q̇_i e_i.
 
-    Roll: body X; pitch: minus the rolled y axis y' (positive θ is leading edge down); retraction: z.
+    Roll: body X; pitch: minus the rolled y axis y' (positive θ is leading edge down); retraction:
+        z.
 
-    Args:
-        angle: joint angles [φ, θ, β], rad, shape (..., 3).
+    Parameters
+    ----------
+    angle
+        joint angles [φ, θ, β], rad, shape (..., 3).
 
-    Returns:
+    Returns
+    -------
         shape (..., 3 joints, 3 components).
+
     """
     sf, cf, st, ct, sb, cb = _sincos(angle)
     zero = np.zeros_like(sb)
     e_roll = (ct * cb, -ct * sb, -st)
     e_pitch = (-sb, -cb, zero)
     e_retr = (zero, zero, zero + 1.0)
-    return np.stack([np.stack(np.broadcast_arrays(*e), axis=-1) for e in (e_roll, e_pitch, e_retr)], axis=-2)
+    return np.stack(
+        [np.stack(np.broadcast_arrays(*e), axis=-1) for e in (e_roll, e_pitch, e_retr)], axis=-2
+    )
 
 
 def angular_components(st, ct, sb, cb, rate, accel=None, take=None):
-    """Component form of the corrected eqs 10-11 (wing axes), for callers that avoid stacking.
+    """
+    Component form of the corrected eqs 10-11 (wing axes), for callers that avoid stacking.
 
-    Args:
-        st, ct, sb, cb: sin θ, cos θ, sin β, cos β, broadcastable to one shape (...).
-        rate: (φ̇, θ̇, β̇), rad/s, each broadcastable to (...); β̇ may be None (constant retraction).
-        accel: (φ̈, θ̈, β̈), rad/s^2 (β̈ may be None), or None to skip α.
-        take: optional factory of (...) work arrays (a :class:`~wing_model.physics.scratch.Scratch`).
+    Parameters
+    ----------
+    st, ct, sb, cb
+        sin θ, cos θ, sin β, cos β, broadcastable to one shape (...).
+    rate
+        (φ̇, θ̇, β̇), rad/s, each broadcastable to (...); β̇ may be None (constant
+        retraction).
+    accel
+        (φ̈, θ̈, β̈), rad/s^2 (β̈ may be None), or None to skip α.
+    take
+        optional factory of (...) work arrays (a
+        :class:`~wing_model.physics.scratch.Scratch`).
 
-    Returns:
+    Returns
+    -------
         ((ω_x, ω_y, ω_z), (α_x, α_y, α_z) or None).
+
     """
     dphi, dth, dbe = rate
     nsb = -sb
@@ -178,25 +228,33 @@ def _components(kin: JointKinematics, with_accel: bool):
     theta, beta = kin.angle[..., 1], kin.angle[..., 2]
     rate = tuple(kin.rate[..., i] for i in range(3))
     accel = tuple(kin.accel[..., i] for i in range(3)) if with_accel else None
-    return angular_components(np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta), rate, accel)
+    return angular_components(
+        np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta), rate, accel
+    )
 
 
 def wing_angular_velocity(kin: JointKinematics) -> np.ndarray:
-    """Wing angular velocity in wing axes (corrected eq 10), including β̇.
+    """
+    Wing angular velocity in wing axes (corrected eq 10), including β̇.
 
     ω = (φ̇ cθ cβ − θ̇ sβ,  −φ̇ cθ sβ − θ̇ cβ,  −φ̇ sθ + β̇).
 
-    Args:
-        kin: joint angles (rad), rates (rad/s), shapes (..., T, 3).
+    Parameters
+    ----------
+    kin
+        joint angles (rad), rates (rad/s), shapes (..., T, 3).
 
-    Returns:
+    Returns
+    -------
         ω, rad/s, shape (..., T, 3).
+
     """
     return np.stack(_components(kin, False)[0], axis=-1)
 
 
 def wing_angular_acceleration(kin: JointKinematics) -> np.ndarray:
-    """Wing angular acceleration α = dω/dt in wing axes (corrected eq 11).
+    """
+    Wing angular acceleration α = dω/dt in wing axes (corrected eq 11).
 
     Because ω × ω = 0 the time derivative of ω's wing components is α's wing components:
 
@@ -204,26 +262,36 @@ def wing_angular_acceleration(kin: JointKinematics) -> np.ndarray:
     α_y = −φ̈ cθ sβ + φ̇ θ̇ sθ sβ − φ̇ β̇ cθ cβ − θ̈ cβ + θ̇ β̇ sβ
     α_z = −φ̈ sθ − φ̇ θ̇ cθ + β̈
 
-    Args:
-        kin: joint angles (rad), rates (rad/s), accels (rad/s^2), shapes (..., T, 3).
+    Parameters
+    ----------
+    kin
+        joint angles (rad), rates (rad/s), accels (rad/s^2), shapes (..., T, 3).
 
-    Returns:
+    Returns
+    -------
         α, rad/s^2, shape (..., T, 3).
+
     """
     return np.stack(_components(kin, True)[1], axis=-1)
 
 
 def to_body(R, v_wing) -> np.ndarray:
-    """Body components Rᵀ v of wing-axis vectors (eqs 12-13).
-
-    Args:
-        R: rotation matrices, shape (..., 3, 3).
-        v_wing: vectors in wing axes, shape (..., 3).
-
-    Returns:
-        shape (..., 3).
     """
-    return np.einsum("...ji,...j->...i", R, v_wing)
+    Body components Rᵀ v of wing-axis vectors (eqs 12-13).
+
+    Parameters
+    ----------
+    R
+        rotation matrices, shape (..., 3, 3).
+    v_wing
+        vectors in wing axes, shape (..., 3).
+
+    Returns
+    -------
+        shape (..., 3).
+
+    """
+    return np.einsum('...ji,...j->...i', R, v_wing)
 
 
 def body_angular_velocity(kin: JointKinematics) -> np.ndarray:

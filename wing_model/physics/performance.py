@@ -1,27 +1,34 @@
-"""Cycle-averaged thrust and power of a wing pair over one harmonic wingbeat (eqs 19-20), batched."""
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+Cycle-averaged thrust and power of a wing pair over one harmonic wingbeat (eqs 19-20).
+
+Batched.
+"""
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 import os
 import threading
-from concurrent.futures import ThreadPoolExecutor
 from typing import NamedTuple
 
 import numpy as np
-
 from wing_model.physics.inertia import DEFAULT_PITCH_AXIS
 from wing_model.physics.kinematics import sin_cos
-from wing_model.physics.scratch import Scratch, fresh
+from wing_model.physics.scratch import fresh, Scratch
 from wing_model.physics.wing import (
-    DEFAULT_RETRACTION_MODEL,
     check_elements,
     check_retraction_model,
+    DEFAULT_RETRACTION_MODEL,
     wing_core_components,
 )
 
-POWER_MODES = ("net", "positive")
-DEFAULT_POWER_MODE = "net"
-#: batch chunk size target, in design x time samples: the (T, N) temporaries stay cache-sized while each
+POWER_MODES = ('net', 'positive')
+DEFAULT_POWER_MODE = 'net'
+#: batch chunk size target, in design x time samples: the (T, N) temporaries stay cache-sized while
+#:     each
 #: numpy pass is long enough for two threads to overlap (2**14 gave no gain from a second thread)
 _CHUNK_SAMPLES = 1 << 15
 
@@ -30,7 +37,8 @@ class CyclePerformance(NamedTuple):
     """Cycle means for BOTH wings; every field shape (...)."""
 
     thrust: np.ndarray  #: N, mean body-X fluid force of both wings (positive forward)
-    power: np.ndarray  #: W, both wings, roll + pitch joint power per power_mode (β is constant: no retraction power)
+    #: W, both wings, roll + pitch joint power per power_mode (β is constant: no retraction power)
+    power: np.ndarray
     roll_power: np.ndarray  #: W, both wings
     pitch_power: np.ndarray  #: W, both wings
     peak_roll_torque: np.ndarray  #: N m, max |τ_roll| over the cycle, one joint
@@ -38,13 +46,18 @@ class CyclePerformance(NamedTuple):
 
 
 def cycle_mean(x, axis=-1) -> np.ndarray:
-    """Mean over one period sampled at n equally spaced points, endpoint excluded.
+    """
+    Mean over one period sampled at n equally spaced points, endpoint excluded.
 
     For such samples this is the exact period mean of any trigonometric polynomial of degree < n.
 
-    Args:
-        x: samples, any shape; the period runs along ``axis``.
-        axis: time axis.
+    Parameters
+    ----------
+    x
+        samples, any shape; the period runs along ``axis``.
+    axis
+        time axis.
+
     """
     return np.mean(x, axis=axis)
 
@@ -57,51 +70,108 @@ def cycle_times(frequency, n_steps: int) -> np.ndarray:
 
 def _validate(n_steps, n_elements, power_mode):
     if power_mode not in POWER_MODES:
-        raise ValueError(f"power_mode={power_mode!r} is invalid: use one of {', '.join(POWER_MODES)}")
+        raise ValueError(
+            f'power_mode={power_mode!r} is invalid: use one of {", ".join(POWER_MODES)}'
+        )
     if int(n_steps) != n_steps or n_steps < 2:
-        raise ValueError(f"n_steps={n_steps!r} is invalid: use an integer >= 2")
+        raise ValueError(f'n_steps={n_steps!r} is invalid: use an integer >= 2')
     check_elements(n_elements)
 
 
-def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplitude, phase, frequency,
-                      forward_speed, *, fluid_density, cl_max, cd_max, wing_thickness, wing_density,
-                      n_steps=64, n_elements=20, power_mode=DEFAULT_POWER_MODE, added_mass=True,
-                      gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS, added_pitch=True,
-                      retraction_model=DEFAULT_RETRACTION_MODEL, workers=None) -> CyclePerformance:
-    """Thrust and power of both wings over one harmonic wingbeat, for a batch of designs.
+def cycle_performance(
+    semi_span,
+    chord,
+    retraction,
+    roll_amplitude,
+    pitch_amplitude,
+    phase,
+    frequency,
+    forward_speed,
+    *,
+    fluid_density,
+    cl_max,
+    cd_max,
+    wing_thickness,
+    wing_density,
+    n_steps=64,
+    n_elements=20,
+    power_mode=DEFAULT_POWER_MODE,
+    added_mass=True,
+    gyroscopic=True,
+    pitch_axis=DEFAULT_PITCH_AXIS,
+    added_pitch=True,
+    retraction_model=DEFAULT_RETRACTION_MODEL,
+    workers=None,
+) -> CyclePerformance:
+    """
+    Thrust and power of both wings over one harmonic wingbeat, for a batch of designs.
 
     All design arguments broadcast to one batch shape (...). The wingbeat is sampled at ``n_steps``
     equally spaced instants, endpoint excluded, so means are exact periodic means.
 
-    Args:
-        semi_span: m. chord: m. retraction: β, rad. roll_amplitude: φ0, rad. pitch_amplitude: θ0, rad.
-        phase: ψ, rad (π/2 gives the paper's eq 3). frequency: f, Hz. forward_speed: U, m/s.
-        fluid_density: kg/m^3. cl_max, cd_max: eq 6-7 maxima. wing_thickness: m. wing_density: kg/m^3.
-        n_steps: samples per wingbeat. n_elements: blade elements per wing.
-        power_mode: "net" (mean of τ q̇ per joint, the paper's; default) or "positive" (mean of
-            max(τ q̇, 0) per joint, for drives that cannot regenerate).
-        added_mass, gyroscopic, pitch_axis, added_pitch, retraction_model: as in
-            :func:`~wing_model.physics.wing.evaluate_wing` (retraction_model "fold", the default, or "sweep").
-        workers: threads over batch chunks of 2**15 design-samples (numpy releases the GIL); default None =
-            one per CPU. Batches of one chunk (up to 1024 designs at 64 steps) always run in the calling
-            thread. The results do not depend on it.
+    Parameters
+    ----------
+    semi_span
+        m. chord: m. retraction: β, rad. roll_amplitude: φ0, rad. pitch_amplitude: θ0,
+        rad.
+    phase
+        ψ, rad (π/2 gives the paper's eq 3). frequency: f, Hz. forward_speed: U, m/s.
+    fluid_density
+        kg/m^3. cl_max, cd_max: eq 6-7 maxima. wing_thickness: m. wing_density:
+        kg/m^3.
+    n_steps
+        samples per wingbeat. n_elements: blade elements per wing.
+    power_mode
+        "net" (mean of τ q̇ per joint, the paper's; default) or "positive" (mean of
+        max(τ q̇, 0) per joint, for drives that cannot regenerate).
+    added_mass, gyroscopic, pitch_axis, added_pitch, retraction_model
+        as in
+        :func:`~wing_model.physics.wing.evaluate_wing` (retraction_model "fold", the default,
+        or "sweep").
+    workers
+        threads over batch chunks of 2**15 design-samples (numpy releases the GIL);
+        default None = one per CPU. Batches of one chunk (up to 1024 designs at 64 steps)
+        always run in the calling thread. The results do not depend on it.
 
-    Returns:
+    Returns
+    -------
         CyclePerformance, each field shape (...).
+
     """
     _validate(n_steps, n_elements, power_mode)
     check_retraction_model(retraction_model)
     if workers is not None and (int(workers) != workers or workers < 1):
-        raise ValueError(f"workers={workers!r} is invalid: use None (one thread per CPU) or an integer >= 1")
-    params = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (
-        semi_span, chord, retraction, roll_amplitude, pitch_amplitude, phase, frequency, forward_speed,
-        fluid_density, cl_max, cd_max, wing_thickness, wing_density, pitch_axis)))
+        raise ValueError(
+            f'workers={workers!r} is invalid: use None (one thread per CPU) or an integer >= 1'
+        )
+    params = np.broadcast_arrays(
+        *(
+            np.asarray(v, dtype=float)
+            for v in (
+                semi_span,
+                chord,
+                retraction,
+                roll_amplitude,
+                pitch_amplitude,
+                phase,
+                frequency,
+                forward_speed,
+                fluid_density,
+                cl_max,
+                cd_max,
+                wing_thickness,
+                wing_density,
+                pitch_axis,
+            )
+        )
+    )
     shape = params[0].shape
     flat = [p.reshape(-1) for p in params]
     n = flat[0].size
     n_steps, n_elements = int(n_steps), int(n_elements)
-    # Half-wave symmetry: sample k + n/2 is the mirror image (Z -> -Z) of sample k, with the same body-X
-    # force, the same joint powers and opposite torques, so for even n the first half gives exact means.
+    # Half-wave symmetry: sample k + n/2 is the mirror image (Z -> -Z) of sample k, with the same
+    # body-X force, the same joint powers and opposite torques, so for even n the first half gives
+    # exact means.
     n_eval = n_steps // 2 if n_steps % 2 == 0 else n_steps
     chunk = max(1, _CHUNK_SAMPLES // n_eval)
     out = np.empty((6, n))
@@ -109,15 +179,19 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
     wt = (2.0 * np.pi / n_steps) * np.arange(n_eval)[:, None]
     s_r, c_r = np.sin(wt), np.cos(wt)
 
-    local = threading.local()  # one Scratch per thread: the n-th temporary of every chunk reuses one buffer
+    local = (
+        threading.local()
+    )  # one Scratch per thread: the n-th temporary of every chunk reuses one buffer
     multi_chunk = n > chunk
 
     def run(lo):
         # time-major layout: samples (T, N) against designs (N,), so every pass runs over long rows
         sl = slice(lo, min(n, lo + chunk))
         (s, c, beta, phi0, th0, psi, f, U, rho, cl, cd, t_w, rho_w, a) = (p[sl] for p in flat)
-        if multi_chunk:  # recycle the temporaries of the previous chunk (nothing to recycle otherwise)
-            if not hasattr(local, "scratch"):
+        if (
+            multi_chunk
+        ):  # recycle the temporaries of the previous chunk (nothing to recycle otherwise)
+            if not hasattr(local, 'scratch'):
                 local.scratch = Scratch()
             take = local.scratch
             take.start((n_eval, len(s)))
@@ -133,16 +207,37 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
         dth = np.multiply(c_r, th0 * w * c_psi, out=fresh(take))
         dth -= np.multiply(s_r, th0 * w * s_psi, out=tmp)
         rate = (dphi, dth, None)
-        accel = (np.multiply(s_r, -(phi0 * w * w), out=fresh(take)), np.multiply(theta, -(w * w), out=fresh(take)), None)
+        accel = (
+            np.multiply(s_r, -(phi0 * w * w), out=fresh(take)),
+            np.multiply(theta, -(w * w), out=fresh(take)),
+            None,
+        )
         (ex, ey, ez), (fx, fy, fz), _, torque = wing_core_components(
-            *sin_cos(theta, take), np.sin(beta), np.cos(beta), rate, accel,
-            s, c, U, rho, cl_max=cl, cd_max=cd, wing_thickness=t_w, wing_density=rho_w, n_elements=n_elements,
-            added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=a, added_pitch=added_pitch,
-            retraction_model=retraction_model, take=take)
+            *sin_cos(theta, take),
+            np.sin(beta),
+            np.cos(beta),
+            rate,
+            accel,
+            s,
+            c,
+            U,
+            rho,
+            cl_max=cl,
+            cd_max=cd,
+            wing_thickness=t_w,
+            wing_density=rho_w,
+            n_elements=n_elements,
+            added_mass=added_mass,
+            gyroscopic=gyroscopic,
+            pitch_axis=a,
+            added_pitch=added_pitch,
+            retraction_model=retraction_model,
+            take=take,
+        )
         means = []
         for i in range(2):
             p = np.multiply(torque[i], rate[i], out=tmp)
-            if power_mode == "positive":
+            if power_mode == 'positive':
                 np.maximum(p, 0.0, out=p)
             means.append(2.0 * cycle_mean(p, axis=0))
         roll_p, pitch_p = means
@@ -151,15 +246,23 @@ def cycle_performance(semi_span, chord, retraction, roll_amplitude, pitch_amplit
         if not np.isscalar(fy):  # a spanwise wing-axis force only under "fold" with β ≠ 0
             body_x += np.multiply(ey, fy, out=ez)
         thrust = 2.0 * cycle_mean(body_x, axis=0)
-        out[:, sl] = (thrust, roll_p + pitch_p, roll_p, pitch_p,
-                      np.abs(torque[0], out=tmp).max(axis=0), np.abs(torque[1], out=tmp).max(axis=0))
+        out[:, sl] = (
+            thrust,
+            roll_p + pitch_p,
+            roll_p,
+            pitch_p,
+            np.abs(torque[0], out=tmp).max(axis=0),
+            np.abs(torque[1], out=tmp).max(axis=0),
+        )
 
     starts = range(0, n, chunk)
     if workers is None:
         workers = os.cpu_count() or 1
     workers = min(int(workers), len(starts))
     if workers > 1:
-        with ThreadPoolExecutor(max_workers=workers) as pool:  # numpy releases the GIL in its loops
+        with ThreadPoolExecutor(
+            max_workers=workers
+        ) as pool:  # numpy releases the GIL in its loops
             list(pool.map(run, starts))
     else:
         for lo in starts:

@@ -1,11 +1,18 @@
-"""Loads on one starboard wing: hydrodynamic force and moment, inertial moment, joint torques and power.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+Loads on one starboard wing.
+
+Hydrodynamic force and moment, inertial moment, joint torques and power.
 
 Required moment about the root (wing axes), from dH/dt = M_motor + M_hydro with H = I ω:
 
-    M_motor = I α + ω × (I ω) − M_hydro      (gyroscopic term optional, the paper's eqs 14-18 drop it)
+    M_motor = I α + ω × (I ω) − M_hydro      (gyroscopic term optional, the paper's eqs 14-18 drop
+    it)
 
-Joint torques are the projections τ_i = M_motor · e_i on the joint axes (roll: body X; pitch: −y' after
-roll; retraction: wing z), so that Σ τ_i q̇_i = M_motor · ω exactly.
+Joint torques are the projections τ_i = M_motor · e_i on the joint axes (roll: body X; pitch: −y'
+after roll; retraction: wing z), so that Σ τ_i q̇_i = M_motor · ω exactly.
 """
 
 from __future__ import annotations
@@ -13,20 +20,19 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-
 from wing_model.physics.blade_element import linear_flow_loads
 from wing_model.physics.inertia import (
-    DEFAULT_PITCH_AXIS,
     added_mass_moments,
     added_pitch_inertia,
+    DEFAULT_PITCH_AXIS,
     flat_plate_inertia,
     flat_plate_moments,
     rotate_about_z,
     tensor_components,
 )
 from wing_model.physics.kinematics import (
-    JointKinematics,
     angular_components,
+    JointKinematics,
     rotation_matrix,
     to_body,
 )
@@ -34,8 +40,8 @@ from wing_model.physics.scratch import fresh, give
 
 #: How retraction β enters the blade elements (docs/model.md §5): "fold" (the paper's folded wing:
 #: streamwise strips over the projected semi-span s cos β) or "sweep" (the tip rotated aft by β)
-RETRACTION_MODELS = ("fold", "sweep")
-DEFAULT_RETRACTION_MODEL = "fold"
+RETRACTION_MODELS = ('fold', 'sweep')
+DEFAULT_RETRACTION_MODEL = 'fold'
 
 
 class WingLoads(NamedTuple):
@@ -50,9 +56,16 @@ class WingLoads(NamedTuple):
 
 
 def check_retraction_model(retraction_model) -> str:
-    """``retraction_model`` if it is one of :data:`RETRACTION_MODELS`, else ValueError naming the allowed values."""
+    """
+    ``retraction_model`` if it is one of :data:`RETRACTION_MODELS`.
+
+    Else ValueError naming the allowed values.
+    """
     if retraction_model not in RETRACTION_MODELS:
-        raise ValueError(f"retraction_model={retraction_model!r} is invalid: use one of {', '.join(RETRACTION_MODELS)}")
+        raise ValueError(
+            f'retraction_model={retraction_model!r} is invalid: use one '
+            f'of {", ".join(RETRACTION_MODELS)}'
+        )
     return retraction_model
 
 
@@ -67,34 +80,62 @@ def _fluid_inertia(s, c, rho, n_elements, a, sb, cb, fold, added_pitch):
     return ixx, ixy, iyy, izz
 
 
-def wing_inertia(semi_span, chord, fluid_density, *, wing_thickness, wing_density, n_elements=20,
-                 added_mass=True, pitch_axis=DEFAULT_PITCH_AXIS, added_pitch=True, retraction=0.0,
-                 retraction_model=DEFAULT_RETRACTION_MODEL) -> np.ndarray:
-    """Total inertia I = I_RB + I_A about the root in wing axes, kg m^2, shape (..., 3, 3).
+def wing_inertia(
+    semi_span,
+    chord,
+    fluid_density,
+    *,
+    wing_thickness,
+    wing_density,
+    n_elements=20,
+    added_mass=True,
+    pitch_axis=DEFAULT_PITCH_AXIS,
+    added_pitch=True,
+    retraction=0.0,
+    retraction_model=DEFAULT_RETRACTION_MODEL,
+) -> np.ndarray:
+    """
+    Total inertia I = I_RB + I_A about the root in wing axes, kg m^2, shape (..., 3, 3).
 
-    I_RB is the plate of span s swept by β (eq 9's rotation). Under ``fold`` the added mass belongs to
-    the streamwise strips over the projected span s cos β (as the hydrodynamics, docs/model.md §6);
-    under ``sweep`` to strips along the plate's own span. Arguments as in :func:`evaluate_wing`
-    (all broadcastable to the batch shape (...)); ``retraction``: β, rad.
+    I_RB is the plate of span s swept by β (eq 9's rotation). Under ``fold`` the added mass belongs
+    to the streamwise strips over the projected span s cos β (as the hydrodynamics, docs/model.md
+    §6); under ``sweep`` to strips along the plate's own span. Arguments as in
+    :func:`evaluate_wing` (all broadcastable to the batch shape (...)); ``retraction``: β, rad.
     """
     inertia = flat_plate_inertia(semi_span, chord, wing_thickness, wing_density, pitch_axis)
     if added_mass:
-        fold = check_retraction_model(retraction_model) == "fold"
+        fold = check_retraction_model(retraction_model) == 'fold'
         beta = np.asarray(retraction, dtype=float)
-        ixx, ixy, iyy, izz = _fluid_inertia(np.asarray(semi_span, dtype=float), chord, fluid_density,
-                                            check_elements(n_elements), pitch_axis, np.sin(beta),
-                                            np.cos(beta), fold, added_pitch)
-        ixx, ixy, iyy, izz = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (ixx, ixy, iyy, izz)))
+        ixx, ixy, iyy, izz = _fluid_inertia(
+            np.asarray(semi_span, dtype=float),
+            chord,
+            fluid_density,
+            check_elements(n_elements),
+            pitch_axis,
+            np.sin(beta),
+            np.cos(beta),
+            fold,
+            added_pitch,
+        )
+        ixx, ixy, iyy, izz = np.broadcast_arrays(
+            *(np.asarray(v, dtype=float) for v in (ixx, ixy, iyy, izz))
+        )
         zero = np.zeros_like(ixx)
-        inertia = inertia + np.stack([np.stack([ixx, ixy, zero], -1), np.stack([ixy, iyy, zero], -1),
-                                      np.stack([zero, zero, izz], -1)], -2)
+        inertia = inertia + np.stack(
+            [
+                np.stack([ixx, ixy, zero], -1),
+                np.stack([ixy, iyy, zero], -1),
+                np.stack([zero, zero, izz], -1),
+            ],
+            -2,
+        )
     return inertia
 
 
 def check_elements(n_elements) -> int:
     """``n_elements`` as an int if it is a whole number >= 1, else a one-line ValueError."""
     if int(n_elements) != n_elements or n_elements < 1:
-        raise ValueError(f"n_elements={n_elements!r} is invalid: use an integer >= 1")
+        raise ValueError(f'n_elements={n_elements!r} is invalid: use an integer >= 1')
     return int(n_elements)
 
 
@@ -108,37 +149,67 @@ class CoreLoads(NamedTuple):
 
 
 def _minus(h, m):
-    """h − m in place, where m may be the scalar 0.0 of a component that vanishes identically."""
+    """H − m in place, where m may be the scalar 0.0 of a component that vanishes identically."""
     if not (np.isscalar(m) and m == 0.0):
         h -= m
     return h
 
 
-def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_speed, fluid_density, *,
-                         cl_max, cd_max, wing_thickness, wing_density, n_elements=20, added_mass=True,
-                         gyroscopic=True, pitch_axis=DEFAULT_PITCH_AXIS, added_pitch=True,
-                         retraction_model=DEFAULT_RETRACTION_MODEL, take=None):
-    """Component-wise core of :func:`wing_core` (no (..., 3) stacking), for batched sweeps.
+def wing_core_components(
+    st,
+    ct,
+    sb,
+    cb,
+    rate,
+    accel,
+    semi_span,
+    chord,
+    forward_speed,
+    fluid_density,
+    *,
+    cl_max,
+    cd_max,
+    wing_thickness,
+    wing_density,
+    n_elements=20,
+    added_mass=True,
+    gyroscopic=True,
+    pitch_axis=DEFAULT_PITCH_AXIS,
+    added_pitch=True,
+    retraction_model=DEFAULT_RETRACTION_MODEL,
+    take=None,
+):
+    """
+    Component-wise core of :func:`wing_core` (no (..., 3) stacking), for batched sweeps.
 
     Every argument broadcasts against every other one, so the caller chooses the layout: design
-    parameters of shape (..., 1) against samples (..., T) (as :func:`wing_core` does), or designs (N,)
-    against time-major samples (T, N) (as :func:`~wing_model.physics.performance.cycle_performance`
-    does, so that every pass runs over long contiguous rows).
+    parameters of shape (..., 1) against samples (..., T) (as :func:`wing_core` does), or designs
+    (N,) against time-major samples (T, N) (as
+    :func:`~wing_model.physics.performance.cycle_performance` does, so that every pass runs over
+    long contiguous rows).
 
-    Args:
-        st, ct, sb, cb: sin θ, cos θ, sin β, cos β.
-        rate, accel: joint rate (rad/s) and accel (rad/s^2) triples; β̇, β̈ may be None (constant β).
+    Parameters
+    ----------
+    st, ct, sb, cb
+        sin θ, cos θ, sin β, cos β.
+    rate, accel
+        joint rate (rad/s) and accel (rad/s^2) triples; β̇, β̈ may be None (constant
+        β).
         semi_span ... retraction_model: design parameters and options as in :func:`evaluate_wing`.
-        take: optional factory of work arrays of the broadcast shape
-            (a :class:`~wing_model.physics.scratch.Scratch`, for chunked loops); None allocates.
+    take
+        optional factory of work arrays of the broadcast shape
+        (a :class:`~wing_model.physics.scratch.Scratch`, for chunked loops); None allocates.
 
-    Returns:
-        (roll_axis, force, moment, torque): four triples of arrays of the broadcast shape (wing axes;
-        N, N m, N m). A component that vanishes identically (the spanwise force under ``sweep``, the
-        pitch moment with the pitch axis at the centre of pressure) is the scalar 0.0.
+    Returns
+    -------
+        (roll_axis, force, moment, torque): four triples of arrays of the broadcast shape (wing
+        axes; N, N m, N m). A component that vanishes identically (the spanwise force under
+        ``sweep``, the pitch moment with the pitch axis at the centre of pressure) is the scalar
+        0.0.
+
     """
     n_elements = check_elements(n_elements)
-    fold = check_retraction_model(retraction_model) == "fold"
+    fold = check_retraction_model(retraction_model) == 'fold'
     (ox, oy, oz), (ax, ay, az) = angular_components(st, ct, sb, cb, rate, accel, take=take)
     s = np.asarray(semi_span, dtype=float)
     c = np.asarray(chord, dtype=float)
@@ -152,8 +223,9 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
     xi = (np.arange(n_elements) + 0.5) / n_elements
     tmp, tmp2 = fresh(take), fresh(take)
     if fold:
-        # The paper's folded wing: streamwise strips over the projected span s cos β, in the pitched
-        # (β = 0) axes, where ω = R_βᵀ ω_wing = (φ̇ cθ, −θ̇, ω_z) and body X̂ = (cθ, 0, −sθ).
+        # The paper's folded wing: streamwise strips over the projected span s cos β, in the
+        # pitched (β = 0) axes, where ω = R_βᵀ ω_wing = (φ̇ cθ, −θ̇, ω_z) and body X̂ = (cθ, 0,
+        # −sθ).
         span = s * cb
         o_x = np.multiply(cb, ox, out=fresh(take))
         o_x -= np.multiply(sb, oy, out=tmp)
@@ -166,8 +238,15 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
     a_z = np.multiply(st, U, out=fresh(take))  # −U e_z + ω_y x_cp
     if np.any(x_cp):
         a_z += np.multiply(o_y, x_cp, out=tmp)
-    flow = (a_x, np.multiply(oz, span, out=fresh(take)), a_z, np.multiply(o_x, -span, out=fresh(take)))
-    force, moment = linear_flow_loads(*flow, xi, span, c, x_cp, fluid_density, cl_max, cd_max, take=take)
+    flow = (
+        a_x,
+        np.multiply(oz, span, out=fresh(take)),
+        a_z,
+        np.multiply(o_x, -span, out=fresh(take)),
+    )
+    force, moment = linear_flow_loads(
+        *flow, xi, span, c, x_cp, fluid_density, cl_max, cd_max, take=take
+    )
     give(take, *flow)
     if fold:  # back to wing axes: v_wing = R_β v_pitched
         give(take, o_x, o_y)
@@ -181,7 +260,9 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
     mx, my, mz = moment
 
     # the four nonzero components of wing_inertia (same sums, without building the tensors)
-    ixx, ixy, iyy, izz = tensor_components(*flat_plate_moments(s, c, wing_thickness, wing_density, a))
+    ixx, ixy, iyy, izz = tensor_components(
+        *flat_plate_moments(s, c, wing_thickness, wing_density, a)
+    )
     if added_mass:
         am = _fluid_inertia(s, c, fluid_density, n_elements, a, sb, cb, fold, added_pitch)
         ixx, ixy, iyy, izz = ixx + am[0], ixy + am[1], iyy + am[2], izz + am[3]
@@ -221,64 +302,163 @@ def wing_core_components(st, ct, sb, cb, rate, accel, semi_span, chord, forward_
     return (ex, ey, ez), force, moment, torque
 
 
-def wing_core(kin: JointKinematics, semi_span, chord, forward_speed, fluid_density, *, cl_max, cd_max,
-              wing_thickness, wing_density, n_elements=20, added_mass=True, gyroscopic=True,
-              pitch_axis=DEFAULT_PITCH_AXIS, added_pitch=True,
-              retraction_model=DEFAULT_RETRACTION_MODEL) -> CoreLoads:
-    """Wing-axis loads and joint torques without the body-axis transforms (arguments: evaluate_wing)."""
+def wing_core(
+    kin: JointKinematics,
+    semi_span,
+    chord,
+    forward_speed,
+    fluid_density,
+    *,
+    cl_max,
+    cd_max,
+    wing_thickness,
+    wing_density,
+    n_elements=20,
+    added_mass=True,
+    gyroscopic=True,
+    pitch_axis=DEFAULT_PITCH_AXIS,
+    added_pitch=True,
+    retraction_model=DEFAULT_RETRACTION_MODEL,
+) -> CoreLoads:
+    """
+    Wing-axis loads and joint torques without the body-axis transforms (arguments.
+
+    Evaluate_wing).
+    """
     theta, beta = kin.angle[..., 1], kin.angle[..., 2]
     rate = tuple(kin.rate[..., i] for i in range(3))
     accel = tuple(kin.accel[..., i] for i in range(3))
+
     def col(v):
         return np.asarray(v, dtype=float)[..., None]
 
-    design = [col(v) for v in (semi_span, chord, forward_speed, fluid_density, cl_max, cd_max, wing_thickness,
-                                wing_density, pitch_axis)]
-    # samples broadcast to the full (..., T) shape, so that the in-place passes have full-size outputs
+    design = [
+        col(v)
+        for v in (
+            semi_span,
+            chord,
+            forward_speed,
+            fluid_density,
+            cl_max,
+            cd_max,
+            wing_thickness,
+            wing_density,
+            pitch_axis,
+        )
+    ]
+    # samples broadcast to the full (..., T) shape, so that the in-place passes have full-size
+    # outputs
     full = np.broadcast_shapes(kin.angle.shape[:-1], *(d.shape for d in design))
-    st, ct, sb, cb, *motion = (np.broadcast_to(v, full) for v in (
-        np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta), *rate, *accel))
+    st, ct, sb, cb, *motion = (
+        np.broadcast_to(v, full)
+        for v in (np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta), *rate, *accel)
+    )
     s, c, U, rho, cl, cd, t_w, rho_w, a = design
     parts = wing_core_components(
-        st, ct, sb, cb, tuple(motion[:3]), tuple(motion[3:]), s, c, U, rho, cl_max=cl, cd_max=cd,
-        wing_thickness=t_w, wing_density=rho_w, n_elements=n_elements, added_mass=added_mass,
-        gyroscopic=gyroscopic, pitch_axis=a, added_pitch=added_pitch, retraction_model=retraction_model)
+        st,
+        ct,
+        sb,
+        cb,
+        tuple(motion[:3]),
+        tuple(motion[3:]),
+        s,
+        c,
+        U,
+        rho,
+        cl_max=cl,
+        cd_max=cd,
+        wing_thickness=t_w,
+        wing_density=rho_w,
+        n_elements=n_elements,
+        added_mass=added_mass,
+        gyroscopic=gyroscopic,
+        pitch_axis=a,
+        added_pitch=added_pitch,
+        retraction_model=retraction_model,
+    )
     return CoreLoads(*(np.stack(np.broadcast_arrays(*p), axis=-1) for p in parts))
 
 
-def evaluate_wing(kin: JointKinematics, semi_span, chord, forward_speed, fluid_density, *, cl_max, cd_max,
-                  wing_thickness, wing_density, n_elements=20, added_mass=True, gyroscopic=True,
-                  pitch_axis=DEFAULT_PITCH_AXIS, added_pitch=True,
-                  retraction_model=DEFAULT_RETRACTION_MODEL) -> WingLoads:
-    """Hydrodynamic and inertial loads on one starboard wing for any sampled joint trajectory.
+def evaluate_wing(
+    kin: JointKinematics,
+    semi_span,
+    chord,
+    forward_speed,
+    fluid_density,
+    *,
+    cl_max,
+    cd_max,
+    wing_thickness,
+    wing_density,
+    n_elements=20,
+    added_mass=True,
+    gyroscopic=True,
+    pitch_axis=DEFAULT_PITCH_AXIS,
+    added_pitch=True,
+    retraction_model=DEFAULT_RETRACTION_MODEL,
+) -> WingLoads:
+    """
+    Hydrodynamic and inertial loads on one starboard wing for any sampled joint trajectory.
 
     Only kin's per-sample angle / rate / accel are used: no periodicity is assumed.
 
-    Args:
-        kin: joint kinematics, shapes (..., T, 3) (rad, rad/s, rad/s^2).
-        semi_span: s, m, broadcastable to the batch shape (...).
-        chord: c, m, (...).
-        forward_speed: U, m/s, (...).
-        fluid_density: ρ, kg/m^3, (...). 0 turns the fluid off (and the added mass with it).
-        cl_max, cd_max: harmonic lift / drag maxima of eqs 6-7, (...).
-        wing_thickness: flat-plate thickness t, m, (...).
-        wing_density: flat-plate density ρ_p, kg/m^3, (...).
-        n_elements: number of blade elements E.
-        added_mass: include I_A (eq 8) in the inertia.
-        gyroscopic: include ω × (I ω) in dH/dt (the paper omits it).
-        pitch_axis: pitch-axis position in chords aft of the leading edge, (...). Default quarter chord.
-        added_pitch: include the plate's own added pitch inertia π ρ c⁴ s / 128 (docs/model.md §6).
-        retraction_model: how β enters the blade elements (docs/model.md §5): "fold" (default, the
-            paper's folded wing: streamwise strips over the projected span s cos β, chord unchanged) or
-            "sweep" (strips along the swept plate, seeing the chordwise flow U cos β).
+    Parameters
+    ----------
+    kin
+        joint kinematics, shapes (..., T, 3) (rad, rad/s, rad/s^2).
+    semi_span
+        s, m, broadcastable to the batch shape (...).
+    chord
+        c, m, (...).
+    forward_speed
+        U, m/s, (...).
+    fluid_density
+        ρ, kg/m^3, (...). 0 turns the fluid off (and the added mass with it).
+    cl_max, cd_max
+        harmonic lift / drag maxima of eqs 6-7, (...).
+    wing_thickness
+        flat-plate thickness t, m, (...).
+    wing_density
+        flat-plate density ρ_p, kg/m^3, (...).
+    n_elements
+        number of blade elements E.
+    added_mass
+        include I_A (eq 8) in the inertia.
+    gyroscopic
+        include ω × (I ω) in dH/dt (the paper omits it).
+    pitch_axis
+        pitch-axis position in chords aft of the leading edge, (...). Default quarter
+        chord.
+    added_pitch
+        include the plate's own added pitch inertia π ρ c⁴ s / 128 (docs/model.md §6).
+    retraction_model
+        how β enters the blade elements (docs/model.md §5): "fold" (default, the
+        paper's folded wing: streamwise strips over the projected span s cos β, chord
+        unchanged) or "sweep" (strips along the swept plate, seeing the chordwise flow U cos
+        β).
 
-    Returns:
+    Returns
+    -------
         WingLoads, every field shape (..., T, 3).
+
     """
-    core = wing_core(kin, semi_span, chord, forward_speed, fluid_density, cl_max=cl_max, cd_max=cd_max,
-                     wing_thickness=wing_thickness, wing_density=wing_density, n_elements=n_elements,
-                     added_mass=added_mass, gyroscopic=gyroscopic, pitch_axis=pitch_axis,
-                     added_pitch=added_pitch, retraction_model=retraction_model)
+    core = wing_core(
+        kin,
+        semi_span,
+        chord,
+        forward_speed,
+        fluid_density,
+        cl_max=cl_max,
+        cd_max=cd_max,
+        wing_thickness=wing_thickness,
+        wing_density=wing_density,
+        n_elements=n_elements,
+        added_mass=added_mass,
+        gyroscopic=gyroscopic,
+        pitch_axis=pitch_axis,
+        added_pitch=added_pitch,
+        retraction_model=retraction_model,
+    )
     R = rotation_matrix(kin.angle)
     return WingLoads(
         force_body=to_body(R, core.force_wing),
@@ -291,23 +471,34 @@ def evaluate_wing(kin: JointKinematics, semi_span, chord, forward_speed, fluid_d
 
 
 def mirror_to_port(vectors_body, pseudo: bool = False):
-    """Port-wing body-axis vectors from the starboard ones (mirror Y → −Y).
+    """
+    Port-wing body-axis vectors from the starboard ones (mirror Y → −Y).
 
-    A force (polar vector) maps to (x, −y, z); a moment (pseudo-vector, ``pseudo=True``) to (−x, y, −z).
-    Given a :class:`WingLoads`, returns the port wing's WingLoads: body and wing-axis forces and moments
-    mirrored accordingly (the port wing axes are the mirror image of the starboard ones); joint torques
-    and powers are unchanged, since joint angles are defined per side (positive roll = downstroke).
+    A force (polar vector) maps to (x, −y, z); a moment (pseudo-vector, ``pseudo=True``) to (−x, y,
+    −z). Given a :class:`WingLoads`, returns the port wing's WingLoads: body and wing-axis forces
+    and moments mirrored accordingly (the port wing axes are the mirror image of the starboard
+    ones); joint torques and powers are unchanged, since joint angles are defined per side
+    (positive roll = downstroke).
 
-    Args:
-        vectors_body: shape (..., 3), body axes, or a WingLoads.
-        pseudo: treat the vectors as moments.
+    Parameters
+    ----------
+    vectors_body
+        shape (..., 3), body axes, or a WingLoads.
+    pseudo
+        treat the vectors as moments.
 
-    Returns:
+    Returns
+    -------
         shape (..., 3), or a WingLoads.
+
     """
     if isinstance(vectors_body, WingLoads):
         w = vectors_body
-        return w._replace(force_body=mirror_to_port(w.force_body), moment_body=mirror_to_port(w.moment_body, True),
-                          force_wing=mirror_to_port(w.force_wing), moment_wing=mirror_to_port(w.moment_wing, True))
+        return w._replace(
+            force_body=mirror_to_port(w.force_body),
+            moment_body=mirror_to_port(w.moment_body, True),
+            force_wing=mirror_to_port(w.force_wing),
+            moment_wing=mirror_to_port(w.moment_wing, True),
+        )
     v = np.asarray(vectors_body, dtype=float)
     return v * (np.array([-1.0, 1.0, -1.0]) if pseudo else np.array([1.0, -1.0, 1.0]))

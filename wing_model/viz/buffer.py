@@ -1,9 +1,14 @@
-"""Rows of many messages gathered per entity and sent to Rerun in few large ``send_columns`` calls.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+Rows of many messages gathered per entity and sent to Rerun in few large ``send_columns`` calls.
 
 Every ``send_columns`` call makes at least one Rerun chunk and costs a few hundred microseconds
-whatever its size, so one call per message (or per entity per message) dominated both the converter's
-speed and the ``.rrd`` size. Rows are appended here as numpy arrays and sent when the buffered rows
-span ``flush_ns`` of simulated time, when one entity holds ``max_rows`` rows, or on :meth:`flush`.
+whatever its size, so one call per message (or per entity per message) dominated both the
+converter's speed and the ``.rrd`` size. Rows are appended here as numpy arrays and sent when the
+buffered rows span ``flush_ns`` of simulated time, when one entity holds ``max_rows`` rows, or on
+:meth:`flush`.
 Batching changes only the chunking: the rows and their times are exactly the ones appended.
 """
 
@@ -12,16 +17,18 @@ from __future__ import annotations
 import numpy as np
 import rerun as rr
 
-TIMELINE = "sim_time"
+TIMELINE = 'sim_time'
 
 
 def time_column(t_ns) -> rr.TimeColumn:
     """``sim_time`` index column (duration) of int ns times, shape (n,)."""
-    return rr.TimeColumn(TIMELINE, duration=np.asarray(t_ns, dtype=np.int64).astype("timedelta64[ns]"))
+    return rr.TimeColumn(
+        TIMELINE, duration=np.asarray(t_ns, dtype=np.int64).astype('timedelta64[ns]')
+    )
 
 
 class _Rows:
-    __slots__ = ("archetype", "per_row", "times", "fields", "n")
+    __slots__ = ('archetype', 'per_row', 'times', 'fields', 'n')
 
     def __init__(self, archetype, per_row: int | None):
         self.archetype, self.per_row = archetype, per_row
@@ -31,12 +38,18 @@ class _Rows:
 
 
 class ColumnBuffer:
-    """Pending rows per entity path.
+    """
+    Pending rows per entity path.
 
-    Args:
-        recording: target ``rr.RecordingStream``.
-        flush_ns: send everything once the buffered rows span this much simulated time, ns (> 0).
-        max_rows: send an entity's rows once it holds this many (> 0).
+    Parameters
+    ----------
+    recording
+        target ``rr.RecordingStream``.
+    flush_ns
+        send everything once the buffered rows span this much simulated time, ns (> 0).
+    max_rows
+        send an entity's rows once it holds this many (> 0).
+
     """
 
     def __init__(self, recording: rr.RecordingStream, flush_ns: int, max_rows: int = 8192):
@@ -48,10 +61,14 @@ class ColumnBuffer:
         self._t_max: int | None = None
         self.calls = 0  # send_columns calls so far (benchmarks)
 
-    def append(self, path: str, archetype, t_ns: np.ndarray, per_row: int | None = None, **fields) -> None:
-        """Queue rows at times ``t_ns`` (n,) int ns on ``path``.
+    def append(
+        self, path: str, archetype, t_ns: np.ndarray, per_row: int | None = None, **fields
+    ) -> None:
+        """
+        Queue rows at times ``t_ns`` (n,) int ns on ``path``.
 
-        ``fields``: keyword arguments of ``archetype.columns``, each with n rows (n × per_row instances
+        ``fields``: keyword arguments of ``archetype.columns``, each with n rows (n × per_row
+            instances
         when ``per_row`` is given, e.g. two wing-tip points per row).
         """
         t_ns = np.asarray(t_ns, dtype=np.int64)

@@ -1,3 +1,6 @@
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
 """Recorded bag -> Rerun view, through the same :class:`RunLogger` as the live bridge."""
 
 from __future__ import annotations
@@ -8,7 +11,7 @@ from pathlib import Path
 from wing_model.errors import UserError
 from wing_model.viz.geometry import WingGeometry
 from wing_model.viz.logger import RunLogger
-from wing_model.viz.topics import ROUTES, route_for
+from wing_model.viz.topics import route_for, ROUTES
 
 WINDOW_MESSAGES = 4000  # messages read before the batch of each topic is decoded and logged
 
@@ -29,32 +32,51 @@ def default_geometry() -> WingGeometry:
 
 
 def _routed_messages(path: Path, topics: list[str]):
-    """``(topic, type, log ns, publish ns, bytes)`` of ``topics`` in file order (per topic: the order
-    recorded). Clean files are read through their MCAP summary without the log-time merge (a heap
-    compare per message); files without a summary (truncated) through :mod:`wing_model.bag.reader`."""
-    from mcap.reader import make_reader
+    """
+    ``(topic, type, log ns, publish ns, bytes)`` of ``topics`` in file order (per topic.
 
+    The order recorded). Clean files are read through their MCAP summary without the log-time merge
+    (a heap compare per message); files without a summary (truncated) through
+    :mod:`wing_model.bag.reader`.
+    """
+    from mcap.reader import make_reader
     from wing_model.bag.reader import iter_messages, resolve_bag
 
     files, _ = resolve_bag(path)
     for file in files:
-        with open(file, "rb") as f:
+        with open(file, 'rb') as f:
             reader = make_reader(f)
             try:
                 summary = reader.get_summary()
             except Exception:  # noqa: BLE001 - no readable summary: the tolerant reader below
                 summary = None
             if summary is not None and summary.statistics is not None:
-                for schema, channel, msg in reader.iter_messages(topics=topics, log_time_order=False):
-                    yield channel.topic, schema.name if schema else "", msg.log_time, msg.publish_time, msg.data
+                for schema, channel, msg in reader.iter_messages(
+                    topics=topics, log_time_order=False
+                ):
+                    yield (
+                        channel.topic,
+                        schema.name if schema else '',
+                        msg.log_time,
+                        msg.publish_time,
+                        msg.data,
+                    )
                 continue
         yield from iter_messages(file, topics=topics)
 
 
-def convert_bag(bag_path: str | Path, recording, geometry: WingGeometry | None = None, *,
-                mesh_rate_hz: float = 30.0, force_scale: float = 0.02, flush_sim_s: float = 10.0,
-                window: int = WINDOW_MESSAGES) -> ConversionResult:
-    """Log every routed message of the bag into ``recording`` (an open ``rr.RecordingStream``).
+def convert_bag(
+    bag_path: str | Path,
+    recording,
+    geometry: WingGeometry | None = None,
+    *,
+    mesh_rate_hz: float = 30.0,
+    force_scale: float = 0.02,
+    flush_sim_s: float = 10.0,
+    window: int = WINDOW_MESSAGES,
+) -> ConversionResult:
+    """
+    Log every routed message of the bag into ``recording`` (an open ``rr.RecordingStream``).
 
     Only routed topics are read. Messages are gathered per topic for ``window`` messages, then each
     topic's batch is decoded at once and logged (route-table order); the result does not depend on
@@ -64,9 +86,15 @@ def convert_bag(bag_path: str | Path, recording, geometry: WingGeometry | None =
 
     path = Path(bag_path)
     if not path.exists():
-        raise UserError(f"bag {str(path)!r}: no such file or directory")
-    logger = RunLogger(recording, geometry or default_geometry(), mesh_rate_hz=mesh_rate_hz,
-                       force_scale=force_scale, routes=ROUTES, flush_sim_s=flush_sim_s)
+        raise UserError(f'bag {str(path)!r}: no such file or directory')
+    logger = RunLogger(
+        recording,
+        geometry or default_geometry(),
+        mesh_rate_hz=mesh_rate_hz,
+        force_scale=force_scale,
+        routes=ROUTES,
+        flush_sim_s=flush_sim_s,
+    )
     recorded = bag_info(path).topics
     topics = [t for t in recorded if route_for(t, ROUTES) is not None]
     logged, skipped = 0, sum(info.count for name, info in recorded.items() if name not in topics)

@@ -1,12 +1,19 @@
-"""RunLogger: serialized graph messages -> Rerun entities, the ONE code path for live and offline views.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-Fed with ``(topic, [serialized messages])`` batches by the live bridge node (what arrived since its last
-tick) and by the bag converter (windows of the bag). Each batch is decoded into numpy columns at once
-(:mod:`wing_model.viz.decode`) and its rows are queued per entity in a :class:`ColumnBuffer`, which sends
-them in few large ``send_columns`` calls. Everything is logged on the ``sim_time`` timeline (duration)
-taken from message stamps (+ ``time_from_start`` per trajectory point), so live and replayed views line
-up; results do not depend on how messages are split into batches. The 3D wing pose, force arrows and
-water surface are decimated to ``mesh_rate_hz`` of simulated time; static geometry is logged once.
+"""
+RunLogger: serialized graph messages -> Rerun entities.
+
+The ONE code path for live and offline views.
+
+Fed with ``(topic, [serialized messages])`` batches by the live bridge node (what arrived since its
+last tick) and by the bag converter (windows of the bag). Each batch is decoded into numpy columns
+at once (:mod:`wing_model.viz.decode`) and its rows are queued per entity in a
+:class:`ColumnBuffer`, which sends them in few large ``send_columns`` calls. Everything is logged
+on the ``sim_time`` timeline (duration) taken from message stamps (+ ``time_from_start`` per
+trajectory point), so live and replayed views line up; results do not depend on how messages are
+split into batches. The 3D wing pose, force arrows and water surface are decimated to
+``mesh_rate_hz`` of simulated time; static geometry is logged once.
 
 Entity layout (units SI, angles rad): see docs/visualisation.md.
 """
@@ -18,38 +25,66 @@ from collections.abc import Sequence
 import numpy as np
 import rerun as rr
 from scipy.spatial.transform import Rotation
-
 from wing_model.interfaces.diagnostics import level_of
 from wing_model.viz import entities as ent
-from wing_model.viz.buffer import TIMELINE, ColumnBuffer
+from wing_model.viz.buffer import ColumnBuffer, TIMELINE
 from wing_model.viz.decode import Columns, decode_batch
 from wing_model.viz.entities import DOFS, JOINT_INDEX
-from wing_model.viz.geometry import PLATE_TRIANGLES, SIDES, WingGeometry, point_in_body, wing_to_body
-from wing_model.viz.overview import STATS, Overview, overview_path
-from wing_model.viz.topics import ROUTES, Route, route_for
+from wing_model.viz.geometry import (
+    PLATE_TRIANGLES,
+    point_in_body,
+    SIDES,
+    wing_to_body,
+    WingGeometry,
+)
+from wing_model.viz.overview import Overview, overview_path, STATS
+from wing_model.viz.topics import Route, route_for, ROUTES
 
-__all__ = ["TIMELINE", "RunLogger"]
-POSE_HISTORY_NS = 2_000_000_000  # joint-angle samples kept before a setpoint batch, for force arrows
+__all__ = ['TIMELINE', 'RunLogger']
+POSE_HISTORY_NS = (
+    2_000_000_000  # joint-angle samples kept before a setpoint batch, for force arrows
+)
 
 
 class RunLogger:
-    """Logs one run into ``recording`` (a ``rr.RecordingStream`` whose sinks the caller chose).
+    """
+    Logs one run into ``recording`` (a ``rr.RecordingStream`` whose sinks the caller chose).
 
-    Args:
-        recording: target stream.
-        geometry: vehicle geometry for the 3D view.
-        mesh_rate_hz: 3D animation rate in simulated time, Hz (> 0).
-        force_scale: arrow length per newton, m/N.
-        routes: topic table (default :data:`wing_model.viz.topics.ROUTES`).
-        flush_sim_s: rows are sent to Rerun once they span this much simulated time, s (> 0); also on
-            :meth:`flush` / :meth:`close`.
-        max_rows: rows per entity that trigger a send regardless of time.
-        overview_s: bin of the wingbeat-resolved ``overview/...`` series (mean, min, max per bin), s (> 0).
+    Parameters
+    ----------
+    recording
+        target stream.
+    geometry
+        vehicle geometry for the 3D view.
+    mesh_rate_hz
+        3D animation rate in simulated time, Hz (> 0).
+    force_scale
+        arrow length per newton, m/N.
+    routes
+        topic table (default :data:`wing_model.viz.topics.ROUTES`).
+    flush_sim_s
+        rows are sent to Rerun once they span this much simulated time, s (> 0); also
+        on :meth:`flush` / :meth:`close`.
+    max_rows
+        rows per entity that trigger a send regardless of time.
+    overview_s
+        bin of the wingbeat-resolved ``overview/...`` series (mean, min, max per bin),
+        s (> 0).
+
     """
 
-    def __init__(self, recording: rr.RecordingStream, geometry: WingGeometry, *, mesh_rate_hz: float = 30.0,
-                 force_scale: float = 0.02, routes: tuple[Route, ...] = ROUTES, flush_sim_s: float = 10.0,
-                 max_rows: int = 8192, overview_s: float = 0.4):
+    def __init__(
+        self,
+        recording: rr.RecordingStream,
+        geometry: WingGeometry,
+        *,
+        mesh_rate_hz: float = 30.0,
+        force_scale: float = 0.02,
+        routes: tuple[Route, ...] = ROUTES,
+        flush_sim_s: float = 10.0,
+        max_rows: int = 8192,
+        overview_s: float = 0.4,
+    ):
         self.rec = recording
         self.geometry = geometry
         self.mesh_period_ns = max(1, int(round(1e9 / mesh_rate_hz)))
@@ -61,7 +96,9 @@ class RunLogger:
         self._last_bin: dict[str, int] = {}
         self._pose_t = np.zeros(0, dtype=np.int64)
         self._pose_q = np.zeros((0, 2, 3))
-        self._pending: list[tuple[np.ndarray, np.ndarray, str, str]] = []  # arrows waiting for a pose
+        self._pending: list[
+            tuple[np.ndarray, np.ndarray, str, str]
+        ] = []  # arrows waiting for a pose
         self._medium: str | None = None
         self._phase: tuple[str, str, str] | None = None
         self._diag_levels: dict[str, int] = {}
@@ -69,7 +106,11 @@ class RunLogger:
 
     # ------------------------------------------------------------------ dispatch
     def log_serialized(self, topic: str, blobs: Sequence[bytes]) -> bool:
-        """Log serialized messages (CDR bytes, in publication order) of one topic; False if not routed."""
+        """
+        Log serialized messages (CDR bytes, in publication order) of one topic.
+
+        False if not routed.
+        """
         route = route_for(topic, self.routes)
         if route is None:
             return False
@@ -79,11 +120,14 @@ class RunLogger:
         return True
 
     def log_batches(self, batches: dict[str, Sequence[bytes]]) -> None:
-        """Several topics' messages of one stretch of the run, logged in route-table order (setpoints
-        before the wrenches whose arrows they place)."""
-        bare = {t.lstrip("/"): blobs for t, blobs in batches.items()}
+        """
+        Several topics' messages of one stretch of the run, logged in route-table order.
+
+        (setpoints before the wrenches whose arrows they place).
+        """
+        bare = {t.lstrip('/'): blobs for t, blobs in batches.items()}
         for route in self.routes:
-            blobs = bare.get(route.topic.lstrip("/"))
+            blobs = bare.get(route.topic.lstrip('/'))
             if blobs:
                 self.log_serialized(route.topic, blobs)
 
@@ -102,21 +146,44 @@ class RunLogger:
     def _log_static(self) -> None:
         g, rec = self.geometry, self.rec
         rec.log(ent.BODY, rr.ViewCoordinates.FRD, static=True)
-        rec.log(ent.HULL, rr.Ellipsoids3D(half_sizes=[[g.hull_length / 2, g.hull_diameter / 2, g.hull_diameter / 2]],
-                                          colors=[ent.AIR_COLOR], fill_mode="solid"), static=True)
+        rec.log(
+            ent.HULL,
+            rr.Ellipsoids3D(
+                half_sizes=[[g.hull_length / 2, g.hull_diameter / 2, g.hull_diameter / 2]],
+                colors=[ent.AIR_COLOR],
+                fill_mode='solid',
+            ),
+            static=True,
+        )
         for side in SIDES:
             rec.log(ent.WING[side], rr.Transform3D(translation=g.root(side)), static=True)
-            rec.log(ent.PLATE[side], rr.Mesh3D(vertex_positions=g.plate_vertices(side),
-                                               triangle_indices=PLATE_TRIANGLES,
-                                               albedo_factor=ent.WING_COLOR[side]), static=True)
+            rec.log(
+                ent.PLATE[side],
+                rr.Mesh3D(
+                    vertex_positions=g.plate_vertices(side),
+                    triangle_indices=PLATE_TRIANGLES,
+                    albedo_factor=ent.WING_COLOR[side],
+                ),
+                static=True,
+            )
         for path, names in ent.SERIES_NAMES.items():
             rec.log(path, rr.SeriesLines(names=names, colors=ent.SIDE_COLORS), static=True)
             for stat in STATS:
-                rec.log(overview_path(path, stat), rr.SeriesLines(
-                    names=[f"{n} {stat}" for n in names],
-                    colors=ent.SIDE_COLORS if stat == "mean" else ent.SIDE_ENVELOPE_COLORS), static=True)
-        rec.log(ent.SURFACE, rr.Boxes3D(half_sizes=[[2.0, 2.0, 0.0005]], colors=[ent.WATER_COLOR],
-                                        fill_mode="solid"), static=True)
+                rec.log(
+                    overview_path(path, stat),
+                    rr.SeriesLines(
+                        names=[f'{n} {stat}' for n in names],
+                        colors=ent.SIDE_COLORS if stat == 'mean' else ent.SIDE_ENVELOPE_COLORS,
+                    ),
+                    static=True,
+                )
+        rec.log(
+            ent.SURFACE,
+            rr.Boxes3D(
+                half_sizes=[[2.0, 2.0, 0.0005]], colors=[ent.WATER_COLOR], fill_mode='solid'
+            ),
+            static=True,
+        )
 
     # ------------------------------------------------------------------ helpers
     def _scalars(self, path: str, t_ns, values) -> None:
@@ -136,7 +203,7 @@ class RunLogger:
         return np.flatnonzero(keep)
 
     def _set_time(self, t_ns: int) -> None:
-        self.rec.set_time(TIMELINE, duration=np.timedelta64(int(t_ns), "ns"))
+        self.rec.set_time(TIMELINE, duration=np.timedelta64(int(t_ns), 'ns'))
 
     @staticmethod
     def _sides(values: np.ndarray) -> np.ndarray:
@@ -152,20 +219,28 @@ class RunLogger:
         q = self._sides(cols.positions)
         for k, dof in enumerate(DOFS):
             self._scalars(ent.ANGLE[dof], t, q[:, :, k])
-        idx = self._decimate("pose", t)
+        idx = self._decimate('pose', t)
         if len(idx):
             tips = []
             for s, side in enumerate(SIDES):
-                # quaternions, not mat3x3: rerun converts a mat3x3 batch row by row in Python (slow)
+                # quaternions, not mat3x3: rerun converts a mat3x3 batch row by row in Python
+                #     (slow)
                 rotations = Rotation.from_matrix(wing_to_body(q[idx, s], side))
-                self.buffer.append(ent.WING[side], rr.Transform3D, t[idx], quaternion=rotations.as_quat())
+                self.buffer.append(
+                    ent.WING[side], rr.Transform3D, t[idx], quaternion=rotations.as_quat()
+                )
                 tips.append(point_in_body(self.geometry, q[idx, s], side, self.geometry.tip(side)))
-            self.buffer.append(ent.TIPS, rr.Points3D, t[idx], per_row=2,
-                               positions=np.stack(tips, axis=1).reshape(-1, 3))
+            self.buffer.append(
+                ent.TIPS,
+                rr.Points3D,
+                t[idx],
+                per_row=2,
+                positions=np.stack(tips, axis=1).reshape(-1, 3),
+            )
         keep = self._pose_t >= t[0] - POSE_HISTORY_NS
         self._pose_t = np.concatenate([self._pose_t[keep], t])
         self._pose_q = np.concatenate([self._pose_q[keep], q])
-        order = np.argsort(self._pose_t, kind="stable")
+        order = np.argsort(self._pose_t, kind='stable')
         self._pose_t, self._pose_q = self._pose_t[order], self._pose_q[order]
         self._resolve_arrows()
 
@@ -177,16 +252,20 @@ class RunLogger:
                 self._scalars(ent.TORQUE[dof], cols.t, tau[:, :, k])
 
     def fluid_wrench(self, cols: Columns, name: str, anchor: str | None = None) -> None:
-        """Force [x, y, z] N and thrust (= force x) series; a 3D arrow at ``anchor`` once per mesh period.
+        """
+        Force [x, y, z] N and thrust (= force x) series.
 
-        ``anchor``: 'starboard' | 'port' (arrow from that wing's plate centre, posed by the setpoints
+        A 3D arrow at ``anchor`` once per mesh period.
+
+        ``anchor``: 'starboard' | 'port' (arrow from that wing's plate centre, posed by the
+            setpoints
         at or before the stamp), 'origin', or None (series only).
         """
         t, f = cols.t, cols.force
-        self._scalars(f"{ent.FLUID_FORCE}/{name}", t, f)
-        self._scalars(f"{ent.THRUST}/{name}", t, f[:, 0])
+        self._scalars(f'{ent.FLUID_FORCE}/{name}', t, f)
+        self._scalars(f'{ent.THRUST}/{name}', t, f[:, 0])
         if anchor is not None:
-            idx = self._decimate(f"wrench/{name}", t)
+            idx = self._decimate(f'wrench/{name}', t)
             if len(idx):
                 self._pending.append((t[idx], f[idx], name, anchor))
                 self._resolve_arrows()
@@ -196,8 +275,11 @@ class RunLogger:
         waiting, self._pending = self._pending, []
         latest = self._pose_t[-1] if len(self._pose_t) else None
         for t, f, name, anchor in waiting:
-            ready = np.ones(len(t), dtype=bool) if force or anchor == "origin" else (
-                np.zeros(len(t), dtype=bool) if latest is None else t <= latest)
+            ready = (
+                np.ones(len(t), dtype=bool)
+                if force or anchor == 'origin'
+                else (np.zeros(len(t), dtype=bool) if latest is None else t <= latest)
+            )
             if not ready.all():
                 self._pending.append((t[~ready], f[~ready], name, anchor))
             if ready.any():
@@ -205,89 +287,130 @@ class RunLogger:
 
     def _log_arrows(self, t: np.ndarray, f: np.ndarray, name: str, anchor: str) -> None:
         origin = np.zeros((len(t), 3))
-        if anchor != "origin":
+        if anchor != 'origin':
             q = np.zeros((len(t), 3))
             if len(self._pose_t):
-                i = np.maximum(np.searchsorted(self._pose_t, t, side="right") - 1, 0)
+                i = np.maximum(np.searchsorted(self._pose_t, t, side='right') - 1, 0)
                 q = self._pose_q[i, SIDES.index(anchor)]
             origin = point_in_body(self.geometry, q, anchor, self.geometry.centroid(anchor))
-        self.buffer.append(f"{ent.FORCES}/{name}", rr.Arrows3D, t, origins=origin, vectors=f * self.force_scale,
-                           colors=np.tile(np.array(ent.FORCE_COLOR, dtype=np.uint8), (len(t), 1)))
+        self.buffer.append(
+            f'{ent.FORCES}/{name}',
+            rr.Arrows3D,
+            t,
+            origins=origin,
+            vectors=f * self.force_scale,
+            colors=np.tile(np.array(ent.FORCE_COLOR, dtype=np.uint8), (len(t), 1)),
+        )
 
     def joint_power(self, cols: Columns) -> None:
-        """Per-sample power (velocities, W) and energy used (positions, J); joints 0-5 then 'total'."""
+        """
+        Per-sample power (velocities, W) and energy used (positions, J).
+
+        Joints 0-5 then 'total'.
+        """
         t = cols.t
         if not len(t) or cols.velocities is None or cols.positions is None:
             return
         p = self._sides(cols.velocities)
         for k, dof in enumerate(DOFS):
             self._scalars(ent.JOINT_POWER[dof], t, p[:, :, k])
-        self._scalars(f"{ent.POWER}/instantaneous", t, cols.velocities[:, 6])
-        self._scalars(f"{ent.ENERGY}/used", t, cols.positions[:, 6])
+        self._scalars(f'{ent.POWER}/instantaneous', t, cols.velocities[:, 6])
+        self._scalars(f'{ent.ENERGY}/used', t, cols.positions[:, 6])
 
     def power_summary(self, cols: Columns) -> None:
-        """Per-chunk summary (sensor_msgs/JointState): cycle-mean power of 'total' (velocity, W)."""
+        """
+        Per-chunk summary (sensor_msgs/JointState).
+
+        Cycle-mean power of 'total' (velocity, W).
+        """
         if cols.velocity is not None:
             names = list(cols.names)
-            k = names.index("total") if "total" in names else len(names) - 1
-            self._scalars(f"{ent.POWER}/cycle_mean", cols.t, cols.velocity[:, k])
+            k = names.index('total') if 'total' in names else len(names) - 1
+            self._scalars(f'{ent.POWER}/cycle_mean', cols.t, cols.velocity[:, k])
             return
-        for t, msg in zip(cols.t, cols.messages, strict=True):  # joint names changed within the batch
+        for t, msg in zip(
+            cols.t, cols.messages, strict=True
+        ):  # joint names changed within the batch
             names = list(msg.name)
             if len(msg.velocity):
-                k = names.index("total") if "total" in names else len(names) - 1
-                self._scalars(f"{ent.POWER}/cycle_mean", [t], [msg.velocity[k]])
+                k = names.index('total') if 'total' in names else len(names) - 1
+                self._scalars(f'{ent.POWER}/cycle_mean', [t], [msg.velocity[k]])
 
     def battery(self, cols: Columns) -> None:
         """State of charge (0..1), voltage V, current A, remaining charge Ah."""
-        for name in ("percentage", "voltage", "current", "charge"):
-            self._scalars(f"{ent.BATTERY}/{name}", cols.t, cols[name])
+        for name in ('percentage', 'voltage', 'current', 'charge'):
+            self._scalars(f'{ent.BATTERY}/{name}', cols.t, cols[name])
 
     def odometry(self, cols: Columns) -> None:
-        """Forward speed m/s, depth m (= −altitude), the water surface in the body view, medium events."""
+        """
+        Forward speed m/s, depth m (= −altitude), the water surface in the body view.
+
+        Medium events.
+        """
         t, z = cols.t, cols.z
         self._scalars(ent.SPEED, t, cols.vx)
         self._scalars(ent.DEPTH, t, -z)
-        idx = self._decimate("surface", t)
+        idx = self._decimate('surface', t)
         if len(idx):
             # altitude z above the surface -> the surface is z below the body origin (+Z is down)
             translation = np.stack([np.zeros(len(idx)), np.zeros(len(idx)), z[idx]], axis=1)
             self.buffer.append(ent.SURFACE, rr.Transform3D, t[idx], translation=translation)
         water = z < 0.0
         for i in np.flatnonzero(np.diff(water.astype(np.int8), prepend=np.int8(-1))):
-            medium = "water" if water[i] else "air"
+            medium = 'water' if water[i] else 'air'
             if medium == self._medium:
                 continue
             self._medium = medium
             self._set_time(t[i])
-            color = ent.WATER_HULL_COLOR if medium == "water" else ent.AIR_COLOR
+            color = ent.WATER_HULL_COLOR if medium == 'water' else ent.AIR_COLOR
             self.rec.log(ent.HULL, rr.Ellipsoids3D.from_fields(colors=[color]))
-            self.rec.log(ent.EVENTS_MEDIUM, rr.TextLog(f"medium: {medium} (altitude {z[i]:.3f} m)", level="INFO"))
+            self.rec.log(
+                ent.EVENTS_MEDIUM,
+                rr.TextLog(f'medium: {medium} (altitude {z[i]:.3f} m)', level='INFO'),
+            )
 
     def mission_state(self, cols: Columns) -> None:
-        """Mission state (DiagnosticArray, KeyValues state / phase / medium): logged when they change."""
+        """
+        Mission state (DiagnosticArray, KeyValues state / phase / medium).
+
+        Logged when they change.
+        """
         for t, msg in zip(cols.t, cols.messages, strict=True):
             for status in msg.status:
                 values = {kv.key: kv.value for kv in status.values}
-                key = (values.get("state", ""), values.get("phase", ""), values.get("medium", ""))
+                key = (values.get('state', ''), values.get('phase', ''), values.get('medium', ''))
                 if key == self._phase:
                     continue
                 self._phase = key
                 self._set_time(t)
-                self.rec.log(ent.EVENTS_MISSION, rr.TextLog(
-                    f"{key[0]}: phase {key[1]!r} ({key[2]})", level=ent.DIAG_LEVELS.get(level_of(status.level), "INFO")))
-                self.rec.log(ent.STATUS, rr.TextDocument(
-                    f"**mission:** {key[0]}  \n**phase:** {key[1]}  \n**medium:** {key[2]}",
-                    media_type="text/markdown"))
+                self.rec.log(
+                    ent.EVENTS_MISSION,
+                    rr.TextLog(
+                        f'{key[0]}: phase {key[1]!r} ({key[2]})',
+                        level=ent.DIAG_LEVELS.get(level_of(status.level), 'INFO'),
+                    ),
+                )
+                self.rec.log(
+                    ent.STATUS,
+                    rr.TextDocument(
+                        f'**mission:** {key[0]}  \n**phase:** {key[1]}  \n**medium:** {key[2]}',
+                        media_type='text/markdown',
+                    ),
+                )
 
     def mission_events(self, cols: Columns) -> None:
         """Mission events (DiagnosticArray: message = text, KeyValue kind) as marked events."""
         for t, msg in zip(cols.t, cols.messages, strict=True):
             self._set_time(t)
             for status in msg.status:
-                kind = next((kv.value for kv in status.values if kv.key == "kind"), "event")
-                self.rec.log(ent.EVENTS_MISSION, rr.TextLog(f"[{kind}] {status.message}",
-                                                            level=ent.DIAG_LEVELS.get(level_of(status.level), "INFO")))
+                kind = next((kv.value for kv in status.values if kv.key == 'kind'), 'event')
+                self.rec.log(
+                    ent.EVENTS_MISSION,
+                    rr.TextLog(
+                        f'[{kind}] {status.message}',
+                        level=ent.DIAG_LEVELS.get(level_of(status.level), 'INFO'),
+                    ),
+                )
 
     def diagnostics(self, cols: Columns) -> None:
         """Diagnostic status changes (level per name) as text-log events."""
@@ -298,5 +421,10 @@ class RunLogger:
                     continue
                 self._diag_levels[status.name] = level
                 self._set_time(t)
-                self.rec.log(ent.EVENTS_DIAGNOSTICS, rr.TextLog(f"{status.name}: {status.message}",
-                                                                level=ent.DIAG_LEVELS.get(level, "INFO")))
+                self.rec.log(
+                    ent.EVENTS_DIAGNOSTICS,
+                    rr.TextLog(
+                        f'{status.name}: {status.message}',
+                        level=ent.DIAG_LEVELS.get(level, 'INFO'),
+                    ),
+                )

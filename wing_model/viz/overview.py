@@ -1,11 +1,16 @@
-"""Wingbeat-resolved overview of every time series: per-bin mean, min and max under ``overview/...``.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
 
-A whole mission at full rate is ~15 M rows (one per 360 Hz sample and series); a plot of the whole run
-pulls every one of them and the web viewer never finishes drawing. Every scalar series logged under
-``plots/<name>`` is therefore also reduced to fixed bins of ``period_ns`` of simulated time (default
+"""
+Wingbeat-resolved overview of every time series: per-bin mean, min and max under ``overview/...``.
+
+A whole mission at full rate is ~15 M rows (one per 360 Hz sample and series); a plot of the whole
+run pulls every one of them and the web viewer never finishes drawing. Every scalar series logged
+under ``plots/<name>`` is therefore also reduced to fixed bins of ``period_ns`` of simulated time
+(default
 0.4 s: one underwater wingbeat at 2.5 Hz, a few aerial ones at 9 Hz) and logged as three series,
-``overview/<name>/{mean,min,max}``, at the bin centre. The default blueprint plots these for the whole
-run and the full-rate ``plots/...`` series only in a window around the time cursor.
+``overview/<name>/{mean,min,max}``, at the bin centre. The default blueprint plots these for the
+whole run and the full-rate ``plots/...`` series only in a window around the time cursor.
 
 Bins depend only on the samples' times, never on how messages arrive in batches: the samples of the
 newest (possibly incomplete) bin of each series are held back until a later bin starts or
@@ -16,19 +21,22 @@ from __future__ import annotations
 
 import numpy as np
 import rerun as rr
-
 from wing_model.viz.buffer import ColumnBuffer
 
-STATS = ("mean", "min", "max")
-PREFIX = "plots/"
-ROOT = "overview"
+STATS = ('mean', 'min', 'max')
+PREFIX = 'plots/'
+ROOT = 'overview'
 
 
 def overview_path(path: str, stat: str | None = None) -> str:
-    """``plots/joint_angle/roll`` -> ``overview/joint_angle/roll`` (+ ``/mean`` etc. with ``stat``)."""
+    """
+    ``plots/joint_angle/roll`` -> ``overview/joint_angle/roll``.
+
+    (+ ``/mean`` etc. with ``stat``).
+    """
     name = path[len(PREFIX):] if path.startswith(PREFIX) else path
-    base = f"{ROOT}/{name}"
-    return base if stat is None else f"{base}/{stat}"
+    base = f'{ROOT}/{name}'
+    return base if stat is None else f'{base}/{stat}'
 
 
 class Overview:
@@ -37,7 +45,9 @@ class Overview:
     def __init__(self, buffer: ColumnBuffer, period_ns: int):
         self.buffer = buffer
         self.period_ns = int(period_ns)
-        self._held: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # path -> newest bin's (t, values)
+        self._held: dict[
+            str, tuple[np.ndarray, np.ndarray]
+        ] = {}  # path -> newest bin's (t, values)
 
     def add(self, path: str, t_ns: np.ndarray, values: np.ndarray) -> None:
         """Samples ``values`` (n,) or (n, k) at ``t_ns`` (n,) of the full-rate series ``path``."""
@@ -52,9 +62,9 @@ class Overview:
                 self._emit(path, *held)
             else:
                 t, v = np.concatenate([held[0], t]), np.concatenate([held[1], v])
-        order = np.argsort(t, kind="stable")
+        order = np.argsort(t, kind='stable')
         t, v = t[order], v[order]
-        last = np.searchsorted(t, (t[-1] // self.period_ns) * self.period_ns, side="left")
+        last = np.searchsorted(t, (t[-1] // self.period_ns) * self.period_ns, side='left')
         self._held[path] = (t[last:], v[last:])
         if last:
             self._emit(path, t[:last], v[:last])
@@ -70,9 +80,11 @@ class Overview:
         starts = np.flatnonzero(np.diff(bins, prepend=bins[0] - 1))
         counts = np.diff(np.append(starts, len(t)))
         centre = bins[starts] * self.period_ns + self.period_ns // 2
-        stats = {"mean": np.add.reduceat(v, starts, axis=0) / counts[:, None],
-                 "min": np.minimum.reduceat(v, starts, axis=0),
-                 "max": np.maximum.reduceat(v, starts, axis=0)}
+        stats = {
+            'mean': np.add.reduceat(v, starts, axis=0) / counts[:, None],
+            'min': np.minimum.reduceat(v, starts, axis=0),
+            'max': np.maximum.reduceat(v, starts, axis=0),
+        }
         for stat in STATS:
             values = stats[stat][:, 0] if v.shape[1] == 1 else stats[stat]
             self.buffer.append(overview_path(path, stat), rr.Scalars, centre, scalars=values)

@@ -1,8 +1,12 @@
-"""A synthetic run as the graph would publish it (tests and benchmarks): ROS message objects in order.
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+A synthetic run as the graph would publish it (tests and benchmarks): ROS message objects in order.
 
 Imports ROS message packages (call ``wing_model.ros_env.ensure_ros_environment()`` first).
-Harmonic gait from :func:`wing_model.physics.kinematics.harmonic_joint_kinematics`; loads and powers
-are simple closed forms so tests can compute every logged value by hand.
+Harmonic gait from :func:`wing_model.physics.kinematics.harmonic_joint_kinematics`; loads and
+powers are simple closed forms so tests can compute every logged value by hand.
 """
 
 from __future__ import annotations
@@ -10,11 +14,17 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 import numpy as np
-
-from wing_model.interfaces.time import NS_PER_S as NS
+from wing_model.interfaces.stamps import NS_PER_S as NS
 from wing_model.physics.kinematics import harmonic_joint_kinematics
 
-JOINT_NAMES = ["left_roll", "left_pitch", "left_retraction", "right_roll", "right_pitch", "right_retraction"]
+JOINT_NAMES = [
+    'left_roll',
+    'left_pitch',
+    'left_retraction',
+    'right_roll',
+    'right_pitch',
+    'right_retraction',
+]
 
 
 def _time(ns: int):
@@ -29,8 +39,15 @@ def _duration(ns: int):
     return Duration(sec=int(ns // NS), nanosec=int(ns % NS))
 
 
-def trajectory(stamp_ns: int, offsets_ns, positions, velocities=None, accelerations=None, effort=None,
-               names=JOINT_NAMES):
+def trajectory(
+    stamp_ns: int,
+    offsets_ns,
+    positions,
+    velocities=None,
+    accelerations=None,
+    effort=None,
+    names=JOINT_NAMES,
+):
     """trajectory_msgs/JointTrajectory with one point per row of the (T, J) arrays."""
     from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -39,14 +56,18 @@ def trajectory(stamp_ns: int, offsets_ns, positions, velocities=None, accelerati
     for i, off in enumerate(offsets_ns):
         p = JointTrajectoryPoint(time_from_start=_duration(int(off)))
         p.positions = [float(x) for x in positions[i]]
-        for name, arr in (("velocities", velocities), ("accelerations", accelerations), ("effort", effort)):
+        for name, arr in (
+            ('velocities', velocities),
+            ('accelerations', accelerations),
+            ('effort', effort),
+        ):
             if arr is not None:
                 setattr(p, name, [float(x) for x in arr[i]])
         msg.points.append(p)
     return msg
 
 
-def wrench(stamp_ns: int, force, moment=(0.0, 0.0, 0.0), frame: str = "base_link_frd"):
+def wrench(stamp_ns: int, force, moment=(0.0, 0.0, 0.0), frame: str = 'base_link_frd'):
     from geometry_msgs.msg import WrenchStamped
 
     msg = WrenchStamped()
@@ -57,13 +78,23 @@ def wrench(stamp_ns: int, force, moment=(0.0, 0.0, 0.0), frame: str = "base_link
     return msg
 
 
-def synthetic_run(duration: float = 2.0, sample_rate: float = 200.0, samples_per_message: int = 20,
-                  frequency: float = 2.5, roll_amplitude: float = 0.6, pitch_amplitude: float = 0.4,
-                  retraction: float = 0.2, dive_at: float = 1.0) -> Iterator[tuple[str, object]]:
-    """Yield ``(topic, msg)`` for a run of ``duration`` s: per chunk setpoints, torques (= 0.1 × angle
-    N·m), wrenches (right force = (chunk index, 0.5, −1) N; left mirrored), joint power (= angle W,
-    energy = t J), a power summary, battery, odom (speed 1.5 m/s, altitude 1 − t m) and mission state
-    (DiagnosticArray) phase 'cruise' (air) then 'dive' (water) at ``dive_at``.
+def synthetic_run(
+    duration: float = 2.0,
+    sample_rate: float = 200.0,
+    samples_per_message: int = 20,
+    frequency: float = 2.5,
+    roll_amplitude: float = 0.6,
+    pitch_amplitude: float = 0.4,
+    retraction: float = 0.2,
+    dive_at: float = 1.0,
+) -> Iterator[tuple[str, object]]:
+    """
+    Yield ``(topic, msg)`` for a run of ``duration`` s.
+
+    Per chunk setpoints, torques (= 0.1 × angle N·m), wrenches (right force = (chunk index, 0.5,
+    −1) N; left mirrored), joint power (= angle W, energy = t J), a power summary, battery, odom
+    (speed 1.5 m/s, altitude 1 − t m) and mission state (DiagnosticArray) phase 'cruise' (air) then
+    'dive' (water) at ``dive_at``.
     """
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
     from nav_msgs.msg import Odometry
@@ -76,49 +107,74 @@ def synthetic_run(duration: float = 2.0, sample_rate: float = 200.0, samples_per
         t_ns = idx * period
         stamp = int(t_ns[0])
         offsets = t_ns - stamp
-        kin = harmonic_joint_kinematics(t_ns / NS, frequency, roll_amplitude, pitch_amplitude,
-                                        retraction=retraction)
+        kin = harmonic_joint_kinematics(
+            t_ns / NS, frequency, roll_amplitude, pitch_amplitude, retraction=retraction
+        )
         q = np.concatenate([kin.angle, kin.angle], axis=1)  # left == right (symmetric gait)
         rates = np.concatenate([kin.rate, kin.rate], axis=1)
         acc = np.concatenate([kin.accel, kin.accel], axis=1)
-        yield "setpoints", trajectory(stamp, offsets, q, rates, acc)
-        yield "estimated_torques", trajectory(stamp, offsets, q, rates, acc, effort=0.1 * q)
-        yield "fluid_wrench/right", wrench(stamp, (float(k), 0.5, -1.0))
-        yield "fluid_wrench/left", wrench(stamp, (float(k), -0.5, -1.0))
-        yield "fluid_wrench/total", wrench(stamp, (2.0 * k, 0.0, -2.0))
+        yield 'setpoints', trajectory(stamp, offsets, q, rates, acc)
+        yield 'estimated_torques', trajectory(stamp, offsets, q, rates, acc, effort=0.1 * q)
+        yield 'fluid_wrench/right', wrench(stamp, (float(k), 0.5, -1.0))
+        yield 'fluid_wrench/left', wrench(stamp, (float(k), -0.5, -1.0))
+        yield 'fluid_wrench/total', wrench(stamp, (2.0 * k, 0.0, -2.0))
         power = np.concatenate([q, q.sum(axis=1, keepdims=True)], axis=1)
         energy = np.repeat((t_ns / NS)[:, None], 7, axis=1)
-        yield "joint_power", trajectory(stamp, offsets, energy, power, names=[*JOINT_NAMES, "total"])
+        yield (
+            'joint_power',
+            trajectory(stamp, offsets, energy, power, names=[*JOINT_NAMES, 'total']),
+        )
         end = int(t_ns[-1])
-        summary = JointState(name=[*JOINT_NAMES, "total"])
+        summary = JointState(name=[*JOINT_NAMES, 'total'])
         summary.header.stamp = _time(end)
         summary.position = [float(end / NS)] * 7
         summary.velocity = [0.0] * 6 + [float(k)]
-        yield "power_summary", summary
-        bat = BatteryState(voltage=7.4, current=-0.5, charge=2.0 - end / NS / 100, percentage=1.0 - end / NS / 100)
+        yield 'power_summary', summary
+        bat = BatteryState(
+            voltage=7.4, current=-0.5, charge=2.0 - end / NS / 100, percentage=1.0 - end / NS / 100
+        )
         bat.header.stamp = _time(end)
-        yield "battery", bat
+        yield 'battery', bat
         odom = Odometry()
         odom.header.stamp = _time(stamp)
         odom.pose.pose.position.z = 1.0 - stamp / NS
         odom.twist.twist.linear.x = 1.5
-        yield "odom", odom
-        phase, medium = ("cruise", "air") if stamp / NS < dive_at else ("dive", "water")
-        state = DiagnosticArray(status=[DiagnosticStatus(name="mission_planner: mission", message="running",
-                                                         values=[KeyValue(key="state", value="running"),
-                                                                 KeyValue(key="phase", value=phase),
-                                                                 KeyValue(key="medium", value=medium)])])
+        yield 'odom', odom
+        phase, medium = ('cruise', 'air') if stamp / NS < dive_at else ('dive', 'water')
+        state = DiagnosticArray(
+            status=[
+                DiagnosticStatus(
+                    name='mission_planner: mission',
+                    message='running',
+                    values=[
+                        KeyValue(key='state', value='running'),
+                        KeyValue(key='phase', value=phase),
+                        KeyValue(key='medium', value=medium),
+                    ],
+                )
+            ]
+        )
         state.header.stamp = _time(stamp)
-        yield "mission_state", state
+        yield 'mission_state', state
 
 
-def log_mission_shaped(logger, duration: float = 3732.0, sample_rate: float = 360.0, frequency: float = 9.0,
-                       batch_s: float = 2.0, dive_at: float = 600.0) -> int:
-    """Feed ``logger`` (a :class:`wing_model.viz.logger.RunLogger`) a run shaped like the guillemot demo
-    mission, fast: decoded columns straight into its handlers (no ROS messages), ``batch_s`` of simulated
-    time per call. Per sample (``sample_rate``): joint angles, torques, joint and total power, energy; per
-    wingbeat chunk (``frequency``): the three wrenches, power summary, battery, odometry (dives at
-    ``dive_at`` s). Same closed forms as :func:`synthetic_run`. ROS-free. Returns the samples per series.
+def log_mission_shaped(
+    logger,
+    duration: float = 3732.0,
+    sample_rate: float = 360.0,
+    frequency: float = 9.0,
+    batch_s: float = 2.0,
+    dive_at: float = 600.0,
+) -> int:
+    """
+    Feed ``logger`` (a :class:`wing_model.viz.logger.RunLogger`) a run shaped like the guillemot
+    demo
+
+    mission, fast: decoded columns straight into its handlers (no ROS messages), ``batch_s`` of
+    simulated time per call. Per sample (``sample_rate``): joint angles, torques, joint and total
+    power, energy; per wingbeat chunk (``frequency``): the three wrenches, power summary, battery,
+    odometry (dives at ``dive_at`` s). Same closed forms as :func:`synthetic_run`. ROS-free.
+    Returns the samples per series.
     """
     from wing_model.viz.decode import Columns
 
@@ -139,15 +195,26 @@ def log_mission_shaped(logger, duration: float = 3732.0, sample_rate: float = 36
         chunk = idx[::per_chunk] // per_chunk
         tc = t_ns[::per_chunk]
         ones = np.ones(len(tc))
-        for name, side in (("right", 1.0), ("left", -1.0)):
+        for name, side in (('right', 1.0), ('left', -1.0)):
             force = np.stack([chunk.astype(float), 0.5 * side * ones, -ones], axis=1)
-            logger.fluid_wrench(Columns(t=tc, force=force), name=name, anchor="starboard" if side > 0 else "port")
-        logger.fluid_wrench(Columns(t=tc, force=np.stack([2.0 * chunk, 0 * ones, -2 * ones], axis=1)), name="total")
+            logger.fluid_wrench(
+                Columns(t=tc, force=force), name=name, anchor='starboard' if side > 0 else 'port'
+            )
+        logger.fluid_wrench(
+            Columns(t=tc, force=np.stack([2.0 * chunk, 0 * ones, -2 * ones], axis=1)), name='total'
+        )
         velocity = np.zeros((len(tc), 7))
         velocity[:, 6] = chunk
-        logger.power_summary(Columns(t=tc, names=[*JOINT_NAMES, "total"], velocity=velocity))
-        logger.battery(Columns(t=tc, voltage=7.4 * ones, current=-0.5 * ones, charge=2.0 - tc / NS / 3600,
-                               percentage=1.0 - tc / NS / 7200))
+        logger.power_summary(Columns(t=tc, names=[*JOINT_NAMES, 'total'], velocity=velocity))
+        logger.battery(
+            Columns(
+                t=tc,
+                voltage=7.4 * ones,
+                current=-0.5 * ones,
+                charge=2.0 - tc / NS / 3600,
+                percentage=1.0 - tc / NS / 7200,
+            )
+        )
         logger.odometry(Columns(t=tc, z=np.where(tc / NS < dive_at, 1.0, -0.5), vx=1.5 * ones))
     logger.close()
     return n
