@@ -34,11 +34,10 @@ Integration: Heun's method (RK2) with ``substeps`` per sample interval (chosen s
 input hold for both, so that the load keeps the motion's phase).
 
 Delay: the servo sees setpoint sample ``i - delay_samples`` at sample ``i`` (a pure transport
-    delay;
-before enough samples exist it sees the first one). Noise: zero-mean Gaussian noise of the given
-standard deviations is added to the *measured* outputs only (sensor noise, not fed back), drawn
-from ``numpy.random.default_rng(seed)`` so that runs are reproducible; results do not depend on how
-the samples are split into chunks.
+delay; before enough samples exist it sees the first one). Noise: zero-mean Gaussian noise of the
+given standard deviations is added to the *measured* outputs only (sensor noise, not fed back),
+drawn from ``numpy.random.default_rng(seed)`` so that runs are reproducible; results do not depend
+on how the samples are split into chunks.
 
 Arrays: J joints, T samples per chunk. Every per-joint argument broadcasts to (J,).
 """

@@ -137,9 +137,9 @@ def _where(path: Path, mark) -> str:
 
 def load_bounded(path, *, what: str = 'YAML file', limits: YamlLimits | None = None):
     """
-    Return the Python value of the YAML document in ``path``, within ``limits`` (None.
+    Return the Python value of the YAML document in ``path``, within ``limits``.
 
-    :class:`YamlLimits`).
+    (None: :class:`YamlLimits`).
 
     Raises
     ------

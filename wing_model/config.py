@@ -86,7 +86,9 @@ def require_range(
     value
         a real number, or text that parses as one (CLI input).
     lo, hi
-        interval ends (inclusive unless ``lo_open`` / ``hi_open``), in the caller's unit.
+        interval ends, in the caller's unit.
+    lo_open, hi_open
+        exclude that end (default: both ends inclusive).
     unit
         unit shown after the interval (``"m"``, ``"deg"``...).
     error
@@ -168,7 +170,7 @@ class Limit:
 
     def check(self, name: str, value, *, error: type[UserError] = UserError):
         """
-        Validated ``value`` (float, or int for integer limits).
+        Return the validated ``value`` (float, or int for integer limits).
 
         Raises ``error`` naming ``name``.
         """
@@ -261,9 +263,9 @@ def load_parameter_file(path, node: str | None = None) -> dict:
 
 def lookup(params: Mapping, dotted: str, source='parameters'):
     """
-    ``params["a"]["b"]`` for ``dotted="a.b"``; ConfigError ``"<source>.
+    ``params["a"]["b"]`` for ``dotted="a.b"``.
 
-    Missing key a.b"`` if absent.
+    ConfigError ``"<source>: missing key a.b"`` if absent.
     """
     node = params
     for part in dotted.split('.'):

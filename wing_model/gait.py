@@ -137,7 +137,7 @@ class StreamingGait:
 
     @property
     def next_time(self) -> float:
-        """Simulated time (s) of the next sample to be produced."""
+        """Return the simulated time (s) of the next sample to be produced."""
         return self._sample_index / self.sample_rate
 
     @property

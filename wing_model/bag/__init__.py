@@ -6,9 +6,14 @@ MCAP bags in rosbag2 layout: write, read, inspect, recover (ROS-free; play lives
 
 Public API::
 
-    iter_messages(bag_path, topics=None) -> (topic, type_name, log_time_ns, publish_time_ns, raw_cdr)
-    bag_info(path) -> BagInfo          format_info(BagInfo) -> str        recover(src, out)
-    BagWriter(dir)                     deserialize(type_name, raw_cdr)    recorder_command(output, ...)
+    iter_messages(bag_path, topics=None)
+        -> (topic, type_name, log_time_ns, publish_time_ns, raw_cdr)
+    bag_info(path) -> BagInfo
+    format_info(BagInfo) -> str
+    recover(src, out)
+    BagWriter(dir)
+    deserialize(type_name, raw_cdr)
+    recorder_command(output, ...)
 """
 
 from wing_model.bag.info import format_info, recover

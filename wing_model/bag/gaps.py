@@ -163,10 +163,10 @@ class GapTracker:
 
     def _missed_by_stamps(self) -> dict[str, tuple[int, int, int]]:
         """
-        Topics without sequence numbers that started late against the recording's earliest start on
+        Return the topics without sequence numbers that started late.
 
-        the same time base: ``{topic: (about how many missed, reference start ns, first stamp
-            ns)}``.
+        Late against the recording's earliest start on the same time base: ``{topic: (about how
+        many missed, reference start ns, first stamp ns)}``.
         """
         starts = {n: s for n in self.topics if (s := self._start_estimate(n)) is not None}
         out = {}
@@ -187,9 +187,9 @@ class GapTracker:
 
     def missed(self, topic: str) -> int:
         """
-        Messages of ``topic`` sent before its first recorded one (sequence numbers.
+        Messages of ``topic`` sent before its first recorded one.
 
-        Else stamps).
+        (sequence numbers; else stamps).
         """
         t = self.topics[topic]
         if t.sequenced:
@@ -231,7 +231,7 @@ class GapTracker:
 
     def custom_data(self) -> dict[str, str]:
         """
-        Totals for ``metadata.yaml`` custom_data (string values, as rosbag2 requires).
+        Return the totals for the custom data of ``metadata.yaml`` (strings, as rosbag2 requires).
 
         ``lost_messages`` counts every message known not to be in the bag (sequence gaps and those
         sent before each topic's first recorded one); ``missed_at_start`` the latter alone.

@@ -25,10 +25,14 @@ def recorder_command(
     python: str | None = None,
 ) -> list[str]:
     """
+    Return the recorder's command line.
+
     ``[python, -m, wing_model.nodes.recorder, --ros-args, -p, output:=DIR, ...]``.
 
     Parameters
     ----------
+    python
+        the interpreter (default: this one).
     output
         bag directory to create.
     topics

@@ -309,8 +309,7 @@ class BatchWriter(Writer):
         Drop the messages of the chunk being built (not written) from the statistics.
 
         Return how many. Fast path only (0 otherwise): afterwards the statistics describe the
-            written
-        chunks exactly.
+        written chunks exactly.
         """
         if not self.fast:
             return 0
@@ -332,9 +331,9 @@ class BatchWriter(Writer):
 
     def written_counts(self) -> dict[int, int] | None:
         """
-        Messages per channel id in the written chunks plus the open one (fast path.
+        Messages per channel id in the written chunks plus the open one.
 
-        None otherwise).
+        (fast path; None otherwise).
         """
         if not self.fast:
             return None
@@ -342,9 +341,9 @@ class BatchWriter(Writer):
 
     def written_span(self) -> tuple[int, int] | None:
         """
-        (first, last) log time of the counted messages (fast path.
+        (first, last) log time of the counted messages.
 
-        None otherwise or when there are none).
+        (fast path, None otherwise or when there are none).
         """
         if not self.fast:
             return None

@@ -67,7 +67,7 @@ def op_name(opcode: int) -> str:
 
 
 def parse_body(opcode: int, body: bytes):
-    """Return the mcap record object of a Schema/Channel/Header/Statistics/ChunkIndex/Message body."""
+    """Return the mcap record of a Schema/Channel/Header/Statistics/ChunkIndex/Message body."""
     try:
         if opcode == Opcode.MESSAGE:
             if len(body) < _MESSAGE_FIXED.size:
@@ -237,9 +237,9 @@ def file_records(
 
 def indexed_messages(f, pos: int, size: int) -> int | None:
     """
-    Messages listed by the MessageIndex records that follow a chunk at ``pos`` (None.
+    Messages listed by the MessageIndex records that follow a chunk at ``pos``.
 
-    No index there).
+    (None: no index there).
     """
     total, seen = 0, False
     try:
@@ -322,7 +322,7 @@ def read_summary(f, size: int) -> Summary | None:
 
 
 def read_chunk_at(f, size: int, index: ChunkIndex, data_end: int) -> bytes:
-    """Return the body of the chunk record a ChunkIndex points at, after checking it is one and fits."""
+    """Return the body of the chunk a ChunkIndex points at, after checking it is one and fits."""
     pos = index.chunk_start_offset
     if not len(MAGIC) <= pos < data_end:
         raise Damaged(f'its index points at byte {pos}, outside the data section')

@@ -2,14 +2,13 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-Republish a bag with its recorded timing and QoS (imports rclpy.
+Republish a bag with its recorded timing and QoS.
 
-Not imported by ``wing_model.bag``).
+(imports rclpy; not imported by ``wing_model.bag``).
 
 A plain loop (no executor): for each message, sleep until ``wall_start + (log_time - t0) / rate``
-    and
-publish the stored CDR bytes unchanged. ``clock_hz > 0`` also publishes ``/clock`` (bag time) at
-that rate so ``use_sim_time`` nodes follow the bag; ticks the loop could not keep up with are
+and publish the stored CDR bytes unchanged. ``clock_hz > 0`` also publishes ``/clock`` (bag time)
+at that rate so ``use_sim_time`` nodes follow the bag; ticks the loop could not keep up with are
 skipped, not caught up. Damaged chunks are skipped (one ``warn`` line each, from the check before
 playing).
 """
@@ -43,7 +42,7 @@ def parse_remaps(remaps: list[str]) -> dict[str, str]:
 
 
 def _qos(profiles: list[dict]):
-    """Return the rclpy profile a player's publisher offers for a topic recorded with ``profiles``."""
+    """Return the profile a player's publisher offers for a topic recorded with ``profiles``."""
     from wing_model.bag.qos import playback_profile
     from wing_model.nodes.common import qos_profile
 
@@ -88,18 +87,32 @@ def play(
     warn: Callable[[str], None] | None = None,
 ) -> PlayResult:
     """
-    Play ``bag``; returns messages published per (output) topic. Stops cleanly on SIGINT/SIGTERM.
+    Play ``bag`` and return the messages published per (output) topic.
+
+    Stops cleanly on SIGINT/SIGTERM. All numbers must be finite (``wing-model bag play`` also
+    bounds them, docs/bags.md).
 
     Parameters
     ----------
+    bag
+        bag directory (rosbag2 layout) or .mcap file.
+    topics, exclude
+        topics to play (None = all) and a regex of topics never to play.
+    remap
+        input topic -> output topic.
     rate
-        playback speed factor (> 0). start_offset: seconds of bag time to skip (0 up to the
-        bag's duration). clock_hz: /clock publish rate in Hz (0 = off). wait_for_subscribers: wall
-        seconds to wait for every output topic to have a subscriber before starting (0 = do not
-        wait).
+        playback speed factor (> 0).
+    start_offset
+        seconds of bag time to skip (0 up to the bag's duration).
+    loop
+        play again from the start until stopped.
+    clock_hz
+        /clock publish rate in Hz (0 = off).
+    wait_for_subscribers
+        wall seconds to wait for every output topic to have a subscriber before starting
+        (0 = do not wait).
     warn
         gets one line per damaged part of the bag (default: printed).
-    All numbers must be finite (``wing-model bag play`` also bounds them, docs/bags.md).
 
     """
     _check('--rate', rate, rate > 0, 'a speed factor > 0')

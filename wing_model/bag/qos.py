@@ -127,9 +127,9 @@ def profile_dict(
 
 def qos_to_dict(qos) -> dict:
     """
-    rosbag2 v9 profile dict of an rclpy ``QoSProfile`` (attributes only.
+    rosbag2 v9 profile dict of an rclpy ``QoSProfile``.
 
-    No rclpy import here).
+    (attributes only: no rclpy import here).
     """
     return as_dict(from_attributes(qos))
 

@@ -5,9 +5,8 @@
 Read rosbag2-layout MCAP bags (directory or plain ``.mcap``), bounded and checked (ROS-free).
 
 A cleanly closed file is read through its summary: chunk by chunk from the chunk indexes. A file
-    without
-a usable summary (recorder killed) is read record by record up to the first broken record. Every
-chunk goes through :mod:`wing_model.bag.mcapfile`: size-bounded decompression, CRC checked. A
+without a usable summary (recorder killed) is read record by record up to the first broken record.
+Every chunk goes through :mod:`wing_model.bag.mcapfile`: size-bounded decompression, CRC checked. A
 damaged chunk is skipped and the rest of the file read; what was lost is reported in
 :attr:`BagScan.damage` (one line each) instead of raising, so callers can still use what was
 readable. Invalid input (not a bag, a FIFO, an unreadable ``metadata.yaml``, not MCAP) raises
@@ -251,7 +250,7 @@ class _FileReader:
 
 
 def _ends_with_magic(f, size: int) -> bool:
-    """Return a file that still ends with the MCAP magic was closed; a failure inside it is corruption."""
+    """Tell whether the file ends with the MCAP magic (closed: a failure inside is corruption)."""
     f.seek(max(0, size - len(MAGIC)))
     return f.read() == MAGIC
 
@@ -430,9 +429,9 @@ def bag_info(path: str | Path, verify: bool = True) -> BagInfo:
 
 def deserialize(type_name: str, data: bytes):
     """
-    ROS message object from CDR bytes (imports the installed Python type.
+    ROS message object from CDR bytes.
 
-    UserError if missing).
+    (imports the installed Python type; UserError if missing).
     """
     from rclpy.serialization import deserialize_message
 

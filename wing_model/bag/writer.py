@@ -460,10 +460,10 @@ class BagWriter:
 
         After a write failure (before or during the close) the bag is closed as far as the disk
         allows: the chunk that could not be written is dropped, then the summary and
-            ``metadata.yaml`` are written
-        if there is room (they describe exactly the chunks in the file; the fast path only),
-        otherwise the file ends after its last whole chunk, which ``wing-model bag info DIR
-        --recover OUT`` restores. Then :class:`BagWriteError` says what the bag keeps.
+        ``metadata.yaml`` are written if there is room (they describe exactly the chunks in the
+        file; the fast path only), otherwise the file ends after its last whole chunk, which
+        ``wing-model bag info DIR --recover OUT`` restores. Then :class:`BagWriteError` says what
+        the bag keeps.
         """
         if self.closed:
             if self.failed is not None:

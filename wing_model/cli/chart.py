@@ -80,7 +80,7 @@ def _figures(names: list[str]) -> list[str]:
 
 
 def n_panels(name: str) -> int:
-    """Return the number of panels (outer grid cells) of figure ``name`` at the default outer axes."""
+    """Return the panels (outer grid cells) of figure ``name`` at the default outer axes."""
     from wing_model.design import charts
 
     return {

@@ -2,9 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-``wing-model launch``: start the node graph, each node its own process (nodes.
+``wing-model launch``.
 
-Wing_model.graph.topology, processes: wing_model.graph.supervisor).
+start the node graph, each node its own process (nodes: wing_model.graph.topology, processes:
+wing_model.graph.supervisor).
 """
 
 from __future__ import annotations

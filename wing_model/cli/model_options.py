@@ -6,9 +6,9 @@ Command-line flags that override one-word model choices of the defaults file (``
 
 One table for every subcommand that evaluates the wing, so a flag has the same name, help and check
 everywhere: ``--retraction-model fold|sweep`` (``aquatic``, ``chart``, ``mission-energy``,
-    ``optimize``,
-``reproduce``) and ``--profile-power paper|pennycuick`` (``aerial``, ``chart``, ``mission-energy``,
-``optimize``, ``reproduce``). The allowed values are :data:`wing_model.config.CHOICES`.
+``optimize``, ``reproduce``) and ``--profile-power paper|pennycuick`` (``aerial``, ``chart``,
+``mission-energy``, ``optimize``, ``reproduce``). The allowed values are
+:data:`wing_model.config.CHOICES`.
 """
 
 from __future__ import annotations
@@ -66,5 +66,5 @@ def apply_model_flags(args, defaults, *keys: str):
 
 
 def model_inputs(defaults) -> dict:
-    """Return the one-word model choices in force, for the ``inputs`` object of a ``--json`` report."""
+    """Return the one-word model choices in force, for the ``inputs`` of a ``--json`` report."""
     return {key: getattr(defaults.model, key) for key in CHOICES}

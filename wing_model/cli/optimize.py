@@ -89,9 +89,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 
 def generation_progress(label: str, total: int, stream=None):
     """
-    (bar, callback): the optimisers call ``callback(generation.
+    Return ``(bar, callback)``: the optimisers call ``callback(generation, best_energy_J)``.
 
-    Best_energy_J)`` once per generation.
+    Once per generation.
     """
     bar = Progress(label, total, before='generation ', every=10, leave=False, stream=stream)
 

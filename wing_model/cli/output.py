@@ -140,8 +140,7 @@ class MissionProgress:
     A mission's progress (``mission_state`` dicts) through :class:`Progress`.
 
     (a tqdm bar on a terminal, plain lines otherwise, on stderr): the count is the percentage, a
-        plain
-    line every 10 % and the text the simulated time and the phase.
+    plain line every 10 % and the text the simulated time and the phase.
     """
 
     def __init__(self, stream=None):

@@ -5,8 +5,7 @@
 ``wing-model view BAG [--out FILE.rrd] [--web]``: a recorded run as the Rerun view, offline.
 
 The bag is checked first (every chunk read, bounded, CRC-checked): invalid input is one line, exit
-    2,
-and nothing is written. A bag with damage (corrupt chunks, a truncated tail) is converted from a
+2, and nothing is written. A bag with damage (corrupt chunks, a truncated tail) is converted from a
 clean copy of its readable messages (``bag info --recover`` into a temporary directory), one
 warning line per damaged part; corrupt chunks make the exit status 1. The ``.rrd`` is written under
 a temporary name beside ``--out`` and renamed only when the conversion finished; a failure removes

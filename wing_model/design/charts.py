@@ -66,16 +66,21 @@ Progress = Callable[[int], object]  # called with the number of panels just fini
 
 @dataclass(frozen=True)
 class ChartAxis:
-    """
+    r"""
     One axis of a nested chart.
 
     Attributes
     ----------
-        name: what the axis is, e.g. ``"roll amplitude"``.
-        symbol: matplotlib mathtext symbol, e.g. ``r"$\\varphi_0$"``.
-        unit: display unit, e.g. ``"deg"``.
-        values: axis values in SI units (rad, m, m/s, Hz, kg), shape (n,).
-        display_scale: factor from SI to the display unit (``180/pi`` for degrees).
+    name
+        what the axis is, e.g. ``"roll amplitude"``.
+    symbol
+        matplotlib mathtext symbol, e.g. ``r"$\varphi_0$"``.
+    unit
+        display unit, e.g. ``"deg"``.
+    values
+        axis values in SI units (rad, m, m/s, Hz, kg), shape (n,).
+    display_scale
+        factor from SI to the display unit (``180/pi`` for degrees).
 
     """
 
@@ -92,11 +97,11 @@ class ChartAxis:
 
     @property
     def label(self) -> str:
-        """Axis label with unit, e.g. ``"roll amplitude $\\varphi_0$ (deg)"``."""
+        r"""Return the axis label with unit, e.g. ``"roll amplitude $\\varphi_0$ (deg)"``."""
         return f'{self.name} {self.symbol} ({self.unit})'
 
     def value_text(self, index: int) -> str:
-        """``"<symbol> = <value> <unit>"`` for one value, e.g. ``"$U_f$ = 1.5 m/s"``."""
+        """Return ``"<symbol> = <value> <unit>"`` for one value, e.g. ``"$U_f$ = 1.5 m/s"``."""
         return f'{self.symbol} = {self.display[index]:g} {self.unit}'
 
 
@@ -135,7 +140,7 @@ class NestedChart:
 
     @property
     def mask(self) -> np.ndarray:
-        """Return True where no contour is drawn: thrust <= 0 (or not finite) and non-finite power."""
+        """Return True where no contour is drawn: thrust <= 0 or not finite, power not finite."""
         bad = ~np.isfinite(self.power)
         if self.thrust is not None:
             bad |= ~(self.thrust > 0.0)
@@ -296,7 +301,9 @@ def fig6_chart(
     frequencies
         flapping frequencies f [Hz], shape (n_rows,).
     semi_span
-        wing semi-span [m]; chord: wing chord [m].
+        wing semi-span [m].
+    chord
+        wing chord [m].
     progress
         called with the number of panels finished.
     per_panel
@@ -362,8 +369,11 @@ def fig7_chart(
     retractions_deg
         retraction angles beta [deg], shape (n_rows,).
     forward_speed
-        U_f [m/s]; frequency: f [Hz]; aspect_ratio: b / c of the two-wing planform
-        [-].
+        U_f [m/s].
+    frequency
+        f [Hz].
+    aspect_ratio
+        b / c of the two-wing planform [-].
     progress, per_panel, physics_options
         as :func:`fig6_chart`.
 
@@ -425,7 +435,9 @@ def fig8_chart(
     hull_diameters
         hull diameters [m], shape (n_cols,); frontal area pi d^2 / 4.
     span_range
-        (lowest, highest) tip-to-tip span b [m]; chord_range: same for chord c [m].
+        (lowest, highest) tip-to-tip span b [m].
+    chord_range
+        (lowest, highest) chord c [m].
     progress
         called once with the number of panels when done (closed form, one batch).
 

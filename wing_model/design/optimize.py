@@ -2,9 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-Genetic design search of the paper (sec.
+Genetic design search of the paper (sec. V).
 
-V): minimise mission energy over wing geometry and the aquatic gait, subject to the aquatic thrust
+minimise mission energy over wing geometry and the aquatic gait, subject to the aquatic thrust
 balancing the body drag at every swimming speed.
 
 Design vector x = [semi_span (m), chord (m), retraction (rad), roll_amplitude (rad),
@@ -184,7 +184,7 @@ class MissionEvaluator:
         return [self._cache[k] for k in keys]
 
     def energy(self, x) -> np.ndarray:
-        """Total mission energy (J), shape (S,) for x of shape (6, S)."""
+        """Return the total mission energy in J, shape (S,) for x of shape (6, S)."""
         return np.array([r[0] for r in self._lookup(x)])
 
     def objectives(self, x) -> np.ndarray:

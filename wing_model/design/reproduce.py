@@ -75,7 +75,7 @@ class Report:
         return {'claims': [c.as_dict() for c in self.claims], 'inputs': dict(self.inputs)}
 
     def markdown(self, command: str) -> str:
-        """Return the report as markdown (``reproduce --out``), ``command`` named in the header."""
+        """Return the report in markdown for ``reproduce --out``, ``command`` in its header."""
         from wing_model.design.paper_claims import NOTES
 
         return to_markdown(self.claims, self.inputs, command, NOTES)
@@ -376,9 +376,9 @@ def _shown_path(path) -> str:
 
 def report_inputs(defaults, *, seed: int, quick: bool, resolution: int) -> dict:
     """
-    Return the constants and options of a run, SI (the ``inputs`` key of the JSON.
+    Return the constants and options of a run, SI.
 
-    The markdown header).
+    (the ``inputs`` key of the JSON, the markdown header).
     """
     v, m, e = defaults.vehicle, defaults.model, defaults.environment
     settings = GA_QUICK if quick else GA_FULL

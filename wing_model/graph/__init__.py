@@ -13,6 +13,5 @@ The node graph as one declaration and one supervisor (no ROS import).
   client).
 
 Layering (docs/architecture.md): physics <- interfaces <- nodes <- graph <- cli. The graph may name
-    the
-nodes' modules; no node imports the graph.
+the nodes' modules; no node imports the graph.
 """

@@ -227,9 +227,7 @@ def socket_owner(inode: int) -> str | None:
 
 
 def _short_command(words: list[str]) -> str:
-    """
-    ``wing-model mission guillemot`` for ``python .../wing-model mission guillemot --speed max``.
-    """
+    """Shorten ``python .../wing-model mission guillemot --speed max`` to its subcommand."""
     for i, word in enumerate(words):
         if word.endswith(('wing-model', 'wing_model.cli.main')):
             rest = [w for w in words[i + 1:] if not w.startswith('-')][:2]

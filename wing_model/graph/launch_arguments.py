@@ -68,7 +68,7 @@ def duration(text: str, what: str = 'duration') -> float:
 
 
 def generator_parameters(duration_text: str, speed_text: str) -> dict[str, float]:
-    """Return the launch file's ``duration:=`` and ``speed:=`` as the generator's DOUBLE parameters."""
+    """Return the launch file's ``duration:=`` and ``speed:=`` as the generator's doubles."""
     return {'duration': duration(duration_text), 'speed_factor': speed_factor(speed_text)}
 
 

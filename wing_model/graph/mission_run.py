@@ -49,9 +49,9 @@ MISSION_WINDOW = 16
 
 def options(args) -> Options:
     """
-    Return the topology options of a mission run (``args``.
+    Return the topology options of a mission run.
 
-    ``record``, ``rerun``, ``mock_hardware``).
+    (``args``: ``record``, ``rerun``, ``mock_hardware``).
     """
     return Options(
         mission=True,
@@ -63,9 +63,9 @@ def options(args) -> Options:
 
 def observers(args, user: Sequence[Path]) -> dict[str, set[str]]:
     """
-    ``{node: topics}`` each observer (recorder.
+    ``{node: topics}`` each observer.
 
-    Rerun bridge) must have subscribed before the start.
+    (recorder, Rerun bridge) must have subscribed before the start.
     """
     subscribers, _services = topology.readiness(topology.process_specs(options(args), user=user))
     return subscribers
@@ -107,9 +107,9 @@ def build_specs(
     args, mission, extra: list[Path], workdir: Path, run_id: str = ''
 ) -> list[ProcessSpec]:
     """
-    Return the processes of the mission graph (``args``.
+    Return the processes of the mission graph.
 
-    ``speed``, ``record``, ``rerun``, ``mock_hardware``).
+    (``args``: ``speed``, ``record``, ``rerun``, ``mock_hardware``).
 
     Parameter files in order (later wins, topology module docstring): config/guillemot.yaml,
     config/graph.yaml (and the node's own: mission_planner.yaml, mock_actuator.yaml), the mission
@@ -117,7 +117,7 @@ def build_specs(
     ``vehicle:`` overrides, the planner's mission, the options' parameters), the user's
     ``--params`` files, then ``--speed`` (a flag beats a file). Keys are node names
     (``/**/<node>``): a node-specific entry wins over a plain ``-p`` (which ROS applies as
-        ``/**``). The planner takes its chunking (sample_rate, samples_per_message,
+    ``/**``). The planner takes its chunking (sample_rate, samples_per_message,
     max_chunks_in_flight) from the generator's entries of these same files: nothing copies it.
     ``run_id`` goes to the planner's ``run_id`` through the flag files (no user file can change
     it).
@@ -199,7 +199,7 @@ class MissionOutcome:
 
     def node_failure(self) -> str | None:
         """
-        Return the one-line ``error:`` of a node that exited non-zero (e.g. the recorder on a full disk).
+        Return the ``error:`` line of a node that exited non-zero (e.g. the recorder, disk full).
 
         Else None.
         """
@@ -214,7 +214,7 @@ class MissionOutcome:
         return '\n'.join(path.read_text(encoding='utf-8', errors='replace').splitlines()[-lines:])
 
     def config_error(self) -> str | None:
-        """Return the one-line error of a node that exited 2 (it refused its configuration), else None."""
+        """Return the error line of a node that exited 2 (refused its configuration), else None."""
         return next((error for error, code in self.refusals.values() if code == 2), None)
 
     def settle(self, failed: bool) -> Path | None:
@@ -254,11 +254,12 @@ def run_mission(
     run_id: str | None = None,
 ) -> MissionOutcome:
     """
-    Run the mission graph to the report (``args`` as :func:`build_specs`, plus ``verbose``.
+    Run the mission graph to the report.
 
-    Node log lines also to stderr). With ``--record DIR`` the node log and ``mission_report.json``
-    land in DIR. ``run_id``: default a new one (:func:`new_run_id`). The work directory goes if
-    this raises; otherwise :meth:`MissionOutcome.settle` removes it.
+    (``args`` as :func:`build_specs`, plus ``verbose``: node log lines also to stderr). With
+    ``--record DIR`` the node log and ``mission_report.json`` land in DIR. ``run_id``: default a
+    new one (:func:`new_run_id`). The work directory goes if this raises; otherwise
+    :meth:`MissionOutcome.settle` removes it.
     """
     from wing_model.mission.client import MissionClient, START_TIMEOUT
 

@@ -21,16 +21,15 @@ rest in reverse start order and returns 1 (the first failure decides). A
 :mod:`wing_model.graph.topology`.
 
 Children die with their parent, however it dies: each node starts in its own session (a Ctrl-C at
-    the
-terminal reaches only the supervisor, which stops the nodes in order) with ``PR_SET_PDEATHSIG`` =
-SIGTERM set between fork and exec (a node then shuts down as on a normal stop: the recorder closes
-its bag). The kernel sends that signal when the *thread* that forked the child ends, not the
+the terminal reaches only the supervisor, which stops the nodes in order) with ``PR_SET_PDEATHSIG``
+= SIGTERM set between fork and exec (a node then shuts down as on a normal stop: the recorder
+closes its bag). The kernel sends that signal when the *thread* that forked the child ends, not the
 process, so every node is forked by one spawner thread of the supervisor that lives until
 :meth:`Supervisor.stop` has seen every node exit (or, if nobody stops them, until the process
 itself ends: a SIGKILL of ``wing-model launch`` or ``mission`` ends every node). The last
-    escalation, SIGKILL, goes to each node's process group (a node's own
-children, e.g. the Rerun web server, too), and :meth:`Supervisor.run` stops whatever still runs on
-any way out, exceptions included.
+escalation, SIGKILL, goes to each node's process group (a node's own children, e.g. the Rerun web
+server, too), and :meth:`Supervisor.run` stops whatever still runs on any way out, exceptions
+included.
 """
 
 from __future__ import annotations
@@ -56,14 +55,11 @@ import yaml
 @dataclass
 class ProcessSpec:
     """
-    One node process (what the supervisor starts; the graph's nodes.
-
-    :mod:`wing_model.graph.topology`).
+    One node process: what the supervisor starts (the graph's: :mod:`wing_model.graph.topology`).
 
     name: node name (also the output prefix). module: ``wing_model.nodes.<x>`` or just ``<x>``.
-    params_files: ROS 2 parameter files, applied in order (later files win).
-    parameters: overrides applied after the files (through a generated file). remaps: topic
-        remappings.
+    params_files: ROS 2 parameter files, applied in order (later files win). parameters: overrides
+    applied after the files (through a generated file). remaps: topic remappings.
     """
 
     name: str
@@ -95,9 +91,9 @@ class ProcessSpec:
 
     def overrides_yaml(self) -> str:
         """
-        Return a parameter file (``/**/<name>`` key.
+        Return a parameter file.
 
-        Wins over earlier files) holding ``parameters``.
+        (``/**/<name>`` key, wins over earlier files) holding ``parameters``.
         """
         return yaml.safe_dump({f'/**/{self.name}': {'ros__parameters': dict(self.parameters)}})
 
@@ -146,9 +142,9 @@ PARENT_DEATH_SIGNAL = signal.SIGTERM
 
 def _prctl():
     """
-    Libc's ``prctl`` (resolved in the parent.
+    Return libc's ``prctl``, None where there is none.
 
-    The child only calls it), None where there is none.
+    It is resolved in the parent: the child only calls it.
     """
     if not sys.platform.startswith('linux'):
         return None
@@ -360,10 +356,10 @@ class Supervisor:
     @staticmethod
     def _send(proc: subprocess.Popen, sig: int) -> None:
         """
-        ``sig`` to the node; SIGKILL to its whole process group (its session.
+        ``sig`` to the node; SIGKILL to its whole process group.
 
-        The node's own children). The group id is the node's pid, still reserved while the node is
-        not reaped (poll() was None).
+        (its session: the node's own children). The group id is the node's pid, still reserved
+        while the node is not reaped (poll() was None).
         """
         if sig == signal.SIGKILL:
             try:

@@ -73,7 +73,7 @@ class Readiness:
     selection: bool = False
 
     def topics(self, params_files: Sequence[Path | str] = (), node: str = '') -> set[str]:
-        """Return the topics of ``subscribed`` the node ``node`` must see, given its parameter files."""
+        """Return the topics of ``subscribed`` that ``node`` must see, per its parameter files."""
         if not self.selection:
             return set(self.subscribed)
         return selected_topics(self.subscribed, params_files, node)
@@ -89,16 +89,12 @@ class NodeSpec:
     One node of the graph.
 
     name: node name (and output prefix). module: ``wing_model.nodes.<module>``, also the
-        console-script
-    executable. config: the node's own files in config/, after the shared ones. model_config: reads
-        the
-    shared model configuration, the command's settings and flag files (False: only the user's
-    files).
-    remaps: topic remappings. when: the :class:`Options` field that includes the node (None:
-        always).
-    with_options: parameters set when an option is on (``{option: {key: value}}``). ready:
-        :class:`Readiness`.
-    ends_run: ``wing-model launch`` (and the launch file) ends when this node exits 0.
+    console-script executable. config: the node's own files in config/, after the shared ones.
+    model_config: reads the shared model configuration, the command's settings and flag files
+    (False: only the user's files). remaps: topic remappings. when: the :class:`Options` field that
+    includes the node (None: always). with_options: parameters set when an option is on (``{option:
+    {key: value}}``). ready: :class:`Readiness`. ends_run: ``wing-model launch`` (and the launch
+    file) ends when this node exits 0.
     """
 
     name: str
@@ -252,9 +248,9 @@ def process_specs(
     graph: GraphSpec = GRAPH,
 ) -> list[ProcessSpec]:
     """
-    Return the processes of a run with ``options``, in start order; ``parameters``: ``{node: {key.
+    Return the processes of a run with ``options``, in start order; ``parameters``.
 
-    Value}}`` applied after every file.
+    ``{node: {key: value}}`` applied after every file.
     """
     parameters = parameters or {}
     return [
@@ -292,10 +288,10 @@ def selected_topics(
     topics: Sequence[str], params_files: Sequence[Path | str], node: str = ''
 ) -> set[str]:
     """
-    Those of ``topics`` the recorder (``/<node>``.
+    Those of ``topics`` the recorder.
 
-    Default ``/recorder``) records under the selection its parameter files give it (matched and
-    merged as rcl does).
+    (``/<node>``, default ``/recorder``) records under the selection its parameter files give it
+    (matched and merged as rcl does).
     """
     from wing_model.bag.selection import topic_selected
     from wing_model.interfaces.parameter_files import parameters_for
@@ -320,10 +316,10 @@ def readiness(
     specs: Sequence[ProcessSpec], graph: GraphSpec = GRAPH
 ) -> tuple[dict[str, set[str]], list[str]]:
     """
-    For the started ``specs``: ``{node.
+    For the started ``specs``.
 
-    Topics it must have subscribed}`` (only nodes with any) and the services (``<node>/<service>``)
-    that must be up.
+    ``{node: topics it must have subscribed}`` (only nodes with any) and the services
+    (``<node>/<service>``) that must be up.
     """
     subscribers: dict[str, set[str]] = {}
     services: list[str] = []

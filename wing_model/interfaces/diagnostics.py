@@ -5,12 +5,12 @@
 The content of every diagnostic status the graph publishes, built in one place (no ROS import).
 
 Convention (docs/interfaces.md, diagnostic_updater style): ``name`` = ``<fully qualified node
-    name>: <aspect>``
-(the aspect is a topic or a part of the node: ``power``, ``inputs``, ``generator``, ``actuator``,
-``mission``, ``event``); ``hardware_id`` = ``wing_model/<node name>``; ``level`` one of :data:`OK`,
-:data:`WARN`, :data:`ERROR`, :data:`STALE`; ``values`` string key/value pairs; the array's header
-stamp is the simulated time of the node's data (or unset). The node layer turns a :class:`Status`
-into diagnostic_msgs (``wing_model.nodes.common.diagnostic_msg``).
+name>: <aspect>`` (the aspect is a topic or a part of the node: ``power``, ``inputs``,
+``generator``, ``actuator``, ``mission``, ``event``); ``hardware_id`` = ``wing_model/<node name>``;
+``level`` one of :data:`OK`, :data:`WARN`, :data:`ERROR`, :data:`STALE`; ``values`` string
+key/value pairs; the array's header stamp is the simulated time of the node's data (or unset). The
+node layer turns a :class:`Status` into diagnostic_msgs
+(``wing_model.nodes.common.diagnostic_msg``).
 """
 
 from __future__ import annotations
@@ -82,7 +82,7 @@ def status(
 
 
 def level_of(level) -> int:
-    """Return a DiagnosticStatus level as an int (rclpy gives the byte field as a one-byte ``bytes``)."""
+    """Return a DiagnosticStatus level as an int (rclpy gives the byte field as ``bytes``)."""
     if isinstance(level, bytes | bytearray):
         return level[0]
     return int(level)

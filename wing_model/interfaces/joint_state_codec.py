@@ -2,17 +2,16 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-CDR codec for sensor_msgs/JointState, the graph's per-sample joint messages (numpy in and out.
+CDR codec for sensor_msgs/JointState, the graph's per-sample joint messages.
 
-No ROS).
+(numpy in and out; no ROS).
 
 A JointState is std_msgs/Header, ``name`` (sequence<string>) and ``position`` / ``velocity`` /
 ``effort`` (sequence<float64>), each empty or one value per joint. The mock actuator publishes one
-message per
-setpoint sample: :func:`encode_joint_states` serializes a whole chunk of samples at once (one
-    layout, the
-rows differ only in the stamp and the values), and :func:`decode_joint_state` / :func:`layout` read
-them back with the checks of :mod:`wing_model.interfaces.trajectory_codec` (the same primitives).
+message per setpoint sample: :func:`encode_joint_states` serializes a whole chunk of samples at
+once (one layout, the rows differ only in the stamp and the values), and :func:`decode_joint_state`
+/ :func:`layout` read them back with the checks of :mod:`wing_model.interfaces.trajectory_codec`
+(the same primitives).
 """
 
 from __future__ import annotations
@@ -102,6 +101,8 @@ def encode_joint_states(
         (k,) header stamps, ns (int).
     names
         joint names (J).
+    frame_id
+        header frame id of every message.
     position, velocity, effort
         (k, J) arrays (SI units) or None (the field is empty).
 

@@ -1,10 +1,8 @@
 # Copyright 2026 wing_model developers
 # SPDX-License-Identifier: Apache-2.0
 
-"""
-ROS 2 parameter files (YAML) read the way rcl reads them.
-
-Which entries apply to a node, in which order.
+r"""
+ROS 2 parameter files (YAML) read the way rcl reads them: which entries apply to a node, in order.
 
 A parameter file maps node keys to ``{ros__parameters: {...}}``. Nested parameter maps become
 dotted names (``vehicle: {mass: 1}`` is ``vehicle.mass``); nested node-key maps become namespaces
@@ -16,7 +14,7 @@ Matching a node's fully qualified name ``/ns/name`` (rclpy ``src/rclpy/node.cpp`
 ``is_node_name_matched``):
 
 * a key without a leading ``/`` is made absolute (``gen`` is ``/gen``: the root namespace only);
-* every ``/*`` in the key becomes the regular expression ``(/\\w+)``, so a ``*`` segment is exactly
+* every ``/*`` in the key becomes the regular expression ``(/\w+)``, so a ``*`` segment is exactly
   one name and ``/**`` any number of them (zero included), and the key must match the whole name:
   ``/**`` matches every node, ``/**/gen`` any ``gen``, ``/*/gen`` a ``gen`` one namespace deep,
   ``/ns/*`` any node directly in ``/ns`` and ``/ns/**`` any node under ``/ns`` and the node ``/ns``
@@ -66,7 +64,7 @@ NODE_KEYS_ALLOWED = (
 )
 
 
-# --------------------------------------------------------------------------------------------- errors
+# ------------------------------------------------------------------------------------------ errors
 
 
 class ParameterFileError(ConfigError):
@@ -99,9 +97,9 @@ class ParameterFileStructureError(ParameterFileError):
 
 class NoEntryForNode(ParameterFileError):
     """
-    No entry of the file(s) applies to the node asked for (``node`` holds its name as given.
+    No entry of the file(s) applies to the node asked for.
 
-    ``'/**'`` when the file's every-node entry was asked for).
+    (``node`` holds its name as given; ``'/**'`` when the file's every-node entry was asked for).
     """
 
     def __init__(self, path, node: str, keys: Iterable[str]):
@@ -114,7 +112,7 @@ class NoEntryForNode(ParameterFileError):
         self.node = node
 
 
-# --------------------------------------------------------------------------------------------- reading
+# ----------------------------------------------------------------------------------------- reading
 
 
 class _Loader(yaml.SafeLoader):
@@ -141,9 +139,9 @@ class Entry:
 
     def matches(self, node: str) -> bool:
         """
-        Whether this entry applies to the node ``node`` (fully qualified.
+        Whether this entry applies to the node ``node``.
 
-        Or a plain root-namespace name).
+        (fully qualified, or a plain root-namespace name).
         """
         return key_matches(self.key, node)
 
@@ -289,7 +287,7 @@ def _params_level(
         out[name] = loader.construct_object(value, deep=True)
 
 
-# --------------------------------------------------------------------------------------------- matching
+# ---------------------------------------------------------------------------------------- matching
 
 
 @functools.lru_cache(maxsize=256)
@@ -312,9 +310,9 @@ def fully_qualified_name(name: str, namespace: str = '/') -> str:
 
 def key_matches(key: str, node: str) -> bool:
     """
-    Whether the entry ``key`` applies to the node ``node`` (``/ns/name``.
+    Whether the entry ``key`` applies to the node ``node``.
 
-    A plain name is in the root).
+    (``/ns/name``; a plain name is in the root).
     """
     fqn = fully_qualified_name(node)
     if not _FQN.fullmatch(fqn):
@@ -326,7 +324,7 @@ def key_matches(key: str, node: str) -> bool:
 
 def parameters_for(files: Sequence, node: str, *, required: bool = False) -> dict:
     """
-    Return the parameters (dotted names) that ``files`` give the node ``node``, as rcl/rclpy resolve them.
+    Return the parameters (dotted names) ``files`` give ``node``, as rcl/rclpy resolve them.
 
     Parameters
     ----------
@@ -378,14 +376,14 @@ def params_files_in(argv: Sequence[str]) -> list[str]:
     return files
 
 
-# --------------------------------------------------------------------------------------------- shapes
+# ------------------------------------------------------------------------------------------ shapes
 
 
 def flatten_parameters(params: Mapping, prefix: str = '') -> dict:
     """
-    Nested parameters to ROS dotted names: ``{"vehicle": {"mass".
+    Nested parameters to ROS dotted names.
 
-    1}}`` -> ``{"vehicle.mass": 1}``.
+    ``{"vehicle": {"mass": 1}}`` -> ``{"vehicle.mass": 1}``.
     """
     flat: dict = {}
     for key, value in params.items():
@@ -399,9 +397,9 @@ def flatten_parameters(params: Mapping, prefix: str = '') -> dict:
 
 def nest_parameters(flat: Mapping) -> dict:
     """
-    Dotted names back to nested maps: ``{"vehicle.mass": 1}`` -> ``{"vehicle": {"mass".
+    Dotted names back to nested maps.
 
-    1}}``.
+    ``{"vehicle.mass": 1}`` -> ``{"vehicle": {"mass": 1}}``.
     """
     out: dict = {}
     for name, value in flat.items():

@@ -117,9 +117,9 @@ def reader_for(offered: Sequence[Qos], depth: int) -> Qos:
 
 def from_attributes(profile) -> Qos:
     """
-    Return the :class:`Qos` of an rclpy ``QoSProfile`` (read through its attributes.
+    Return the :class:`Qos` of an rclpy ``QoSProfile``.
 
-    No rclpy import here).
+    (read through its attributes: no rclpy import here).
     """
     return Qos(
         reliability=profile.reliability.name.lower(),

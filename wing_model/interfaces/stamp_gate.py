@@ -2,15 +2,12 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-Stamp gate: a chunk stamp is used only if it lies on the generator's sample grid and in the
-    in-flight window.
+Stamp gate: a chunk stamp is used only on the generator's sample grid and in the in-flight window.
 
 Every chunk topic of the lock-step chain (``setpoints``, ``estimated_torques``, ``joint_power``)
-carries the
-stamp of one generator chunk: chunk *k* is stamped ``t_k = seconds_to_ns(k * T)`` with the chunk
-    period
-``T = samples_per_message / sample_rate`` (s). Stamps are integer nanoseconds of simulated time
-(:mod:`wing_model.interfaces.stamps`). A :class:`StampGate` accepts a stamp only if
+carries the stamp of one generator chunk: chunk *k* is stamped ``t_k = seconds_to_ns(k * T)`` with
+the chunk period ``T = samples_per_message / sample_rate`` (s). Stamps are integer nanoseconds of
+simulated time (:mod:`wing_model.interfaces.stamps`). A :class:`StampGate` accepts a stamp only if
 
 * it is ON THE GRID: within ``tolerance`` sample periods (``1 / sample_rate`` s, default 0.1 of
   one) of some ``t_k`` with ``k >= 0``;
@@ -39,22 +36,23 @@ counts the rejections per topic and kind for /diagnostics)::
 
     from wing_model.interfaces import stamp_gate, validation
 
-    gate = stamp_gate.from_argv(sys.argv, node.get_namespace())   # the generator's chunking, or None
+    # the generator's chunking, or None
+    gate = stamp_gate.from_argv(sys.argv, node.get_namespace())
     # or: gate = stamp_gate.StampGate.from_chunking(sample_rate, samples_per_message,
-    #     max_chunks_in_flight)
+    #                                               max_chunks_in_flight)
     validator = validation.InputValidator()
     if gate is not None:
         validator.set_gate("setpoints", gate)
     ...
-    now = node.get_clock().now().nanoseconds            # 0 until /clock arrived: 'unknown'
+    now = node.get_clock().now().nanoseconds    # 0 until /clock arrived: 'unknown'
     if not validator.accept("setpoints", problem, first_ns, last_ns, now_ns=now):
-        ...                                             # refused, counted; validator.last_problem says why
+        ...                                     # refused, counted; validator.last_problem says why
 
-    gate.problem(stamp_ns, now_ns=None) -> str | None   # why the stamp would be refused (None = acceptable)
-    gate.accept(stamp_ns)                               # make it the reference (call only after problem() is None)
-    gate.check(stamp_ns, now_ns=None) -> str | None     # problem(), then accept() or count the rejection
+    gate.problem(stamp_ns, now_ns=None) -> str | None   # why it would be refused (None = fine)
+    gate.accept(stamp_ns)                   # make it the reference (only after problem() is None)
+    gate.check(stamp_ns, now_ns=None) -> str | None     # problem(), then accept() or count it
     gate.grid_problem(stamp_ns) -> str | None           # the grid rule alone
-    gate.ahead_problem(stamp_ns, reference_ns) -> str | None   # 'more than window+margin chunks ahead' alone
+    gate.ahead_problem(stamp_ns, reference_ns) -> str | None  # 'more than window+margin ahead'
     gate.index(stamp_ns) -> int                         # nearest chunk index k
     gate.last_ns, gate.accepted, gate.rejected
 
@@ -170,10 +168,10 @@ class StampGate:
     @classmethod
     def from_parameters(cls, params: Mapping, **options) -> StampGate | None:
         """
-        From the generator's parameters (``sample_rate``, ``samples_per_message``.
+        From the generator's parameters.
 
-        ``max_chunks_in_flight``, optional ``duration``); None if one of the three is missing or
-        not a number.
+        (``sample_rate``, ``samples_per_message``, ``max_chunks_in_flight``, optional
+        ``duration``); None if one of the three is missing or not a number.
         """
         try:
             values = [
@@ -290,10 +288,10 @@ def generator_parameters(
     argv: Sequence[str], namespace: str = '/', generator_node: str = GENERATOR_NODE
 ) -> dict:
     """
-    Return what the ``--params-file`` files of ``argv`` give the generator ``generator_node`` in
-    ``namespace``
+    Return what the ``--params-file`` files of ``argv`` give the generator.
 
-    (matched as rcl does, later files win); {} if none applies.
+    That is, the node ``generator_node`` in ``namespace``, matched as rcl does (later files win);
+    {} if none applies.
     """
     files = params_files_in(argv)
     if not files:
@@ -305,10 +303,10 @@ def from_argv(
     argv: Sequence[str], namespace: str = '/', generator_node: str = GENERATOR_NODE, **options
 ) -> StampGate | None:
     """
-    Return the gate of a node started with ``argv`` (its ``--params-file`` files.
+    Return the gate of a node started with ``argv``.
 
-    As every graph node gets config/graph.yaml): the generator's chunking from its entry; None if
-    the files do not give it.
+    (its ``--params-file`` files, as every graph node gets config/graph.yaml): the generator's
+    chunking from its entry; None if the files do not give it.
     """
     return StampGate.from_parameters(
         generator_parameters(argv, namespace, generator_node), **options

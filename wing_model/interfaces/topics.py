@@ -45,8 +45,7 @@ class Topic:
     One row of the table.
 
     ``qos``: a key of :data:`wing_model.interfaces.qos.PROFILES`; ``rate``: the nominal rate in
-        words
-    (simulated time unless it says wall clock); ``nominal_hz``: that rate with the shipped
+    words (simulated time unless it says wall clock); ``nominal_hz``: that rate with the shipped
     configuration (None = on events).
     """
 
@@ -213,7 +212,7 @@ BY_NAME: dict[str, Topic] = {t.bare: t for t in TOPICS}
 
 
 def topic(name: str) -> Topic:
-    """Return the row of ``name`` (with or without a leading '/'); KeyError naming the known topics."""
+    """Return the row of ``name`` (leading '/' optional); KeyError naming the known topics."""
     try:
         return BY_NAME[name.lstrip('/')]
     except KeyError:

@@ -10,15 +10,13 @@ writes it): nodes publish the bytes made here (``Publisher.publish(bytes)``) and
 sensor_msgs/JointState is in :mod:`wing_model.interfaces.joint_state_codec` (same primitives).
 
 Layout from two points and a stride: CDR aligns every item to at most 8 bytes (relative to the end
-    of the
-4-byte encapsulation header) and the padding before a point's first ``float64`` block absorbs the
-point's start alignment, so every point *ends* at the same alignment (a point without doubles is 24
-bytes, a multiple of 8). Point 0 may therefore differ, but points 1, 2, ... repeat point 1's layout
-with one constant stride. :func:`layout` walks only points 0 and 1, then checks every point's four
-sequence lengths at the strided offsets and that the points end the message exactly (a wire message
-has no trailing bytes; fewer than 4 are tolerated as alignment padding). Values are then read and
-written as strided
-numpy views: no per-point Python loop.
+of the 4-byte encapsulation header) and the padding before a point's first ``float64`` block
+absorbs the point's start alignment, so every point *ends* at the same alignment (a point without
+doubles is 24 bytes, a multiple of 8). Point 0 may therefore differ, but points 1, 2, ... repeat
+point 1's layout with one constant stride. :func:`layout` walks only points 0 and 1, then checks
+every point's four sequence lengths at the strided offsets and that the points end the message
+exactly (a wire message has no trailing bytes; fewer than 4 are tolerated as alignment padding).
+Values are then read and written as strided numpy views: no per-point Python loop.
 
 A message that does not repeat one layout (points with differing sequence lengths) is walked point
 by point with bounds checks (:func:`decode` gives the same :class:`Trajectory`); bytes that are not
@@ -47,11 +45,11 @@ _DURATION = np.dtype([('sec', '<i4'), ('nanosec', '<u4')])
 _MIN_POINT = 4 * 4 + 8  # four empty sequences and time_from_start
 
 
-# ------------------------------------------------------------------------------------------------ primitives
+# -------------------------------------------------------------------------------------- primitives
 # Offsets below are payload offsets (bytes after the encapsulation header): buffer index = offset +
 #     4.
 def read_u32(buf, pos: int) -> int:
-    """Return the uint32 at payload offset ``pos`` (4-aligned); ValueError past the end of ``buf``."""
+    """Return the uint32 at payload offset ``pos`` (4-aligned); ValueError past ``buf``."""
     if pos + 8 > len(buf):
         raise ValueError(f'truncated message: {len(buf)} bytes, needs more than {pos + 8}')
     return _U32.unpack_from(buf, pos + 4)[0]
@@ -72,11 +70,7 @@ def read_string(buf, pos: int) -> tuple[str, int]:
 
 
 def read_header(buf) -> tuple[int, str, int]:
-    """
-    ``(stamp ns, frame_id.
-
-    Offset after frame_id)`` of a message starting with std_msgs/Header.
-    """
+    """Return ``(stamp ns, frame_id, offset after it)`` of a message starting with a Header."""
     if len(buf) < 16 or bytes(buf[:2]) != ENCAPSULATION[:2]:
         raise ValueError(
             'not a little-endian CDR message (encapsulation 00 01) of at least 16 bytes'
@@ -87,7 +81,7 @@ def read_header(buf) -> tuple[int, str, int]:
 
 
 def read_strings(buf, pos: int) -> tuple[list[str], int]:
-    """Return a sequence<string> at payload offset ``pos`` (before alignment) and the offset after it."""
+    """Return a sequence<string> at offset ``pos`` (before alignment) and the offset after it."""
     pos += -pos % 4
     n = read_u32(buf, pos)
     pos += 4
@@ -128,7 +122,7 @@ def write_string(out: bytearray, text: str) -> None:
 
 
 def write_header(stamp: int, frame_id: str) -> bytearray:
-    """Encapsulation header, std_msgs/Header stamp (ns) and frame_id."""
+    """Return the encapsulation header, std_msgs/Header stamp (ns) and frame_id."""
     out = bytearray(ENCAPSULATION)
     out += _TIME.pack(int(stamp) // NS_PER_S, int(stamp) % NS_PER_S)
     write_string(out, frame_id)
@@ -146,8 +140,10 @@ def strided(
     buf, dtype: str, offset: int, n: int, stride: int, width: int | None = None
 ) -> np.ndarray:
     """
-    (n,) (or (n, width)) read-only view of ``dtype`` items at buffer index ``offset`` + k
-    ``stride``.
+    Return a read-only strided view of ``dtype`` items in ``buf``.
+
+    Return a read-only strided view of ``dtype`` items in ``buf``. (n,) (or (n, width)) read-only
+    view of ``dtype`` items at buffer index ``offset`` + k ``stride``.
     """
     shape, strides = (
         ((n,), (stride,)) if width is None else ((n, width), (stride, np.dtype(dtype).itemsize))
@@ -155,7 +151,7 @@ def strided(
     return np.ndarray(shape, dtype=dtype, buffer=buf, offset=offset, strides=strides)
 
 
-# ------------------------------------------------------------------------------------------------ layout
+# ------------------------------------------------------------------------------------------ layout
 class PointOffsets(NamedTuple):
     """
     Payload offsets of one point.
@@ -195,9 +191,9 @@ def _point_offsets(sizes: tuple[int, ...], pos: int) -> PointOffsets:
 
 class TrajectoryLayout(NamedTuple):
     """
-    Where everything of one JointTrajectory message is (payload offsets.
+    Where everything of one JointTrajectory message is.
 
-    Buffer index = offset + 4).
+    (payload offsets; buffer index = offset + 4).
 
     Point 0 at ``first``; point k >= 1 at ``rest`` + (k - 1) ``stride`` (``rest`` = ``first`` and
     stride 0 with one point). ``sizes``: every point's sequence length per field. ``end``: end of
@@ -274,14 +270,12 @@ def layout(buf) -> TrajectoryLayout | None:
 def _count_bytes(
     sizes: tuple[int, ...], counts: tuple[int, ...], base: int
 ) -> tuple[np.ndarray, np.ndarray]:
-    """
-    Byte columns (within a point's row) of the four sequence lengths and the bytes they must hold.
-    """
+    """Return the byte columns of the four sequence lengths in a point's row, and their bytes."""
     columns = (np.asarray(counts) - base)[:, None] + np.arange(4)
     return columns.ravel(), np.array(sizes, dtype='<u4').view(np.uint8)
 
 
-# ------------------------------------------------------------------------------------------------ decode
+# ------------------------------------------------------------------------------------------ decode
 class Trajectory:
     """
     A decoded JointTrajectory.
@@ -369,7 +363,7 @@ def decode_stamp(buf) -> int:
     return read_header(buf)[0]
 
 
-# ------------------------------------------------------------------------------------------------ encode
+# ------------------------------------------------------------------------------------------ encode
 def encode(
     stamp: int,
     joint_names: Sequence[str],

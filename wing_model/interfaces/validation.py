@@ -187,9 +187,9 @@ def odometry_problem(msg) -> str | None:
 
 def decode_problem(decoder, raw) -> tuple[object | None, str | None]:
     """
-    ``(decoder(raw), None)``, or ``(None, reason)`` when the bytes do not decode (truncated.
+    ``(decoder(raw), None)``, or ``(None, reason)`` when the bytes do not decode.
 
-    Garbage).
+    (truncated, garbage).
     """
     try:
         return decoder(raw), None

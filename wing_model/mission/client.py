@@ -61,12 +61,10 @@ class MissionClient:
     Client of the ``mission_planner`` of a running graph (module docstring).
 
     namespace: the graph's namespace. domain_id: ROS domain (default: ``ROS_DOMAIN_ID``). planner:
-        the
-    planner's node name. subscribers: ``{node: topics}`` that must each have a subscription of that
-    node (the recorder and the Rerun bridge, before the first chunk) for the graph to be ready;
-    services: further services (``<node>/<service>``, relative) that must be up. run_id: act only
-        on the states and reports of
-    the run with this id (module docstring; None: on any).
+    the planner's node name. subscribers: ``{node: topics}`` that must each have a subscription of
+    that node (the recorder and the Rerun bridge, before the first chunk) for the graph to be
+    ready; services: further services (``<node>/<service>``, relative) that must be up. run_id: act
+    only on the states and reports of the run with this id (module docstring; None: on any).
     """
 
     def __init__(
@@ -286,7 +284,7 @@ class MissionClient:
     # ------------------------------------------------------------------ state
     def progress(self) -> dict[str, str]:
         """
-        Return the latest ``mission_state`` key/values (``state``, ``phase``, ``progress``, ``sim_time``.
+        Return the latest ``mission_state`` key/values (``state``, ``phase``, ``progress``, ...).
 
         ...); empty before the first.
         """
@@ -298,9 +296,9 @@ class MissionClient:
 
     def result(self) -> dict | None:
         """
-        Return the report (``mission_report`` JSON.
+        Return the report (``mission_report`` JSON: ``state``, ``aborted``, ``phases``, ...).
 
-        ``state``, ``aborted``, ``phases``, ...), None before the end.
+        None before the end.
         """
         return self.reports[-1] if self.reports else None
 

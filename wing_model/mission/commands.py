@@ -76,7 +76,7 @@ class GaitCommand:
 
     def safe_hold(self, retraction: float) -> GaitCommand:
         """
-        Return the same frequency and phase, no flapping (roll and pitch amplitudes 0), given retraction.
+        Return the same frequency and phase without flapping (amplitudes 0), given retraction.
 
         (rad).
         """
@@ -89,11 +89,9 @@ class ChunkCommand:
     What the planner tells the graph for chunk ``index``.
 
     stamp: chunk start t_k (s). distance: along-track distance at t_k (m). speed: forward speed
-        (m/s).
-    depth: phase depth (m) or None. gait_changed: the gait differs from the previous chunk's (or
-        this is
-    the first chunk), so the generator's parameters must be set before this chunk's odometry is
-    sent.
+    (m/s). depth: phase depth (m) or None. gait_changed: the gait differs from the previous chunk's
+    (or this is the first chunk), so the generator's parameters must be set before this chunk's
+    odometry is sent.
     """
 
     index: int
@@ -192,7 +190,9 @@ def lead_chunks(ramp_time: float, chunk_duration: float) -> int:
     Parameters
     ----------
     ramp_time
-        generator ramp duration (s, >= 0). chunk_duration: dt (s, > 0).
+        generator ramp duration (s, >= 0).
+    chunk_duration
+        dt (s, > 0).
 
     """
     return max(0, math.ceil(float(ramp_time) / float(chunk_duration) - 1e-9))
@@ -204,15 +204,15 @@ def gait_switch_chunks(plan: Sequence[PhasePlan], lead: int) -> list[int]:
 
     A boundary whose :func:`ramp_placement` is BEFORE moves the switch ``lead`` chunks earlier, but
     never before the start of the outgoing phase nor before the previous switch (a phase shorter
-    than the lead
-    may then never have its own gait commanded: it is an air or moving phase, whose offline energy
-        does
-    not depend on it or which is dominated by the ramp anyway).
+    than the lead may then never have its own gait commanded: it is an air or moving phase, whose
+    offline energy does not depend on it or which is dominated by the ramp anyway).
 
     Parameters
     ----------
     plan
-        the phases as run (``first_chunk``, ``phase``). lead: chunks, >= 0.
+        the phases as run (``first_chunk``, ``phase``).
+    lead
+        chunks, >= 0.
 
     """
     switches = [0]

@@ -11,10 +11,9 @@ population with one ``cycle_performance`` call (identical water conditions, such
 dives of a foraging bout, are evaluated once).
 
 Geometry convention (docs/missions.md): full aerial span b = 2 semi_span + hull_diameter and wing
-    area
-S = b chord (Pennycuick's wing area includes the body strip between the wing roots), exactly as
-``wing-model aerial --span b --chord c``: one code path,
-    :func:`wing_model.physics.aerial.aerial_power`.
+area S = b chord (Pennycuick's wing area includes the body strip between the wing roots), exactly
+as ``wing-model aerial --span b --chord c``: one code path,
+:func:`wing_model.physics.aerial.aerial_power`.
 """
 
 from __future__ import annotations
@@ -105,9 +104,8 @@ class BatchEnergy:
     Energies of a batch of B designs.
 
     Arrays: ``phase_power``/``phase_energy`` (P, B) in W / J, ``total``, ``aerial``, ``aquatic``
-        (B,)
-    in J; ``thrust``/``drag`` (C, B) in N, one row per distinct swimming speed in ``swim_speeds``
-    (m/s).
+    (B,) in J; ``thrust``/``drag`` (C, B) in N, one row per distinct swimming speed in
+    ``swim_speeds`` (m/s).
     """
 
     phase_power: np.ndarray
@@ -122,7 +120,7 @@ class BatchEnergy:
 
 def mission_constants(mission: Mission, defaults=None):
     """
-    Return the vehicle/model constants for ``mission``: package defaults with the mission's overrides.
+    Return the constants for ``mission``: package defaults with the mission's overrides.
 
     Parameters
     ----------

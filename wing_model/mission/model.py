@@ -261,9 +261,9 @@ def _check_keys(mapping: Mapping, allowed: tuple[str, ...], where: str) -> None:
 
 def _checked(limit: Limit, value: object, where: str, key: str) -> float:
     """
-    ``limit.check`` with the one-line message ``"<where>: key '<key>': <value>.
+    Apply ``limit.check`` with a one-line message.
 
-    Allowed ..."``.
+    The message reads ``"<where>: key '<key>': <value> ...; allowed ..."``.
     """
     if isinstance(value, bool):  # YAML true/false is not a number (and would print as 1/0)
         raise ConfigError(

@@ -12,8 +12,9 @@ chunk *k* covers ``[k dt, (k+1) dt)``. States::
 
     IDLE --start()--> RUNNING(phase i) --last chunk acknowledged--> COMPLETE
                           |
-                          +--battery <= reserve / no acknowledgement for stale_timeout / actuator
-                          |  diagnostics ERROR, STALE or silent for actuator_timeout / abort()--> ABORTED
+                          +--battery <= reserve / no acknowledgement for stale_timeout /
+                          |  actuator diagnostics ERROR, STALE or silent for actuator_timeout /
+                          |  abort() --> ABORTED
 
 * Phases switch only at chunk boundaries: a phase of nominal duration ``T`` (a distance phase has
   ``T = distance / speed``) gets ``n = round(T / dt)`` chunks (at least one), i.e. it ends at the
@@ -189,7 +190,7 @@ class MissionStateMachine:
 
     @property
     def sim_time(self) -> float:
-        """Simulated time done: end of the last acknowledged chunk (s)."""
+        """Return the simulated time done: the end of the last acknowledged chunk (s)."""
         return self._p.acked * self.dt
 
     @property
@@ -327,7 +328,7 @@ class MissionStateMachine:
 
     def on_power(self, stamp: float, energy: float, now: float) -> list[Event]:
         """
-        Return a power-monitor acknowledgement of the chunk stamped ``stamp`` (s), counter ``energy`` (J).
+        Take a power-monitor acknowledgement of chunk ``stamp`` (s), counter ``energy`` (J).
 
         Acknowledgements of chunks not issued, or repeated ones, are ignored. Returns the
         'complete' event when the last chunk is acknowledged.
@@ -363,8 +364,7 @@ class MissionStateMachine:
         Battery state of charge (0..1) after the chunk whose last sample is at ``stamp`` (s).
 
         At or below the reserve a RUNNING mission aborts: at once when ``stamp`` is None or that
-            chunk
-        is already acknowledged, else as soon as it is (see :meth:`on_power`).
+        chunk is already acknowledged, else as soon as it is (see :meth:`on_power`).
         """
         self.battery_percentage = float(percentage)
         if self.state is not State.RUNNING or percentage > self.battery_reserve:
@@ -385,9 +385,9 @@ class MissionStateMachine:
 
     def on_actuator_status(self, name: str, level: int, message: str, now: float) -> list[Event]:
         """
-        Return a driver's /diagnostics status (``level`` as diagnostic_msgs.
+        Return a driver's /diagnostics status.
 
-        2 ERROR, 3 STALE) at wall ``now``.
+        (``level`` as diagnostic_msgs: 2 ERROR, 3 STALE) at wall ``now``.
 
         ERROR or STALE aborts a RUNNING mission (and, reported before the start, aborts it at
         start).

@@ -45,13 +45,13 @@ from wing_model.interfaces import diagnostics, qos, topics
 from wing_model.interfaces.stamps import NS_PER_S, seconds_to_ns, split_ns, stamp_ns  # noqa: F401
 from wing_model.nodes.shutdown import ShutdownGuard
 
-# --------------------------------------------------------------------------------------------------
+# -------------------------------------------------------------------------------------------------
 # QoS and topics (the data: wing_model.interfaces.qos and wing_model.interfaces.topics)
 
 
 def qos_profile(profile: qos.Qos) -> QoSProfile:
     """
-    Return the one conversion of a :class:`wing_model.interfaces.qos.Qos` to an rclpy ``QoSProfile``.
+    Convert a :class:`wing_model.interfaces.qos.Qos` to an rclpy ``QoSProfile`` (the one place).
 
     Infinite durations and automatic liveliness are left to the RMW default (which they are).
     """
@@ -99,9 +99,9 @@ def _profile(topic: topics.Topic, depth: int | None) -> QoSProfile:
 
 def publisher(node: Node, name: str, *, depth: int | None = None):
     """
-    ``node``'s publisher of the table's topic ``name`` (its type and QoS.
+    ``node``'s publisher of the table's topic ``name``.
 
-    ``depth`` overrides the history).
+    (its type and QoS; ``depth`` overrides the history).
     """
     t = topics.topic(name)
     return node.create_publisher(message_type(t.type), t.name, _profile(t, depth))
@@ -111,10 +111,10 @@ def subscription(
     node: Node, name: str, callback: Callable, *, raw: bool = False, depth: int | None = None
 ):
     """
-    ``node``'s subscription to the table's topic ``name`` (its type and QoS; ``raw``.
+    ``node``'s subscription to the table's topic ``name``.
 
-    The callback gets the serialized bytes; ``depth``: the reader's own history, e.g. an observer
-    taking its queue in batches).
+    (its type and QoS; ``raw``: the callback gets the serialized bytes; ``depth``: the reader's own
+    history, e.g. an observer taking its queue in batches).
     """
     t = topics.topic(name)
     return node.create_subscription(
@@ -122,7 +122,7 @@ def subscription(
     )
 
 
-# --------------------------------------------------------------------------------------------------
+# -------------------------------------------------------------------------------------------------
 # parameters
 
 
@@ -209,7 +209,7 @@ def declare_all(
 def validating_callback(
     specs: Sequence[ParameterSpec], extra: Callable[[list], str | None] | None = None
 ):
-    """Return a set-parameters callback refusing values a ParameterSpec.check rejects, with the reason."""
+    """Return a set-parameters callback refusing what ParameterSpec.check rejects, with why."""
     by_name = {s.name: s for s in specs}
 
     def callback(params: list[Parameter]) -> SetParametersResult:
@@ -239,7 +239,7 @@ def non_negative(value) -> str | None:
     return None if value >= 0 else 'must be >= 0'
 
 
-# --------------------------------------------------------------------------------------------------
+# -------------------------------------------------------------------------------------------------
 # time (NS_PER_S, seconds_to_ns, stamp_ns: wing_model.interfaces.stamps, imported above for the
 # nodes)
 
@@ -250,15 +250,17 @@ def time_msg(ns: int) -> Time:
     return Time(sec=sec, nanosec=nanosec)
 
 
-# --------------------------------------------------------------------------------------------------
+# -------------------------------------------------------------------------------------------------
 # diagnostics
 
 
 def diagnostic_msg(status: diagnostics.Status) -> DiagnosticArray:
     """
-    Return the one conversion of a :class:`wing_model.interfaces.diagnostics.Status` to a one-status
+    Convert a diagnostics Status to a one-status diagnostic_msgs/DiagnosticArray.
 
-    diagnostic_msgs/DiagnosticArray (header stamp = ``status.stamp_ns``, unset when None).
+    Return the one conversion of a :class:`wing_model.interfaces.diagnostics.Status` to a
+    one-status diagnostic_msgs/DiagnosticArray (header stamp = ``status.stamp_ns``, unset when
+    None).
     """
     msg = DiagnosticArray(
         status=[
@@ -285,14 +287,13 @@ def diagnostic_array(
     stamp: int | None = None,
 ) -> DiagnosticArray:
     """
-    ``node``'s status about ``aspect`` (:func:`wing_model.interfaces.diagnostics.status`.
+    ``node``'s status about ``aspect``.
 
-    Name ``<fully qualified node name>: <aspect>``, hardware_id ``wing_model/<node name>``) as a
-    DiagnosticArray.
+    (:func:`wing_model.interfaces.diagnostics.status`: name ``<fully qualified node name>:
+    <aspect>``, hardware_id ``wing_model/<node name>``) as a DiagnosticArray.
 
     level: ``diagnostics.OK`` / ``WARN`` / ``ERROR`` / ``STALE``. values: (key, value) pairs
-        (``str``-ed).
-    stamp: header stamp in ns (simulated time of the node's data; None = unset).
+    (``str``-ed). stamp: header stamp in ns (simulated time of the node's data; None = unset).
     """
     return diagnostic_msg(
         diagnostics.status(
@@ -301,18 +302,17 @@ def diagnostic_array(
     )
 
 
-# --------------------------------------------------------------------------------------------------
+# -------------------------------------------------------------------------------------------------
 # main()
 
 
 def check_params_files(argv: Sequence[str]) -> None:
     """
-    ConfigError (one line) for a ``--params-file F`` in ``argv`` that is missing.
+    Raise a one-line ConfigError for a bad ``--params-file F`` in ``argv``.
 
-    Is not valid YAML or is not a ROS 2 parameter file (``<node>: {ros__parameters: {...}}``);
-    rcl's
-    own error is a C backtrace. Only the structure is checked: which nodes the keys match is rcl's
-    business.
+    That is one that is missing, is not valid YAML or is not a ROS 2 parameter file
+    (``<node>: {ros__parameters: {...}}``); rcl's own error is a C backtrace. Only the structure
+    is checked: which nodes the keys match is rcl's business.
     """
     from wing_model.interfaces.parameter_files import (
         ParameterFileError,
@@ -367,10 +367,10 @@ DEFAULT_EXECUTOR = 'single'
 
 def executor_kind() -> str:
     """
-    ``$WING_MODEL_EXECUTOR`` (``events``: rclpy.experimental.EventsExecutor, C++; ``single``.
+    ``$WING_MODEL_EXECUTOR``.
 
-    SingleThreadedExecutor); unset or empty = DEFAULT_EXECUTOR. ConfigError (one line) for another
-    value.
+    (``events``: rclpy.experimental.EventsExecutor, C++; ``single``: SingleThreadedExecutor); unset
+    or empty = DEFAULT_EXECUTOR. ConfigError (one line) for another value.
     """
     import os
 
@@ -390,8 +390,9 @@ def _make_executor(kind: str):
 
 def _spin_events(executor, done) -> None:
     """
-    EventsExecutor's spin() and spin_until_future_complete() without a timeout never run a callback
+    Spin the EventsExecutor in bounded slices.
 
+    EventsExecutor's spin() and spin_until_future_complete() without a timeout never run a callback
     (rclpy 9.1, seen here): spin in bounded slices until ``done`` (None: never) completes or the
     context shuts down.
     """

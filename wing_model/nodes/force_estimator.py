@@ -12,19 +12,18 @@ Subscribes ``setpoints`` and ``odom``; publishes ``estimated_torques`` (the setp
 (``<node>: inputs``). See docs/interfaces.md.
 
 Input validation (wing_model.interfaces.validation): a ``setpoints`` chunk that does not decode,
-    lacks six
-joints x (positions, velocities, accelerations) in every point, holds a non-finite value, carries
-joint names other than those of the first accepted chunk, has non-increasing ``time_from_start`` or
-does not start after the previous accepted chunk's last sample is rejected whole; an ``odom``
-message with a non-finite value or a stamp not after the previous one is rejected. With the
-generator's chunking in the node's parameter files (as in every graph), a ``setpoints`` stamp must
-also pass the stamp gate (wing_model.interfaces.stamp_gate: on the chunk grid, after the last
-accepted chunk and at most ``max_chunks_in_flight`` + 2 chunks ahead of it; a first chunk: 0, or
-near the node's ``/clock``). An ``odom`` stamped more than that window ahead of the node's
-``/clock`` and of the last accepted chunk gets a (throttled) warning and never becomes the odom
-order reference (the real stream after it is still accepted, so chunks keep their own flow); beyond
-the planned run as well (the generator's ``duration`` + one chunk, or a day when unbounded, e.g. a
-forged 1e6 s) it is refused: it cannot belong to this graph's lock-step and, with
+lacks six joints x (positions, velocities, accelerations) in every point, holds a non-finite value,
+carries joint names other than those of the first accepted chunk, has non-increasing
+``time_from_start`` or does not start after the previous accepted chunk's last sample is rejected
+whole; an ``odom`` message with a non-finite value or a stamp not after the previous one is
+rejected. With the generator's chunking in the node's parameter files (as in every graph), a
+``setpoints`` stamp must also pass the stamp gate (wing_model.interfaces.stamp_gate: on the chunk
+grid, after the last accepted chunk and at most ``max_chunks_in_flight`` + 2 chunks ahead of it; a
+first chunk: 0, or near the node's ``/clock``). An ``odom`` stamped more than that window ahead of
+the node's ``/clock`` and of the last accepted chunk gets a (throttled) warning and never becomes
+the odom order reference (the real stream after it is still accepted, so chunks keep their own
+flow); beyond the planned run as well (the generator's ``duration`` + one chunk, or a day when
+unbounded, e.g. a forged 1e6 s) it is refused: it cannot belong to this graph's lock-step and, with
 ``wait_for_odometry``, would release every held chunk with an older flow. A refused stamp never
 becomes the reference. Rejections are counted per topic and kind on /diagnostics (WARN, at once and
 every ``DIAGNOSTICS_PERIOD`` s) and never reach the physics or ``estimated_torques``.
@@ -176,10 +175,10 @@ class ForceEstimator(Node):
         self._diag_pub = common.publisher(self, '/diagnostics')
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(DIAGNOSTICS_PERIOD, self._publish_diagnostics, clock=self._steady)
+        flow = 'waiting for odom' if self._wait_odom else f'{self._medium} at {self._speed:g} m/s'
         self.get_logger().info(
             f'estimating loads of {v["model.n_elements"]} blade elements per wing '
-            f'(retraction model {v["model.retraction_model"]}); '
-            f'{"waiting for odom" if self._wait_odom else f"{self._medium} at {self._speed:g} m/s"}'
+            f'(retraction model {v["model.retraction_model"]}); {flow}'
         )
 
     def _accept_changes(self, params) -> str | None:
@@ -207,10 +206,10 @@ class ForceEstimator(Node):
 
     def _ahead(self, stamp: int) -> str | None:
         """
-        Why an odom stamped ``stamp`` ns is further ahead of the clock and the last accepted chunk
-        than
+        Return why an odom stamp is too far ahead (None = it is not).
 
-        the in-flight window (None = it is not).
+        Why an odom stamped ``stamp`` ns is further ahead of the clock and the last accepted chunk
+        than the in-flight window (None = it is not).
         """
         if self._gate is None:
             return None

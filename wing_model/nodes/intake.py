@@ -6,12 +6,10 @@ RawIntake: take every queued message of a node's raw subscriptions through one r
 
 Observer nodes (recorder, rerun_bridge) receive thousands of messages per wall second at ``--speed
 max``. rclpy's executor spends 0.2-0.7 ms per callback rebuilding a wait set over every
-subscription,
-QoS event handler, timer, guard condition and parameter service (rclpy 9): for these nodes that
-    pass,
-not their own work, was most of their CPU. RawIntake waits on the subscriptions alone, then takes
-each one's queue until empty in one pass (optionally after a short delay so that a burst is taken
-at once).
+subscription, QoS event handler, timer, guard condition and parameter service (rclpy 9): for these
+nodes that pass, not their own work, was most of their CPU. RawIntake waits on the subscriptions
+alone, then takes each one's queue until empty in one pass (optionally after a short delay so that
+a burst is taken at once).
 
 The node's other subscriptions (the TimeSource's ``/clock``) are served in the same pass with their
 callbacks, as the executor would; the executor stays in charge of timers and services (the caller

@@ -17,17 +17,16 @@ but not applied while stopped; ``estop: false`` ramps from the hold to the comma
 ``ramp_time``.
 
 Inputs are validated (wing_model.interfaces.validation): an ``odom`` with a non-finite value or a
-    stamp not
-after the previous one, or a ``joint_power`` acknowledgement that does not decode or whose stamp is
-off the chunk grid (wing_model.interfaces.stamp_gate), is rejected and counted. An on-grid
-acknowledgement of a chunk not in flight (a transient-local replay, a repeat, a chunk not yet
-produced) is ignored and counted. ``/diagnostics`` (``<node>: generator``, every
+stamp not after the previous one, or a ``joint_power`` acknowledgement that does not decode or
+whose stamp is off the chunk grid (wing_model.interfaces.stamp_gate), is rejected and counted. An
+on-grid acknowledgement of a chunk not in flight (a transient-local replay, a repeat, a chunk not
+yet produced) is ignored and counted. ``/diagnostics`` (``<node>: generator``, every
 ``DIAGNOSTICS_PERIOD`` s wall clock and at once on a change) reports state, chunk counters, dropped
 chunks, e-stops and rejections; it is ERROR ("lock-step stalled ...": the oldest unacknowledged
 chunk and for how long) while chunks are in flight and no acknowledgement has made progress for
 ``stall_timeout`` wall seconds (before the first acknowledgement ``STARTUP_STALL_FACTOR`` times
 that: discovery and the chain's first chunk take seconds on a loaded machine), and OK again once
-    one does.
+one does.
 
 ``duration`` > 0 produces ``max(1, ceil(duration * sample_rate / samples_per_message))`` chunks:
 any positive duration ends the run, after at least one chunk.
@@ -360,12 +359,12 @@ class KinematicsGenerator(Node):
 
     def _subscribers_matched(self) -> bool:
         """
-        Every node of ``wait_for_subscribers`` subscribes to setpoints and this writer has matched
-        every
+        Return whether every awaited observer has matched the setpoints writer.
 
-        subscription it sees. The writer's own match count is what counts: an observer visible to
-        another process can still be unknown here, and a chunk published before the match would
-        reach it only through the 64-chunk transient-local history.
+        Every node of ``wait_for_subscribers`` subscribes to setpoints and this writer has matched
+        every subscription it sees. The writer's own match count is what counts: an observer
+        visible to another process can still be unknown here, and a chunk published before the
+        match would reach it only through the 64-chunk transient-local history.
         """
         if not self._wait_names:
             return True
@@ -448,8 +447,9 @@ class KinematicsGenerator(Node):
     # ---------------------------------------------------------------- diagnostics
     def _stall(self) -> str | None:
         """
-        'lock-step stalled ...' while chunks are in flight and no acknowledgement progressed for
+        Return the stall message, or None when the lock-step chain is not stalled.
 
+        'lock-step stalled ...' while chunks are in flight and no acknowledgement progressed for
         ``stall_timeout`` wall seconds (None = not stalled).
         """
         waited = time.monotonic() - self._progress_wall

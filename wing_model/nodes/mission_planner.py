@@ -7,19 +7,17 @@ mission_planner: runs a mission (config/missions/*.yaml) as a state machine on s
 A thin shell over :class:`wing_model.mission.state_machine.MissionStateMachine`. At the start it
 reads the generator's ``ramp_time`` (get_parameters), which decides where gait changes are placed
 around phase boundaries (``ramp_placement``: the ramp falls where it does not distort the per-phase
-energy). For each chunk *k* it
-sets the generator's gait parameters (asynchronously, only when they change) and then publishes
-``odom`` stamped ``t_k`` with the phase's forward speed and altitude (negative under water), which
-lets the generator produce, and the force estimator process, chunk *k*. The power monitor's
-``joint_power`` messages acknowledge chunks and carry the energy counter (read from the raw CDR
-bytes: only the stamp and the last point's total are needed); an acknowledgement whose stamp fails
-    the stamp gate
-(wing_model.interfaces.stamp_gate: off the chunk grid, not after the last accepted one, beyond the
-in-flight window) is refused and logged, never counted as a chunk's energy. ``battery`` gives the
-state of charge; ``/diagnostics`` statuses of an actuator driver (name ending in
-``actuator_status_suffix``) at ERROR or STALE, or silent for ``actuator_timeout``, abort the
-mission, and so does the generator's own status (``<generator>: generator``) at ERROR: the
-lock-step stalled (its message is the abort reason).
+energy). For each chunk *k* it sets the generator's gait parameters (asynchronously, only when they
+change) and then publishes ``odom`` stamped ``t_k`` with the phase's forward speed and altitude
+(negative under water), which lets the generator produce, and the force estimator process, chunk
+*k*. The power monitor's ``joint_power`` messages acknowledge chunks and carry the energy counter
+(read from the raw CDR bytes: only the stamp and the last point's total are needed); an
+acknowledgement whose stamp fails the stamp gate (wing_model.interfaces.stamp_gate: off the chunk
+grid, not after the last accepted one, beyond the in-flight window) is refused and logged, never
+counted as a chunk's energy. ``battery`` gives the state of charge; ``/diagnostics`` statuses of an
+actuator driver (name ending in ``actuator_status_suffix``) at ERROR or STALE, or silent for
+``actuator_timeout``, abort the mission, and so does the generator's own status (``<generator>:
+generator``) at ERROR: the lock-step stalled (its message is the abort reason).
 
 Publishes ``mission_state`` (latched), ``mission_events`` and ``mission_report`` (latched JSON);
 offers ``~/start`` and ``~/abort`` (std_srvs/Trigger). See docs/mission_planner.md and
@@ -363,9 +361,9 @@ class MissionPlanner(Node):
 
     def _hold(self) -> None:
         """
-        Safe hold on abort: no flapping, safe retraction (no odom follows.
+        Safe hold on abort: no flapping, safe retraction.
 
-        So the generator stops).
+        (no odom follows, so the generator stops).
         """
         if not self._param_client.service_is_ready():
             return

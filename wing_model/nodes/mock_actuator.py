@@ -386,17 +386,15 @@ class MockActuator(Node):
 
     def _hold_step(self, now: float) -> None:
         """
-        Advance the held servos by the wall time since the last output and publish the newest
-        sample.
+        Advance the held servos and publish the newest sample.
 
-        Simulated time is frozen while no setpoints arrive (as /clock is), so the sample is stamped
-        with the last setpoint sample time, like a ros2_control broadcaster stamping with a stopped
-        clock. A
-        watchdog hold moves a copy of the servos (``_held``): no simulated time passes, so the next
-            chunk
-        continues from the state at the frozen time and the run does not depend on how long (wall
-        time) the stream stalled. An e-stop moves the servos themselves (it acts on the setpoints'
-        time base).
+        Advance the held servos by the wall time since the last output and publish the newest
+        sample. Simulated time is frozen while no setpoints arrive (as /clock is), so the sample is
+        stamped with the last setpoint sample time, like a ros2_control broadcaster stamping with a
+        stopped clock. A watchdog hold moves a copy of the servos (``_held``): no simulated time
+        passes, so the next chunk continues from the state at the frozen time and the run does not
+        depend on how long (wall time) the stream stalled. An e-stop moves the servos themselves
+        (it acts on the setpoints' time base).
         """
         elapsed = now - max(self._last_chunk_wall, self._last_hold_wall)
         n = int(min(max(round(elapsed / self._dt), 1), 1000))

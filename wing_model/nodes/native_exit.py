@@ -12,7 +12,7 @@ the same moment). rclpy makes that call without releasing the GIL, so no Python 
 a signal handler) ever runs again; only native threads do (faulthandler's, and this timer's). glibc
 runs a ``SIGEV_THREAD`` timer's function on a thread of its own, with the timer's ``sigval`` as the
 one argument: with ``_exit`` as the function and the exit code as the value, the process ends with
-    that code however stuck its main thread is.
+that code however stuck its main thread is.
 
 Linux/glibc only; :func:`arm_exit_timer` returns None elsewhere and the caller falls back to
 faulthandler.

@@ -183,10 +183,11 @@ PARAMETERS = [
 
 def declare(node: Node) -> dict:
     """
-    Declare PARAMETERS; the CHUNKING defaults to what the node's --params-file files give the
-    generator
+    Declare PARAMETERS, the chunking defaulting to the generator's.
 
-    (``generator_node`` in this namespace, matched as rcl does), and a planner value must equal it.
+    Declare PARAMETERS; the CHUNKING defaults to what the node's --params-file files give the
+    generator (``generator_node`` in this namespace, matched as rcl does), and a planner value must
+    equal it.
     """
     v = common.declare_all(node, [s for s in PARAMETERS if s.name not in CHUNKING])
     fqn = fully_qualified_name(v['generator_node'], node.get_namespace())

@@ -15,14 +15,13 @@ without odom) the sum of the joint powers. Odometry pairing is the force estimat
 latest ``odom`` stamped at or before the chunk; with ``wait_for_odometry`` a chunk is held until an
 ``odom`` stamped at or after it arrived, so the numbers depend only on message contents. Inputs are
 validated (wing_model.interfaces.validation): a chunk that does not decode, lacks six joints x
-    (positions, velocities,
-effort) in every point, holds a non-finite value, has non-increasing ``time_from_start`` or a stamp
-not after the previous chunk's is skipped and counted (``invalid_inputs``), as are bad ``odom`` and
-``joint_states`` messages; chunk stamps also go through the stamp gate
-(wing_model.interfaces.stamp_gate: on the generator's grid, within the in-flight window), and a
-joint state stamped beyond that window is refused. With ``power_source: measured`` the states are
-paired with a chunk by stamp (:func:`wing_model.power_stream.measured_at`;
-docs/hardware_interface.md, "Measured power").
+(positions, velocities, effort) in every point, holds a non-finite value, has non-increasing
+``time_from_start`` or a stamp not after the previous chunk's is skipped and counted
+(``invalid_inputs``), as are bad ``odom`` and ``joint_states`` messages; chunk stamps also go
+through the stamp gate (wing_model.interfaces.stamp_gate: on the generator's grid, within the
+in-flight window), and a joint state stamped beyond that window is refused. With ``power_source:
+measured`` the states are paired with a chunk by stamp
+(:func:`wing_model.power_stream.measured_at`; docs/hardware_interface.md, "Measured power").
 """
 
 from __future__ import annotations
@@ -248,11 +247,11 @@ class PowerMonitor(Node):
 
     def _state_ahead(self, stamp: int) -> str | None:
         """
-        Why a joint state stamped ``stamp`` ns is beyond the in-flight window ahead of the clock
-        and the
+        Return why a joint-state stamp is too far ahead (None = it is not).
 
-        last chunk (None = it is not, or no gate): such a state would end every pairing, so it is
-            refused.
+        Why a joint state stamped ``stamp`` ns is beyond the in-flight window ahead of the clock
+        and the last chunk (None = it is not, or no gate): such a state would end every pairing, so
+        it is refused.
         """
         if self._gate is None:
             return None

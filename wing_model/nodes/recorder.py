@@ -21,7 +21,7 @@ free space and what the bag keeps, and the node exits 1 when it is stopped (``wi
 record``: at once).
 
 Run: ``python -m wing_model.nodes.recorder --ros-args -p output:=DIR [-p regex:=... -p
-    exclude:=...]``
+exclude:=...]``
 """
 
 from __future__ import annotations
@@ -57,7 +57,8 @@ HOUSEKEEPING_S = 0.1  # wall seconds between parameter-service passes of the exe
 #: period: a sample lost on UDP, e.g. from another host, is repaired only at the writer's next
 #:     heartbeat) ...
 DRAIN_QUIET_S = 3.5
-#: ... or once its publishers went on sending for this long after the stop (a graph that runs on) ...
+#: ... or once its publishers went on sending for this long after the stop (a graph that runs
+#: on) ...
 DRAIN_RUNS_ON_S = 1.0
 #: ... and the whole drain takes at most this long (a second SIGINT/SIGTERM ends it at once).
 DRAIN_MAX_S = 5.0
@@ -249,7 +250,7 @@ class Recorder(Node):
                 self.intake.batch_delay = float(p.value)
 
     def wanted(self, topic: str) -> bool:
-        """Selection rule: exact list or regex (all topics when both empty), minus exclusions."""
+        """Apply the selection: exact list or regex (all when both are empty), minus exclusions."""
         return topic_selected(topic, self._topics, self._regex, self._exclude)
 
     def discover(self) -> None:
@@ -416,9 +417,9 @@ class Recorder(Node):
 
     def _foreign_publishers(self, topic: str) -> bool:
         """
-        Whether ``topic`` still has a publisher other than this node's own (its /rosout.
+        Whether ``topic`` still has a publisher other than this node's own.
 
-        /parameter_events).
+        (its /rosout, /parameter_events).
         """
         me = (self.get_name(), self.get_namespace())
         return any(
@@ -516,16 +517,16 @@ class Recorder(Node):
         return info
 
     def on_shutdown(self) -> None:
-        """Called by :func:`~wing_model.nodes.common.run_node` after :meth:`spin_with`."""
+        """Close the bag (:func:`~wing_model.nodes.common.run_node` calls it after spinning)."""
         self.close_bag()
 
 
 def run(args=None, parameter_overrides=None, duration: float | None = None) -> int:
     """
-    Run the recorder until SIGINT/SIGTERM (or ``duration`` wall seconds); return the exit code (0.
+    Run the recorder until SIGINT/SIGTERM (or ``duration`` wall seconds).
 
-    2 for a bad parameter or output, one ``error:`` line; 1 after a write failure: the recording
-    stops at once).
+    return the exit code (0; 2 for a bad parameter or output, one ``error:`` line; 1 after a write
+    failure: the recording stops at once).
 
     For ``wing-model bag record`` (in process): the signal handlers only set a flag, the recorder
     drains and closes its bag, and the previous handlers are restored.
@@ -539,9 +540,9 @@ def run(args=None, parameter_overrides=None, duration: float | None = None) -> i
 
 def main(args=None) -> None:
     """
-    Entry point (a graph's recorder.
+    Entry point of a graph's recorder.
 
-    After a write failure it stays up until stopped, then exits 1).
+    After a write failure it stays up until stopped, then exits 1.
     ``WING_MODEL_RECORDER_PROFILE=FILE`` writes a cProfile of the run to FILE (main-thread CPU
     time: the middleware's own threads are the process CPU minus that).
     """

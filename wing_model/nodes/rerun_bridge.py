@@ -2,9 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-rerun_bridge: the graph's topics shown live in Rerun (vehicle and wings in 3D, forces.
+rerun_bridge: the graph's topics shown live in Rerun.
 
-Design series).
+(vehicle and wings in 3D, forces, design series).
 
 Subscribes every topic of :data:`wing_model.viz.topics.ROUTES` (the topics of
 :mod:`wing_model.interfaces.topics` read by ``rerun_bridge``) with ``raw=True`` (the callback only
@@ -257,7 +257,7 @@ class RerunBridge(Node):
             self.logger_.flush()
 
     def on_shutdown(self) -> None:
-        """Called by common.run_node: log what is pending, finish the .rrd, stop the web server."""
+        """Log what is pending, finish the .rrd, stop the web server (common.run_node calls it)."""
         try:
             self._take_queued()
         except (

@@ -2,11 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-Bounded node exits: a node that hangs on its way out prints every thread's stack and exits by
-    itself.
+Bounded node exits: a node that hangs on its way out prints its stacks and exits.
 
-ROS-free apart from the rclpy context it watches; used by :func:`wing_model.nodes.common.run_node`
-and the recorder.
+It prints every thread's stack and exits by itself. ROS-free apart from the rclpy context it
+watches; used by :func:`wing_model.nodes.common.run_node` and the recorder.
 """
 
 from __future__ import annotations
@@ -65,9 +64,9 @@ class ShutdownGuard:
 
     def arm(self) -> None:
         """
-        Start the SHUTDOWN_DEADLINE_S countdown (SIGINT/SIGTERM seen.
+        Start the SHUTDOWN_DEADLINE_S countdown.
 
-        Or the node ends by itself).
+        (SIGINT/SIGTERM seen, or the node ends by itself).
         """
         import faulthandler
 
@@ -79,12 +78,10 @@ class ShutdownGuard:
         Return the node's outputs are closed: from now on a hang ends in exit ``code``.
 
         The watchdog thread warns and exits after TEARDOWN_DEADLINE_S. Fast DDS's participant
-        teardown can
-        hang holding the GIL, where no Python thread runs again: then faulthandler's C thread dumps
-            the
-        stacks half a second later and a native timer (:mod:`wing_model.nodes.native_exit`) ends
-        the process with ``code`` half a second after that (where no such timer exists,
-        faulthandler exits 1 instead).
+        teardown can hang holding the GIL, where no Python thread runs again: then faulthandler's C
+        thread dumps the stacks half a second later and a native timer
+        (:mod:`wing_model.nodes.native_exit`) ends the process with ``code`` half a second after
+        that (where no such timer exists, faulthandler exits 1 instead).
         """
         import faulthandler
         import threading

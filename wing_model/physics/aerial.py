@@ -419,7 +419,7 @@ def aerial_power(
 def _power_coefficients(
     mass, span, chord, hull_diameter, *, k_induced, cd_profile, cd_body, rho_air, g, model
 ):
-    """Return a [W m/s] and B [W s^3/m^3] of P(U) = A/U + B U^3 + P_0 (see the module docstring)."""
+    """Return A [W m/s] and B [W s^3/m^3] of P(U) = A/U + B U^3 + P_0 (module docstring)."""
     a_coef = _induced_coefficient(mass, span, k_induced=k_induced, rho_air=rho_air, g=g)
     parasite = frontal_area(hull_diameter) * cd_body
     if model == 'paper':
@@ -506,8 +506,10 @@ def max_range_speed(
 
     Parameters
     ----------
-    as
-        func:`min_power_speed`.
+    mass, span, chord, hull_diameter
+        as in :func:`aerial_power` [kg, m, m, m], broadcastable.
+    k_induced, cd_profile, cd_body, rho_air, g, profile_power
+        as in :func:`aerial_power`.
 
     Returns
     -------
@@ -553,9 +555,9 @@ def min_power_speed_numeric(
     xatol=1e-9,
 ):
     """
-    Minimum-power speed found numerically (bounded Brent search on eq 26).
+    Find the minimum-power speed numerically (bounded Brent search on eq 26).
 
-    To confirm the closed form.
+    It confirms the closed form.
 
     Parameters
     ----------

@@ -78,9 +78,9 @@ def element_flow(omega_wing, roll_axis_wing, r, x_cp, forward_speed) -> ElementF
 
 def heave_velocity(flow: ElementFlow, omega_wing, roll_axis_wing, forward_speed) -> np.ndarray:
     """
-    Element velocity normal to the chord due to the wing motion (the paper's heave), m/s, (..., T.
+    Element velocity normal to the chord due to the wing motion (the paper's heave), m/s.
 
-    E).
+    (..., T, E).
 
     It is −(w_z + U R X̂ · ẑ): at θ = 0 this equals φ̇ r cos β (positive on the downstroke).
     """
@@ -223,7 +223,7 @@ def linear_flow_loads(
     """
     Blade-element force and root moment (wing axes) for a flow linear along the span.
 
-    W = a + b ξ_j.
+    The flow at element j is W = a + b ξ_j.
 
     The wing-axis flow of a rigid wing is linear in r: w_x = −U e_x + ω_z r and
     w_z = −U e_z + ω_y x_cp − ω_x r, so with r = s ξ only four (...) arrays describe it. The
@@ -241,8 +241,11 @@ def linear_flow_loads(
     xi
         r_j / s, shape (E,).
     semi_span, chord, x_cp
-        m; fluid_density: kg/m^3; cl_max, cd_max: eq 6-7 maxima; each
-        broadcastable to (...).
+        m, broadcastable to (...).
+    fluid_density
+        kg/m^3, broadcastable to (...).
+    cl_max, cd_max
+        eq 6-7 maxima, broadcastable to (...).
     rows_per_chunk
         passed to :func:`inverse_speed_moments`.
     take

@@ -5,9 +5,8 @@
 Inertia tensors of the wing: flat plate (I_RB), added-mass strips (I_A, eq 8), body axes (eq 15).
 
 Geometry (wing axes, origin at the root on the roll axis, see docs/model.md): span along +y from 0
-    to
-``semi_span``; the pitch axis is the y axis and lies ``pitch_axis`` chords aft of the leading edge,
-so the chord spans x ∈ [(pitch_axis − 1) c, pitch_axis · c]; thickness spans z ∈ [−t/2, t/2].
+to ``semi_span``; the pitch axis is the y axis and lies ``pitch_axis`` chords aft of the leading
+edge, so the chord spans x ∈ [(pitch_axis − 1) c, pitch_axis · c]; thickness spans z ∈ [−t/2, t/2].
 Tensors use I = ∫ (|p|² 1 − p pᵀ) dm (products of inertia carry a minus sign).
 """
 
@@ -167,9 +166,9 @@ def added_mass_moments(
 
 def added_pitch_inertia(semi_span, chord, fluid_density):
     """
-    Added moment of inertia of the strips' plate section about its own mid-chord, kg m^2, shape.
+    Return the added moment of inertia of the strips' plate section about its mid-chord.
 
-    (...).
+    In kg m^2, shape (...).
 
     A flat plate of half chord b pitching in a fluid carries π ρ b⁴ / 8 per unit span about its
     mid-chord (Theodorsen 1935; Newman, *Marine Hydrodynamics*, 1977, §4.13), on top of the

@@ -148,7 +148,7 @@ def joint_axes_wing(angle) -> np.ndarray:
     Return the unit joint axes e_i in wing components, such that ω = Σ q̇_i e_i.
 
     Roll: body X; pitch: minus the rolled y axis y' (positive θ is leading edge down); retraction:
-        z.
+    z.
 
     Parameters
     ----------

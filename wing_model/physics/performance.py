@@ -111,16 +111,30 @@ def cycle_performance(
 
     Parameters
     ----------
-    semi_span
-        m. chord: m. retraction: β, rad. roll_amplitude: φ0, rad. pitch_amplitude: θ0,
-        rad.
+    semi_span, chord
+        m.
+    retraction
+        β, rad.
+    roll_amplitude, pitch_amplitude
+        φ0 and θ0, rad.
     phase
-        ψ, rad (π/2 gives the paper's eq 3). frequency: f, Hz. forward_speed: U, m/s.
+        ψ, rad (π/2 gives the paper's eq 3).
+    frequency
+        f, Hz.
+    forward_speed
+        U, m/s.
     fluid_density
-        kg/m^3. cl_max, cd_max: eq 6-7 maxima. wing_thickness: m. wing_density:
+        kg/m^3.
+    cl_max, cd_max
+        eq 6-7 maxima.
+    wing_thickness
+        m.
+    wing_density
         kg/m^3.
     n_steps
-        samples per wingbeat. n_elements: blade elements per wing.
+        samples per wingbeat.
+    n_elements
+        blade elements per wing.
     power_mode
         "net" (mean of τ q̇ per joint, the paper's; default) or "positive" (mean of
         max(τ q̇, 0) per joint, for drives that cannot regenerate).

@@ -2,9 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-Recycled float64 work arrays for chunked batch loops (no module state.
+Recycled float64 work arrays for chunked batch loops.
 
-One instance per loop/thread).
+(no module state: one instance per loop/thread).
 
 A batch split into cache-sized chunks makes the same temporaries, in the same order, for every
 chunk. Allocating them afresh costs page faults, because the C allocator hands freed pages of such

@@ -195,7 +195,10 @@ def wing_core_components(
     rate, accel
         joint rate (rad/s) and accel (rad/s^2) triples; β̇, β̈ may be None (constant
         β).
-        semi_span ... retraction_model: design parameters and options as in :func:`evaluate_wing`.
+    semi_span, chord, forward_speed, fluid_density, cl_max, cd_max, wing_thickness, wing_density
+        design parameters as in :func:`evaluate_wing` (SI units).
+    n_elements, added_mass, gyroscopic, pitch_axis, added_pitch, retraction_model
+        options as in :func:`evaluate_wing`.
     take
         optional factory of work arrays of the broadcast shape
         (a :class:`~wing_model.physics.scratch.Scratch`, for chunked loops); None allocates.
@@ -321,9 +324,9 @@ def wing_core(
     retraction_model=DEFAULT_RETRACTION_MODEL,
 ) -> CoreLoads:
     """
-    Wing-axis loads and joint torques without the body-axis transforms (arguments.
+    Wing-axis loads and joint torques without the body-axis transforms.
 
-    Evaluate_wing).
+    (arguments: evaluate_wing).
     """
     theta, beta = kin.angle[..., 1], kin.angle[..., 2]
     rate = tuple(kin.rate[..., i] for i in range(3))

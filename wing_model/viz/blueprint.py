@@ -5,8 +5,7 @@
 The layout sent with every recording, so a user opening it sees a sensible arrangement.
 
 Every plot group is a pair: on the left the wingbeat-resolved ``overview/...`` series (mean, min,
-    max
-per bin, :mod:`wing_model.viz.overview`) over the whole run, on the right the full-rate
+max per bin, :mod:`wing_model.viz.overview`) over the whole run, on the right the full-rate
 ``plots/...`` series in a window of ±``DETAIL_WINDOW_S`` around the time cursor. No default view
 queries every full-rate row of a whole mission (which kept the web viewer from ever drawing one).
 """
@@ -22,7 +21,7 @@ DETAIL_WINDOW_S = 1.0  # full-rate plots show sim_time cursor ± this, s
 
 
 def detail_range() -> rrb.VisibleTimeRange:
-    """Return the full-rate views' visible range: a window around the time cursor on ``sim_time``."""
+    """Return the full-rate views' visible range: a window around the ``sim_time`` cursor."""
     return rrb.VisibleTimeRange(
         TIMELINE,
         start=rrb.TimeRangeBoundary.cursor_relative(seconds=-DETAIL_WINDOW_S),
@@ -32,9 +31,9 @@ def detail_range() -> rrb.VisibleTimeRange:
 
 def _pair(name: str, plots: list[tuple[str, str]]) -> rrb.Horizontal:
     """
-    Overview tabs (whole run) and full-rate tabs (window at the cursor) of ``(plots path.
+    Overview tabs (whole run) and full-rate tabs.
 
-    Title)``.
+    (window at the cursor) of ``(plots path, title)``.
     """
     whole = rrb.Tabs(
         *(rrb.TimeSeriesView(origin=overview_path(p), name=f'{t} (run)') for p, t in plots),

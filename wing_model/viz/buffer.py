@@ -68,8 +68,7 @@ class ColumnBuffer:
         Queue rows at times ``t_ns`` (n,) int ns on ``path``.
 
         ``fields``: keyword arguments of ``archetype.columns``, each with n rows (n × per_row
-            instances
-        when ``per_row`` is given, e.g. two wing-tip points per row).
+        instances when ``per_row`` is given, e.g. two wing-tip points per row).
         """
         t_ns = np.asarray(t_ns, dtype=np.int64)
         if len(t_ns) == 0:

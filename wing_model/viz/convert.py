@@ -33,10 +33,10 @@ def default_geometry() -> WingGeometry:
 
 def _routed_messages(path: Path, topics: list[str]):
     """
-    ``(topic, type, log ns, publish ns, bytes)`` of ``topics`` in file order (per topic.
+    ``(topic, type, log ns, publish ns, bytes)`` of ``topics`` in file order.
 
-    The order recorded). Clean files are read through their MCAP summary without the log-time merge
-    (a heap compare per message); files without a summary (truncated) through
+    (per topic: the order recorded). Clean files are read through their MCAP summary without the
+    log-time merge (a heap compare per message); files without a summary (truncated) through
     :mod:`wing_model.bag.reader`.
     """
     from mcap.reader import make_reader

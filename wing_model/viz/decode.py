@@ -9,9 +9,8 @@ and point count; only stamps and values change). A batch of equally long message
 bytes (string lengths and contents, sequence lengths, padding) equal the first message's is
 therefore read as one ``(messages, bytes)`` array with the value offsets found in the first
 message: a few numpy operations per batch instead of Python per message or per point. Batches that
-    do not repeat one
-layout (e.g. a renamed frame) fall back to decoding message by message (``rclpy.serialization``, or
-the graph's codecs :mod:`wing_model.interfaces.trajectory_codec` /
+do not repeat one layout (e.g. a renamed frame) fall back to decoding message by message
+(``rclpy.serialization``, or the graph's codecs :mod:`wing_model.interfaces.trajectory_codec` /
 :mod:`~wing_model.interfaces.joint_state_codec` for trajectories and joint states), with the same
 result. The byte layouts come from those codecs.
 
@@ -94,9 +93,9 @@ def _f4(arr: np.ndarray, offset: int) -> np.ndarray:
 
 def _times(arr: np.ndarray, offset: int) -> np.ndarray:
     """
-    (k,) int64 ns of builtin_interfaces Time/Duration (int32 sec.
+    (k,) int64 ns of builtin_interfaces Time/Duration.
 
-    Uint32 nanosec) at ``offset``.
+    (int32 sec, uint32 nanosec) at ``offset``.
     """
     raw = np.ascontiguousarray(arr[:, offset:offset + 8])
     return raw[:, :4].view('<i4')[:, 0].astype(np.int64) * NS_PER_S + raw[:, 4:].view('<u4')[:, 0]
@@ -104,9 +103,9 @@ def _times(arr: np.ndarray, offset: int) -> np.ndarray:
 
 def _mask(length: int, *value_ranges: tuple[int, int]) -> np.ndarray:
     """
-    Structural bytes: everything from 12 (after the stamp) except the given [start.
+    Return the structural bytes: from 12 (after the stamp) on, except the given ranges.
 
-    Stop) ranges.
+    The ranges are [start, stop) pairs.
     """
     m = np.zeros(length, dtype=bool)
     m[12:] = True
@@ -218,9 +217,9 @@ def _trajectory_layout(buf):
 
 def decode_trajectories(blobs: Sequence[bytes]) -> Columns:
     """
-    JointTrajectory batch -> ``t`` (N,), ``positions`` / ``velocities`` / ``effort`` (N.
+    Decode a batch of JointTrajectory messages into columns.
 
-    J) or None.
+    ``t`` (N,), ``positions`` / ``velocities`` / ``effort`` (N, J) or None.
     """
     cols = _fixed(blobs, _trajectory_layout)
     if cols is not None:
@@ -267,9 +266,7 @@ def _odometry_layout(buf):
 
 
 def _joint_state_layout(buf):
-    """
-    Value offsets of a JointState from :func:`wing_model.interfaces.joint_state_codec.layout`.
-    """
+    """Return a JointState's value offsets (from joint_state_codec.layout)."""
     lay = joint_state_codec.layout(buf)
     ranges = [(at + 4, at + 4 + 8 * n) for at, n in zip(lay.data, lay.sizes, strict=True)]
     vel_at, vel_n = lay.data[1] + 4, lay.sizes[1]

@@ -193,7 +193,7 @@ class RunLogger:
         self.overview.add(path, t_ns, values)
 
     def _decimate(self, key: str, t_ns: np.ndarray) -> np.ndarray:
-        """Indices of the first sample in each new mesh period (independent of batching)."""
+        """Return the first sample index of each new mesh period (independent of batching)."""
         bins = t_ns // self.mesh_period_ns
         keep = np.ones(len(bins), dtype=bool)
         keep[1:] = bins[1:] != bins[:-1]
@@ -258,8 +258,7 @@ class RunLogger:
         A 3D arrow at ``anchor`` once per mesh period.
 
         ``anchor``: 'starboard' | 'port' (arrow from that wing's plate centre, posed by the
-            setpoints
-        at or before the stamp), 'origin', or None (series only).
+        setpoints at or before the stamp), 'origin', or None (series only).
         """
         t, f = cols.t, cols.force
         self._scalars(f'{ent.FLUID_FORCE}/{name}', t, f)

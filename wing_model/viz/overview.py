@@ -50,7 +50,7 @@ class Overview:
         ] = {}  # path -> newest bin's (t, values)
 
     def add(self, path: str, t_ns: np.ndarray, values: np.ndarray) -> None:
-        """Samples ``values`` (n,) or (n, k) at ``t_ns`` (n,) of the full-rate series ``path``."""
+        """Add ``values`` (n,) or (n, k) at ``t_ns`` (n,) of the full-rate series ``path``."""
         t = np.asarray(t_ns, dtype=np.int64)
         v = np.asarray(values, dtype=float)
         if not len(t):

@@ -33,10 +33,10 @@ LOOPBACK = '127.0.0.1'
 
 def rerun_executable() -> str:
     """
-    Return the ``rerun`` binary bundled with rerun-sdk (``rerun_cli``.
+    Return the ``rerun`` binary bundled with rerun-sdk.
 
-    Not its Python wrapper script, which would not pass signals on), else ``rerun`` next to this
-    interpreter or on PATH; UserError if none.
+    (``rerun_cli``; not its Python wrapper script, which would not pass signals on), else ``rerun``
+    next to this interpreter or on PATH; UserError if none.
     """
     try:
         import rerun_cli
@@ -135,7 +135,9 @@ def open_recording(
     recording_id: str | None = None,
 ) -> RecordingTarget:
     """
-    Return a recording stream with the blueprint, sending to ``mode`` (and also to ``output`` when given).
+    Return a recording stream with the blueprint, sending to ``mode``.
+
+    It also writes ``output`` when given.
 
     Parameters
     ----------
@@ -147,6 +149,10 @@ def open_recording(
         ``.rrd`` path written in every mode when given.
     recording_id
         fixed id (so live and offline files of one run can be merged or compared).
+    connect_url
+        gRPC URL of a running viewer ('connect'; None = the default local viewer).
+    web_port, grpc_port
+        ports of the web viewer and its gRPC server ('web'; both bound to 127.0.0.1).
 
     """
     if mode not in MODES:

@@ -167,14 +167,14 @@ def log_mission_shaped(
     dive_at: float = 600.0,
 ) -> int:
     """
-    Feed ``logger`` (a :class:`wing_model.viz.logger.RunLogger`) a run shaped like the guillemot
-    demo
+    Feed ``logger`` a run shaped like the guillemot demo mission, fast.
 
-    mission, fast: decoded columns straight into its handlers (no ROS messages), ``batch_s`` of
-    simulated time per call. Per sample (``sample_rate``): joint angles, torques, joint and total
-    power, energy; per wingbeat chunk (``frequency``): the three wrenches, power summary, battery,
-    odometry (dives at ``dive_at`` s). Same closed forms as :func:`synthetic_run`. ROS-free.
-    Returns the samples per series.
+    Feed ``logger`` (a :class:`wing_model.viz.logger.RunLogger`) a run shaped like the guillemot
+    demo mission, fast: decoded columns straight into its handlers (no ROS messages), ``batch_s``
+    of simulated time per call. Per sample (``sample_rate``): joint angles, torques, joint and
+    total power, energy; per wingbeat chunk (``frequency``): the three wrenches, power summary,
+    battery, odometry (dives at ``dive_at`` s). Same closed forms as :func:`synthetic_run`.
+    ROS-free. Returns the samples per series.
     """
     from wing_model.viz.decode import Columns
 

@@ -7,8 +7,7 @@ Which topic is shown how in Rerun: the RunLogger handler of each topic the bridg
 The topics, their ROS types and QoS come from the graph's topic table
 (:mod:`wing_model.interfaces.topics`, the topics whose readers include ``rerun_bridge``); this
 module only adds the presentation: the :class:`wing_model.viz.logger.RunLogger` method that logs a
-    topic, and handler options. Relative names
-resolve in the bridge's namespace.
+topic, and handler options. Relative names resolve in the bridge's namespace.
 """
 
 from __future__ import annotations
