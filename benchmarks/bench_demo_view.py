@@ -13,8 +13,11 @@ Time until the web viewer draws the plots of a whole-mission recording (tracker 
    and reports the seconds from starting the server until a screenshot shows the joint-angle plots
    (starboard green and port red line pixels, > ``MIN_PIXELS`` each).
 
-Usage: python benchmarks/bench_demo_view.py [--duration 3732] [--rrd FILE] [--timeout 300] [--keep
-    DIR] [--json]
+Usage::
+
+    python benchmarks/bench_demo_view.py [--duration 3732] [--rrd FILE] [--timeout 300]
+        [--keep DIR] [--json]
+
 Goal: first drawn plot within 60 s. The machine's load average is printed with the figures.
 """
 
@@ -40,7 +43,7 @@ MIN_PIXELS = 200
 
 
 def write_recording(out: Path, duration: float = 3732.0) -> dict:
-    """Return a demo-shaped ``.rrd`` at ``out``; returns rows, seconds and MB."""
+    """Write a demo-shaped ``.rrd`` at ``out``; return rows, seconds and MB."""
     from wing_model.viz.convert import default_geometry
     from wing_model.viz.logger import RunLogger
     from wing_model.viz.sinks import open_recording
@@ -80,9 +83,9 @@ def plot_pixels(png: Path) -> dict[str, int]:
 
 def time_to_plot(rrd: Path, shot: Path, timeout: float = 300.0) -> dict:
     """
-    Serve ``rrd`` on 127.0.0.1, screenshot it every 2 s.
+    Serve ``rrd`` on 127.0.0.1 and screenshot it every 2 s.
 
-    Seconds until the plots are drawn (or None).
+    Return the seconds until the plots are drawn (or None).
     """
     from wing_model.viz.sinks import start_web_server, web_url
 

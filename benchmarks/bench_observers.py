@@ -3,7 +3,7 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-Do the observers (recorder, Rerun bridge) keep a paced mission on its target speed, losing nothing?
+Whether the observers (recorder, Rerun bridge) keep a paced mission on speed, losing nothing.
 
 Runs ``wing-model mission NAME --speed FACTOR --verbose`` four times: no observer (baseline), with
 ``--record DIR``, with ``--rerun FILE.rrd``, with both. Per run:
@@ -26,14 +26,13 @@ Runs ``wing-model mission NAME --speed FACTOR --verbose`` four times: no observe
   rerun_bridge).
 
 JSON (last line with ``--json``): ``recorder``, ``bridge``, ``both`` (each with
-    ``achieved_rtf_ratio``,
-``lost`` and ``cpu_s_per_sim_s`` of the observer), ``baseline``, ``worst_rtf_ratio`` and
-``total_lost`` over the three observer runs, ``goal_met`` (worst ratio >= 0.97 and nothing lost),
-the load average.
+``achieved_rtf_ratio``, ``lost`` and ``cpu_s_per_sim_s`` of the observer), ``baseline``,
+``worst_rtf_ratio`` and ``total_lost`` over the three observer runs, ``goal_met`` (worst ratio
+>= 0.97 and nothing lost), the load average.
 
     .venv/bin/python benchmarks/bench_observers.py --speed 100 --json
-    .venv/bin/python benchmarks/bench_observers.py --speed 20 --short-s 600 --json   # generated
-    600 s mission
+    # a generated 600 s mission:
+    .venv/bin/python benchmarks/bench_observers.py --speed 20 --short-s 600 --json
 
 ``--short-s S`` runs a generated mission of S simulated seconds instead (guillemot-like speeds: air
 cruise, plunge, dive, take-off from water, cruise), for speeds where the full guillemot (3,732 s)
@@ -74,7 +73,7 @@ def short_mission(seconds: float) -> str:
     """
     Return a mission of ``seconds`` simulated seconds.
 
-    Air, plunge, dive, take-off, air (guillemot speeds).
+    Its phases: air, plunge, dive, take-off, air (guillemot speeds).
     """
     part = seconds / 10.0
     return (
@@ -104,9 +103,9 @@ def bag_lost(bag: Path, chunks: int, end_ns: int) -> dict[str, int]:
 
 def rrd_lost(rrd: Path, chunks: int, samples: int, end_ns: int) -> dict[str, int]:
     """
-    Per chain topic: chunks.
+    Return, per chain topic, the chunks inside the mission that are missing from the .rrd.
 
-    (rounded up from missing sample rows) inside the mission missing from the .rrd.
+    The chunks are counted from the missing sample rows, rounded up.
     """
     import pyarrow.compute as pc
     from rerun.chunk import RrdReader

@@ -2,9 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-Benchmark: the paper's Fig 6 grid (10,000 designs) through cycle_performance.
-
-Batched vs one call each.
+Benchmark: cycle_performance on the paper's Fig 6 grid (10,000 designs), batched vs one by one.
 
 Grid: U ∈ {0.5, 1, 1.5, 2} m/s × f ∈ {1, 1.5, 2, 2.5} Hz × 25 roll amplitudes up to 45° × 25 pitch
 amplitudes 0-60°, semi-span 0.4 m, chord 0.1 m, 64 steps, 20 elements, plate inertia + added mass.
@@ -71,16 +69,14 @@ def run_batch(U, f, phi0, th0, workers=1):
 
 
 def _timed(fn):
-    """(result, wall s, CPU s of this process) of fn()."""
+    """Run fn(); return (result, wall s, CPU s of this process)."""
     w0, c0 = time.perf_counter(), time.process_time()
     out = fn()
     return out, time.perf_counter() - w0, time.process_time() - c0
 
 
 def check_equal(batch, singles, idx):
-    """
-    Raise unless every field of the batch at idx equals the one-call results within RTOL relative.
-    """
+    """Raise unless every batch field at idx equals the one-call results within RTOL (relative)."""
     for k, name in enumerate(batch._fields):
         a = getattr(batch, name).reshape(-1)[idx]
         b = np.array([float(s[k]) for s in singles])

@@ -2,37 +2,33 @@
 # SPDX-License-Identifier: Apache-2.0
 
 r"""
-Recorder benchmark: cost on the graph's real-time factor, zero-loss message rate.
-
-Bytes per message.
+Recorder benchmark: cost on the graph's real-time factor, zero-loss rate, bytes per message.
 
 Part 1 (graph): kinematics_generator, force_estimator and power_monitor (one process each, like
 ``wing-model launch --speed max``) for ``--graph-duration`` simulated seconds, alternately without
 (A) and with (B) the recorder recording every topic (as ``wing-model mission --record`` does),
-    A/B/A/B...
-Both variants start the same way: the graph waits for odometry, and this process publishes it once
-the graph (and in B the recorder) is subscribed. Reported: the generator's realtime factor per run,
-the mean ratio B/A, the recorder's CPU share, whether the bag holds every chunk, the load average.
+A/B/A/B... Both variants start the same way: the graph waits for odometry, and this process
+publishes it once the graph (and in B the recorder) is subscribed. Reported: the generator's
+realtime factor per run, the mean ratio B/A, the recorder's CPU share, whether the bag holds every
+chunk, the load average.
 
 Part 2 (rates): for each target rate, a publisher process sends sensor_msgs/JointState (6 joints)
-    on
-4 topics for ``--seconds`` s while the recorder records them. Reported per rate: sent, achieved
+on 4 topics for ``--seconds`` s while the recorder records them. Reported per rate: sent, achieved
 rate, stored, loss, bytes/message of the .mcap, and the recorder's CPU time per wall second.
 
 Part 0 (mission, ``--mission YAML``): ``wing-model mission YAML --speed max`` (1 s chunks = 360
-    samples,
-window 16, every node its own process) alternately without (A) and with (B) ``--record``,
-A/B/A/B...
-Reported per run: wall time of the CLI, the generator's realtime factor, the CPU seconds of all the
-run's processes, the recorder's own CPU seconds (its ``closed ...`` log line) and whether the bag
-holds every chunk; then medians and the median per-pair ratio B/A of the realtime factors.
+samples, window 16, every node its own process) alternately without (A) and with (B) ``--record``,
+A/B/A/B... Reported per run: wall time of the CLI, the generator's realtime factor, the CPU seconds
+of all the run's processes, the recorder's own CPU seconds (its ``closed ...`` log line) and
+whether the bag holds every chunk; then medians and the median per-pair ratio B/A of the realtime
+factors.
 
 Last line with ``--json``: one JSON object.
 
-    .venv/bin/python benchmarks/bench_recorder.py --graph-duration 300 --pairs 3 --rates 4000 8000
-    12000 16000 --json .venv/bin/python benchmarks/bench_recorder.py --mission
-    config/missions/guillemot.yaml --pairs 3 \
-        --graph-duration 0 --rates --json
+    .venv/bin/python benchmarks/bench_recorder.py --graph-duration 300 --pairs 3 \
+        --rates 4000 8000 12000 16000 --json
+    .venv/bin/python benchmarks/bench_recorder.py --mission config/missions/guillemot.yaml \
+        --pairs 3 --graph-duration 0 --rates --json
 """
 
 from __future__ import annotations
@@ -88,10 +84,12 @@ from rclpy.qos import QoSProfile
 from sensor_msgs.msg import JointState
 rate, seconds = float(sys.argv[1]), float(sys.argv[2])
 rclpy.init(); node = rclpy.create_node('bench_pub')
-pubs = [node.create_publisher(JointState, f'/bench/js{i}', QoSProfile(depth=1000)) for i in range(4)]
+pubs = [node.create_publisher(JointState, f'/bench/js{i}', QoSProfile(depth=1000))
+        for i in range(4)]
 while any(p.get_subscription_count() == 0 for p in pubs):
     rclpy.spin_once(node, timeout_sec=0.05)
-n = int(rate * seconds / 4); start = time.monotonic(); msg = JointState(name=[f'j{i}' for i in range(6)])
+n = int(rate * seconds / 4); start = time.monotonic()
+msg = JointState(name=[f'j{i}' for i in range(6)])
 for k in range(n):
     msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(k * 1000, 10**9)[0], (k * 1000) % 10**9
     msg.position = [0.001 * k + i for i in range(6)]; msg.velocity = [0.1 * i for i in range(6)]
@@ -335,7 +333,9 @@ def graph_ab(duration: float, pairs: int, env: dict, workdir: Path, recorder_par
         'pair_ratios': [round(float(x), 3) for x in pair_ratios],
         'median_pair_ratio': round(float(np.median(pair_ratios)), 3),
         'simulated_s': duration,
-        'chunk_topics_complete_runs': f'{sum(r["chunk_topics_complete"] for r in runs if r["recorder"])}/{len(b)}',
+        'chunk_topics_complete_runs': (
+            f'{sum(r["chunk_topics_complete"] for r in runs if r["recorder"])}/{len(b)}'
+        ),
         'runs': runs,
     }
     print(
@@ -355,11 +355,11 @@ def graph_ab(duration: float, pairs: int, env: dict, workdir: Path, recorder_par
 def run_mission(
     mission: str, record: Path | None, env: dict, params: list[str] = (), rerun: Path | None = None
 ) -> dict:
-    """
-    One ``wing-model mission MISSION --speed max [--record DIR] [--rerun FILE] [--params F ...]
-    --verbose``
+    r"""
+    Run ``wing-model mission`` once, with this command line.
 
-    run.
+        wing-model mission MISSION --speed max [--record DIR] [--rerun FILE] [--params F ...] \
+            --verbose
     """
     cmd = [
         sys.executable,
@@ -424,10 +424,10 @@ def run_mission(
 
 def pair_medians(a: list[dict], b: list[dict]) -> dict:
     """
-    Medians of realtime factor, wall and CPU of the A (without) and B.
+    Return the medians of the A and B runs and the per-pair B/A ratios.
 
-    (with) runs of :func:`run_mission`, and the per-pair B/A ratios (each B against the A run just
-    before it).
+    The medians are of realtime factor, wall and CPU of the A (without) and B (with) runs of
+    :func:`run_mission`; each per-pair ratio takes a B run against the A run just before it.
     """
     ratios = [rb['realtime_factor'] / ra['realtime_factor'] for ra, rb in zip(a, b, strict=True)]
     out = {

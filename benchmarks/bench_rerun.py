@@ -13,15 +13,17 @@ Cost of the live rerun_bridge on the graph's real-time factor, and bag -> .rrd c
 1b. Bridge cost on the bare graph with graph.yaml's one-wingbeat messages (``--duration`` > 0):
    ``wing-model launch --duration D --speed max`` alone and with a ``rerun_bridge`` (mode file)
    started first, alternating, ``--repeat`` times each; RTF as the kinematics_generator reports it.
-   This launch
-   is not gated: a bridge that matches late logs fewer rows (reported).
+   This launch is not gated: a bridge that matches late logs fewer rows (reported).
 2. Conversion: the graph run at --speed 20 recorded by the recorder node, converted with
    ``wing-model view``'s code path (:func:`wing_model.viz.convert.convert_bag`); messages/s, MB,
    and a linear extrapolation (by the bag's simulated span) to the guillemot mission's simulated
    length (``--mission-s``, default 3732 s).
 
-Usage: python benchmarks/bench_rerun.py [--mission guillemot] [--pairs 3] [--duration 0] [--repeat
-    2] [--json]
+Usage::
+
+    python benchmarks/bench_rerun.py [--mission guillemot] [--pairs 3] [--duration 0]
+        [--repeat 2] [--json]
+
 The last line is one JSON object with --json. Goals: bridge cost < 10 %, full-mission conversion <
 10 s. Set ROS_DOMAIN_ID (default 37) to a free domain; the machine's load average is printed with
 the figures.

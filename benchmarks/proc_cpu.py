@@ -12,11 +12,10 @@ benchmark's own process) or as the children of a CLI process (``/proc/<pid>/task
 named by their ``__node:=NAME`` remap.
 
 What the method misses: the CPU a node spends after the last sample before it exits (its teardown:
-    up to
-one interval of work, typically the final flush/close and interpreter shutdown), CPU of threads
-that already exited is included (the kernel folds them into the process's counters), CPU of the
-node's own children is not (nodes start none). Readings are in whole clock ticks, so a figure is
-accurate to about ±0.01 s per process plus what the last interval missed. A node that starts and
+up to one interval of work, typically the final flush/close and interpreter shutdown), CPU of
+threads that already exited is included (the kernel folds them into the process's counters), CPU of
+the node's own children is not (nodes start none). Readings are in whole clock ticks, so a figure
+is accurate to about ±0.01 s per process plus what the last interval missed. A node that starts and
 exits between two samples is not seen at all.
 """
 
@@ -79,9 +78,9 @@ def children(pid: int) -> list[int]:
 
 def node_children(pid: int) -> dict[str, int]:
     """
-    Node name -> pid of the node processes that are children of ``pid``.
+    Map node name -> pid for the node processes that are children of ``pid``.
 
-    (e.g. the ``wing-model`` CLI).
+    ``pid`` is e.g. the ``wing-model`` CLI.
     """
     found: dict[str, int] = {}
     for child in children(pid):
@@ -159,10 +158,10 @@ def run_sampled(
     cmd: list[str], env: dict | None = None, timeout: float = 3600.0, interval: float = 0.1
 ) -> tuple[subprocess.CompletedProcess, dict[str, float], float]:
     """
-    Run ``cmd`` (e.g. ``wing-model mission ...``) capturing its output while sampling the CPU of
-    its
+    Run ``cmd`` capturing its output while sampling the CPU of its node children.
 
-    node children (:func:`node_children`); returns (completed process, node name -> CPU s, wall s).
+    ``cmd`` is e.g. ``wing-model mission ...``; its node children are found with
+    :func:`node_children`. Return (completed process, node name -> CPU s, wall s).
     """
     with tempfile.TemporaryFile('w+') as out, tempfile.TemporaryFile('w+') as err:
         t0 = time.monotonic()

@@ -35,10 +35,10 @@ KEEP = 4
 
 def next_domain_id() -> int:
     """
-    Return a free domain id in [lo, hi], reserved for this pytest process, not handed out just before.
+    Return a free domain id in [lo, hi], reserved for this pytest process.
 
-    (cycles through the range from a per-process start). Falls back to the next id in the cycle
-    when every domain of the range is in use.
+    The id was not handed out just before: the search cycles through the range from a per-process
+    start. Falls back to the next id in the cycle when every domain of the range is in use.
     """
     first = _lo + next(_ids) % (_hi - _lo + 1)
     taken = free_domain(_lo, _hi, RESERVE_CLAIM, first)
@@ -72,9 +72,9 @@ def ros_env() -> dict:
 @pytest.fixture
 def short_mission(tmp_path):
     """
-    Return the process tests' short mission.
+    Return the process tests' short mission as a file in tmp_path.
 
-    (:data:`support.missions.SHORT_MISSION_YAML`) as a file in tmp_path.
+    The mission is :data:`support.missions.SHORT_MISSION_YAML`.
     """
     from support.missions import write_mission
 

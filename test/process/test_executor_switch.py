@@ -2,11 +2,11 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-WING_MODEL_EXECUTOR (issue 15).
+WING_MODEL_EXECUTOR (issue 15): run_node spins the executor it names.
 
-Run_node spins the executor it names, timers and ``done`` futures work with either, SIGINT still
-ends the node cleanly, a bad value is one line and exit 2, and the nodes with their own loop (the
-recorder) keep the SingleThreadedExecutor.
+Timers and ``done`` futures work with either executor, SIGINT still ends the node cleanly, a bad
+value is one line and exit 2, and the nodes with their own loop (the recorder) keep the
+SingleThreadedExecutor.
 """
 
 from __future__ import annotations

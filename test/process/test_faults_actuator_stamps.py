@@ -2,11 +2,11 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-A forged setpoints stamp on a real mock_actuator process (graph parameter files.
+A forged setpoints stamp on a real mock_actuator process (issue 18).
 
-So the stamp gate has the generator's chunking): a chunk stamped 1e6 s is refused and counted,
-never integrated; the actuator keeps following the real chunks and SIGTERM ends it with exit 0
-(issue 18).
+The process has the graph parameter files, so the stamp gate has the generator's chunking. A chunk
+stamped 1e6 s is refused and counted, never integrated; the actuator keeps following the real
+chunks and SIGTERM ends it with exit 0.
 """
 
 from __future__ import annotations
@@ -77,7 +77,7 @@ def _overrides(tmp_path, node: str, text: str):
     """
     Return a parameter file for ``node``.
 
-    (a plain -p loses against the node keys of the config files).
+    A file, because a plain -p loses against the node keys of the config files.
     """
     path = tmp_path / f'{node}_overrides.yaml'
     path.write_text(
@@ -155,7 +155,7 @@ def _measured_probe(h) -> None:
 
 def test_power_monitor_refuses_forged_stamps_of_its_measured_inputs(ros_env, tmp_path):
     """
-    The actuator's output side.
+    The actuator's output side: the power monitor refuses forged stamps of its measured inputs.
 
     The power monitor (power_source measured) refuses a joint state and an estimated_torques chunk
     stamped 1e6 s, counts them, and pairs the real states with the real chunks.

@@ -5,9 +5,8 @@
 Hostile and damaged bags, and bounded CLI values (issue 18, "Hostile bags" / "Bounded readers").
 
 Every hostile file is built here: a zstd bomb (a chunk declaring its real ~60 KB but holding a 33
-    KB
-zstd frame of 1 GB of zeros), a chunk honestly declaring 1 GB, a closed bag with one flipped byte
-in a chunk (zstd and uncompressed), a ``metadata.yaml`` of random bytes, FIFOs, a SIGKILLed
+KB zstd frame of 1 GB of zeros), a chunk honestly declaring 1 GB, a closed bag with one flipped
+byte in a chunk (zstd and uncompressed), a ``metadata.yaml`` of random bytes, FIFOs, a SIGKILLed
 recorder's bag. The commands run as processes (``python -m wing_model.cli.main``); each run is
 bounded by its subprocess timeout (a hang fails the test), the bomb runs of ``bag info`` /
 ``--recover`` also by an address-space limit of 768 MiB (a reader that allocated the bomb's 1 GB
@@ -87,7 +86,7 @@ def _replace_chunk(mcap, index, chunk: Chunk) -> None:
     """
     Overwrite the chunk record at ``index`` with ``chunk``, padded to the same record length.
 
-    (MCAP allows bytes after a record's fields), so every offset in the file stays valid.
+    MCAP allows bytes after a record's fields, so every offset in the file stays valid.
     """
     rb = RecordBuilder()
     chunk.write(rb)
@@ -120,7 +119,11 @@ def zstd_bomb() -> bytes:
 
 @pytest.fixture
 def bomb_bag(tmp_path, zstd_bomb):
-    """Closed bag whose chunk 2 declares its original small size but holds the 1 GB bomb."""
+    """
+    Return a closed bag whose chunk 2 holds the 1 GB bomb.
+
+    The chunk still declares its original small size.
+    """
     bag, mcap = _bag(tmp_path / 'bomb')
     index = _chunk_indexes(mcap)[1]
     lost = _chunk_messages(mcap, index)
@@ -142,7 +145,7 @@ def bomb_bag(tmp_path, zstd_bomb):
 
 @pytest.fixture(params=['zstd', 'none'])
 def flipped_bag(tmp_path, request):
-    """Closed bag with one byte flipped in the middle of chunk 3's data."""
+    """Return a closed bag with one byte flipped in the middle of chunk 3's data."""
     bag, mcap = _bag(tmp_path / f'flip_{request.param}', compression=request.param)
     index = _chunk_indexes(mcap)[2]
     lost = _chunk_messages(mcap, index)
@@ -193,7 +196,7 @@ def _recovered_texts(bag) -> list[int]:
         ]
 
 
-# ---- zstd bomb -------------------------------------------------------------------------------------
+# ---- zstd bomb ----------------------------------------------------------------------------------
 
 
 def test_zstd_bomb_bag_info_and_recover_refuse_the_chunk_within_bounded_memory(bomb_bag, tmp_path):
@@ -262,7 +265,7 @@ def test_chunk_declaring_more_than_the_ceiling_is_refused_unread(tmp_path):
     assert len(list(iter_messages(bag))) == info.message_count < N
 
 
-# ---- one corrupt chunk in a cleanly closed bag ------------------------------------------------------
+# ---- one corrupt chunk in a cleanly closed bag --------------------------------------------------
 
 
 def test_corrupt_chunk_is_named_by_info_and_skipped_by_recover(flipped_bag, tmp_path):
@@ -316,7 +319,7 @@ def test_readers_skip_the_corrupt_chunk_in_process(flipped_bag):
     assert [int(m[4][-11:-1]) for m in iter_messages(bag, log_time_order=False)] == got
 
 
-# ---- invalid input: one line, exit 2, nothing written -------------------------------------------------
+# ---- invalid input: one line, exit 2, nothing written -------------------------------------------
 
 
 def _random_metadata(tmp_path):
@@ -374,9 +377,9 @@ def test_invalid_input_is_one_line_exit_2_and_nothing_is_written(tmp_path, case)
 
 def test_view_removes_its_partial_rrd_when_the_conversion_fails(tmp_path, monkeypatch):
     """
-    A failure inside the conversion (here.
+    A failure inside the conversion leaves neither the .rrd nor its temporary file.
 
-    Interrupted) leaves neither the .rrd nor its temporary file.
+    The failure here is an interruption.
     """
     from wing_model.cli.main import main
     from wing_model.viz import convert
@@ -393,18 +396,19 @@ def test_view_removes_its_partial_rrd_when_the_conversion_fails(tmp_path, monkey
     assert list(out.iterdir()) == []
 
 
-# ---- the SIGKILLed recorder --------------------------------------------------------------------------
+# ---- the SIGKILLed recorder ---------------------------------------------------------------------
 
 
 def test_sigkilled_recorder_bag_is_recovered_for_rosbags_with_everything_flushed(
     tmp_path, ros_env
 ):
     """
-    Rosbags cannot read the killed recorder's bag (no metadata.yaml, no footer).
+    Test that ``--recover`` makes the killed recorder's bag readable for rosbags.
 
-    ``bag info`` says so in its one warning line and ``--recover`` writes a bag rosbags reads,
-    holding every message that was on disk before the kill (what a SIGKILL may lose is only what
-    came after the last flush).
+    rosbags cannot read the killed recorder's bag (no metadata.yaml, no footer); ``bag info`` says
+    so in its one warning line and ``--recover`` writes a bag rosbags reads, holding every message
+    that was on disk before the kill (what a SIGKILL may lose is only what came after the last
+    flush).
     """
     out = tmp_path / 'killed'
     rec = start_recorder(out, ros_env)
@@ -464,7 +468,7 @@ def test_sigkilled_recorder_bag_is_recovered_for_rosbags_with_everything_flushed
     assert all(ks == list(range(len(ks))) for ks in stamps.values())  # in order, no holes
 
 
-# ---- minor: closed pipe, bounded CLI values ----------------------------------------------------------
+# ---- minor: closed pipe, bounded CLI values -----------------------------------------------------
 
 
 def test_closed_stdout_pipe_is_quiet(tmp_path):
@@ -549,9 +553,9 @@ def test_out_of_range_values_are_one_line_exit_2(tmp_path, capsys, argv, flag, a
 
 def test_extreme_accepted_play_values_finish(tmp_path, ros_env):
     """
-    The largest clock rate and speed finish.
+    The largest clock rate and speed finish; so does --loop over a bag of corrupt chunks.
 
-    --loop over a bag whose every chunk is corrupt ends too.
+    Every chunk of the bag played with --loop is corrupt.
     """
     bag, mcap = _bag(tmp_path / 'fast', n=60)
     play = _cli(

@@ -58,9 +58,9 @@ def test_cli_values_out_of_range_are_one_line_exit_2(capsys, argv, message):
 
 def test_a_node_refusing_its_configuration_in_a_mission_is_one_line_exit_2(tmp_path, ros_env):
     """
-    A --params value outside a node's range.
+    A --params value outside a node's range gives the node's own one line and exit 2.
 
-    The node's own one line, exit 2 (was exit 1, generic).
+    It used to be exit 1, generic.
     """
     params = tmp_path / 'fast.yaml'
     params.write_text('/**/kinematics_generator:\n  ros__parameters:\n    speed_factor: 1.0e7\n')
@@ -83,7 +83,7 @@ def test_the_extremes_accepted_finish(tmp_path, ros_env):
     """
     The smallest --duration and the largest --speed are accepted and end (exit 0).
 
-    As --speed max.
+    So does --speed max.
     """
     done = cli(['launch', '--duration', '0.001', '--speed', '1e6'], ros_env, tmp_path, timeout=120)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr
@@ -91,13 +91,13 @@ def test_the_extremes_accepted_finish(tmp_path, ros_env):
     assert 'Traceback' not in done.stdout
 
 
-# ---------------------------------------------------------------------------------------- aborted missions
+# -------------------------------------------------------------------------------- aborted missions
 def test_an_aborted_mission_names_its_node_log(tmp_path, ros_env, short_mission):
     """
-    Without --record the work directory stays.
+    Without --record the work directory stays and the one line names it.
 
-    (it holds the only node log) and the one line names it; with --record the log is in the bag
-    directory and nothing is left in TMPDIR.
+    The work directory holds the only node log. With --record the log is in the bag directory and
+    nothing is left in TMPDIR.
     """
     mission = short_mission
     params = tmp_path / 'tiny_battery.yaml'
@@ -161,9 +161,9 @@ def test_outputs_on_a_read_only_file_system_are_one_line_exit_2(
 
 def test_the_rerun_bridge_refuses_an_output_it_cannot_write(tmp_path, read_only_dir, ros_env):
     """
-    The node itself (e.g. an ``output`` in a user's --params file).
+    The node itself refuses an output it cannot write: one ``error:`` line, exit 2.
 
-    One ``error:`` line, exit 2.
+    Such an output comes e.g. from an ``output`` in a user's --params file.
     """
     import subprocess
     import sys

@@ -22,9 +22,9 @@ MALFORMED = 'vehicle: {semi_span: [0.3,\n'
 
 def _defaults(tmp_path, kind: str):
     """
-    Return a guillemot.yaml variant.
+    Return a guillemot.yaml variant: 'malformed', 'missing' or 'range'.
 
-    'malformed', 'missing' (no vehicle.semi_span) or 'range' (semi_span < 0).
+    'missing' has no vehicle.semi_span, 'range' has semi_span < 0.
     """
     path = tmp_path / f'guillemot_{kind}.yaml'
     if kind == 'malformed':

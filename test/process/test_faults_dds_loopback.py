@@ -20,7 +20,9 @@ WING_MODEL = [sys.executable, '-m', 'wing_model.cli.main']
 
 def _socket_addresses() -> dict[str, str]:
     """
-    Inode -> "proto address:port" of every IPv4/IPv6 UDP and TCP socket of this network namespace.
+    Return inode -> "proto address:port" of every UDP and TCP socket of this network namespace.
+
+    It covers both IPv4 and IPv6.
     """
     table = {}
     for proto in ('udp', 'udp6', 'tcp', 'tcp6'):

@@ -36,7 +36,7 @@ from wing_model.graph import domain as dom
 pytestmark = pytest.mark.timeout(240)
 
 
-# ---------------------------------------------------------------------------------------------- the probe
+# --------------------------------------------------------------------------------------- the probe
 def test_ports_of_a_domain_are_read_from_proc_net(tmp_path):
     d = 5
     udp = tmp_path / 'udp'
@@ -94,10 +94,10 @@ def test_the_claim_is_exclusive_and_a_set_domain_that_is_held_is_refused():
 
 def test_the_suites_domains_are_probed_and_reserved():
     """
-    test/conftest.py's next_domain_id.
+    Test that test/conftest.py's next_domain_id probes and reserves the suite's domains.
 
-    A domain with nothing bound but this suite's own reservation (7403 + 250 d), so a parallel
-    suite probing the same range skips it; a busy domain is skipped.
+    It takes a domain with nothing bound but this suite's own reservation (7403 + 250 d), so a
+    parallel suite probing the same range skips it; a busy domain is skipped.
     """
     from conftest import next_domain_id
 
@@ -145,7 +145,7 @@ def test_bad_domain_settings_are_one_line_exit_2(monkeypatch, capsys, env, messa
         assert time.monotonic() - start < 10  # refused before anything started
 
 
-# ---------------------------------------------------------------------------------------- two runs, one host
+# ------------------------------------------------------------------------------ two runs, one host
 def test_two_runs_with_the_domain_unset_pick_different_domains_and_stay_apart(
     tmp_path, short_mission
 ):
@@ -308,8 +308,9 @@ def test_a_run_on_a_domain_with_another_runs_report_refuses_or_shares_on_purpose
 
 def test_a_live_graph_or_run_on_a_set_domain_is_refused_with_one_line(tmp_path, ros_env):
     """
-    Another ``wing-model launch`` (it holds the run claim) and a graph started without the CLI.
+    A live run or graph on a set domain refuses another run there with one line.
 
+    Another ``wing-model launch`` (it holds the run claim) and a graph started without the CLI
     (found by the node look-up) both refuse a run on their domain.
     """
     from wing_model.graph.supervisor import ProcessSpec, Supervisor

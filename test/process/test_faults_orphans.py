@@ -25,7 +25,7 @@ from wing_model.graph import domain as dom
 pytestmark = pytest.mark.timeout(240)
 
 
-# ---------------------------------------------------------------------------------- children die with parents
+# ----------------------------------------------------------------------- children die with parents
 def _started_pids(text: str) -> dict[str, int]:
     return {
         name: int(pid)
@@ -91,8 +91,10 @@ CHILD = """\
 import sys, threading, time
 from wing_model.graph.supervisor import ProcessSpec, Supervisor
 from wing_model.graph.topology import shared_files
-supervisor = Supervisor([ProcessSpec("kinematics_generator", "kinematics_generator", shared_files())],
-                        output=sys.stdout)
+supervisor = Supervisor(
+    [ProcessSpec("kinematics_generator", "kinematics_generator", shared_files())],
+    output=sys.stdout,
+)
 starter = threading.Thread(target=supervisor.start)
 starter.start()
 starter.join()

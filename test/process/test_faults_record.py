@@ -2,14 +2,14 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-SIGINT at random moments during ``wing-model launch --duration ...`` with a recorder running.
+SIGINT at random moments during a recorded ``wing-model launch --duration ...``.
 
-(``wing_model.bag.recorder_command``): every process exits 0 without a traceback and the bag is
-complete (closed MCAP with summary and footer, ``wing-model bag info`` reads it without warnings).
+The recorder runs as ``wing_model.bag.recorder_command``. Every process exits 0 without a traceback
+and the bag is complete (closed MCAP with summary and footer, ``wing-model bag info`` reads it
+without warnings).
 
 The moment of the interrupt is the variable under test: a seeded uniform delay after the launcher
-    has
-started the last node (still importing) up to a few seconds into the run.
+has started the last node (still importing) up to a few seconds into the run.
 """
 
 from __future__ import annotations

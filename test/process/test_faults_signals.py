@@ -2,9 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-SIGINT / SIGTERM to every node right after it starts (still importing numpy, scipy.
+SIGINT / SIGTERM to every node right after it starts and once it is up: exit 0, no traceback.
 
-Rclpy) and once it is up: exit code 0 and no traceback, whatever the moment.
+Right after the start a node is still importing numpy, scipy and rclpy; exit code 0 and no
+traceback hold whatever the moment.
 
 "Right after start" is a condition, not a sleep: the process has installed its early quiet-exit
 handler, visible as SIGTERM (bit 15) in ``SigCgt`` of /proc/<pid>/status (Python itself never
@@ -115,7 +116,7 @@ def _interrupt_when_spinning(env: dict, code: str, node_name: str) -> tuple[int,
     """
     Run ``code``, SIGINT it once node ``node_name`` logs that it spins.
 
-    (exit code, output, s to exit).
+    Return (exit code, output, s to exit).
     """
     proc = subprocess.Popen(
         [sys.executable, '-c', code],
@@ -140,10 +141,10 @@ def _interrupt_when_spinning(env: dict, code: str, node_name: str) -> tuple[int,
 
 def test_stuck_shutdown_dumps_stacks_and_exits_1_before_the_launcher_escalates(ros_env):
     """
-    A node whose shutdown hangs after SIGINT prints where.
+    A node whose shutdown hangs after SIGINT prints every thread's stack and exits 1 by itself.
 
-    (every thread's stack) and exits 1 by itself after SHUTDOWN_DEADLINE_S, before the launcher's
-    10 s SIGINT -> SIGTERM grace runs out.
+    It exits after SHUTDOWN_DEADLINE_S, before the launcher's 10 s SIGINT -> SIGTERM grace runs
+    out.
     """
     from wing_model.nodes.shutdown import SHUTDOWN_DEADLINE_S
 
@@ -167,10 +168,10 @@ STUCK_TEARDOWN_NODE = (
 
 def test_stuck_teardown_after_closed_outputs_exits_with_the_node_code_and_a_warning(ros_env):
     """
-    A hang in destroy_node.
+    A hang in destroy_node after on_shutdown closed the outputs ends with the node's own code.
 
-    (seen in Fast DDS participant teardown under load) after on_shutdown closed the outputs:
-    warning, every thread's stack, and the node's own exit code 0 after TEARDOWN_DEADLINE_S.
+    Such a hang was seen in Fast DDS participant teardown under load. The node prints a warning and
+    every thread's stack, and exits with its own code 0 after TEARDOWN_DEADLINE_S.
     """
     from wing_model.nodes.shutdown import TEARDOWN_DEADLINE_S
 
@@ -199,13 +200,12 @@ GIL_HELD_TEARDOWN_NODE = (
 
 def test_teardown_hung_in_native_code_holding_the_gil_still_exits_with_the_node_code(ros_env):
     """
-    The Fast DDS deadlock CI met.
+    A teardown hung in native code holding the GIL still exits with the node's own code.
 
-    (rmw_destroy_node spinning in DomainParticipant::set_listener) holds the GIL, so no Python
-    watchdog
-    runs: faulthandler prints the stacks and the native exit timer ends the process with the node's
-        own
-    code 0 (not faulthandler's 1) within the launcher's 10 s grace.
+    The Fast DDS deadlock CI met (rmw_destroy_node spinning in DomainParticipant::set_listener)
+    holds the GIL, so no Python watchdog runs: faulthandler prints the stacks and the native exit
+    timer ends the process with the node's own code 0 (not faulthandler's 1) within the launcher's
+    10 s grace.
     """
     from wing_model.nodes.shutdown import TEARDOWN_DEADLINE_S
 
@@ -243,7 +243,9 @@ class SignalInCallback(Node):
                 pass
             print("callback completed", flush=True)
         else:  # a real failure from rclpy's C++ layer, no signal
-            raise getattr(__builtins__, sys.argv[1])("Unable to convert call argument '0' to Python object")
+            raise getattr(__builtins__, sys.argv[1])(
+                "Unable to convert call argument '0' to Python object"
+            )
 
 raise SystemExit(common.run_node(SignalInCallback, []))
 """
@@ -251,14 +253,13 @@ raise SystemExit(common.run_node(SignalInCallback, []))
 
 def test_sigint_never_interrupts_a_callback_half_way(ros_env):
     """
-    CI saw SIGINT's KeyboardInterrupt land inside rclpy's C++ conversion of a message.
+    SIGINT never interrupts a callback half way; the node exits 0 once it completes.
 
-    (a SystemError in the generator's parameter service, a pybind RuntimeError in the planner) and
+    CI saw SIGINT's KeyboardInterrupt land inside rclpy's C++ conversion of a message (a
+    SystemError in the generator's parameter service, a pybind RuntimeError in the planner) and
     inside a Future's ``__del__`` ("Exception ignored ... KeyboardInterrupt"). Under run_node
-    SIGINT
-    only shuts the context down (as SIGTERM does): the running callback completes, then the node
-        exits
-    0 with no traceback.
+    SIGINT only shuts the context down (as SIGTERM does): the running callback completes, then the
+    node exits 0 with no traceback.
     """
     proc = subprocess.run(
         [sys.executable, '-c', SIGINT_IN_CALLBACK_NODE, 'sigint'],
@@ -307,9 +308,9 @@ print("still running", flush=True)
 @pytest.mark.parametrize('teardown', ['finished', 'hung'])
 def test_a_finished_teardown_disarms_the_exit_deadlines(ros_env, teardown):
     """
-    After destroy_node and rclpy.shutdown returned, the process may live on.
+    After destroy_node and rclpy.shutdown returned, no exit deadline may end the process.
 
-    (``wing-model bag record`` prints its summary): no deadline may end it. Without end_teardown it
+    The process may live on (``wing-model bag record`` prints its summary). Without end_teardown it
     exits with the given code.
     """
     proc = subprocess.run(

@@ -155,7 +155,7 @@ def test_the_other_node_lists_agree_with_the_topology():
     """
     The topic table's node names (the list setup.py reads) are the topology's.
 
-    And every node is an installed console script of the package.
+    Every node is also an installed console script of the package.
     """
     import importlib.metadata
 
@@ -229,7 +229,7 @@ def test_graph_and_mission_client_import_no_ros():
 
 def test_children_get_the_parent_death_signal_and_a_child_of_a_dead_parent_exits():
     """
-    The supervisor's preexec_fn.
+    The supervisor's preexec_fn sets the parent death signal and checks the parent.
 
     PR_SET_PDEATHSIG = SIGTERM (read back with PR_GET_PDEATHSIG in the child); a child whose parent
     is not the one expected (it died between fork and prctl) exits 1 at once.

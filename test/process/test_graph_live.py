@@ -30,9 +30,9 @@ def _set(probe, node, **values):
 
 def _stroke_phase(msgs, omega_of_stamp):
     """
-    Starboard roll stroke phase P = atan2(phi, phidot / omega) per sample.
+    Return the starboard roll stroke phase P = atan2(phi, phidot / omega) per sample.
 
-    With its chunk's omega.
+    Each sample takes its chunk's omega.
     """
     phases, omegas = [], []
     for m in msgs:
@@ -96,7 +96,7 @@ def test_live_changes_refusals_and_sigint(ros_env):
 
 
 def _is_slow(msg) -> bool:
-    """Return a chunk at 2.5 Hz: roll rate / sqrt(phi0^2 - phi^2) = omega."""
+    """Return whether a chunk is at 2.5 Hz: roll rate / sqrt(phi0^2 - phi^2) = omega."""
     p = msg.points[0]
     phi0 = math.radians(31.0)
     w = abs(p.velocities[3]) / max(math.sqrt(max(phi0**2 - p.positions[3] ** 2, 0.0)), 1e-9)

@@ -2,15 +2,15 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-Measured power (issue 18): the power monitor with ``power_source.
+Measured power (issue 18): ``power_source: measured`` gives the commanded power.
 
-Measured`` (``--mock-hardware``) gives the commanded power within the tolerance of
-docs/hardware_interface.md ("Measured power"), run after run.
+The power monitor with ``power_source: measured`` (``--mock-hardware``) gives the commanded power
+within the tolerance of docs/hardware_interface.md ("Measured power"), run after run.
 
 * Graph: a short mission (one air, one water phase) through ``wing-model mission --mock-hardware``
-  twice and once without: per phase, the measured mean power equals the commanded run's within 0.5
-  % and ``mission-energy``'s (the physics layer alone) within 1 %, and the two measured runs agree
-  exactly.
+  twice and once without: per phase, the measured mean power equals the commanded run's within
+  0.5 % and ``mission-energy``'s (the physics layer alone) within 1 %, and the two measured runs
+  agree exactly.
 * Units: the servo's measured ``tau * qd`` against the commanded power for linear loads and the
   guillemot's water and air gaits through the blade-element model; pairing of measured states by
   stamp (:func:`wing_model.power_stream.measured_at`).

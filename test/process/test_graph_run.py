@@ -50,7 +50,7 @@ def _run_graph(env, tmp_path, extra_yaml=WAIT_FOR_ODOM):
     """
     Run `wing-model launch --duration 2 --speed max` with a probe attached.
 
-    Returns (probe, output).
+    Return (probe, output).
     """
     probe = Probe(int(env['ROS_DOMAIN_ID']))
     cmd = [
@@ -254,7 +254,7 @@ def test_torques_and_power_equal_the_physics(graph_run):
 
 def test_same_numbers_with_other_flow_control(graph_run, ros_env, tmp_path):
     """
-    Window 1 instead of graph.yaml's 8.
+    Window 1 instead of graph.yaml's 8 gives the same numbers.
 
     Lock-step scheduling changes, the torques and energies must not.
     """

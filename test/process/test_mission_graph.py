@@ -37,14 +37,18 @@ import pytest
 MISSION_YAML = """\
 mission:
   name: short_test
-  description: every kind of gait change (durations multiples of the 0.25 s chunk and of 0.4 s strokes)
+  description: every kind of gait change (durations multiples of the 0.25 s chunk and of
+    0.4 s strokes)
   phases:
     - {name: cruise, medium: air, speed: 19.1, duration: 2.0}
-    - {name: plunge, medium: water, speed: 3.0, duration: 2.0, depth: 1.0, gait: {retraction_deg: 20.0}}
-    - {name: dive, medium: water, speed: 1.5, duration: 60.0, depth: 20.0, gait: {retraction_deg: 20.0}}
+    - {name: plunge, medium: water, speed: 3.0, duration: 2.0, depth: 1.0,
+       gait: {retraction_deg: 20.0}}
+    - {name: dive, medium: water, speed: 1.5, duration: 60.0, depth: 20.0,
+       gait: {retraction_deg: 20.0}}
     - {name: rest, medium: water, speed: 0.0, duration: 2.0,
        gait: {roll_amplitude_deg: 0.0, pitch_amplitude_deg: 0.0, retraction_deg: 20.0}}
-    - {name: swim, medium: water, speed: 1.5, duration: 60.0, depth: 2.0, gait: {retraction_deg: 20.0}}
+    - {name: swim, medium: water, speed: 1.5, duration: 60.0, depth: 2.0,
+       gait: {retraction_deg: 20.0}}
     - {name: take_off, medium: air, speed: 10.0, duration: 2.0}
 """
 
@@ -155,9 +159,9 @@ def test_cli_runs_mission_and_energy_matches_offline(tmp_path, ros_env):
 
 def _check_smooth_setpoints(record: Path, mission) -> None:
     """
-    Recorded setpoints: every sample of the mission, no angle jump.
+    Check the recorded setpoints: every sample of the mission, no angle jump.
 
-    Each ramp where it was placed.
+    Each ramp must be where it was placed.
     """
     import numpy as np
     from wing_model.bag import iter_messages
@@ -268,10 +272,10 @@ def _launched_mission(
     tmp_path, ros_env, mission_yaml: str, params_yaml: str, probe_name: str, run_id: str = ''
 ):
     """
-    Launch the mission graph (``build_specs`` as ``wing-model mission`` would.
+    Launch the mission graph under the supervisor; yield a :class:`MissionClient` on its domain.
 
-    User file last) under the supervisor and yield a :class:`MissionClient` on its domain
-    (following the run ``run_id`` if given); afterwards every node must exit 0.
+    The specs are built with ``build_specs`` as ``wing-model mission`` would (user file last); the
+    client follows the run ``run_id`` if given. Afterwards every node must exit 0.
     """
     from wing_model.graph.mission_run import build_specs
     from wing_model.graph.supervisor import Supervisor
@@ -361,9 +365,9 @@ def test_start_and_abort_services(tmp_path, ros_env):
 
 def _effective(spec, node: str) -> dict:
     """
-    Return what ROS would set for ``node`` from the spec's parameter files (rcl's matching and order).
+    Return what ROS would set for ``node`` from the spec's parameter files, flattened.
 
-    Flattened.
+    The files are matched and ordered as rcl does.
     """
     from wing_model.interfaces.parameter_files import parameters_for
 
@@ -506,9 +510,9 @@ def test_actuator_error_on_diagnostics_aborts_into_the_safe_hold(tmp_path, ros_e
 
 def test_start_waits_only_for_topics_the_recorder_records(tmp_path):
     """
-    With a recorder selection.
+    With a recorder selection the mission start does not wait for unrecorded topics.
 
-    (regex/exclude) the mission start does not wait for unrecorded topics.
+    The selection is made with regex/exclude.
     """
     from wing_model.graph.topology import OBSERVED_TOPICS, recorded_topics
 
@@ -527,7 +531,7 @@ def test_progress_lines_without_a_terminal():
     """
     Plain lines (not a terminal) through wing_model.cli.output.Progress.
 
-    The first count, every 10 %.
+    Progress prints the first count, then every 10 %.
     """
     import io
 

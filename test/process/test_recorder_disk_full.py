@@ -2,11 +2,11 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-A full disk while recording (issue 18), on a real small tmpfs (needs root to mount.
+A full disk while recording (issue 18), on a real small tmpfs.
 
-Skipped otherwise).
+Mounting the tmpfs needs root; the tests skip otherwise. BagWriter alone on such a tmpfs:
+test/unit/test_recorder_writer.py.
 
-(BagWriter alone on such a tmpfs: test/unit/test_recorder_writer.py.)
 * ``wing-model bag record`` into a 1 MiB tmpfs: it stops by itself with exit 1 and one ``error:``
   line (bag, reason, free space, what the bag keeps), no traceback; the bag holds a gap-free
   prefix.
@@ -44,7 +44,9 @@ import numpy as np
 
 rclpy.init()
 node = rclpy.create_node("big_publisher")
-pub = node.create_publisher(JointState, "/big", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+pub = node.create_publisher(
+    JointState, "/big", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+)
 while pub.get_subscription_count() == 0:
     rclpy.spin_once(node, timeout_sec=0.05)
 rng = np.random.default_rng(0)

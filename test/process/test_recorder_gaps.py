@@ -4,8 +4,8 @@
 """
 Recorder honesty about what it missed (issue 18).
 
-Wing_model.bag.gaps.GapTracker (ROS-free) and the recorder process joining a publisher, and a
-running graph, late.
+Tested: wing_model.bag.gaps.GapTracker (ROS-free), and the recorder process joining a publisher,
+and a running graph, late.
 
 * A publisher's first recorded message with DDS sequence number s > 1: s - 1 messages were sent
   before the recorder matched it, reported in the log, in ``metadata.yaml`` (``custom_data``) and
@@ -111,7 +111,7 @@ def test_without_sequence_numbers_the_stamps_place_a_late_start():
     assert '/setpoints' not in report
 
 
-# ---- the recorder process ---------------------------------------------------------------------------
+# ---- the recorder process -----------------------------------------------------------------------
 
 LATE_PUBLISHER = r"""
 import sys, time
@@ -126,7 +126,11 @@ from sensor_msgs.msg import JointState
 before, depth, after = (int(a) for a in sys.argv[1:4])
 rclpy.init()
 node = rclpy.create_node("late_publisher")
-qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+qos = QoSProfile(
+    depth=depth,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
 pub = node.create_publisher(JointState, "/late", qos)
 def send(k):
     msg = JointState(name=["roll"], position=[float(k)])

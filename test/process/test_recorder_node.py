@@ -2,9 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-The recorder in the node framework (issue 14) and its drain after a stop (ROS processes.
+The recorder in the node framework (issue 14) and its drain after a stop.
 
-Own domain each).
+ROS processes, each on its own domain.
 
 * Parameters are :class:`~wing_model.nodes.common.ParameterSpec`s declared through
   ``common.declare_all`` (rclpy enforces the ranges; ``validating_callback`` the rest), the node
@@ -123,7 +123,9 @@ stopped = []
 signal.signal(signal.SIGINT, lambda *_: stopped.append(1))
 rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
 node = rclpy.create_node("tail_publisher")
-pub = node.create_publisher(JointState, "/tail", QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+pub = node.create_publisher(
+    JointState, "/tail", QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+)
 k = 0
 def send():
     global k
@@ -137,7 +139,8 @@ print("matched", flush=True)
 while not stopped:
     send()
     time.sleep(0.02)
-for _ in range(int(sys.argv[1])):  # the last messages, sent after the stop (a node finishing its chunk)
+# the last messages, sent after the stop (a node finishing its chunk)
+for _ in range(int(sys.argv[1])):
     time.sleep(0.15)
     send()
 pub.wait_for_all_acked(Duration(seconds=10))

@@ -2,18 +2,16 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-A graph that spans two hosts (root only.
+A graph that spans two hosts (root only).
 
-Two network namespaces joined by a veth pair, addresses only inside them, no route out; torn down
-afterwards).
+The hosts are two network namespaces joined by a veth pair, addresses only inside them, no route
+out; torn down afterwards.
 
 The vehicle host runs the generator, the force estimator and the power monitor; the ground station
 the mission planner and the recorder, with the mission client. Discovery as docs/deployment.md says
-for two
-machines: ``ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET`` and ``ROS_STATIC_PEERS`` = the other host. The
-    mission
-gives the same energy as the same mission in one process group, and every chunk is in the ground
-station's bag.
+for two machines: ``ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET`` and ``ROS_STATIC_PEERS`` = the other
+host. The mission gives the same energy as the same mission in one process group, and every chunk
+is in the ground station's bag.
 """
 
 from __future__ import annotations
@@ -46,7 +44,9 @@ def _ip(*args: str) -> None:
 @pytest.fixture
 def two_hosts():
     """
-    Two network namespaces ``wmt<pid>v`` / ``wmt<pid>g`` joined by a veth pair on 10.231.7.0/30.
+    Yield two network namespaces ``wmt<pid>v`` / ``wmt<pid>g``.
+
+    They are joined by a veth pair on 10.231.7.0/30.
     """
     if os.geteuid() != 0 or shutil.which('ip') is None:
         pytest.skip(

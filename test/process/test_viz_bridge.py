@@ -1,9 +1,7 @@
 # Copyright 2026 wing_model developers
 # SPDX-License-Identifier: Apache-2.0
 
-"""
-Live rerun_bridge: a published run gives an .rrd that verifies and equals the offline conversion.
-"""
+"""Live rerun_bridge: a published run gives an .rrd that verifies and equals offline conversion."""
 
 from __future__ import annotations
 
@@ -53,11 +51,7 @@ def start_bridge(env: dict, out, *extra: str) -> subprocess.Popen:
 
 
 def publish_run(domain_id: int, messages, proc) -> None:
-    """
-    Publish ``messages`` chunk by chunk once the bridge subscribes.
-
-    Wait until all are acknowledged.
-    """
+    """Publish ``messages`` chunk by chunk once the bridge subscribes, then wait for all acks."""
     import rclpy
     import rclpy.duration
     from wing_model.bag.reader import message_class

@@ -1,11 +1,7 @@
 # Copyright 2026 wing_model developers
 # SPDX-License-Identifier: Apache-2.0
 
-"""
-The real graph (wing-model launch.
-
-3 s simulated in real time) with the rerun_bridge writing an .rrd.
-"""
+"""The real graph (wing-model launch, 3 s in real time) with the rerun_bridge writing an .rrd."""
 
 from __future__ import annotations
 

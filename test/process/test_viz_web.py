@@ -2,12 +2,11 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-The web view in a real browser.
+The web view in a real browser: `wing-model view --web`, headless Chromium, screenshot.
 
-`wing-model view --web` on 127.0.0.1, headless Chromium, screenshot.
-
-Needs Debian's chromium (/usr/bin/chromium) and `npm install` in test/web (playwright-core, which
-never downloads a browser); skips with the reason when either is missing.
+The view is served on 127.0.0.1. Needs Debian's chromium (/usr/bin/chromium) and `npm install` in
+test/web (playwright-core, which never downloads a browser); skips with the reason when either is
+missing.
 """
 
 from __future__ import annotations

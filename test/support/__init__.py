@@ -2,9 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-Shared helpers of the test suite (imported as ``support.<module>``.
+Shared helpers of the test suite, imported as ``support.<module>``.
 
-Test/conftest.py puts test/ on the path).
+test/conftest.py puts test/ on the path.
 
 * :mod:`support.probe`: the one rclpy probe node (records graph topics and diagnostics, publishes
   odometry, waits, calls services).

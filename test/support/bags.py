@@ -99,7 +99,7 @@ def publish(count: int, rate: float, topics=TOPICS) -> int:
 
 
 def start_recorder(out: Path, env: dict, *extra: str) -> subprocess.Popen:
-    """Recorder process on ``out`` recording the test topics (plus ``extra`` ros-args)."""
+    """Start a recorder process on ``out`` recording the test topics (plus ``extra`` ros-args)."""
     from wing_model.bag import recorder_command
 
     cmd = recorder_command(

@@ -31,7 +31,7 @@ def cli(
 
 
 def gone(pid: int) -> bool:
-    """Return the process has ended (a zombie waiting for a reaper counts as ended)."""
+    """Return whether the process has ended (a zombie waiting for a reaper counts as ended)."""
     try:
         status = Path(f'/proc/{pid}/status').read_text()
     except OSError:
@@ -40,7 +40,11 @@ def gone(pid: int) -> bool:
 
 
 def free_test_domain() -> int:
-    """Return a domain of the suite's range, free now (not reserved: the caller binds what it needs)."""
+    """
+    Return a domain of the suite's range that is free now.
+
+    It is not reserved: the caller binds what it needs.
+    """
     lo, hi = dom.domain_range({dom.RANGE_VARIABLE: range_env()})
     taken = dom.free_domain(lo, hi, dom.RESERVE_CLAIM, lo + os.getpid() % (hi - lo + 1))
     assert taken is not None

@@ -2,9 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-A full or read-only disk for the tests, on a real small tmpfs (mounting one needs root.
+A full or read-only disk for the tests, on a real small tmpfs.
 
-The tests skip otherwise).
+Mounting one needs root: the tests skip otherwise.
 """
 
 from __future__ import annotations
@@ -19,10 +19,10 @@ import pytest
 @contextlib.contextmanager
 def small_tmpfs(path, size: str, read_only: bool = False):
     """
-    Yield a tmpfs of ``size`` (read-only if asked.
+    Yield a tmpfs of ``size`` mounted on ``path`` for the block, read-only if asked.
 
-    A chmod'ed directory does not stop root) mounted on ``path`` for the block; skips the test when
-    it cannot be mounted.
+    A read-only mount, because a chmod'ed directory does not stop root. Skips the test when the
+    tmpfs cannot be mounted.
     """
     if os.geteuid() != 0:
         pytest.skip(
@@ -49,7 +49,7 @@ def fill_up(directory) -> None:
     """
     Take every free byte of ``directory``'s file system, which must be a small one.
 
-    (the test's tmpfs: never fill a real disk, should the mount have gone).
+    It must be the test's tmpfs: never fill a real disk, should the mount have gone.
     """
     fs = os.statvfs(directory)
     assert fs.f_blocks * fs.f_frsize <= 64 << 20, f"{directory} is not the test's small tmpfs"

@@ -36,8 +36,8 @@ def mission_from_text(directory: Path, body: str, defaults=None):
     """
     Return the mission of the YAML text ``body`` (dedented).
 
-    Written to ``directory/m.yaml`` and loaded with ``defaults`` (a :class:`wing_model.config`
-    constants object; None: the guillemot defaults).
+    The text is written to ``directory/m.yaml`` and loaded with ``defaults`` (a
+    :class:`wing_model.config` constants object; None: the guillemot defaults).
     """
     from wing_model.mission.model import load_mission
 

@@ -43,9 +43,9 @@ def node_command(
     module: str, extra_files: Sequence[Path] = (), params: Sequence[str] = ()
 ) -> list[str]:
     """
-    ``python -m wing_model.nodes.<module>`` with guillemot.yaml, graph.yaml.
+    Return ``python -m wing_model.nodes.<module>`` with its parameter files.
 
-    Then ``extra_files``.
+    The files are guillemot.yaml, graph.yaml, then ``extra_files``.
     """
     cmd = [sys.executable, '-m', f'wing_model.nodes.{module}', '--ros-args']
     for f in [config_file('guillemot.yaml'), config_file('graph.yaml'), *extra_files]:
@@ -92,10 +92,10 @@ def node_under_test(
     what: str,
 ) -> Iterator[tuple[Probe, subprocess.Popen]]:
     """
-    Start ``cmd``, give a probe of its diagnostics on its domain its endpoints (``setup``).
+    Start ``cmd`` with a probe of its diagnostics on its domain; yield ``(probe, process)``.
 
-    Wait until ``ready``; yield ``(probe, process)``; afterwards the process must stop on SIGINT
-    with exit 0, no traceback.
+    ``setup`` gives the probe its endpoints, and the process is waited for until ``ready``.
+    Afterwards the process must stop on SIGINT with exit 0, no traceback.
     """
     proc = start(cmd, env)
     h = Probe(int(env['ROS_DOMAIN_ID']), DIAGNOSTICS_ONLY, name='fault_probe')

@@ -51,9 +51,10 @@ DIAGNOSTICS_ONLY = ('/diagnostics',)
 
 class Probe:
     """
-    A probe on domain ``domain_id`` recording ``topics`` (default every graph topic.
+    A probe on domain ``domain_id`` recording ``topics``.
 
-    With an ``odom`` publisher for graphs started with ``wait_for_odometry``).
+    By default it records every graph topic, with an ``odom`` publisher for graphs started with
+    ``wait_for_odometry``.
     """
 
     def __init__(
@@ -96,16 +97,16 @@ class Probe:
         return on_diagnostics
 
     def last(self, what: str) -> dict:
-        """Return the latest diagnostics values of the status named ``...: what`` ({} before any)."""
+        """Return the latest diagnostics values of status ``...: what`` ({} before any)."""
         entries = self.diags.get(what)
         return entries[-1][1] if entries else {}
 
     def wait_for_publishers(self, timeout: float = 60.0) -> None:
         """
-        Until every recorded topic has a matched publisher.
+        Wait until every recorded topic has a matched publisher and ``odom`` its subscribers.
 
-        (so nothing volatile is missed) and the graph's estimator and monitor subscribe to
-        ``odom``.
+        So nothing volatile is missed; the subscribers of ``odom`` are the graph's estimator and
+        monitor.
         """
         self.spin_until(
             lambda: (
@@ -118,9 +119,9 @@ class Probe:
 
     def publish_odom(self, stamps_s, speed: float, altitude: float) -> None:
         """
-        Flow condition messages (one per stamp.
+        Publish flow condition messages, one per stamp (s).
 
-        S) for a graph started with wait_for_odometry.
+        They are for a graph started with wait_for_odometry.
         """
         for t in stamps_s:
             msg = Odometry()
@@ -135,7 +136,8 @@ class Probe:
         """
         Spin until ``condition()``.
 
-        AssertionError naming ``what`` (and the latest diagnostics) after ``timeout`` wall seconds.
+        Raise an AssertionError naming ``what`` (and the latest diagnostics) after ``timeout`` wall
+        seconds.
         """
         deadline = time.monotonic() + timeout
         while not condition():

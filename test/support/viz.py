@@ -16,7 +16,7 @@ def write_bag(bag_dir: Path, messages) -> int:
     """
     Write ``(topic, msg)`` pairs as a rosbag2 MCAP bag (log time = message stamp).
 
-    Returns the count.
+    Return the count.
     """
     from rclpy.serialization import serialize_message
     from wing_model.bag.qos import profile_dict

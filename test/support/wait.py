@@ -18,10 +18,10 @@ def wait(
     condition: Callable[[], object], timeout: float, what: str, proc=None, poll: float = 0.05
 ):
     """
-    Poll ``condition`` until it returns something truthy (returned).
+    Poll ``condition`` until it returns something truthy, and return that.
 
-    AssertionError naming ``what`` after ``timeout`` wall seconds, or at once if the process
-    ``proc`` (a Popen) exits first.
+    Raise an AssertionError naming ``what`` after ``timeout`` wall seconds, or at once if the
+    process ``proc`` (a Popen) exits first.
     """
     deadline = time.monotonic() + timeout
     while not (result := condition()):
@@ -36,7 +36,7 @@ def reap(*procs) -> None:
     """
     Kill and wait for every process in ``procs`` (Popen or None) that still runs.
 
-    A test's ``finally``.
+    For a test's ``finally``.
     """
     for proc in procs:
         if proc is not None and proc.poll() is None:
@@ -46,10 +46,10 @@ def reap(*procs) -> None:
 
 def wait_for_log(path, pattern: str, proc, timeout: float = 60.0):
     """
-    Return the first match of the regex ``pattern`` in the text file ``path`` (a process's log).
+    Poll the log file ``path`` until the regex ``pattern`` matches; return the first match.
 
-    Polled until it appears; AssertionError with the log if ``proc`` ends first or after
-    ``timeout`` wall seconds.
+    ``path`` is a process's log, as text. Raise an AssertionError with the log if ``proc`` ends
+    first or after ``timeout`` wall seconds.
     """
     import re
 

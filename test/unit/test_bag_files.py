@@ -159,10 +159,10 @@ def test_writer_refuses_existing_bag(tmp_path):
 
 def test_batched_writes_give_the_same_file_as_the_mcap_library(tmp_path):
     """
-    write_many (the recorder's path) writes exactly the bytes of mcap's own add_message per
-    message,
+    Test that write_many writes exactly the bytes of mcap's own add_message per message.
 
-    across chunk boundaries (small chunks), with flushes in between and two channels.
+    write_many is the recorder's path; the bytes agree across chunk boundaries (small chunks), with
+    flushes in between and two channels.
     """
     rng = np.random.default_rng(3)
     batches = []
@@ -210,11 +210,15 @@ def test_batched_writes_give_the_same_file_as_the_mcap_library(tmp_path):
     assert len(list(make_reader(open(ours.path, 'rb')).iter_messages())) == n
 
 
-# ---- the bounded reader (wing_model/bag/mcapfile.py) on files of other writers and damaged ones ----------
+# ---- the bounded reader (wing_model/bag/mcapfile.py) on files of other writers and damaged ones -
 
 
 def _library_file(path, compression=None, *, times=None, chunking=True, chunk_size=300):
-    """Return a plain .mcap written by the mcap library itself (lz4 / none / zstd, chunked or not)."""
+    """
+    Write a plain .mcap at ``path`` with the mcap library itself.
+
+    Compression lz4 / none / zstd, chunked or not.
+    """
     from mcap.writer import CompressionType
 
     times = times if times is not None else [1_000 + 10 * k for k in range(40)]

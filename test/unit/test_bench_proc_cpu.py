@@ -2,9 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-The /proc CPU parser of benchmarks/proc_cpu.py (benchmarks are not a package.
+The /proc CPU parser of benchmarks/proc_cpu.py.
 
-Imported by path).
+Benchmarks are not a package: the module is imported by path.
 """
 
 from __future__ import annotations

@@ -106,9 +106,9 @@ def test_mask_handles_zero_negative_and_nan():
 
 def test_fig7_geometry_is_aspect_ratio_8(fig7, constants):
     """
-    Chord = 2 (b/2) / 8, U_f = 1 m/s, f = 1.5 Hz, retraction from the rows.
+    The Fig 7 geometry: chord = 2 (b/2) / 8, U_f = 1 m/s, f = 1.5 Hz.
 
-    One cell recomputed.
+    The retraction comes from the rows; one cell is recomputed.
     """
     from wing_model.physics import cycle_performance
 
@@ -149,9 +149,9 @@ def test_fig8_cell_is_the_minimum_of_eq26(constants):
 
 def test_fig8_trends_are_monotonic(constants):
     """
-    P_min = (4/3) A^(3/4) (3B)^(1/4).
+    P_min = (4/3) A^(3/4) (3B)^(1/4) falls with span.
 
-    Falls with span, rises with chord, mass and hull diameter.
+    It rises with chord, mass and hull diameter.
     """
     p = charts.fig8_chart(constants, resolution=6).power
     assert np.all(np.diff(p, axis=3) < 0)  # span
@@ -168,7 +168,7 @@ def test_progress_counts_every_panel(constants):
     assert done == [1] * 16
 
 
-# ------------------------------------------------------------------------------------------ plotting
+# ---------------------------------------------------------------------------------------- plotting
 
 
 def test_plot_fig6_labels_units_and_values(fig6):
@@ -201,7 +201,7 @@ def test_plot_fig7_and_fig8_titles(fig7, constants):
     assert figure.axes[-1].get_ylabel() == 'power (W)'
 
 
-# ----------------------------------------------------------------------------------------------- CLI
+# --------------------------------------------------------------------------------------------- CLI
 
 
 @pytest.mark.parametrize(

@@ -4,7 +4,7 @@
 """
 ``--retraction-model fold|sweep`` on every command that evaluates the wing.
 
-And ``model.retraction_model`` in parameter and mission files.
+Also ``model.retraction_model`` in parameter and mission files.
 """
 
 from __future__ import annotations

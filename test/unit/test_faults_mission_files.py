@@ -31,7 +31,11 @@ def _write(tmp_path, text, name='m.yaml', mode='w'):
 
 
 def _refused(path, *words):
-    """Return the mission is refused with one line naming the file and the given words."""
+    """
+    Check that the mission is refused with one line naming the file and the given words.
+
+    Return the error text.
+    """
     with pytest.raises(ConfigError) as err:
         load_mission(path)
     text = str(err.value)

@@ -2,10 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-The graph's JointTrajectory CDR codec.
+The graph's JointTrajectory CDR codec agrees with rclpy's serializer in both directions.
 
-(wing_model.interfaces.trajectory_codec) agrees with rclpy's serializer in both directions; its
-two-point-and-stride layout equals a point-by-point walk.
+The codec is wing_model.interfaces.trajectory_codec; its two-point-and-stride layout equals a
+point-by-point walk.
 """
 
 import array
@@ -31,9 +31,9 @@ def build_trajectory(
     stamp, joint_names, offsets_ns, positions, velocities=None, accelerations=None, effort=None
 ):
     """
-    Reference: a JointTrajectory message object built point by point with rclpy.
+    Build the reference: a JointTrajectory message object built point by point with rclpy.
 
-    (one point per row).
+    One point per row.
     """
     msg = JointTrajectory()
     msg.header.stamp = common.time_msg(stamp)
@@ -110,9 +110,9 @@ def test_decode_points_with_differing_lengths():
 
 def _layout_point_by_point(n_points, sizes, start):
     """
-    Reference: the CDR layout walked point by point.
+    Walk the CDR layout point by point (the reference).
 
-    (what the codec computes from two points).
+    This is what the codec computes from two points.
     """
     lengths, data, stamps, pos = [], [], [], start
     for _ in range(n_points):
@@ -137,9 +137,9 @@ def _layout_point_by_point(n_points, sizes, start):
 
 def _layout_from_two_points(n_points, sizes, start):
     """
-    Return the codec's rule: point 0 at its own offsets, point k >= 1 at point 1's plus.
+    Lay out the points by the codec's rule, from two points and a stride.
 
-    (k - 1) strides.
+    Point 0 is at its own offsets, point k >= 1 at point 1's plus (k - 1) strides.
     """
     first = trajectory_codec.point_offsets(sizes, start)
     rest = trajectory_codec.point_offsets(sizes, first.end)
@@ -169,9 +169,9 @@ def test_periodic_layout_equals_point_by_point_walk():
 )
 def test_encoded_messages_take_the_vectorised_path(frame, present):
     """
-    Every start alignment (frame id and name lengths) and field mix.
+    Every start alignment (frame id and name lengths) and field mix takes the vectorised path.
 
-    Layout() accepts the codec's own bytes (exact length, every point's lengths at the strided
+    layout() accepts the codec's own bytes (exact length, every point's lengths at the strided
     offsets) and decode equals the walk.
     """
     for j, n in ((6, 1), (6, 2), (7, 40), (1, 3)):

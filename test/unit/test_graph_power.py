@@ -14,9 +14,9 @@ FS = 360.0
 
 def _feed(acc, n_chunks, n, f=9.0, rate=None):
     """
-    Tau = 1 N m on all 6 joints, qdot = ``rate(t)`` (default cos 2 pi f t).
+    Feed tau = 1 N m on all 6 joints and qdot = ``rate(t)`` (default cos 2 pi f t).
 
-    Roll = sin 2 pi f t.
+    The roll is sin 2 pi f t.
     """
     out = []
     for k in range(n_chunks):
@@ -68,9 +68,9 @@ def test_bad_mode():
 
 def test_total_power_override_counts_the_vehicle_power_and_keeps_joint_columns():
     """
-    Water chunk (joint sum 12 W) then an air chunk at a vehicle power of 20 W.
+    Water chunk (joint sum 12 W), then an air chunk at a vehicle power of 20 W.
 
-    (eq 26 in the node).
+    The vehicle power is eq 26 in the node.
     """
     acc = PowerAccumulator('net')
     water = _feed(acc, 1, 40, rate=lambda t: np.full_like(t, 2.0))[-1]  # 2 W per joint

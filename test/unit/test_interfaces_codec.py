@@ -75,10 +75,10 @@ def _assert_same(traj, stamp, names, offsets, fields, frame=''):
 @pytest.mark.parametrize('frame', ['', 'base_link_frd'])
 def test_rclpy_round_trips_every_field_mix(n_points, frame):
     """
-    Encode -> rclpy deserialize gives the message.
+    Encode -> rclpy deserialize gives the message; rclpy serialize -> decode gives the arrays.
 
-    Rclpy serialize -> decode gives the arrays, also through the vectorised path once rclpy's
-    size-estimate tail is cut to the message's own length.
+    Decode gives them also through the vectorised path once rclpy's size-estimate tail is cut to
+    the message's own length.
     """
     for mix in MIXES:
         fields = _fields(n_points, 6, mix, seed=n_points + sum(mix))
@@ -125,9 +125,9 @@ def test_other_joint_counts(n_joints):
 
 def test_wire_bytes_of_rclpy_publishers(ros_env):
     """
-    Messages an rclpy publisher puts on DDS (raw subscription).
+    The codec gives the length and values of the messages an rclpy publisher puts on DDS.
 
-    The codec's length and values.
+    The messages are taken with a raw subscription.
     """
     import rclpy
     from rclpy.context import Context

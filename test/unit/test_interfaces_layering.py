@@ -79,7 +79,7 @@ def test_a_node_imports_no_other_node(path):
     """
     Nodes share code through nodes/common.py, the framework modules and wing_model.interfaces.
 
-    Never through another node's module.
+    They never share it through another node's module.
     """
     nodes = {
         'kinematics_generator',

@@ -2,10 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-The topic table (wing_model.interfaces.topics) and QoS profiles are the ones the nodes.
+The topic table and QoS profiles are those of the nodes, bridge, recorder and docs/interfaces.md.
 
-The bridge, the recorder and docs/interfaces.md use, and their rclpy / rosbag2 forms equal the
-profiles the graph had.
+The table is wing_model.interfaces.topics; its rclpy / rosbag2 forms equal the profiles the graph
+had.
 """
 
 from __future__ import annotations
@@ -18,7 +18,8 @@ import wing_model.nodes  # noqa: F401
 
 # isort: split
 
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: I100 (after the ROS environment fix)
+# after the ROS environment fix
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: I100
 from wing_model.bag.qos import as_dict, playback_profile, profile_dict, qos_to_dict
 from wing_model.interfaces import qos, topics
 from wing_model.nodes import common

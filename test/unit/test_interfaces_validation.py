@@ -2,9 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-Input validation and the diagnostics convention of wing_model.interfaces (ROS-free.
+Input validation and the diagnostics convention of wing_model.interfaces.
 
-No process, no rclpy).
+ROS-free: no process, no rclpy.
 """
 
 from __future__ import annotations
@@ -61,9 +61,9 @@ def test_invalid_chunks_are_refused_with_their_kind(chunk, kwargs, kind):
 
 def test_ragged_optional_field_is_refused():
     """
-    An optional field present in some points only: refused (docs.
+    An optional field present in some points only is refused.
 
-    Empty in every point or full).
+    The docs allow it empty in every point or full.
     """
     from rclpy.serialization import serialize_message
     from test_graph_cdr import build_trajectory

@@ -130,13 +130,11 @@ def _launch_namespace(monkeypatch) -> dict:
 
 def test_launch_file_builds_its_nodes_from_the_topology(monkeypatch):
     """
-    The launch file's Node actions are the topology's launch nodes (names, executables, files.
+    The launch file's Node actions are the topology's launch nodes.
 
-    Remaps), the generator gets float duration and speed whichever way they were spelt, and every
-    node
-    has an exit handler: a failure raises (launch exits non-zero), the generator's clean end shuts
-        the
-    launch down.
+    Names, executables, files and remaps match, the generator gets float duration and speed
+    whichever way they were spelt, and every node has an exit handler: a failure raises (launch
+    exits non-zero), the generator's clean end shuts the launch down.
     """
     from wing_model.graph.topology import GENERATOR, GRAPH, Options, params_files
 

@@ -4,7 +4,7 @@
 """
 The one parameter-file reader (wing_model.interfaces.parameter_files).
 
-Rcl's key matching and precedence, nested names, typed one-line errors, and the callers that used
+rcl's key matching and precedence, nested names, typed one-line errors, and the callers that used
 to match error text.
 """
 
@@ -37,7 +37,7 @@ def _file(tmp_path, text: str, name: str = 'p.yaml'):
     return path
 
 
-# ------------------------------------------------------------------------------------------- matching
+# ---------------------------------------------------------------------------------------- matching
 
 
 @pytest.mark.parametrize(
@@ -98,7 +98,7 @@ def test_fully_qualified_name_and_plain_names():
         key_matches('/**', '/bad name')
 
 
-# ------------------------------------------------------------------------------------------- reading
+# ----------------------------------------------------------------------------------------- reading
 
 
 def test_nested_maps_are_dotted_names_and_nested_keys_are_namespaces(tmp_path):
@@ -131,7 +131,11 @@ def test_nested_maps_are_dotted_names_and_nested_keys_are_namespaces(tmp_path):
 
 
 def test_keys_keep_their_text(tmp_path):
-    """Rcl reads a key as written; PyYAML alone would make ``on`` a bool and ``1`` an int."""
+    """
+    Keys keep their text: rcl reads a key as written.
+
+    PyYAML alone would make ``on`` a bool and ``1`` an int.
+    """
     path = _file(tmp_path, '/**:\n  ros__parameters: {on: true, 1: x, a.b: 2}\n')
     assert read_parameter_file(path).entries[0].parameters == {'on': True, '1': 'x', 'a.b': 2}
 
@@ -143,14 +147,14 @@ def test_flatten_and_nest_are_inverse():
     assert nest_parameters(flat) == nested
 
 
-# ------------------------------------------------------------------------------------------- precedence
+# -------------------------------------------------------------------------------------- precedence
 
 
 def test_keys_apply_in_order_of_first_appearance_across_files(tmp_path):
     """
-    Rcl's find_node keeps the first position of a key.
+    Keys apply in order of their first appearance across files, as in rcl and rclpy.
 
-    Rclpy applies matching keys in that order.
+    rcl's find_node keeps the first position of a key; rclpy applies matching keys in that order.
     """
     f1 = _file(
         tmp_path,
@@ -218,7 +222,7 @@ def test_no_matching_entry(tmp_path):
         ).wildcard_parameters()
 
 
-# ------------------------------------------------------------------------------------------- errors
+# ------------------------------------------------------------------------------------------ errors
 
 
 @pytest.mark.parametrize(
@@ -313,7 +317,7 @@ def test_missing_and_unreadable_files(tmp_path):
         parameters_for([tmp_path / 'nope.yaml'], '/gen')
 
 
-# ------------------------------------------------------------------------------------------- command lines
+# ----------------------------------------------------------------------------------- command lines
 
 
 def test_params_files_in_command_lines():
@@ -342,14 +346,14 @@ def test_params_files_in_command_lines():
     assert params_files_in([]) == []
 
 
-# ------------------------------------------------------------------------------------------- callers
+# ----------------------------------------------------------------------------------------- callers
 
 
 def test_config_reader_matches_node_keys_with_wildcards():
     """
-    The old config reader found no entry for ``kinematics_generator`` in graph.yaml.
+    The config reader matches node keys with wildcards such as graph.yaml's ``/**/...``.
 
-    (``/**/...``).
+    The old config reader found no entry for ``kinematics_generator`` in graph.yaml.
     """
     from wing_model.config import load_parameter_file
 
@@ -406,7 +410,7 @@ def test_shipped_planner_takes_the_generator_chunking():
     }
 
 
-# ------------------------------------------------------------------------------------------- against rclpy
+# ----------------------------------------------------------------------------------- against rclpy
 
 
 def test_same_result_as_rclpy(tmp_path):

@@ -157,7 +157,7 @@ def test_broadcasting_grid():
     np.testing.assert_allclose(p.induced, 3.0 * (p.profile + p.parasite), rtol=1e-10)
 
 
-# --------------------------------------------------------------------------- profile power conventions
+# ----------------------------------------------------------------------- profile power conventions
 
 PENNY = dict(CONST, profile_power='pennycuick')
 ISSUE = (0.98, 0.71, 0.078, 0.101)  # issue 13: 0.98 kg, 0.71 m span; guillemot chord and hull

@@ -2,9 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """
-Inertia tensors: flat plate (closed form, brute force), added-mass strips.
+Inertia tensors: flat plate (closed form, brute force) and added-mass strips.
 
-Body-axis transform.
+Also the body-axis transform.
 """
 
 import numpy as np

@@ -1,11 +1,7 @@
 # Copyright 2026 wing_model developers
 # SPDX-License-Identifier: Apache-2.0
 
-"""
-The moment-based blade loads.
-
-(linear_flow_loads) against the element-by-element reference formula.
-"""
+"""The moment-based blade loads (linear_flow_loads) against the element-by-element reference."""
 
 import numpy as np
 import pytest
@@ -21,9 +17,9 @@ S, C, X_CP, RHO, CL, CD, E = 0.4, 0.1, 0.01, 1025.0, 1.8, 1.7, 20
 
 def _reference(a_x, b_x, a_z, b_z):
     """
-    Loads summed element by element with element_forces (the module formula.
+    Sum the loads element by element with element_forces (the module formula).
 
-    V from its own sqrt).
+    V comes from its own sqrt.
     """
     xi = (np.arange(E) + 0.5) / E
     flow = ElementFlow(

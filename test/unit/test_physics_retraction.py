@@ -4,7 +4,7 @@
 """
 Retraction as the paper's folded wing ("fold") against the swept-tip reading ("sweep").
 
-And the plate's added pitch inertia (docs/model.md §5-6).
+Also the plate's added pitch inertia (docs/model.md §5-6).
 """
 
 import numpy as np
@@ -220,10 +220,9 @@ def test_inertial_joint_power_is_the_rate_of_kinetic_energy(model):
 
 def _fig7_grid_cuts(semi_span, model):
     """
-    Paper Fig 7 (1 m/s, 1.5 Hz, AR 8).
+    Return the paper's Fig 7 thrust and power cuts of β = 45° (1 m/s, 1.5 Hz, AR 8).
 
-    Thrust and power cuts of β = 45° summed over the φ0 × θ0 cells (0–45°, 25 × 25) with positive
-    thrust at both β.
+    The cuts are summed over the φ0 × θ0 cells (0–45°, 25 × 25) with positive thrust at both β.
     """
     amp = D(np.linspace(0.0, 45.0, 25))
     runs = [

@@ -1,11 +1,7 @@
 # Copyright 2026 wing_model developers
 # SPDX-License-Identifier: Apache-2.0
 
-"""
-Blade-element loads, joint torques and mirror symmetry of one wing.
-
-Checked against hand formulas.
-"""
+"""Blade-element loads, joint torques and mirror symmetry of one wing, against hand formulas."""
 
 from hypothesis import given, settings
 from hypothesis import strategies as st

@@ -208,10 +208,10 @@ def test_start_twice_is_refused():
 
 def test_low_battery_waits_for_its_chunk_acknowledgement():
     """
-    Battery and joint_power are separate topics.
+    A low battery of chunk k aborts only once chunk k is acknowledged.
 
-    A low battery of chunk k aborts only once chunk k is acknowledged, so the report holds the
-    energy that drained it.
+    battery and joint_power are separate topics; waiting for the acknowledgement makes the report
+    hold the energy that drained the battery.
     """
     sm = MissionStateMachine(mission(), DT)
     sm.start(0.0)
@@ -274,7 +274,7 @@ def test_actuator_error_before_start_aborts_at_start():
     assert [e.kind for e in sm.start(1.0)] == ['started']
 
 
-# ---------------------------------------------------------------------------------------- gait ramps
+# -------------------------------------------------------------------------------------- gait ramps
 
 P_CRUISE, P_PLUNGE, P_DIVE, P_REST = mission()
 STILL_FREQ = Gait(
@@ -315,7 +315,7 @@ def test_lead_chunks_is_the_ramp_in_whole_chunks():
 
 
 def plan_of(*spec):
-    """PhasePlans from (phase, n_chunks) pairs, back to back from chunk 0."""
+    """Build PhasePlans from (phase, n_chunks) pairs, back to back from chunk 0."""
     plans, first = [], 0
     for ph, n in spec:
         plans.append(PhasePlan(ph, first, n))

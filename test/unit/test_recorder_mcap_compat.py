@@ -58,9 +58,9 @@ def test_a_different_mcap_version_turns_the_fast_path_off(monkeypatch):
 
 def _batches(seed: int = 3, n: int = 40):
     """
-    Batches of (log_ns, [(channel index 0/1, data, publish_ns)]).
+    Return batches of (log_ns, [(channel index 0/1, data, publish_ns)]).
 
-    Sizes across chunk boundaries.
+    Their sizes cross chunk boundaries.
     """
     rng = np.random.default_rng(seed)
     out = []
@@ -80,9 +80,9 @@ def _batches(seed: int = 3, n: int = 40):
 
 def _write(writer: Writer, batched: bool) -> bytes:
     """
-    Return the same content through ``writer``.
+    Return the bytes of the same content written through ``writer``.
 
-    Add_messages per batch (batched) or the library's add_message.
+    Written with add_messages per batch (batched) or with the library's add_message.
     """
     stream = writer._test_stream
     writer.start(profile='ros2', library='test')
@@ -126,9 +126,9 @@ def _ours(compression, level=3, fast=True) -> BatchWriter:
 @pytest.mark.parametrize('compression', [CompressionType.ZSTD, CompressionType.NONE])
 def test_fast_path_writes_the_library_bytes(compression):
     """
-    At the library's own level.
+    At the library's own level (3) the batch path gives mcap's file byte for byte.
 
-    (3) the batch path and its chunk code give mcap's file byte for byte.
+    This covers the batch path's own chunk code.
     """
     library = _write(_library(compression), batched=False)
     assert _write(_ours(compression), batched=True) == library

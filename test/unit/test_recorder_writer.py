@@ -5,10 +5,9 @@
 BagWriter as the recorder uses it (ROS-free): write failures (a full disk), abort(), ros_distro.
 
 The write failures are injected deterministically: the writer's file object gets a byte budget
-    after
-which a write puts only part of its bytes on disk and fails with ENOSPC, as a full file system
-does. test/process/test_recorder_disk_full.py does the same on a real full tmpfs (root) and with
-the recorder process.
+after which a write puts only part of its bytes on disk and fails with ENOSPC, as a full file
+system does. test/process/test_recorder_disk_full.py does the same on a real full tmpfs (root) and
+with the recorder process.
 """
 
 from __future__ import annotations
@@ -41,7 +40,7 @@ class _Budget:
     """
     Installs a byte budget on the bag files created while it is active.
 
-    (``BagWriter._stream``).
+    The budget is on ``BagWriter._stream``.
     """
 
     def __init__(self, monkeypatch, budget: int | None = None):
@@ -69,7 +68,7 @@ def _fill(w: BagWriter, start: int, n: int, flush_every: int = 10) -> int:
     """
     Write messages start.. until n were written or the writer fails.
 
-    Returns how many calls passed.
+    Return how many calls passed.
     """
     done = 0
     for k in range(start, start + n):

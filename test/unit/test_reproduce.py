@@ -70,9 +70,9 @@ RETRACTION_IDS = ('fig7_retraction_s0.3', 'fig7_retraction_s0.5')
 @pytest.fixture(scope='module')
 def cli_fold(tmp_path_factory):
     """
-    (stdout, parsed JSON, markdown text, out dir) of ``wing-model reproduce --json --out DIR``.
+    Run ``wing-model reproduce --json --out DIR`` with the fold retraction model.
 
-    (fold).
+    Return (stdout, parsed JSON, markdown text, out dir).
     """
     out = tmp_path_factory.mktemp('reproduce')
     stdout, stderr = io.StringIO(), io.StringIO()
@@ -101,7 +101,7 @@ def rows(report_json) -> dict:
     return {row['id']: row for row in report_json['claims']}
 
 
-# ------------------------------------------------------------------------------------------ contract
+# ---------------------------------------------------------------------------------------- contract
 
 
 def test_json_is_one_object_with_the_contract_keys_on_every_row(cli_fold):
@@ -131,14 +131,14 @@ def test_every_step_reports_progress_once(sweep_report):
     assert sweep_report[1] == step_names()
 
 
-# ----------------------------------------------------------------------------------------- retraction
+# -------------------------------------------------------------------------------------- retraction
 
 
 def test_retraction_rows_under_fold_are_reproduced_within_tolerance(cli_fold):
     """
-    Measured as the issue says.
+    The retraction rows under fold are reproduced within tolerance, measured as the issue says.
 
-    Fig 7 grid, cells with positive thrust at β = 0 and 45°, sums, cut.
+    The measure: Fig 7 grid, cells with positive thrust at β = 0 and 45°, sums, cut.
     """
     by_id = rows(cli_fold[1])
     measured = measure_fig7(charts.chart_constants(guillemot_defaults()), retraction_model='fold')
@@ -187,7 +187,7 @@ def test_retraction_status_follows_the_measured_cuts():
     assert all(off[cid].status == PARTLY for cid in RETRACTION_IDS)  # thrust off by 6 pp, power on
 
 
-# ------------------------------------------------------------------------------------- status rules
+# ------------------------------------------------------------------------------------ status rules
 
 
 def test_trend_rule():
@@ -242,7 +242,7 @@ def test_ordering_counts_on_a_synthetic_grid():
     )
 
 
-# ------------------------------------------------------------------------------------- measurements
+# ------------------------------------------------------------------------------------ measurements
 
 
 def test_fig8_measurement_is_the_chart_grid():
@@ -261,7 +261,7 @@ def test_ga_row_gives_free_and_fixed_gait(cli_fold):
     assert 'rule:' in row['reason']
 
 
-# ----------------------------------------------------------------------------------------------- CLI
+# --------------------------------------------------------------------------------------------- CLI
 
 
 def test_out_writes_a_markdown_table_with_one_row_per_claim(cli_fold):

@@ -4,7 +4,7 @@
 """
 Offline conversion (wing-model view).
 
-Rrd verifies, entity layout, one row per sample, values, tip pose.
+The .rrd verifies; entity layout, one row per sample, values, tip pose.
 """
 
 from __future__ import annotations
@@ -129,13 +129,11 @@ def test_wing_tip_matches_kinematics(converted):
 
 def test_positive_pitch_puts_the_leading_edge_down(converted):
     """
-    At t = 0: φ = 0, θ = θ0 > 0, β.
+    At t = 0 (φ = 0, θ = θ0 > 0, β) the plate's root leading edge is below the root.
 
     The plate's root leading edge (a c, 0, 0) maps through the logged wing transform (Rᵀ = Rθᵀ Rβᵀ)
-    to
-    (cθ cβ ac, sβ ac, sθ cβ ac): below the root (+Z down), and the root trailing edge ((a − 1) c,
-        0, 0)
-    above it, z = sθ cβ (a − 1) c (docs/model.md §1: θ > 0 is nose down).
+    to (cθ cβ ac, sβ ac, sθ cβ ac): below the root (+Z down), and the root trailing edge
+    ((a − 1) c, 0, 0) above it, z = sθ cβ (a − 1) c (docs/model.md §1: θ > 0 is nose down).
     """
     g = default_geometry()
     t, quats = read_component(converted[0], ent.WING['starboard'], 'Transform3D:quaternion')
