@@ -179,7 +179,7 @@ def check_params_file(name: str) -> Path:
 
 def raise_config_error(supervisor) -> None:
     """
-    Return a node that exited 2 refused its configuration.
+    Tell whether a node that exited 2 refused its configuration.
 
     Re-raise its one-line error (the CLI exits 2).
     """

@@ -109,7 +109,7 @@ class Progress:
 
     def update(self, done: int, text: str = '') -> None:
         """
-        Return the count reached ``done``.
+        Report that the count reached ``done``.
 
         ``text`` is the bar's postfix or the end of the plain line.
         """
@@ -127,7 +127,7 @@ class Progress:
             )
 
     def advance(self, n: int = 1, text: str = '') -> None:
-        """Return the count grew by ``n``."""
+        """Report that the count grew by ``n``."""
         self.update(self.done + n, text)
 
     def close(self) -> None:

@@ -109,7 +109,7 @@ def participants(domain: int, ports: Iterable[int] | None = None) -> int:
 
 
 def dds_in_use(domain: int, ports: Iterable[int] | None = None) -> bool:
-    """Return a DDS participant has bound ports of ``domain`` (the claims do not count)."""
+    """Tell whether a DDS participant has bound ports of ``domain`` (the claims do not count)."""
     return bool(used_offsets(domain, ports) - set(CLAIM_OFFSETS))
 
 

@@ -291,7 +291,7 @@ class MissionClient:
         return dict(self._state)
 
     def is_complete(self) -> bool:
-        """Return the mission has ended (COMPLETE or ABORTED): its report arrived."""
+        """Tell whether the mission has ended (COMPLETE or ABORTED): its report arrived."""
         return bool(self.reports)
 
     def result(self) -> dict | None:

@@ -76,9 +76,9 @@ class GaitCommand:
 
     def safe_hold(self, retraction: float) -> GaitCommand:
         """
-        Return the same frequency and phase without flapping (amplitudes 0), given retraction.
+        Return this gait without flapping (roll and pitch amplitudes 0) at ``retraction`` (rad).
 
-        (rad).
+        Frequency and phase stay the same.
         """
         return replace(self, roll_amplitude=0.0, pitch_amplitude=0.0, retraction=float(retraction))
 
@@ -151,7 +151,7 @@ BEFORE, AT = 'before', 'at'
 
 
 def _still(gait: GaitLike) -> bool:
-    """Return the wing does not flap: zero frequency or zero roll and pitch amplitude."""
+    """Tell whether the wing does not flap: zero frequency or zero roll and pitch amplitude."""
     return gait.frequency == 0.0 or (gait.roll_amplitude == 0.0 and gait.pitch_amplitude == 0.0)
 
 

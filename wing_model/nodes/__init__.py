@@ -60,7 +60,7 @@ def _record_interrupt(signum, _frame):
 
 def signals_for_rclpy() -> None:
     """
-    Return the handlers rclpy.init chains its own to.
+    Install the handlers rclpy.init chains its own to.
 
     SIGINT only recorded in :data:`INTERRUPTS` (no KeyboardInterrupt), SIGTERM Python's default.
     """

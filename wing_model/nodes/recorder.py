@@ -469,7 +469,7 @@ class Recorder(Node):
 
     def _on_write_error(self) -> None:
         """
-        Return a write failed (the disk is full).
+        Tell whether a write failed (the disk is full).
 
         Stop recording, close the bag as far as the disk allows, say so in one ``error:`` line; no
         subscriptions from here on (the publishers are not held up).

@@ -75,7 +75,7 @@ class ShutdownGuard:
 
     def begin_teardown(self, name: str, code: int) -> None:
         """
-        Return the node's outputs are closed: from now on a hang ends in exit ``code``.
+        Mark the node's outputs closed: from now on a hang ends in exit ``code``.
 
         The watchdog thread warns and exits after TEARDOWN_DEADLINE_S. Fast DDS's participant
         teardown can hang holding the GIL, where no Python thread runs again: then faulthandler's C
