@@ -101,9 +101,8 @@ def main() -> int:
         load_after = os.getloadavg()[0]
         cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
         # CPU of every process of the run (the launcher waits for its nodes, so they count): unlike
-        #     the
-        # wall time it hardly depends on the other load; cpu_s / cores bounds the wall time on an
-        # idle machine
+        # the wall time it hardly depends on the other load; cpu_s / cores bounds the wall time on
+        # an idle machine
         cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
         if result.returncode != 0:
             print(result.stderr[-4000:], file=sys.stderr)

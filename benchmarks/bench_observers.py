@@ -147,9 +147,8 @@ def run(
         str(record if record is not None else report_dir),
     ]
     params = None
-    if (
-        record is None
-    ):  # the report still lands in the run directory; record only the small mission_* topics
+    # the report still lands in the run directory; record only the small mission_* topics
+    if record is None:
         params = report_dir.with_suffix('.yaml')
         params.write_text('/**/recorder:\n  ros__parameters:\n    regex: mission_.*\n')
         cmd += ['--params', str(params)]

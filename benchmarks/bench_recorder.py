@@ -192,9 +192,8 @@ class OdomGate:
         ]
 
     def start_graph(self, duration: float, recorder: bool, abort) -> None:
-        if (
-            self.pub is not None
-        ):  # a fresh transient-local publisher: no odom of an earlier run is replayed
+        # a fresh transient-local publisher: no odom of an earlier run is replayed
+        if self.pub is not None:
             self.node.destroy_publisher(self.pub)
         self.pub = self.node.create_publisher(self._odometry, 'odom', self._common.CHAIN_QOS)
         self.spin_until(
@@ -385,15 +384,14 @@ def run_mission(
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     out = proc.stdout + proc.stderr
     first, done = PHASE_SWITCH.search(out), COMPLETE.search(out)
-    if (
-        first is None or done is None
-    ):  # a failed shutdown after COMPLETE (exit 1) is reported, not fatal
+    # a failed shutdown after COMPLETE (exit 1) is reported, not fatal
+    if first is None or done is None:
         raise RuntimeError(
             'mission run failed '
             f'({proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}'
         )
     # graph speed from the first phase switch to completion (log stamps are wall time): start-up
-    #     excluded
+    # excluded
     rtf = (float(done.group(2)) - float(first.group(2))) / (
         float(done.group(1)) - float(first.group(1))
     )

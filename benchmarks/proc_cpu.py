@@ -114,10 +114,11 @@ class CpuSampler(threading.Thread):
     def sample(self) -> None:
         try:
             current = dict(self.find())
+        # e.g. a dict changed size while the supervisor starts nodes
         except (
             OSError,
             RuntimeError,
-        ):  # e.g. a dict changed size while the supervisor starts nodes
+        ):
             current = {}
         for name, pid in current.items():
             if self.pids.get(name) not in (None, pid):

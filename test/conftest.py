@@ -44,9 +44,8 @@ def next_domain_id() -> int:
     taken = free_domain(_lo, _hi, RESERVE_CLAIM, first)
     if taken is None:
         return first
-    for _ in range(
-        (taken.domain - first) % (_hi - _lo + 1)
-    ):  # the cycle moves past the ids skipped
+    # the cycle moves past the ids skipped
+    for _ in range((taken.domain - first) % (_hi - _lo + 1)):
         next(_ids)
     _recent.append(taken)
     while len(_recent) > KEEP:

@@ -268,7 +268,7 @@ class ServoBank:
         sat_tau = np.zeros(self.n, dtype=int)
         sat_vel = np.zeros(self.n, dtype=int)
         # rows [position, load]: both follow the same closed loop y'' = w^2 (input - y) - 2 zeta w
-        #     y'
+        # y'
         y = np.stack([self.q, self._load])
         yd = np.stack([self.qd, self._load_rate])
         inp0 = np.stack([self._q_in, self._load_in])
@@ -287,9 +287,8 @@ class ServoBank:
                 m = self.substeps(dt)
                 h = dt / m
                 step = (inp1 - inp0) / m
-                for k in range(
-                    m
-                ):  # Heun (RK2) on the clipped dynamics and the load filter, then the speed limit
+                # Heun (RK2) on the clipped dynamics and the load filter, then the speed limit
+                for k in range(m):
                     # setpoint position and load interpolated linearly inside the interval
                     a1 = self._deriv(y, yd, inp0 + step * k)
                     y1, yd1 = y + h * yd, _clip(yd + h * a1, lo, hi)

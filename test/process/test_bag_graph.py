@@ -253,9 +253,8 @@ def test_replay_into_estimator_and_monitor_reproduces_torques_and_power(graph_ba
     specs = [s for s in launch_specs() if s.name in ('force_estimator', 'power_monitor')]
     assert len(specs) == 2
     topics = ['/setpoints', '/clock']
-    if (
-        '/odom' in bag_info(graph_bag).topics
-    ):  # the flow condition came from odometry: replay it too
+    # the flow condition came from odometry: replay it too
+    if '/odom' in bag_info(graph_bag).topics:
         topics.append('/odom')
         for (
             spec

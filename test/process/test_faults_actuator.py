@@ -107,7 +107,7 @@ def test_tracks_setpoints_sample_by_sample(rig):
         and len(last.position) == len(last.velocity) == len(last.effort) == 6
     )
     # a 2 Hz sine through a 40 Hz servo: within 2 % of the 0.3 rad amplitude (|H| >= 0.997, lag 4
-    #     deg)
+    # deg)
     assert abs(last.position[0]) < 0.3 * 1.02
 
 
@@ -153,8 +153,7 @@ def test_watchdog_holds_after_the_timeout(rig):
     )  # before publishing: the actuator may receive the chunk before this line runs
     h.pub.publish(chunk(4))
     # A HOLD left over from an earlier test may still be in flight: measure from the first HOLD
-    #     that
-    # follows a report of the actuator tracking this chunk.
+    # that follows a report of the actuator tracking this chunk.
     h.spin_until(
         lambda: any(t > sent and d.get('state') != 'HOLD' for t, d in diags(h)), what='tracking'
     )

@@ -184,9 +184,8 @@ def test_two_runs_with_the_domain_unset_pick_different_domains_and_stay_apart(
     assert domains[0] != domains[1]
     from wing_model.bag import bag_info
 
-    for i in range(
-        2
-    ):  # each bag holds its own run's chunks only (shared, it held both generators')
+    # each bag holds its own run's chunks only (shared, it held both generators')
+    for i in range(2):
         topics = bag_info(tmp_path / f'bag{i}').topics
         counts = {
             t: topics[t].count
@@ -288,8 +287,7 @@ def test_a_run_on_a_domain_with_another_runs_report_refuses_or_shares_on_purpose
         ), line
         assert '--share-domain' in line
         # on purpose: the watcher takes only its own run's report (before the run id it printed the
-        #     other
-        # planner's "mission guillemot: COMPLETE ... total 0.0 J" at once)
+        # other planner's "mission guillemot: COMPLETE ... total 0.0 J" at once)
         shared = cli(
             ['mission', str(mission), '--speed', 'max', '--share-domain'],
             dict(ros_env, TMPDIR=str(tmp_path)),

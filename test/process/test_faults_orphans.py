@@ -79,9 +79,8 @@ def test_sigkill_of_the_cli_ends_every_node_and_frees_the_domain(tmp_path, ros_e
     assert 'Traceback' not in text
     domain = int(ros_env['ROS_DOMAIN_ID'])
     wait(lambda: not dom.dds_in_use(domain), 20, "the domain's ports to be released")
-    if (
-        command == 'mission'
-    ):  # SIGTERM from the kernel: the recorder closed its bag as on a normal stop
+    # SIGTERM from the kernel: the recorder closed its bag as on a normal stop
+    if command == 'mission':
         assert (bag / 'metadata.yaml').is_file()
         info = cli(['bag', 'info', str(bag)], ros_env, tmp_path, timeout=60)
         assert info.returncode == 0, info.stdout + info.stderr

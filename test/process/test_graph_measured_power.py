@@ -211,6 +211,6 @@ def test_measured_states_pair_by_stamp_and_count_gaps():
     )
     assert half.gaps == 0
     # a lost state (three missing): the interpolation across it is counted, as is a time outside
-    #     the states
+    # the states
     lost = measured_at([5_555_556, 20_000_000], stamps[[0, 4]], states[[0, 4]], 2 * 2_777_778)
     assert lost.gaps == 2

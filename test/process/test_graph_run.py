@@ -205,7 +205,7 @@ def test_torques_and_power_equal_the_physics(graph_run):
         inst[:, :3], p_right, rtol=1e-9, atol=1e-12 * np.max(np.abs(p_right))
     )
     # odom says air: the total (energy counter, battery) is the aerial model, eq 26, at the odom
-    #     speed
+    # speed
     from wing_model.config import guillemot_defaults
     from wing_model.mission.energy import aerial_phase_power
 

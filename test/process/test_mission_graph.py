@@ -53,7 +53,7 @@ mission:
 """
 
 #: the same mission with a 600 s first phase: still in "cruise" while a test acts on the running
-#:     graph
+#: graph
 LONG_MISSION_YAML = MISSION_YAML.replace('duration: 2.0}', 'duration: 600.0}', 1)
 # The chunk size overrides the mission command's own 180 samples (a user --params file is applied
 # last): 90 samples = 0.25 s, so graph.yaml's 0.5 s ramp is 2 chunks. The gait ramp stays as
@@ -129,15 +129,13 @@ def test_cli_runs_mission_and_energy_matches_offline(tmp_path, ros_env):
         assert graph['distance_m'] == pytest.approx(ref['distance_m'], rel=1e-9)
         if ref['energy_J'] == 0.0:
             # rest: the dive -> rest ramp ends at the boundary, so only the trapezoid from the
-            #     dive's last
-            # sample remains, whose amplitudes are (3x^2 - 2x^3) ~ 9e-5 of the dive's (x = (1/360
-            # s)/0.5 s): power ~ amplitude^2 of < 100 W, times (1/360 s)/2
+            # dive's last sample remains, whose amplitudes are (3x^2 - 2x^3) ~ 9e-5 of the dive's
+            # (x = (1/360 s)/0.5 s): power ~ amplitude^2 of < 100 W, times (1/360 s)/2
             assert abs(graph['energy_J']) < 1e-3, graph
         else:
             # air: eq 26 at the phase speed (independent of the gait, so the ramps placed there
-            #     cost
-            # nothing); water: blade-element power through the graph. The dive loses ~0.3 s of full
-            # power to its ramp-down, the swim to its ramp-up: ~0.5 % of 60 s each.
+            # cost nothing); water: blade-element power through the graph. The dive loses ~0.3 s of
+            # full power to its ramp-down, the swim to its ramp-up: ~0.5 % of 60 s each.
             assert graph['energy_J'] == pytest.approx(ref['energy_J'], rel=0.01), (graph, ref)
     # the air phase is eq 26 (about 15.8 W at 19.1 m/s), not the blade-element joint power (about
     # half)
@@ -149,7 +147,7 @@ def test_cli_runs_mission_and_energy_matches_offline(tmp_path, ros_env):
     from wing_model.bag import bag_info
 
     # the command started the planner only once the recorder subscribed: every chain topic is
-    #     complete
+    # complete
     topics = bag_info(record).topics
     counts = {
         t: topics[t].count for t in ('/setpoints', '/estimated_torques', '/joint_power', '/odom')
@@ -182,10 +180,10 @@ def _check_smooth_setpoints(record: Path, mission) -> None:
     assert len(times) == round(128.0 * SAMPLE_RATE)  # every sample of the 128 s mission, in order
     assert np.allclose(np.diff(times), dt, atol=2e-9)
     # no jump: |q(t+dt) - q(t)| <= max|dq/dt| dt (mean value theorem); the published velocities are
-    #     exact
-    # derivatives, the 1 % covers a rate peak falling between samples (40 samples per 9 Hz stroke).
-    # A step of a gait (ramp_time 0) would jump by up to the amplitude change: 20 deg of retraction
-    # against a bound of 0.17 deg, >= 3.7 deg of roll or pitch against bounds of 4.9 and 3.7 deg.
+    # exact derivatives, the 1 % covers a rate peak falling between samples (40 samples per 9 Hz
+    # stroke). A step of a gait (ramp_time 0) would jump by up to the amplitude change: 20 deg of
+    # retraction against a bound of 0.17 deg, >= 3.7 deg of roll or pitch against bounds of 4.9 and
+    # 3.7 deg.
     for j, name in enumerate(names):
         bound = np.max(np.abs(rate[:, j])) * dt * 1.01
         assert np.max(np.abs(np.diff(q[:, j]))) <= bound, (
@@ -243,7 +241,7 @@ def test_battery_exhaustion_aborts_with_exit_1(tmp_path, ros_env):
     last = result.stderr.strip().splitlines()[-1]
     assert last.startswith('wing-model mission: aborted: battery exhausted'), last
     # the one line says where the node log is: in the bag directory, so no work directory is left
-    #     behind
+    # behind
     assert (
         last.endswith(f'(node log: {record / "nodes.log"})') and (record / 'nodes.log').is_file()
     ), last

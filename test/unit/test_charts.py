@@ -93,7 +93,7 @@ def test_masked_cells_are_exactly_those_without_positive_thrust(fig6, fig7):
         assert np.array_equal(chart.masked_power.mask, chart.thrust <= 0.0)
         assert chart.mask.any() and not chart.mask.all()
         # No roll and no pitch: the plate slides edge-on (alpha = 0), C_L sin 0 = C_D (1 - cos 0) =
-        #     0.
+        # 0.
         assert np.all(chart.mask[..., 0, 0])
 
 

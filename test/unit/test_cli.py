@@ -158,7 +158,7 @@ def test_aerial_profile_power_flag(capsys):
     result = run_json(capsys, ['aerial', '--profile-power', 'pennycuick', '--json'])
     assert result['inputs']['profile_power'] == 'pennycuick'
     # constant profile power: at U_mp induced is three times parasite power (profile left out of
-    #     the 3:1 rule)
+    # the 3:1 rule)
     assert result['induced_power_W'] == pytest.approx(3 * result['parasite_power_W'], rel=1e-10)
     proc = subprocess.run(
         [str(WING_MODEL), 'aerial', '--profile-power', 'bogus'],

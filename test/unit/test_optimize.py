@@ -199,9 +199,8 @@ def test_cli_optimize_json_contract(capsys, tmp_path):
 
 def test_positive_power_mode_costs_at_least_net_for_the_same_designs(swim_mission):
     # Same designs, two power modes: the mean of max(P, 0) per joint is >= the mean of P, so the
-    #     water
-    # energy can only rise; the aerial energy does not depend on the mode. At the bird's 2.5 Hz
-    # gait the wing's inertia returns power in part of the stroke, so "positive" costs strictly
+    # water energy can only rise; the aerial energy does not depend on the mode. At the bird's 2.5
+    # Hz gait the wing's inertia returns power in part of the stroke, so "positive" costs strictly
     # more there.
     g = C.gait_water
     x = np.array(

@@ -318,10 +318,9 @@ def test_max_range_ratio_limit_and_trend():
 
 def test_issue_13_figure_0_98_kg_0_71_m():
     # Issue 13: 0.98 kg, 0.71 m span, C_D,body 0.10 moves V_mp from 12.9 to about 16.7 m/s.
-    #     Reproduced
-    # with the guillemot chord 0.078 m (S = 0.0554 m^2, paper) and hull 0.101 m (S_b = 0.00801 m^2,
-    # close to Pennycuick's 0.00813 m^0.666 = 0.00802 m^2); the Pennycuick V_mp does not depend on
-    # the chord.
+    # Reproduced with the guillemot chord 0.078 m (S = 0.0554 m^2, paper) and hull 0.101 m (S_b =
+    # 0.00801 m^2, close to Pennycuick's 0.00813 m^0.666 = 0.00802 m^2); the Pennycuick V_mp does
+    # not depend on the chord.
     paper = float(aerial.min_power_speed(*ISSUE, **CONST))
     penny = float(aerial.min_power_speed(*ISSUE, **PENNY))
     assert paper == pytest.approx(12.9, abs=0.05)

@@ -74,7 +74,7 @@ def test_steady_flow_at_pitch_by_hand():
     fast = _fast(np.array([w_x]), np.zeros(1), np.array([w_z]), np.zeros(1))[:, 0]
     k = RHO * C * S
     # element formula per unit ρ c dr, summed: F_x = k (C_D − C_L) w_x w_z²/U, F_z = k w_z (C_L
-    #     w_x² + C_D w_z²)/U
+    # w_x² + C_D w_z²)/U
     assert fast[0] == pytest.approx(k * (CD - CL) * w_x * w_z**2 / U, rel=1e-13)
     assert fast[1] == pytest.approx(k * w_z * (CL * w_x**2 + CD * w_z**2) / U, rel=1e-13)
     assert fast[2] == pytest.approx(

@@ -70,7 +70,7 @@ def test_purely_inertial_cycle_has_zero_net_but_positive_gross_power():
 
 def test_net_power_does_not_depend_on_any_inertia_option():
     # net mean power is fluid power: the inertial power is d/dt ½ωᵀIω and averages to zero,
-    #     whatever I is
+    # whatever I is
     rng = np.random.default_rng(5)
     n = 30
     p = {
@@ -148,9 +148,8 @@ def test_fig7_power_rises_with_span():
 
 def test_sweep_retraction_cuts_power_more_than_thrust_at_small_pitch_amplitude():
     # paper: β = 45° cuts thrust 72 % and power 76 % at 0.3 m semi-span. Under "sweep" (θ0 = 12°)
-    #     both fall
-    # and the power falls by the larger fraction; docs/model.md explains why this reverses at large
-    # θ0.
+    # both fall and the power falls by the larger fraction; docs/model.md explains why this
+    # reverses at large θ0.
     base, ret = (
         _fig7(0.3, 0.0, retraction_model='sweep'),
         _fig7(0.3, 45.0, retraction_model='sweep'),

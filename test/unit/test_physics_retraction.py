@@ -87,8 +87,7 @@ def test_both_readings_agree_exactly_without_retraction():
 
 def test_folded_wing_sees_the_flow_of_an_unretracted_wing_of_the_projected_span():
     # every sample: the fluid force and root moment of (s, β) are those of the wing of span s cos β
-    #     at β = 0,
-    # turned by R_β into the retracted wing axes; in body axes they are the same vectors
+    # at β = 0, turned by R_β into the retracted wing axes; in body axes they are the same vectors
     s, c, beta = 0.4, 0.09, 0.7
     angles = np.stack([RNG.uniform(-0.8, 0.8, 50), RNG.uniform(-0.8, 0.8, 50), np.zeros(50)], -1)
     rate = np.stack([RNG.uniform(-6, 6, 50), RNG.uniform(-6, 6, 50), np.zeros(50)], -1)
@@ -175,8 +174,7 @@ def test_added_pitch_inertia_of_a_strip_is_the_theodorsen_value_about_any_axis()
 
 def test_folded_added_mass_is_the_projected_strips_turned_by_the_retraction():
     # independent construction: point masses ¼ρπc² s cos β / E at (x_h, r_j, 0) over the projected
-    #     span,
-    # plus the strip pitch term about the pitched y axis, all turned into wing axes by R_β
+    # span, plus the strip pitch term about the pitched y axis, all turned into wing axes by R_β
     s, c, rho, beta, n = 0.4, 0.1, 1025.0, 0.6, 16
     span = s * np.cos(beta)
     r = (np.arange(n) + 0.5) / n * span
@@ -249,8 +247,7 @@ def _fig7_grid_cuts(semi_span, model):
 
 def test_fold_reproduces_the_papers_retraction_result_and_sweep_does_not():
     # paper: β = 45° cuts thrust 72 % / power 76 % at 0.3 m and 70 % / 76 % at 0.5 m: less thrust
-    #     than power
-    # lost, the gap widening with span
+    # than power lost, the gap widening with span
     (t3, p3), (t5, p5) = _fig7_grid_cuts(0.3, 'fold'), _fig7_grid_cuts(0.5, 'fold')
     assert t3 < p3 and t5 < p5
     assert p5 - t5 > p3 - t3

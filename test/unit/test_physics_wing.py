@@ -54,7 +54,7 @@ def test_fixed_pitch_in_steady_flow_is_drag_plus_lift(theta):
     assert fy == pytest.approx(0.0, abs=1e-12)
     assert fz == pytest.approx(q_s * 1.8 * np.sin(2 * theta))  # nose down (θ > 0) pushes down (+Z)
     # uniform load along the span: its resultant acts at half span, on the pitch axis (quarter
-    #     chord)
+    # chord)
     assert np.allclose(loads.moment_body[0], [S / 2 * fz, 0.0, -S / 2 * fx], atol=1e-12)
 
 

@@ -337,8 +337,7 @@ def test_gait_switch_chunks_moves_before_boundaries_by_the_lead():
     )
     assert gait_switch_chunks(plan, 2) == [0, 3, 7, 13, 18, 22, 24]
     #                                       air->water 5-2 | plunge->dive same gait: boundary (no
-    #                                       ramp) dive->rest 15-2 | rest->dive, dive->swim,
-    #                                       swim->air: boundary
+    # ramp) dive->rest 15-2 | rest->dive, dive->swim, swim->air: boundary
     assert gait_switch_chunks(plan, 0) == [p.first_chunk for p in plan]
 
 

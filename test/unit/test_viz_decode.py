@@ -126,7 +126,7 @@ def test_batching_changes_only_the_chunking(tmp_path):
     assert results['fine'].counts == results['coarse'].counts
     assert results['coarse'].messages == len(messages) == sum(results['coarse'].counts.values())
     # coarse: one call per entity (~100 with the overview/... series) for this 2 s run; fine: per
-    #     row
+    # row
     assert results['coarse'].send_calls < results['fine'].send_calls / 5
     fine, coarse = data_signature(tmp_path / 'fine.rrd'), data_signature(tmp_path / 'coarse.rrd')
     assert fine.keys() == coarse.keys()

@@ -109,7 +109,7 @@ PROBLEM: str | None = _problem()
 FAST = PROBLEM is None
 
 #: Message record head: opcode, record length, channel id, sequence, log time, publish time (MCAP
-#:     spec).
+#: spec).
 _MESSAGE_HEAD = struct.Struct('<BQHIQQ')
 _MESSAGE_FIXED = _MESSAGE_HEAD.size - 9  # record length = these fields + data
 _MESSAGE_OPCODE = int(mcap.records.Opcode.MESSAGE)
@@ -212,9 +212,8 @@ class BatchWriter(Writer):
             stream = builder.record_writer._buffer
             offset = stream.tell()
             first = i
-            while (
-                i < n
-            ):  # as the library: a chunk is closed right after the message that overfills it
+            # as the library: a chunk is closed right after the message that overfills it
+            while i < n:
                 channel_id, sequence, publish_time, data = messages[i]
                 index = indices.get(channel_id)
                 if index is None:

@@ -192,9 +192,8 @@ def play(
                             Clock(clock=rclpy.time.Time(nanoseconds=bag_ns).to_msg())
                         )
                         next_clock += 1.0 / clock_hz
-                        if (
-                            next_clock <= now
-                        ):  # fallen behind (slow publish): skip ticks, do not catch up
+                        # fallen behind (slow publish): skip ticks, do not catch up
+                        if next_clock <= now:
                             next_clock = now + 1.0 / clock_hz
                         continue
                     if now >= due:
@@ -207,9 +206,8 @@ def play(
                     clock_pub.publish(Clock(clock=rclpy.time.Time(nanoseconds=log_ns).to_msg()))
                 pubs[topic].publish(data)
                 counts[remaps.get(topic, topic)] += 1
-            if (
-                not loop or sum(counts.values()) == published
-            ):  # a pass that plays nothing would spin
+            # a pass that plays nothing would spin
+            if not loop or sum(counts.values()) == published:
                 break
         from rclpy.duration import Duration
 

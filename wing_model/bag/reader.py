@@ -191,9 +191,8 @@ class _FileReader:
         order = sorted(range(len(chunks)), key=lambda k: (chunks[k].message_start_time, k))
         heap: list = []
         i = 0
-        while (
-            i < len(order) or heap
-        ):  # merge: load a chunk once the heap's head is not before its start
+        # merge: load a chunk once the heap's head is not before its start
+        while i < len(order) or heap:
             if i < len(order) and (not heap or chunks[order[i]].message_start_time <= heap[0][0]):
                 k = order[i]
                 i += 1

@@ -50,7 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     # before any subcommand imports rclpy: loopback-only DDS for this process and every child it
-    #     starts
+    # starts
     ensure_ros_environment()
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -65,8 +65,7 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         # the reader of stdout went away: quiet, as the Python docs recommend (signal module, "Note
-        #     on
-        # SIGPIPE"): point stdout at devnull so the interpreter's final flush cannot fail again
+        # on SIGPIPE"): point stdout at devnull so the interpreter's final flush cannot fail again
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141  # 128 + SIGPIPE, what a shell reports for a command killed by the closed pipe
 

@@ -126,9 +126,8 @@ def run(args: argparse.Namespace) -> int:
             progress.close()
     report, code = outcome.report, outcome.code
     refused = outcome.config_error()
-    if (
-        refused is not None
-    ):  # a node refused its configuration (a --params value): the user's mistake
+    # a node refused its configuration (a --params value): the user's mistake
+    if refused is not None:
         outcome.settle(failed=False)
         raise UserError(refused)
     if report is None:

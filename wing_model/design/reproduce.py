@@ -46,7 +46,7 @@ BIRD_SWEEP_SEMI_SPANS = np.linspace(
     0.15, 0.60, 10
 )  # semi-spans of the bird's-stroke span sweep [m]
 #: differential evolution settings: the optimiser's defaults (full) and a smaller run (quick,
-#:     tests)
+#: tests)
 GA_FULL = {'popsize': 15, 'maxiter': 300}
 GA_QUICK = {'popsize': 5, 'maxiter': 12}
 

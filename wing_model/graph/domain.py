@@ -60,7 +60,7 @@ GRAPH_NODES = (
 #: Seconds the look-up waits for a node of the graph on a domain whose DDS ports are bound (it ends
 #: sooner
 #: once it has seen as many nodes as the domain has other participants: one node per process is the
-#:     rule).
+#: rule).
 LOOKUP_TIMEOUT = 5.0
 PROC_NET = (Path('/proc/net/udp'), Path('/proc/net/udp6'))
 

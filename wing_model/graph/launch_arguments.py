@@ -17,12 +17,11 @@ from __future__ import annotations
 import math
 
 #: Speed factor range: slower and a chunk (0.5 s simulated in a mission) would take longer than the
-#:     planner's
-#: 10 s stale timeout; the top is the generator's own limit (its ``speed_factor`` descriptor). 0 =
-#: max.
+#: planner's 10 s stale timeout; the top is the generator's own limit (its ``speed_factor``
+#: descriptor). 0 = max.
 SPEED_RANGE = (0.1, 1.0e6)
 #: Duration range, simulated s: at least a few samples; the top is the generator's ``duration``
-#:     limit. 0 = forever.
+#: limit. 0 = forever.
 DURATION_RANGE = (1.0e-3, 1.0e7)
 
 

@@ -325,9 +325,8 @@ class Supervisor:
             ):
                 time.sleep(0.005)
         for escalation in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-            if (
-                escalation == signal.SIGKILL
-            ):  # stuck: have each node print its stacks into the log first
+            # stuck: have each node print its stacks into the log first
+            if escalation == signal.SIGKILL:
                 for name in running:
                     if self.procs[name].poll() is None:
                         self.procs[name].send_signal(signal.SIGUSR1)

@@ -167,9 +167,8 @@ PLANNER = 'mission_planner'
 _OBSERVER = Readiness(subscribed=OBSERVED_TOPICS)
 
 #: The graph. Start order: the observers first (subscribed before the first chunk), the mock
-#:     actuator
-#: (following ``estimated_torques``: setpoints with feed-forward effort), the chain from its end
-#: (power monitor, force estimator) to the generator, the planner last.
+#: actuator (following ``estimated_torques``: setpoints with feed-forward effort), the chain from
+#: its end (power monitor, force estimator) to the generator, the planner last.
 GRAPH = GraphSpec(
     shared=('guillemot.yaml', 'graph.yaml'),
     nodes=(

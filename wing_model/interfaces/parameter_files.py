@@ -55,7 +55,7 @@ import yaml
 PARAMS_KEY = 'ros__parameters'
 _NAME = r'[A-Za-z_][A-Za-z0-9_]*'
 #: A node key: segments that are names or the wildcards * and **, optionally absolute (rcl
-#:     ``_validate_name``).
+#: ``_validate_name``).
 _NODE_KEY = re.compile(rf'/?(?:\*\*?|{_NAME})(?:/(?:\*\*?|{_NAME}))*')
 _FQN = re.compile(rf'(?:/{_NAME})+')
 NODE_KEYS_ALLOWED = (
@@ -248,9 +248,8 @@ def _node_level(path: Path, mapping: yaml.MappingNode, prefix: str, entries: dic
             if isinstance(value, yaml.MappingNode)
             else -1
         )
-        if held < 0 or (
-            held == 0 and not prefix
-        ):  # a value above ros__parameters, or a key leading nowhere
+        # a value above ros__parameters, or a key leading nowhere
+        if held < 0 or (held == 0 and not prefix):
             raise ParameterFileStructureError(
                 path,
                 f"entry {name!r} must be a mapping with a '{PARAMS_KEY}' mapping{_line(key_node)}",

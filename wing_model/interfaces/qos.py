@@ -67,16 +67,14 @@ LATCHED = Qos(
     description='reliable, transient-local (latched), keep last 1',
 )
 #: mission_events: every transition of a run is kept for late joiners (a mission has few phases...
-#:     or a
-#: few hundred with repeated dives: the depth bounds the replay).
+#: or a few hundred with repeated dives: the depth bounds the replay).
 EVENTS = Qos(
     RELIABLE, TRANSIENT_LOCAL, depth=200, description='reliable, transient-local, keep last 200'
 )
 #: /diagnostics as diagnostic_updater publishes it.
 DIAGNOSTICS = Qos(RELIABLE, VOLATILE, depth=10, description='reliable, volatile, keep last 10')
 #: joint_states: one message per sample (360-400 Hz, bursts of a chunk). Reliable and deep enough
-#:     for
-#: max_chunks_in_flight chunks of samples so that a consumer pairing states with chunks loses
+#: for max_chunks_in_flight chunks of samples so that a consumer pairing states with chunks loses
 #: nothing; a reliable subscriber with the ros2_control default (depth 10) is compatible.
 JOINT_STATES = Qos(
     RELIABLE, VOLATILE, depth=1000, description='reliable, volatile, keep last 1000'
@@ -93,10 +91,9 @@ PROFILES: dict[str, Qos] = {
 }
 
 #: Reader history of an observer that takes its queues in batches (the Rerun bridge): while it
-#:     decodes and
-#: sends a batch the DDS threads keep queueing, and the publishers' depth (64 chunks, a fraction of
-#: a second at --speed max; 1 for the latched mission state) would drop samples between two
-#: batches. 2000 chunks = 222 s simulated.
+#: decodes and sends a batch the DDS threads keep queueing, and the publishers' depth (64 chunks, a
+#: fraction of a second at --speed max; 1 for the latched mission state) would drop samples between
+#: two batches. 2000 chunks = 222 s simulated.
 OBSERVER_DEPTH = 2000
 
 

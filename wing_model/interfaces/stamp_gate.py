@@ -39,7 +39,7 @@ counts the rejections per topic and kind for /diagnostics)::
     # the generator's chunking, or None
     gate = stamp_gate.from_argv(sys.argv, node.get_namespace())
     # or: gate = stamp_gate.StampGate.from_chunking(sample_rate, samples_per_message,
-    #                                               max_chunks_in_flight)
+    # max_chunks_in_flight)
     validator = validation.InputValidator()
     if gate is not None:
         validator.set_gate("setpoints", gate)

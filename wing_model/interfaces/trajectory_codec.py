@@ -47,7 +47,7 @@ _MIN_POINT = 4 * 4 + 8  # four empty sequences and time_from_start
 
 # -------------------------------------------------------------------------------------- primitives
 # Offsets below are payload offsets (bytes after the encapsulation header): buffer index = offset +
-#     4.
+# 4.
 def read_u32(buf, pos: int) -> int:
     """Return the uint32 at payload offset ``pos`` (4-aligned); ValueError past ``buf``."""
     if pos + 8 > len(buf):
@@ -252,9 +252,8 @@ def layout(buf) -> TrajectoryLayout | None:
     end = first.end + (n_points - 1) * stride
     if not 0 <= len(buf) - 4 - end < 4:
         return None  # truncated, longer (another layout or trailing data): walk it
-    if (
-        n_points > 1
-    ):  # every later point's four sequence lengths, read at the strided offsets, in one pass
+    # every later point's four sequence lengths, read at the strided offsets, in one pass
+    if n_points > 1:
         block = np.ndarray(
             (n_points - 1, stride), dtype=np.uint8, buffer=buf, offset=4 + first.end
         )

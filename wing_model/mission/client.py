@@ -193,9 +193,8 @@ class MissionClient:
     # ------------------------------------------------------------------ commands
     def _call(self, client, what: str, timeout: float) -> Answer:
         deadline = time.monotonic() + timeout
-        if not self.wait_for(
-            client.service_is_ready, timeout
-        ):  # a request before discovery is lost
+        # a request before discovery is lost
+        if not self.wait_for(client.service_is_ready, timeout):
             raise TimeoutError(f'{what}: service not available after {timeout:g} s')
         future = client.call_async(self._trigger.Request())
         done = threading.Event()
@@ -328,8 +327,7 @@ class MissionClient:
         self._closed = True
         self._executor.shutdown(timeout_sec=1.0)
         # the spin thread must be out of rcl before the node and context go: destroying them under
-        #     a running
-        # wait aborts the process ("terminate called without an active exception")
+        # a running wait aborts the process ("terminate called without an active exception")
         self._thread.join(timeout=10.0)
         self.node.destroy_node()
         if self.context.ok():

@@ -356,7 +356,7 @@ def evaluate_batch(
                     )
                 )
         # cycle_performance argument order: semi_span, chord, retraction, roll, pitch, phase,
-        #     frequency, speed
+        # frequency, speed
         cat = [np.concatenate([np.broadcast_to(r[j], (n_batch,)) for r in rows]) for j in range(8)]
         m, e, v = constants.model, constants.environment, constants.vehicle
         perf = _cycle(

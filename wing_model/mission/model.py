@@ -61,8 +61,7 @@ MODEL_KEYS = (
 PHASE_KEYS = ('name', 'medium', 'speed', 'duration', 'distance', 'gait', 'depth')
 MAX_REPEAT = 10000
 #: phases after every repeat block is expanded (product over nested repeats): a mission of 10⁸
-#:     phases
-#: would take minutes and gigabytes before anything could say it is wrong
+#: phases would take minutes and gigabytes before anything could say it is wrong
 MAX_PHASES = 100_000
 # Bounds not in wing_model.config.LIMITS (those are shared with the CLI and the nodes).
 _WATER_SPEED = Limit(0.0, 100.0, unit='m/s')  # a water phase may rest on the surface (speed 0)
@@ -74,7 +73,7 @@ _GAIT_LIMITS['frequency'] = Limit(0.0, 100.0, unit='Hz')  # 0 Hz: wings held sti
 
 
 #: The gait of a phase (SI: Hz, rad): the kinematics generator's own gait type, one definition for
-#:     both.
+#: both.
 Gait = GaitTarget
 
 

@@ -26,8 +26,7 @@ _NODE_PREFIX = 'wing_model.nodes.'
 
 def _exit_quietly(_signum, _frame):
     # os._exit, not SystemExit: an exception raised here can be swallowed (e.g. inside compile() of
-    #     the
-    # __main__ module by runpy), and before rclpy.init there is nothing to clean up.
+    # the __main__ module by runpy), and before rclpy.init there is nothing to clean up.
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()

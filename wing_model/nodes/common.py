@@ -473,15 +473,13 @@ def run_node(
         except ConfigError as exc:
             print(f'error: {exc}', file=sys.stderr, flush=True)
             return 2
-        except (
-            RuntimeError
-        ) as exc:  # rclpy's RCLError: bad --ros-args (e.g. a parameter file rcl cannot parse)
+        # rclpy's RCLError: bad --ros-args (e.g. a parameter file rcl cannot parse)
+        except RuntimeError as exc:
             print(f'error: {str(exc).splitlines()[0]}', file=sys.stderr, flush=True)
             return 2
         # The executor first: a signal that lands inside its constructor leaves a half-built object
-        #     whose
-        # __del__ prints a traceback, so keep that window right after rclpy.init, before the node
-        # logs that it is up (tests and users signal a node once it says so).
+        # whose __del__ prints a traceback, so keep that window right after rclpy.init, before the
+        # node logs that it is up (tests and users signal a node once it says so).
         # Nodes with their own loop (spin_with: the recorder, the Rerun bridge, through RawIntake's
         # rcl wait set) keep the SingleThreadedExecutor whatever WING_MODEL_EXECUTOR says.
         if own_signals or getattr(node_factory, 'spin_with', None) is not None:
@@ -520,7 +518,7 @@ def run_node(
         # rclpy can fail a take with a pybind "Unable to convert call argument" error when a signal
         # shuts the
         # context down in the middle of it: a clean shutdown, not a crash. Anything else is
-        #     re-raised.
+        # re-raised.
         if rclpy.ok() and not wing_model.nodes.INTERRUPTS:
             raise
     except ConfigError as exc:

@@ -224,7 +224,7 @@ class ForceEstimator(Node):
         if ahead and stamp > self._gate.first_bound_ns:
             problem = f'{ahead}, beyond the planned run ({self._gate.first_bound_ns} ns)'
         # ahead of the window but within the run: used for its own time on, never the order
-        #     reference
+        # reference
         if not self.validator.accept('odom', problem, None if ahead else stamp):
             self._reject(future=ahead is not None)
             return

@@ -62,8 +62,8 @@ from wing_model.nodes import common
 from wing_model.nodes.planner_parameters import CHUNKING, declare, PARAMETERS  # noqa: F401
 
 #: mission_state and mission_report: the latest value for late joiners (latched; wing-model
-#:     mission's watcher
-#: subscribes with it). The topics and their profiles: wing_model.interfaces.topics.
+#: mission's watcher subscribes with it). The topics and their profiles:
+#: wing_model.interfaces.topics.
 LATCHED_QOS = common.LATCHED_QOS
 LEVELS = {
     State.IDLE: diagnostics.OK,
@@ -141,8 +141,8 @@ class MissionPlanner(Node):
         self._last_state_publish = -1.0
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         # 0.1 s (wall): autostart, the stale/actuator watchdogs (seconds) and the 0.2 s
-        #     mission_state; a 0.01 s
-        # timer woke the node ~15,000 times per mission for nothing (issue 15)
+        # mission_state; a 0.01 s timer woke the node ~15,000 times per mission for nothing (issue
+        # 15)
         self.create_timer(TICK_S, self._tick, clock=self._steady)
         self._publish_state()
         self.get_logger().info(
@@ -230,9 +230,8 @@ class MissionPlanner(Node):
             self._start()
         self._handle(self.sm.check_stale(time.monotonic()))
         now = time.monotonic()
-        if (
-            now - self._last_state_publish > STATE_PERIOD_S - TICK_S / 2
-        ):  # progress for watchers; transitions publish at once
+        # progress for watchers; transitions publish at once
+        if now - self._last_state_publish > STATE_PERIOD_S - TICK_S / 2:
             self._publish_state()
 
     def _on_power(self, raw: bytes) -> None:

@@ -58,9 +58,8 @@ from wing_model.power_stream import measured_at, PowerAccumulator
 REQUIRED = ('positions', 'velocities', 'effort')
 POWER_SOURCES = ('commanded', 'measured')
 #: joint_states reader history: more than the largest window (32 chunks) of the mission's
-#:     180-sample chunks
-#: can hold, so a burst of measured states is never dropped before the monitor takes it
-#: (docs/hardware_interface.md)
+#: 180-sample chunks can hold, so a burst of measured states is never dropped before the monitor
+#: takes it (docs/hardware_interface.md)
 STATES_DEPTH = 5000
 
 PARAMETERS = [
@@ -267,7 +266,7 @@ class PowerMonitor(Node):
     def _on_odom(self, msg: Odometry) -> None:
         stamp = common.stamp_ns(msg.header.stamp)
         # Same checks as the force estimator: a bad flow condition must never reach the energy
-        #     counter.
+        # counter.
         if not self.validator.accept('odom', validation.odometry_problem(msg), stamp):
             self._reject()
             return
@@ -392,7 +391,7 @@ class PowerMonitor(Node):
         self._summary_pub.publish(summary)
         self._battery_pub.publish(self._battery(end_ns, chunk))
         # joint_power last: it is the generator's acknowledgement, so everything above is out
-        #     before
+        # before
         self._power_pub.publish(
             trajectory_codec.encode(
                 traj.stamp, names, traj.offsets, [chunk.energy, chunk.power, None, None]

@@ -193,7 +193,7 @@ class RerunBridge(Node):
         self._received: dict[str, list[bytes]] = {}
         # Messages are taken in bulk once per batch period (RawIntake), not one executor callback
         # each: the callback only runs for a message an executor pass happens to take between
-        #     batches.
+        # batches.
         self.intake = RawIntake(self, BRIDGE_DEPTH)
         self.batch_period = v['batch_period']
         self._cpu_at_first = None  # process CPU seconds at the first batch (start-up excluded)
@@ -260,16 +260,15 @@ class RerunBridge(Node):
         """Log what is pending, finish the .rrd, stop the web server (common.run_node calls it)."""
         try:
             self._take_queued()
-        except (
-            RuntimeError
-        ):  # rclpy cannot take any more once the context is gone: log what was taken
+        # rclpy cannot take any more once the context is gone: log what was taken
+        except RuntimeError:
             pass
         self._log_pending()
         self.logger_.close()
         self.target.close()
         cpu = time.process_time()
         # stderr, not the node logger: the context is already shut down (its rosout publisher is
-        #     gone)
+        # gone)
         print(
             f'[rerun_bridge] closed: {sum(self.logger_.counts.values())} messages logged, process '
             f'cpu_s={cpu:.2f}, since the first batch {cpu - (self._cpu_at_first or cpu):.2f}',

@@ -67,7 +67,7 @@ __all__ = [
 ]
 
 #: How profile power depends on airspeed: "paper" (eq 24, ½ρSU³C_Dpro) or "pennycuick" (Flight:
-#:     constant)
+#: constant)
 PROFILE_POWER_MODELS = ('paper', 'pennycuick')
 DEFAULT_PROFILE_POWER = 'paper'
 #: Pennycuick's profile power constant X1: profile power ratio C_pro = X1 / AR (Pennycuick 2008;

@@ -183,7 +183,7 @@ def _moments(coef, xi, n_max, rows_per_chunk, take=None):
     coef = coef.reshape(3, -1)
     rows = coef.shape[1]
     # floor on V²: _SPEED_FLOOR² (c0 + c2) (for V = |a + b ξ|, c0 + c2 = |a|² + |b|²), at least
-    #     tiny
+    # tiny
     floor = np.add(coef[0], coef[2], out=None if take is None else take(shape=(rows,)))
     floor *= _SPEED_FLOOR**2
     floor += _TINY

@@ -28,8 +28,8 @@ from wing_model.physics.wing import (
 POWER_MODES = ('net', 'positive')
 DEFAULT_POWER_MODE = 'net'
 #: batch chunk size target, in design x time samples: the (T, N) temporaries stay cache-sized while
-#:     each
-#: numpy pass is long enough for two threads to overlap (2**14 gave no gain from a second thread)
+#: each numpy pass is long enough for two threads to overlap (2**14 gave no gain from a second
+#: thread)
 _CHUNK_SAMPLES = 1 << 15
 
 
@@ -202,9 +202,8 @@ def cycle_performance(
         # time-major layout: samples (T, N) against designs (N,), so every pass runs over long rows
         sl = slice(lo, min(n, lo + chunk))
         (s, c, beta, phi0, th0, psi, f, U, rho, cl, cd, t_w, rho_w, a) = (p[sl] for p in flat)
-        if (
-            multi_chunk
-        ):  # recycle the temporaries of the previous chunk (nothing to recycle otherwise)
+        # recycle the temporaries of the previous chunk (nothing to recycle otherwise)
+        if multi_chunk:
             if not hasattr(local, 'scratch'):
                 local.scratch = Scratch()
             take = local.scratch
@@ -274,9 +273,8 @@ def cycle_performance(
         workers = os.cpu_count() or 1
     workers = min(int(workers), len(starts))
     if workers > 1:
-        with ThreadPoolExecutor(
-            max_workers=workers
-        ) as pool:  # numpy releases the GIL in its loops
+        # numpy releases the GIL in its loops
+        with ThreadPoolExecutor(max_workers=workers) as pool:
             list(pool.map(run, starts))
     else:
         for lo in starts:

@@ -7,9 +7,8 @@ from __future__ import annotations
 
 DOFS = ('roll', 'pitch', 'retraction')
 #: JointTrajectory joint order (kinematics_generator ``joint_names``): left roll, pitch,
-#:     retraction,
-#: right roll, pitch, retraction. Reordered to [side, dof] with sides (starboard = right, port =
-#: left).
+#: retraction, right roll, pitch, retraction. Reordered to [side, dof] with sides (starboard =
+#: right, port = left).
 JOINT_INDEX = ((3, 4, 5), (0, 1, 2))
 SIDE_LABELS = ('right (starboard)', 'left (port)')
 

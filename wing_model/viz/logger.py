@@ -224,7 +224,7 @@ class RunLogger:
             tips = []
             for s, side in enumerate(SIDES):
                 # quaternions, not mat3x3: rerun converts a mat3x3 batch row by row in Python
-                #     (slow)
+                # (slow)
                 rotations = Rotation.from_matrix(wing_to_body(q[idx, s], side))
                 self.buffer.append(
                     ent.WING[side], rr.Transform3D, t[idx], quaternion=rotations.as_quat()
@@ -327,9 +327,8 @@ class RunLogger:
             k = names.index('total') if 'total' in names else len(names) - 1
             self._scalars(f'{ent.POWER}/cycle_mean', cols.t, cols.velocity[:, k])
             return
-        for t, msg in zip(
-            cols.t, cols.messages, strict=True
-        ):  # joint names changed within the batch
+        # joint names changed within the batch
+        for t, msg in zip(cols.t, cols.messages, strict=True):
             names = list(msg.name)
             if len(msg.velocity):
                 k = names.index('total') if 'total' in names else len(names) - 1

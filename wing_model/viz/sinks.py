@@ -167,9 +167,8 @@ def open_recording(
             raise UserError(
                 f'rerun output {str(out)!r}: directory {str(out.parent)!r} does not exist'
             )
-        if not os.access(
-            out.parent, os.W_OK
-        ):  # rerun's FileSink would fail at set_sinks (RuntimeError)
+        # rerun's FileSink would fail at set_sinks (RuntimeError)
+        if not os.access(out.parent, os.W_OK):
             raise UserError(
                 f'rerun output {str(out)!r}: directory {str(out.parent)!r} is not writable'
             )
@@ -189,8 +188,7 @@ def open_recording(
         url = web_url(web_port, grpc_port)
     try:
         rec.set_sinks(*sinks, default_blueprint=blueprint)
-    except (
-        RuntimeError
-    ) as exc:  # e.g. the file cannot be created after all (rerun's message is one line)
+    # e.g. the file cannot be created after all (rerun's message is one line)
+    except RuntimeError as exc:
         raise UserError(f'rerun output {str(out)!r}: {str(exc).splitlines()[0]}') from None
     return RecordingTarget(rec, mode, out, url, server)
