@@ -5,7 +5,10 @@
 # The package as a ROS user meets it: colcon build and colcon test in a fresh workspace (a temporary
 # directory), with colcon and the ament pieces from PyPI in a venv of their own (.venv-colcon, next to
 # .venv: the same pinned requirements plus colcon). The unit tests run under colcon test; the process
-# tests already ran under `make test`. The ROS linters (flake8, pep257, copyright) run here as on a ROS build farm.
+# tests already ran under `make test`. The ROS linters (flake8, pep257, copyright) run here as on a
+# ROS build farm, and test_ros2_run.py starts every installed executable with no arguments, as
+# `ros2 run wing_model <node>` does (its defaults from install/wing_model/share, found through the
+# ament index).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
@@ -28,5 +31,6 @@ export AMENT_PREFIX_PATH="$OLDPWD/$VENV"   # the wheels set none (their prefix i
 for node in kinematics_generator force_estimator power_monitor mission_planner recorder rerun_bridge mock_actuator; do
   test -x "install/wing_model/lib/wing_model/$node" || { echo "colcon_check: no executable $node"; exit 1; }
 done
-"$OLDPWD/$VENV/bin/colcon" test --packages-select wing_model --pytest-args test/unit test/test_flake8.py test/test_pep257.py test/test_copyright.py
+"$OLDPWD/$VENV/bin/colcon" test --packages-select wing_model --pytest-args test/unit test/test_flake8.py test/test_pep257.py test/test_copyright.py \
+  test/process/test_ros2_run.py
 "$OLDPWD/$VENV/bin/colcon" test-result --verbose

@@ -29,6 +29,7 @@ import re
 from types import MappingProxyType
 
 from wing_model.graph.supervisor import ProcessSpec
+from wing_model.interfaces import node_files
 
 #: Topics an observer (recorder, Rerun bridge) must have subscribed before the first chunk, so that
 #: a bag or a view holds the whole run.
@@ -170,12 +171,12 @@ _OBSERVER = Readiness(subscribed=OBSERVED_TOPICS)
 #: actuator (following ``estimated_torques``: setpoints with feed-forward effort), the chain from
 #: its end (power monitor, force estimator) to the generator, the planner last.
 GRAPH = GraphSpec(
-    shared=('guillemot.yaml', 'graph.yaml'),
+    shared=node_files.SHARED,
     nodes=(
         NodeSpec(
             'recorder',
             'recorder',
-            model_config=False,
+            model_config=node_files.reads_model_config('recorder'),
             when='record',
             ready=Readiness(subscribed=OBSERVED_TOPICS, selection=True),
         ),
@@ -183,7 +184,7 @@ GRAPH = GraphSpec(
         NodeSpec(
             'mock_actuator',
             'mock_actuator',
-            ('mock_actuator.yaml',),
+            node_files.OWN['mock_actuator'],
             when='mock_hardware',
             remaps=_frozen({'setpoints': 'estimated_torques'}),
         ),
@@ -200,7 +201,7 @@ GRAPH = GraphSpec(
         NodeSpec(
             PLANNER,
             PLANNER,
-            ('mission_planner.yaml',),
+            node_files.OWN[PLANNER],
             when='mission',
             ready=Readiness(services=('start', 'abort')),
         ),

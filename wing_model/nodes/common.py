@@ -39,7 +39,7 @@ from rclpy.qos import (
     ReliabilityPolicy,
 )
 from wing_model.errors import ConfigError
-from wing_model.interfaces import diagnostics, qos, topics
+from wing_model.interfaces import diagnostics, node_files, qos, topics
 
 # the nodes' time helpers, re-exported
 from wing_model.interfaces.stamps import NS_PER_S, seconds_to_ns, split_ns, stamp_ns  # noqa: F401
@@ -193,9 +193,10 @@ def declare_all(
         except Exception as exc:  # noqa: BLE001 - rclpy raises several types for a bad override
             raise ConfigError(f"{node.get_name()}: parameter '{spec.name}': {exc}") from None
         if param.type_ == Parameter.Type.NOT_SET or param.value is None:
+            files = ' '.join(f'--params-file {f}' for f in default_paths(node.get_name()))
             raise ConfigError(
-                f"{node.get_name()}: parameter '{spec.name}' is not set: pass --params-file "
-                'config/guillemot.yaml --params-file config/graph.yaml (or -p name:=value)'
+                f"{node.get_name()}: parameter '{spec.name}' is not set: pass {files} "
+                '(or -p name:=value)'
             )
         reason = spec.check(param.value) if spec.check else None
         if reason:
@@ -306,6 +307,41 @@ def diagnostic_array(
 # main()
 
 
+def default_paths(node: str) -> list[str]:
+    """
+    Return the default parameter files of ``node`` as paths of this installation.
+
+    The files of :func:`wing_model.interfaces.node_files.default_files` in the share directory
+    (:func:`wing_model.paths.config_file`: the source tree, a pip or a colcon install); a node name
+    that is not the graph's (renamed) gets the shared model configuration.
+    """
+    from wing_model.paths import config_file
+
+    try:
+        names = node_files.default_files(node)
+    except KeyError:
+        names = node_files.SHARED
+    return [str(config_file(name)) for name in names]
+
+
+def with_default_files(argv: Sequence[str], node: str) -> list[str]:
+    """
+    Return ``argv`` with the default parameter files of ``node`` when it names none.
+
+    This is how ``ros2 run wing_model <node>`` starts with no arguments: the files of
+    :func:`default_paths` go into a ``--ros-args`` section of their own at the end; ``-p
+    name:=value`` overrides still win over them (rcl applies overrides after files). A command
+    line with any ``--params-file`` is returned unchanged: the caller chose its files.
+    """
+    from wing_model.interfaces.parameter_files import params_files_in
+
+    argv = list(argv)
+    files = default_paths(node)
+    if params_files_in(argv) or not files:
+        return argv
+    return [*argv, '--ros-args', *(arg for f in files for arg in ('--params-file', f))]
+
+
 def check_params_files(argv: Sequence[str]) -> None:
     """
     Raise a one-line ConfigError for a bad ``--params-file F`` in ``argv``.
@@ -414,7 +450,11 @@ def sim_now_ns(node: Node, sim_time: bool) -> int | None:
 
 
 def run_node(
-    node_factory: Callable[[], Node], args: list[str] | None = None, *, own_signals: bool = False
+    node_factory: Callable[[], Node],
+    args: list[str] | None = None,
+    *,
+    own_signals: bool = False,
+    defaults: str | None = None,
 ) -> int:
     """
     rclpy.init, build the node, spin one executor until SIGINT/SIGTERM; return 0.
@@ -438,6 +478,11 @@ def run_node(
     one stuck in the ROS/DDS teardown afterwards warns, dumps its stacks and exits with its own
     code after ``TEARDOWN_DEADLINE_S``.
 
+    ``defaults`` (a node module's ``__spec__.name``, ``wing_model.nodes.<node>``, also under
+    ``-m``): a command line without ``--params-file`` gets the node's default files
+    (:func:`with_default_files`); with ``args`` None this also updates ``sys.argv``, which the
+    stamp gate reads.
+
     ``own_signals`` (the recorder, which must still take what is in flight after a stop): SIGINT
     and SIGTERM only append their number to a list that the node's ``spin_with(executor, stop)``
     watches; rclpy gets no signal handlers, so the context stays up until the node returns, and the
@@ -460,6 +505,11 @@ def run_node(
         wing_model.nodes.signals_for_rclpy()  # rclpy.init installs its handlers on top of these
     node = guard = profiler = None
     exit_code = 0
+    if defaults:
+        argv = with_default_files(sys.argv if args is None else args, defaults.rsplit('.', 1)[-1])
+        if args is None:
+            sys.argv[:] = argv
+        args = argv
     try:
         try:
             check_params_files(sys.argv if args is None else args)

@@ -370,7 +370,7 @@ def _wrench(stamp: int, frame: str, force, moment) -> WrenchStamped:
 
 
 def main(args=None) -> int:
-    return common.run_node(ForceEstimator, args)
+    return common.run_node(ForceEstimator, args, defaults=__spec__.name)
 
 
 if __name__ == '__main__':

@@ -524,7 +524,7 @@ class KinematicsGenerator(Node):
 
 
 def main(args=None) -> int:
-    return common.run_node(KinematicsGenerator, args)
+    return common.run_node(KinematicsGenerator, args, defaults=__spec__.name)
 
 
 if __name__ == '__main__':

@@ -451,7 +451,7 @@ def _make() -> MissionPlanner:
 
 
 def main(args=None) -> int:
-    return common.run_node(_make, args)
+    return common.run_node(_make, args, defaults=__spec__.name)
 
 
 if __name__ == '__main__':

@@ -490,7 +490,7 @@ class MockActuator(Node):
 
 
 def main(args=None) -> int:
-    return common.run_node(MockActuator, args)
+    return common.run_node(MockActuator, args, defaults=__spec__.name)
 
 
 if __name__ == '__main__':

@@ -460,7 +460,7 @@ class PowerMonitor(Node):
 
 
 def main(args=None) -> int:
-    return common.run_node(PowerMonitor, args)
+    return common.run_node(PowerMonitor, args, defaults=__spec__.name)
 
 
 if __name__ == '__main__':

@@ -64,8 +64,9 @@ DRAIN_RUNS_ON_S = 1.0
 DRAIN_MAX_S = 5.0
 
 
-def _output(value) -> str | None:
-    return None if value else 'give the bag directory to create, e.g. -p output:=runs/bag1'
+def default_output(now: float | None = None) -> str:
+    """Return the bag directory of a recorder started without ``output``, as rosbag2 names one."""
+    return time.strftime('wing_model_%Y_%m_%d-%H_%M_%S', time.localtime(now))
 
 
 def _regex(value) -> str | None:
@@ -84,8 +85,11 @@ PARAMETERS = [
     P(
         'output',
         Parameter.Type.STRING,
-        common.plain_descriptor('Bag directory to create (must not exist).', read_only=True),
-        _output,
+        common.plain_descriptor(
+            'Bag directory to create (must not exist); empty = wing_model_<date>-<time> in the '
+            'working directory, as ros2 bag record names one.',
+            read_only=True,
+        ),
     ),
     P(
         'topics',
@@ -212,7 +216,7 @@ class Recorder(Node):
         self.duration = duration
         self.stop_on_write_error = stop_on_write_error
         try:
-            self.writer = BagWriter(v['output'], compression=v['compression'])
+            self.writer = BagWriter(v['output'] or default_output(), compression=v['compression'])
         except UserError as exc:  # exists already, cannot be created, no room for the header
             raise ConfigError(f'recorder: {exc}') from None
         self.gaps = GapTracker(v['gap_factor'])

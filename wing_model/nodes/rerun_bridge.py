@@ -278,7 +278,7 @@ class RerunBridge(Node):
 
 
 def main(args=None) -> int:
-    return common.run_node(RerunBridge, args)
+    return common.run_node(RerunBridge, args, defaults=__spec__.name)
 
 
 if __name__ == '__main__':
