@@ -1,7 +1,7 @@
 # Copyright 2026 wing_model developers
 # SPDX-License-Identifier: Apache-2.0
 
-"""The real graph (wing-model launch, 3 s in real time) with the rerun_bridge writing an .rrd."""
+"""The real graph (wing-model launch, 6 s in real time) with the rerun_bridge writing an .rrd."""
 
 from __future__ import annotations
 
@@ -18,7 +18,10 @@ from support.wait import reap
 from wing_model.viz import entities as ent
 from wing_model.viz.readback import read_scalars
 
-DURATION, RATE = 3.0, 360.0  # s simulated; config/graph.yaml sample_rate
+# 6 s simulated (real time): longer than one 3 s Fast DDS participant announcement period, so an
+# estimator the bridge missed at first is still discovered while it runs (the wrenches are
+# transient-local: a late match still gets them). config/graph.yaml's sample_rate.
+DURATION, RATE = 6.0, 360.0
 ROLL0, FREQ = (
     math.radians(31.0),
     9.0,
@@ -33,7 +36,7 @@ def graph_rrd(tmp_path_factory):
     work = tmp_path_factory.mktemp('viz_graph')
     out = work / 'graph.rrd'
     # the generator's first chunk waits until its setpoints writer has matched the bridge's reader:
-    # a bridge discovered late (a loaded machine) would otherwise miss a run only 3 s long
+    # a bridge discovered late (a loaded machine) would otherwise miss a short run
     gate = work / 'gate.yaml'
     gate.write_text(
         '/**/kinematics_generator:\n  ros__parameters:\n    wait_for_subscribers: [rerun_bridge]\n'
@@ -53,7 +56,7 @@ def graph_rrd(tmp_path_factory):
         text=True,
     )
     try:
-        # at --speed max the 3 s would be over before discovery matched the bridge: run in real
+        # at --speed max the run would be over before discovery matched the bridge: run in real
         # time
         for line in bridge.stderr:  # subscriptions exist once it says so
             if 'logging' in line and 'topics to Rerun' in line:
@@ -75,7 +78,7 @@ def graph_rrd(tmp_path_factory):
             env=env,
             capture_output=True,
             text=True,
-            timeout=50,
+            timeout=80,
         )
         assert launch.returncode == 0, launch.stdout[-2000:] + launch.stderr[-2000:]
         bridge.send_signal(signal.SIGINT)
@@ -95,7 +98,7 @@ def test_graph_rrd_holds_every_published_sample_with_the_gait_values(graph_rrd):
     """
     setpoints: φ = φ0 sin(2π f t) on both sides (graph.yaml gait, no ramp at t = 0).
 
-    One row per sample at t = i / 360 s, every sample of the 3 s run (the generator waited for the
+    One row per sample at t = i / 360 s, every sample of the 6 s run (the generator waited for the
     bridge).
     """
     path, logs = graph_rrd
