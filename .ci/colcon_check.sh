@@ -31,6 +31,7 @@ export AMENT_PREFIX_PATH="$OLDPWD/$VENV"   # the wheels set none (their prefix i
 for node in kinematics_generator force_estimator power_monitor mission_planner recorder rerun_bridge mock_actuator; do
   test -x "install/wing_model/lib/wing_model/$node" || { echo "colcon_check: no executable $node"; exit 1; }
 done
-"$OLDPWD/$VENV/bin/colcon" test --packages-select wing_model --pytest-args test/unit test/test_flake8.py test/test_pep257.py test/test_copyright.py \
+"$OLDPWD/$VENV/bin/colcon" test --packages-select wing_model --event-handlers console_cohesion+ \
+  --pytest-args test/unit test/test_flake8.py test/test_pep257.py test/test_copyright.py \
   test/process/test_ros2_run.py
 "$OLDPWD/$VENV/bin/colcon" test-result --verbose
