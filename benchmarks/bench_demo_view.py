@@ -4,19 +4,21 @@
 """
 Time until the web viewer draws the plots of a whole-mission recording (tracker issue 15).
 
-1. Writes a recording of the guillemot demo's size and shape (``--duration`` s of simulated time,
-   default 3732 s, 360 Hz samples: ~15 M full-rate rows) through
-   :class:`wing_model.viz.logger.RunLogger` (:func:`wing_model.viz.synthetic.log_mission_shaped`),
-   or takes ``--rrd FILE`` (e.g. a `make demo` one).
+1. Writes the browser file (``<stem>.overview.rrd``, :mod:`wing_model.viz.browser`) of a run of
+   the guillemot demo's size and shape (``--duration`` s of simulated time, default 3732 s, 360 Hz
+   samples) through :class:`wing_model.viz.logger.RunLogger`
+   (:func:`wing_model.viz.synthetic.write_mission_shaped`); with ``--full`` the full ``.rrd``
+   (~15 M full-rate rows, minutes to write) beside it and ``--serve full`` serves that one
+   instead. Or takes ``--rrd FILE`` (e.g. a `make demo` ``.overview.rrd``).
 2. Serves it with ``rerun --serve-web`` bound to 127.0.0.1, opens it in headless Chromium (Debian's
    /usr/bin/chromium via test/web/screenshot.mjs, software rendering; never downloads a browser)
-   and reports the seconds from starting the server until a screenshot shows the joint-angle plots
-   (starboard green and port red line pixels, > ``MIN_PIXELS`` each).
+   and reports the seconds from starting the server until a screenshot shows the plots (line and
+   envelope pixels in the plot area, test/web/pixels.py), printing every screenshot's count.
 
 Usage::
 
-    python benchmarks/bench_demo_view.py [--duration 3732] [--rrd FILE] [--timeout 300]
-        [--keep DIR] [--json]
+    python benchmarks/bench_demo_view.py [--duration 3732] [--full] [--serve browser|full]
+        [--rrd FILE] [--timeout 300] [--keep DIR] [--json]
 
 Goal: first drawn plot within 60 s. The machine's load average is printed with the figures.
 """
@@ -27,6 +29,7 @@ import argparse
 import json
 import os
 from pathlib import Path
+import shutil
 import socket
 import subprocess
 import sys
@@ -34,32 +37,28 @@ import tempfile
 import threading
 import time
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[1]
 WEB_DIR = ROOT / 'test' / 'web'
 CHROMIUM = Path('/usr/bin/chromium')
-MIN_PIXELS = 200
+sys.path.insert(0, str(WEB_DIR))
+from pixels import drawn, plot_pixels  # noqa: E402  (test/web/pixels.py, shared with the tests)
 
 
-def write_recording(out: Path, duration: float = 3732.0) -> dict:
-    """Write a demo-shaped ``.rrd`` at ``out``; return rows, seconds and MB."""
-    from wing_model.viz.convert import default_geometry
-    from wing_model.viz.logger import RunLogger
-    from wing_model.viz.sinks import open_recording
-    from wing_model.viz.synthetic import log_mission_shaped
+def write_recording(out: Path | None, browser: Path, duration: float = 3732.0) -> dict:
+    """Write a demo-shaped browser file (and the full ``.rrd`` at ``out``); return figures."""
+    from wing_model.viz.synthetic import write_mission_shaped
 
     t0 = time.monotonic()
-    target = open_recording('file', out)
-    logger = RunLogger(target.recording, default_geometry())
-    samples = log_mission_shaped(logger, duration=duration)
-    target.close()
-    return {
+    samples = write_mission_shaped(out, browser, duration)
+    result = {
         'samples_per_series': samples,
-        'full_rate_rows': 11 * samples,
         'write_s': time.monotonic() - t0,
-        'rrd_mb': out.stat().st_size / 1e6,
+        'browser_mb': browser.stat().st_size / 1e6,
     }
+    if out is not None:
+        result['full_rate_rows'] = 11 * samples
+        result['full_mb'] = out.stat().st_size / 1e6
+    return result
 
 
 def free_port() -> int:
@@ -68,24 +67,20 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def colour_pixels(png: Path, rgb, tol: int = 30) -> int:
-    import matplotlib.image
-
-    img = (matplotlib.image.imread(png)[..., :3] * 255).astype(int)
-    return int(np.all(np.abs(img - np.array(rgb[:3])) <= tol, axis=-1).sum())
-
-
-def plot_pixels(png: Path) -> dict[str, int]:
-    from wing_model.viz import entities as ent
-
-    return {side: colour_pixels(png, ent.WING_COLOR[side]) for side in ('starboard', 'port')}
+def _settled(history: list[dict[str, int]], shots: int = 3) -> bool:
+    """Tell whether the last ``shots`` pixel counts agree within 1 % (the whole run is drawn)."""
+    if len(history) < shots:
+        return False
+    last = history[-shots:]
+    return all(max(h[k] for h in last) <= 1.01 * min(h[k] for h in last) for k in last[0])
 
 
-def time_to_plot(rrd: Path, shot: Path, timeout: float = 300.0) -> dict:
+def time_to_plot(rrd: Path, shot: Path, timeout: float = 300.0, settle: bool = False) -> dict:
     """
     Serve ``rrd`` on 127.0.0.1 and screenshot it every 2 s.
 
-    Return the seconds until the plots are drawn (or None).
+    Return the seconds until the plots are drawn (or None); with ``settle`` also until the
+    drawn pixels stop changing (the viewer has ingested the whole file), ``settled_s``.
     """
     from wing_model.viz.sinks import start_web_server, web_url
 
@@ -94,7 +89,8 @@ def time_to_plot(rrd: Path, shot: Path, timeout: float = 300.0) -> dict:
     server = start_web_server(grpc_port, web_port, rrd)
     browser = None
     found: dict[str, int] = {}
-    drawn_s = None
+    drawn_s = settled_s = None
+    history: list[dict[str, int]] = []
     try:
         browser = subprocess.Popen(
             ['node', 'screenshot.mjs', web_url(web_port, grpc_port), str(shot), str(int(timeout))],
@@ -108,8 +104,13 @@ def time_to_plot(rrd: Path, shot: Path, timeout: float = 300.0) -> dict:
         for line in browser.stdout:  # one line per screenshot
             if line.startswith('SHOT '):
                 found = plot_pixels(shot)
-                if min(found.values()) > MIN_PIXELS:
+                print(f'  {time.monotonic() - t0:6.1f} s: {found}', flush=True)
+                if drawn_s is None and drawn(found):
                     drawn_s = time.monotonic() - t0
+                    shutil.copy(shot, shot.with_name(f'{shot.stem}.first.png'))
+                history.append(found)
+                if drawn_s is not None and (not settle or _settled(history)):
+                    settled_s = time.monotonic() - t0 if settle else None
                     break
             if time.monotonic() - t0 > timeout:
                 break
@@ -122,6 +123,7 @@ def time_to_plot(rrd: Path, shot: Path, timeout: float = 300.0) -> dict:
                 proc.wait(timeout=30)
     return {
         'first_plot_s': drawn_s,
+        'settled_s': settled_s,
         'pixels': found,
         'browser_stderr': stderr[-2000:],
         'ports': (web_port, grpc_port),
@@ -131,24 +133,36 @@ def time_to_plot(rrd: Path, shot: Path, timeout: float = 300.0) -> dict:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--duration', type=float, default=3732.0)
+    ap.add_argument('--full', action='store_true', help='also write the full .rrd (minutes)')
+    ap.add_argument('--serve', choices=('browser', 'full'), default='browser')
     ap.add_argument('--rrd', type=Path, default=None)
     ap.add_argument('--timeout', type=float, default=300.0)
     ap.add_argument(
         '--keep', type=Path, default=None, help='directory for the .rrd and screenshot'
     )
+    ap.add_argument(
+        '--settle', action='store_true', help='also time until the drawn plots stop changing'
+    )
     ap.add_argument('--json', action='store_true')
     args = ap.parse_args()
     if not CHROMIUM.is_file() or not (WEB_DIR / 'node_modules' / 'playwright-core').is_dir():
         raise SystemExit('needs /usr/bin/chromium and `npm ci` in test/web')
+    if args.serve == 'full' and not args.full and args.rrd is None:
+        raise SystemExit('--serve full needs --full')
     work = args.keep or Path(tempfile.mkdtemp(prefix='bench-demo-view-'))
     work.mkdir(parents=True, exist_ok=True)
     result: dict = {'load_before': os.getloadavg()}
     rrd = args.rrd
     if rrd is None:
-        rrd = work / 'demo.rrd'
-        result.update(write_recording(rrd, args.duration))
+        full = work / 'demo.rrd' if args.full else None
+        rrd = work / 'demo.overview.rrd'
+        result.update(write_recording(full, rrd, args.duration))
+        if args.serve == 'full':
+            rrd = full
+        result['load_written'] = os.getloadavg()
+    result['served'] = str(rrd)
     result['rrd_mb'] = rrd.stat().st_size / 1e6
-    result.update(time_to_plot(rrd, work / 'demo_view.png', args.timeout))
+    result.update(time_to_plot(rrd, work / 'demo_view.png', args.timeout, args.settle))
     result['load_after'] = os.getloadavg()
     result['screenshot'] = str(work / 'demo_view.png')
     for key, value in result.items():

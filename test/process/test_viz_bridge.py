@@ -16,7 +16,8 @@ import pytest
 from support.viz import rrd_verify, write_bag
 from wing_model.cli.main import main as cli_main
 from wing_model.viz import entities as ent
-from wing_model.viz.readback import data_signature, read_scalars
+from wing_model.viz.browser import browser_path
+from wing_model.viz.readback import data_signature, entity_paths, read_scalars
 from wing_model.viz.synthetic import synthetic_run
 from wing_model.viz.topics import ROUTES
 
@@ -124,6 +125,21 @@ def test_live_and_offline_give_the_same_data(live_and_offline):
     assert a.keys() == b.keys()
     for key in a:
         assert a[key] == b[key], key
+
+
+def test_live_browser_file_equals_the_offline_one(live_and_offline):
+    live, offline, _ = live_and_offline
+    light = browser_path(live)  # browser_output 'auto': beside the output
+    assert rrd_verify(light).returncode == 0
+    assert not [p for p in entity_paths(light) if p.startswith('plots/')]
+    assert data_signature(light) == data_signature(browser_path(offline))
+
+
+def test_bad_browser_output_parameter_exits_2(ros_env, tmp_path):
+    proc = start_bridge(ros_env, tmp_path / 'x.rrd', '-p', 'browser_output:=x.txt')
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 2
+    assert 'browser_output' in err and "expected '' or a path ending in .rrd" in err
 
 
 def test_bad_mode_parameter_exits_2(ros_env, tmp_path):

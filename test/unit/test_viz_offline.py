@@ -41,6 +41,16 @@ def test_rrd_verify_accepts_offline_file(converted):
     assert result.returncode == 0, result.stderr
 
 
+def test_view_writes_the_browser_file_beside(converted):
+    out, _ = converted
+    light = out.with_name('run.overview.rrd')
+    assert rrd_verify(light).returncode == 0
+    paths = entity_paths(light)
+    assert 'overview/joint_angle/roll/mean' in paths and ent.EVENTS_MISSION in paths
+    assert not [p for p in paths if p.startswith('plots/')]
+    assert not list(out.parent.glob('.*partial*'))  # the temporary files were renamed
+
+
 def test_expected_entity_paths(converted):
     paths = entity_paths(converted[0])
     expected = {

@@ -7,9 +7,11 @@
 The bag is checked first (every chunk read, bounded, CRC-checked): invalid input is one line, exit
 2, and nothing is written. A bag with damage (corrupt chunks, a truncated tail) is converted from a
 clean copy of its readable messages (``bag info --recover`` into a temporary directory), one
-warning line per damaged part; corrupt chunks make the exit status 1. The ``.rrd`` is written under
-a temporary name beside ``--out`` and renamed only when the conversion finished; a failure removes
-it.
+warning line per damaged part; corrupt chunks make the exit status 1. The ``.rrd`` and its light
+browser file ``<stem>.overview.rrd`` (:mod:`wing_model.viz.browser`) are written under temporary
+names beside ``--out`` and renamed only when the conversion finished; a failure removes them.
+``--web`` serves the full ``.rrd`` (for a whole mission serve the browser file instead:
+docs/visualisation.md).
 """
 
 from __future__ import annotations
@@ -104,22 +106,29 @@ def _check_output(out: Path) -> None:
 
 def _convert(source: Path, out: Path, args):
     """
-    Convert into a temporary ``.rrd`` beside ``out``.
+    Convert into temporary ``.rrd`` files beside ``out`` (the recording and its browser file).
 
-    Rename it to ``out`` only when finished.
+    Rename them to ``out`` and ``<stem>.overview.rrd`` only when finished.
     """
+    from wing_model.viz.browser import browser_path
     from wing_model.viz.convert import convert_bag
     from wing_model.viz.sinks import open_recording
 
     partial = out.with_name(f'.{out.stem}.{os.getpid()}.partial.rrd')
+    partial_browser = browser_path(partial)
     target = None
     try:
-        target = open_recording('file', partial)
+        target = open_recording('file', partial, browser_output=partial_browser)
         result = convert_bag(
-            source, target.recording, mesh_rate_hz=args.mesh_rate_hz, force_scale=args.force_scale
+            source,
+            target.recording,
+            mesh_rate_hz=args.mesh_rate_hz,
+            force_scale=args.force_scale,
+            browser=target.browser,
         )
         target.close()
         target = None
+        os.replace(partial_browser, browser_path(out))
         os.replace(partial, out)
         return result
     finally:
@@ -129,10 +138,12 @@ def _convert(source: Path, out: Path, args):
             except Exception:  # noqa: BLE001 - already failing: the removal below matters
                 pass
         partial.unlink(missing_ok=True)
+        partial_browser.unlink(missing_ok=True)
 
 
 def run(args) -> int:
     from wing_model.bag import bag_info, recover
+    from wing_model.viz.browser import browser_path
     from wing_model.viz.sinks import start_web_server, web_url
 
     web_port, grpc_port = (
@@ -155,8 +166,8 @@ def run(args) -> int:
     else:
         result = _convert(args.bag, out, args)
     print(
-        f'wrote {out} ({result.messages} messages, {result.skipped} of other topics skipped); '
-        f'open it with: rerun {out}'
+        f'wrote {out} ({result.messages} messages, {result.skipped} of other topics skipped) and '
+        f'the browser file {browser_path(out)}; open it with: rerun {out}'
     )
     code = 1 if info.damaged_chunks else 0
     if not args.web:

@@ -32,6 +32,7 @@ from wing_model.interfaces.qos import OBSERVER_DEPTH, PROFILES
 from wing_model.nodes import common, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.intake import RawIntake
+from wing_model.viz.browser import browser_path
 from wing_model.viz.geometry import WingGeometry
 from wing_model.viz.logger import RunLogger
 from wing_model.viz.sinks import MODES, open_recording
@@ -61,6 +62,17 @@ def _rrd(value) -> str | None:
         if value == '' or str(value).endswith('.rrd')
         else "expected '' or a path ending in .rrd"
     )
+
+
+def _browser_rrd(value) -> str | None:
+    return None if value == 'auto' else _rrd(value)
+
+
+def _browser_output(value: str, output: str) -> str | None:
+    """Return the browser file to write: 'auto' = beside ``output`` (none without one)."""
+    if value == 'auto':
+        return str(browser_path(output)) if output else None
+    return value or None
 
 
 def _defaults() -> dict:
@@ -95,6 +107,16 @@ PARAMETERS = [
             read_only=True,
         ),
         _rrd,
+    ),
+    P(
+        'browser_output',
+        Parameter.Type.STRING,
+        common.plain_descriptor(
+            "Light browser file (.rrd: overview series, events, 1 Hz 3D); 'auto' = "
+            "<output stem>.overview.rrd beside output, '' = none",
+            read_only=True,
+        ),
+        _browser_rrd,
     ),
     P(
         'connect_url',
@@ -151,6 +173,7 @@ PARAMETERS = [
 DEFAULTS = {
     'mode': 'file',
     'output': 'wing_model.rrd',
+    'browser_output': 'auto',
     'connect_url': '',
     'web_port': 9090,
     'grpc_port': 9876,
@@ -177,6 +200,7 @@ class RerunBridge(Node):
                 grpc_port=v['grpc_port'],
                 web_port=v['web_port'],
                 recording_id=v['recording_id'] or None,
+                browser_output=_browser_output(v['browser_output'], v['output']),
             )
         except UserError as exc:
             raise ConfigError(f'rerun_bridge: {exc}') from None
@@ -189,6 +213,7 @@ class RerunBridge(Node):
             mesh_rate_hz=v['mesh_rate_hz'],
             force_scale=v['force_scale'],
             routes=ROUTES,
+            browser=self.target.browser,
         )
         self._received: dict[str, list[bytes]] = {}
         # Messages are taken in bulk once per batch period (RawIntake), not one executor callback

@@ -74,13 +74,15 @@ def convert_bag(
     force_scale: float = 0.02,
     flush_sim_s: float = 10.0,
     window: int = WINDOW_MESSAGES,
+    browser=None,
 ) -> ConversionResult:
     """
     Log every routed message of the bag into ``recording`` (an open ``rr.RecordingStream``).
 
     Only routed topics are read. Messages are gathered per topic for ``window`` messages, then each
     topic's batch is decoded at once and logged (route-table order); the result does not depend on
-    ``window`` or ``flush_sim_s`` (they only change the Rerun chunking).
+    ``window`` or ``flush_sim_s`` (they only change the Rerun chunking). ``browser``: the stream
+    of the light browser file (:mod:`wing_model.viz.browser`), written alongside when given.
     """
     from wing_model.bag.reader import bag_info
 
@@ -94,6 +96,7 @@ def convert_bag(
         force_scale=force_scale,
         routes=ROUTES,
         flush_sim_s=flush_sim_s,
+        browser=browser,
     )
     recorded = bag_info(path).topics
     topics = [t for t in recorded if route_for(t, ROUTES) is not None]

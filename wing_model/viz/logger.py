@@ -27,17 +27,13 @@ import rerun as rr
 from scipy.spatial.transform import Rotation
 from wing_model.interfaces.diagnostics import level_of
 from wing_model.viz import entities as ent
+from wing_model.viz.browser import BROWSER_MESH_RATE_HZ, BrowserTee
 from wing_model.viz.buffer import ColumnBuffer, TIMELINE
 from wing_model.viz.decode import Columns, decode_batch
 from wing_model.viz.entities import DOFS, JOINT_INDEX
-from wing_model.viz.geometry import (
-    PLATE_TRIANGLES,
-    point_in_body,
-    SIDES,
-    wing_to_body,
-    WingGeometry,
-)
-from wing_model.viz.overview import Overview, overview_path, STATS
+from wing_model.viz.geometry import point_in_body, SIDES, wing_to_body, WingGeometry
+from wing_model.viz.overview import Overview
+from wing_model.viz.scene import log_static_scene
 from wing_model.viz.topics import Route, route_for, ROUTES
 
 __all__ = ['TIMELINE', 'RunLogger']
@@ -53,7 +49,7 @@ class RunLogger:
     Parameters
     ----------
     recording
-        target stream.
+        target stream (None: only ``browser`` is written).
     geometry
         vehicle geometry for the 3D view.
     mesh_rate_hz
@@ -70,6 +66,10 @@ class RunLogger:
     overview_s
         bin of the wingbeat-resolved ``overview/...`` series (mean, min, max per bin),
         s (> 0).
+    browser
+        stream of the light browser file (:mod:`wing_model.viz.browser`), or None.
+    browser_mesh_rate_hz
+        3D rate of the browser file, Hz of simulated time (> 0).
 
     """
 
@@ -84,13 +84,19 @@ class RunLogger:
         flush_sim_s: float = 10.0,
         max_rows: int = 8192,
         overview_s: float = 0.4,
+        browser: rr.RecordingStream | None = None,
+        browser_mesh_rate_hz: float = BROWSER_MESH_RATE_HZ,
     ):
         self.rec = recording
+        self.streams = [r for r in (recording, browser) if r is not None]
         self.geometry = geometry
         self.mesh_period_ns = max(1, int(round(1e9 / mesh_rate_hz)))
         self.force_scale = float(force_scale)
         self.routes = routes
-        self.buffer = ColumnBuffer(recording, int(round(flush_sim_s * 1e9)), max_rows)
+        full = None
+        if recording is not None:
+            full = ColumnBuffer(recording, int(round(flush_sim_s * 1e9)), max_rows)
+        self.buffer = full if browser is None else BrowserTee(full, browser, browser_mesh_rate_hz)
         self.overview = Overview(self.buffer, max(1, int(round(overview_s * 1e9))))
         self.counts: dict[str, int] = {}
         self._last_bin: dict[str, int] = {}
@@ -102,7 +108,8 @@ class RunLogger:
         self._medium: str | None = None
         self._phase: tuple[str, str, str] | None = None
         self._diag_levels: dict[str, int] = {}
-        self._log_static()
+        for rec in self.streams:
+            log_static_scene(rec, geometry, full_rate=rec is recording)
 
     # ------------------------------------------------------------------ dispatch
     def log_serialized(self, topic: str, blobs: Sequence[bytes]) -> bool:
@@ -139,51 +146,9 @@ class RunLogger:
         """Log what still waits for a pose (force arrows past the last setpoint) and flush."""
         self._resolve_arrows(force=True)
         self.overview.flush_all()
-        self.buffer.flush()
-        self.rec.flush()
-
-    # ------------------------------------------------------------------ static scene
-    def _log_static(self) -> None:
-        g, rec = self.geometry, self.rec
-        rec.log(ent.BODY, rr.ViewCoordinates.FRD, static=True)
-        rec.log(
-            ent.HULL,
-            rr.Ellipsoids3D(
-                half_sizes=[[g.hull_length / 2, g.hull_diameter / 2, g.hull_diameter / 2]],
-                colors=[ent.AIR_COLOR],
-                fill_mode='solid',
-            ),
-            static=True,
-        )
-        for side in SIDES:
-            rec.log(ent.WING[side], rr.Transform3D(translation=g.root(side)), static=True)
-            rec.log(
-                ent.PLATE[side],
-                rr.Mesh3D(
-                    vertex_positions=g.plate_vertices(side),
-                    triangle_indices=PLATE_TRIANGLES,
-                    albedo_factor=ent.WING_COLOR[side],
-                ),
-                static=True,
-            )
-        for path, names in ent.SERIES_NAMES.items():
-            rec.log(path, rr.SeriesLines(names=names, colors=ent.SIDE_COLORS), static=True)
-            for stat in STATS:
-                rec.log(
-                    overview_path(path, stat),
-                    rr.SeriesLines(
-                        names=[f'{n} {stat}' for n in names],
-                        colors=ent.SIDE_COLORS if stat == 'mean' else ent.SIDE_ENVELOPE_COLORS,
-                    ),
-                    static=True,
-                )
-        rec.log(
-            ent.SURFACE,
-            rr.Boxes3D(
-                half_sizes=[[2.0, 2.0, 0.0005]], colors=[ent.WATER_COLOR], fill_mode='solid'
-            ),
-            static=True,
-        )
+        getattr(self.buffer, 'close', self.buffer.flush)()
+        for rec in self.streams:
+            rec.flush()
 
     # ------------------------------------------------------------------ helpers
     def _scalars(self, path: str, t_ns, values) -> None:
@@ -203,7 +168,13 @@ class RunLogger:
         return np.flatnonzero(keep)
 
     def _set_time(self, t_ns: int) -> None:
-        self.rec.set_time(TIMELINE, duration=np.timedelta64(int(t_ns), 'ns'))
+        for rec in self.streams:
+            rec.set_time(TIMELINE, duration=np.timedelta64(int(t_ns), 'ns'))
+
+    def _log(self, path: str, archetype) -> None:
+        """Log an event-like row (text, hull colour) at the current time into every stream."""
+        for rec in self.streams:
+            rec.log(path, archetype)
 
     @staticmethod
     def _sides(values: np.ndarray) -> np.ndarray:
@@ -361,8 +332,8 @@ class RunLogger:
             self._medium = medium
             self._set_time(t[i])
             color = ent.WATER_HULL_COLOR if medium == 'water' else ent.AIR_COLOR
-            self.rec.log(ent.HULL, rr.Ellipsoids3D.from_fields(colors=[color]))
-            self.rec.log(
+            self._log(ent.HULL, rr.Ellipsoids3D.from_fields(colors=[color]))
+            self._log(
                 ent.EVENTS_MEDIUM,
                 rr.TextLog(f'medium: {medium} (altitude {z[i]:.3f} m)', level='INFO'),
             )
@@ -381,14 +352,14 @@ class RunLogger:
                     continue
                 self._phase = key
                 self._set_time(t)
-                self.rec.log(
+                self._log(
                     ent.EVENTS_MISSION,
                     rr.TextLog(
                         f'{key[0]}: phase {key[1]!r} ({key[2]})',
                         level=ent.DIAG_LEVELS.get(level_of(status.level), 'INFO'),
                     ),
                 )
-                self.rec.log(
+                self._log(
                     ent.STATUS,
                     rr.TextDocument(
                         f'**mission:** {key[0]}  \n**phase:** {key[1]}  \n**medium:** {key[2]}',
@@ -402,7 +373,7 @@ class RunLogger:
             self._set_time(t)
             for status in msg.status:
                 kind = next((kv.value for kv in status.values if kv.key == 'kind'), 'event')
-                self.rec.log(
+                self._log(
                     ent.EVENTS_MISSION,
                     rr.TextLog(
                         f'[{kind}] {status.message}',
@@ -419,7 +390,7 @@ class RunLogger:
                     continue
                 self._diag_levels[status.name] = level
                 self._set_time(t)
-                self.rec.log(
+                self._log(
                     ent.EVENTS_DIAGNOSTICS,
                     rr.TextLog(
                         f'{status.name}: {status.message}',

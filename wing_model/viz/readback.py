@@ -86,3 +86,21 @@ def data_signature(path: str | Path) -> dict[tuple[str, str], list[tuple[int, tu
                 if v is not None:
                     out.append((int(t[i]) if t is not None else -1, repr(v)))
     return {k: sorted(v) for k, v in sig.items()}
+
+
+def recording_ids(path: str | Path) -> list[str]:
+    """Return the recording ids of the recording stores in the file."""
+    return [entry.recording_id for entry in RrdReader(path).recordings()]
+
+
+def view_origins(path: str | Path) -> list[str]:
+    """Return the origins of the views of the file's blueprint, sorted."""
+    reader = RrdReader(path)
+    origins = []
+    for store in reader.blueprints():
+        for chunk in reader.stream(store=store):
+            batch = chunk.to_record_batch()
+            if 'ViewBlueprint:space_origin' in batch.schema.names:
+                for row in batch.column('ViewBlueprint:space_origin').to_pylist():
+                    origins.extend(row or [])
+    return sorted(origins)

@@ -24,7 +24,7 @@ import time
 
 import rerun as rr
 from wing_model.errors import UserError
-from wing_model.viz.blueprint import build_blueprint
+from wing_model.viz.blueprint import build_blueprint, build_browser_blueprint
 
 APPLICATION_ID = 'wing_model'
 MODES = ('file', 'spawn', 'connect', 'web')
@@ -115,11 +115,15 @@ class RecordingTarget:
     output: Path | None
     url: str | None = None
     server: subprocess.Popen | None = field(default=None, repr=False)
+    browser: rr.RecordingStream | None = None  # the light browser file's stream
+    browser_output: Path | None = None
 
     def close(self, keep_server: bool = False) -> None:
-        """Flush and finish the file; stop the web server unless ``keep_server``."""
-        self.recording.flush()
-        self.recording.disconnect()
+        """Flush and finish the files; stop the web server unless ``keep_server``."""
+        for rec in (self.recording, self.browser):
+            if rec is not None:
+                rec.flush()
+                rec.disconnect()
         if self.server is not None and not keep_server:
             self.server.terminate()
             self.server.wait(timeout=10)
@@ -133,6 +137,7 @@ def open_recording(
     grpc_port: int = 9876,
     web_port: int = 9090,
     recording_id: str | None = None,
+    browser_output: str | Path | None = None,
 ) -> RecordingTarget:
     """
     Return a recording stream with the blueprint, sending to ``mode``.
@@ -153,25 +158,19 @@ def open_recording(
         gRPC URL of a running viewer ('connect'; None = the default local viewer).
     web_port, grpc_port
         ports of the web viewer and its gRPC server ('web'; both bound to 127.0.0.1).
+    browser_output
+        the light browser file (:mod:`wing_model.viz.browser`) written beside, when given: the
+        same recording id, its own blueprint (:attr:`RecordingTarget.browser` is its stream).
 
     """
     if mode not in MODES:
         raise UserError(f'rerun mode {mode!r}: expected one of {", ".join(MODES)}')
     if mode == 'file' and output is None:
         raise UserError("rerun mode 'file' needs an output .rrd path")
-    out = Path(output) if output is not None else None
-    if out is not None:
-        if out.suffix != '.rrd':
-            raise UserError(f'rerun output {str(out)!r}: expected a file name ending in .rrd')
-        if not out.parent.is_dir():
-            raise UserError(
-                f'rerun output {str(out)!r}: directory {str(out.parent)!r} does not exist'
-            )
-        # rerun's FileSink would fail at set_sinks (RuntimeError)
-        if not os.access(out.parent, os.W_OK):
-            raise UserError(
-                f'rerun output {str(out)!r}: directory {str(out.parent)!r} is not writable'
-            )
+    out = _checked(output)
+    light = _checked(browser_output)
+    if light is not None and light == out:
+        raise UserError(f'rerun browser file {str(light)!r}: the same path as the recording')
     rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id)
     blueprint = build_blueprint()
     sinks: list = [rr.FileSink(out)] if out is not None else []
@@ -191,4 +190,44 @@ def open_recording(
     # e.g. the file cannot be created after all (rerun's message is one line)
     except RuntimeError as exc:
         raise UserError(f'rerun output {str(out)!r}: {str(exc).splitlines()[0]}') from None
-    return RecordingTarget(rec, mode, out, url, server)
+    # the same recording id: the native viewer merges the browser file with the full one
+    browser = None if light is None else open_browser_file(light, rec.get_recording_id())
+    return RecordingTarget(rec, mode, out, url, server, browser, light)
+
+
+def open_browser_file(path: str | Path, recording_id: str | None = None) -> rr.RecordingStream:
+    """
+    Return a stream writing the light browser file ``path`` with its blueprint.
+
+    Parameters
+    ----------
+    path
+        ``.rrd`` to write (:mod:`wing_model.viz.browser`).
+    recording_id
+        the full recording's id, so the two files merge (None: random).
+
+    """
+    out = _checked(path)
+    browser = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id)
+    try:
+        browser.set_sinks(rr.FileSink(out), default_blueprint=build_browser_blueprint())
+    except RuntimeError as exc:
+        raise UserError(f'rerun output {str(out)!r}: {str(exc).splitlines()[0]}') from None
+    return browser
+
+
+def _checked(output: str | Path | None) -> Path | None:
+    """Return ``output`` as a Path after checking it names a writable ``.rrd`` (None: None)."""
+    if output is None:
+        return None
+    out = Path(output)
+    if out.suffix != '.rrd':
+        raise UserError(f'rerun output {str(out)!r}: expected a file name ending in .rrd')
+    if not out.parent.is_dir():
+        raise UserError(f'rerun output {str(out)!r}: directory {str(out.parent)!r} does not exist')
+    # rerun's FileSink would fail at set_sinks (RuntimeError)
+    if not os.access(out.parent, os.W_OK):
+        raise UserError(
+            f'rerun output {str(out)!r}: directory {str(out.parent)!r} is not writable'
+        )
+    return out

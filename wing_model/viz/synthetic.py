@@ -218,3 +218,45 @@ def log_mission_shaped(
         logger.odometry(Columns(t=tc, z=np.where(tc / NS < dive_at, 1.0, -0.5), vx=1.5 * ones))
     logger.close()
     return n
+
+
+def write_mission_shaped(
+    out, browser_out=None, duration: float = 3732.0, recording_id: str | None = None
+) -> int:
+    """
+    Write a demo-shaped run (:func:`log_mission_shaped`) through the one logging code path.
+
+    Parameters
+    ----------
+    out
+        full ``.rrd``, or None: only the browser file is written (fast: no full-rate rows).
+    browser_out
+        the light browser file (:mod:`wing_model.viz.browser`), or None.
+    duration
+        simulated seconds (the demo mission: 3732 s).
+    recording_id
+        fixed recording id (None: random).
+
+    Returns
+    -------
+        samples per full-rate series.
+
+    """
+    from wing_model.viz.convert import default_geometry
+    from wing_model.viz.logger import RunLogger
+    from wing_model.viz.sinks import open_browser_file, open_recording
+
+    if out is not None:
+        target = open_recording('file', out, browser_output=browser_out, recording_id=recording_id)
+        streams = (target.recording, target.browser)
+    else:
+        streams = (None, open_browser_file(browser_out, recording_id))
+    try:
+        return log_mission_shaped(
+            RunLogger(streams[0], default_geometry(), browser=streams[1]), duration
+        )
+    finally:
+        for rec in streams:
+            if rec is not None:
+                rec.flush()
+                rec.disconnect()
