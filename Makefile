@@ -25,6 +25,9 @@ RUN_ID := $(shell date +%Y%m%d-%H%M%S)
 demo: $(STAMP)
 	mkdir -p runs
 	$(BIN)/wing-model mission guillemot --speed max --record runs/guillemot-$(RUN_ID) --rerun runs/guillemot-$(RUN_ID).rrd
+	@test -f runs/guillemot-$(RUN_ID).overview.rrd  # the light browser file the rerun_bridge writes beside
+	@echo "view it: $(BIN)/rerun runs/guillemot-$(RUN_ID).rrd  (native, every sample)"
+	@echo "     or: $(BIN)/rerun runs/guillemot-$(RUN_ID).overview.rrd --web-viewer --bind 127.0.0.1  (browser)"
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
