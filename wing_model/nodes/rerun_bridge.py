@@ -13,7 +13,9 @@ keeps the serialized bytes) and every ``batch_period`` wall seconds hands what a
 topic's batch at once and sends the rows to Rerun (so the view lags the graph by about that
 period). Writes an ``.rrd`` file by default (parameter ``mode: file``); ``spawn`` starts a native
 viewer, ``connect`` streams to ``connect_url``, ``web`` serves the web viewer on 127.0.0.1 only
-(``output`` is written as well when set).
+(``output`` is written as well when set). Beside ``output`` it writes the light browser file
+``<stem>.overview.rrd`` (``browser_output``, :mod:`wing_model.viz.browser`) for whole-run
+viewing in a web browser.
 """
 
 from __future__ import annotations
