@@ -13,7 +13,13 @@ import sys
 import time
 
 import pytest
-from wing_model.ros_env import ensure_ros_environment, loopback_profile, RANGE
+from wing_model.ros_env import (
+    ensure_ros_environment,
+    loopback_profile,
+    profile_variable,
+    PROFILE_VARIABLES,
+    RANGE,
+)
 
 WING_MODEL = [sys.executable, '-m', 'wing_model.cli.main']
 
@@ -86,10 +92,13 @@ def _non_loopback(sockets: dict[int, list[str]]) -> list[str]:
 def test_the_loopback_profile_replaces_localhost_unless_the_user_chose():
     assert ensure_ros_environment({})[RANGE] == 'SYSTEM_DEFAULT'
     env = ensure_ros_environment({RANGE: 'LOCALHOST'})
-    assert (
-        env['FASTDDS_DEFAULT_PROFILES_FILE'] == str(loopback_profile())
-        and loopback_profile().is_file()
-    )
+    assert env[profile_variable({})] == str(loopback_profile()) and loopback_profile().is_file()
+    # Fast DDS 2 (Jazzy) reads only the old name, Fast DDS 3 (Kilted) warns about it
+    assert profile_variable({'ROS_DISTRO': 'jazzy'}) == 'FASTRTPS_DEFAULT_PROFILES_FILE'
+    assert profile_variable({'ROS_DISTRO': 'kilted'}) == 'FASTDDS_DEFAULT_PROFILES_FILE'
+    jazzy = ensure_ros_environment({'ROS_DISTRO': 'jazzy'})
+    assert 'FASTDDS_DEFAULT_PROFILES_FILE' not in jazzy
+    assert jazzy['FASTRTPS_DEFAULT_PROFILES_FILE'] == str(loopback_profile())
     assert '127.0.0.1' in loopback_profile().read_text()
     for chosen in (
         {RANGE: 'SUBNET'},
@@ -113,7 +122,8 @@ def test_every_socket_of_a_running_graph_is_on_loopback(ros_env, tmp_path, argv)
     if argv[0] == 'mission':
         argv = [*argv, '--rerun', str(tmp_path / 'view.rrd')]
     env = dict(ros_env)
-    env.pop('FASTDDS_DEFAULT_PROFILES_FILE', None)
+    for name in PROFILE_VARIABLES:
+        env.pop(name, None)
     env[RANGE] = (
         'LOCALHOST'  # as a user's shell has it: the CLI applies the loopback profile itself
     )
