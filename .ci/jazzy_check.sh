@@ -5,8 +5,8 @@
 # The second supported ROS 2 distribution, Jazzy Jalisco (LTS): the package in a venv of its own
 # (.venv-jazzy, next to .venv: requirements/lock.txt plus the ros-jazzy-* wheels of
 # requirements/jazzy.txt instead of ros.txt), then the process tests of the graph, the missions, the
-# bags and the Rerun view (and the executor switch) under Jazzy's rclpy 7.1. Kilted (ros.txt, .venv)
-# stays the pinned default that `make test` runs.
+# bags and the Rerun view (with the unit tests, the executor switch and the loopback-only DDS check)
+# under Jazzy's rclpy 7.1. Kilted (ros.txt, .venv) stays the pinned default that `make test` runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
@@ -43,16 +43,14 @@ if [ "$name" != jazzy ]; then
   echo "jazzy_check: $VENV runs ROS 2 '$name', not jazzy: remove $VENV and run again"
   exit 1
 fi
-# Interim, until wing_model.ros_env names the profile to Fast DDS 2 itself: Jazzy's Fast DDS 2.14
-# reads its profile only from FASTRTPS_DEFAULT_PROFILES_FILE (not FASTDDS_...), so without this the
-# loopback profile is ignored and DDS binds every interface.
-if [ "$ROS_AUTOMATIC_DISCOVERY_RANGE" = LOCALHOST ] && [ -z "${FASTDDS_DEFAULT_PROFILES_FILE:-}" ] \
-  && [ -z "${FASTRTPS_DEFAULT_PROFILES_FILE:-}" ]; then
-  export FASTRTPS_DEFAULT_PROFILES_FILE="$PWD/config/fastdds_loopback.xml"
-  export ROS_AUTOMATIC_DISCOVERY_RANGE=SYSTEM_DEFAULT
-fi
 export WING_MODEL_EXPECT_ROS_DISTRO=jazzy   # test_bag_distro.py checks the recorded bag against it
-tests=(test/process/test_graph_*.py test/process/test_mission_*.py test/process/test_bag_*.py
-  test/process/test_viz_*.py test/process/test_executor_switch.py)
+# The unit tests (under a minute: codecs and message definitions against this rclpy), then the
+# process tests: graph, missions, bags, Rerun view, executors, DDS bound to loopback. Not
+# test_viz_web_demo.py: no ROS in it (a browser file drawn in Chromium, minutes), `make test` runs it.
+tests=(test/unit test/process/test_graph_*.py test/process/test_mission_*.py
+  test/process/test_bag_*.py test/process/test_executor_*.py test/process/test_faults_dds_loopback.py)
+for viz in test/process/test_viz_*.py; do
+  [ "$viz" = test/process/test_viz_web_demo.py ] || tests+=("$viz")
+done
 "$VENV/bin/python" -m pytest "${tests[@]}" "$@"
 echo "jazzy_check: passed in $((SECONDS - start)) s"

@@ -418,8 +418,16 @@ def executor_kind() -> str:
 
 def _make_executor(kind: str):
     if kind == 'events':
-        from rclpy.experimental import EventsExecutor
-
+        try:
+            from rclpy.experimental import EventsExecutor
+        except ImportError:  # an rclpy without it (Humble, early Jazzy releases)
+            print(
+                f'warning: {EXECUTOR_ENV}=events: this rclpy has no '
+                'rclpy.experimental.EventsExecutor; spinning the SingleThreadedExecutor',
+                file=sys.stderr,
+                flush=True,
+            )
+            return SingleThreadedExecutor()
         return EventsExecutor()
     return SingleThreadedExecutor()
 
@@ -535,6 +543,8 @@ def run_node(
         if own_signals or getattr(node_factory, 'spin_with', None) is not None:
             kind = 'single'
         executor = _make_executor(kind)
+        if isinstance(executor, SingleThreadedExecutor):  # 'events' may fall back
+            kind = 'single'
         guard = ShutdownGuard(rclpy.get_default_context(), watch=not own_signals)
         try:
             node = node_factory()
