@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import math
 import os
+from pathlib import Path
+import re
 import signal
 import subprocess
 import sys
@@ -249,13 +251,20 @@ def test_bad_parameters_give_one_line_and_exit_2(ros_env, override, words):
     assert 'Traceback' not in proc.stderr
 
 
-def test_missing_parameter_file_names_the_parameter(ros_env):
+def test_a_parameter_no_file_sets_is_named_with_the_installed_files_to_pass(ros_env, tmp_path):
+    # a file of the user's own: no defaults are added, and it sets none of the node's parameters
+    own = tmp_path / 'own.yaml'
+    own.write_text('/**:\n  ros__parameters:\n    use_sim_time: false\n')
     proc = subprocess.run(
-        [sys.executable, '-m', 'wing_model.nodes.mock_actuator'],
+        [sys.executable, '-m', 'wing_model.nodes.mock_actuator', '--ros-args', '--params-file']
+        + [str(own)],
         env=ros_env,
         capture_output=True,
         text=True,
         timeout=60,
     )
-    assert proc.returncode == 2
+    assert proc.returncode == 2, proc.stderr
     assert "parameter 'joint_names' is not set" in proc.stderr and 'Traceback' not in proc.stderr
+    named = re.findall(r'--params-file (\S+)', proc.stderr)
+    assert [Path(f).name for f in named] == ['guillemot.yaml', 'graph.yaml', 'mock_actuator.yaml']
+    assert all(Path(f).is_file() for f in named), named

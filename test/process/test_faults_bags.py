@@ -237,7 +237,8 @@ def test_zstd_bomb_play_and_view_skip_the_chunk_with_one_line(bomb_bag, tmp_path
     _no_traceback(view)
     assert view.returncode == 1, view.stdout + view.stderr
     assert len(_warnings(view.stderr)) == 1 and 'chunk 2 of 5' in view.stderr
-    assert [p.name for p in out.parent.iterdir()] == ['bomb.rrd']  # no partial file left
+    # the recording and its browser file, no partial file left
+    assert sorted(p.name for p in out.parent.iterdir()) == ['bomb.overview.rrd', 'bomb.rrd']
 
 
 def test_chunk_declaring_more_than_the_ceiling_is_refused_unread(tmp_path):
