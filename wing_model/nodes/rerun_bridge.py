@@ -243,7 +243,7 @@ class RerunBridge(Node):
     def _apply(self, params: list[Parameter]) -> None:
         for p in params:
             if p.name == 'mesh_rate_hz':
-                self.logger_.mesh_period_ns = max(1, int(round(1e9 / p.value)))
+                self.logger_.mesh.period_ns = max(1, int(round(1e9 / p.value)))
             elif p.name == 'force_scale':
                 self.logger_.force_scale = float(p.value)
 

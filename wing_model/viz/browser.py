@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 import rerun as rr
-from wing_model.viz.buffer import ColumnBuffer
+from wing_model.viz.buffer import ColumnBuffer, PeriodDecimator
 from wing_model.viz.overview import PREFIX, ROOT
 
 SUFFIX = '.overview.rrd'
@@ -66,8 +66,7 @@ class BrowserTee:
     ):
         self.full = full
         self.browser = ColumnBuffer(browser, int(round(flush_s * 1e9)), BROWSER_MAX_ROWS)
-        self.period_ns = max(1, int(round(1e9 / mesh_rate_hz)))
-        self._last_bin: dict[str, int] = {}
+        self._mesh = PeriodDecimator(round(1e9 / mesh_rate_hz))
 
     @property
     def calls(self) -> int:
@@ -88,23 +87,13 @@ class BrowserTee:
         if path.startswith(PREFIX):
             return
         if not path.startswith(ROOT + '/'):
-            keep = self._decimate(path, np.asarray(t_ns, dtype=np.int64))
+            keep = self._mesh.keep(path, t_ns)
             if not len(keep):
                 return
             t_ns = np.asarray(t_ns)[keep]
             rows = keep if per_row is None else (keep[:, None] * per_row + np.arange(per_row))
             fields = {k: np.asarray(v)[rows.ravel()] for k, v in fields.items()}
         self.browser.append(path, archetype, t_ns, per_row, **fields)
-
-    def _decimate(self, path: str, t_ns: np.ndarray) -> np.ndarray:
-        """Return the index of the first row of each new period (independent of batching)."""
-        bins = t_ns // self.period_ns
-        keep = np.ones(len(bins), dtype=bool)
-        keep[1:] = bins[1:] != bins[:-1]
-        keep &= bins > self._last_bin.get(path, -1)
-        if keep.any():
-            self._last_bin[path] = int(bins[keep][-1])
-        return np.flatnonzero(keep)
 
     def flush(self) -> None:
         """Send the full recording's rows now (the browser file's wait for their chunk size)."""

@@ -102,3 +102,29 @@ class ColumnBuffer:
         for path in list(self._rows):
             self._send(path)
         self._t_min = self._t_max = None
+
+
+class PeriodDecimator:
+    """
+    Keep the first row of each new period of simulated time, per key, however rows are batched.
+
+    Parameters
+    ----------
+    period_ns
+        period, ns of simulated time (>= 1).
+
+    """
+
+    def __init__(self, period_ns: int):
+        self.period_ns = max(1, int(period_ns))
+        self._last_bin: dict[str, int] = {}
+
+    def keep(self, key: str, t_ns: np.ndarray) -> np.ndarray:
+        """Return the indices of the rows of ``t_ns`` (ns, sorted) that start a new period."""
+        bins = np.asarray(t_ns, dtype=np.int64) // self.period_ns
+        keep = np.ones(len(bins), dtype=bool)
+        keep[1:] = bins[1:] != bins[:-1]
+        keep &= bins > self._last_bin.get(key, -1)
+        if keep.any():
+            self._last_bin[key] = int(bins[keep][-1])
+        return np.flatnonzero(keep)

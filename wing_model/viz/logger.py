@@ -28,7 +28,7 @@ from scipy.spatial.transform import Rotation
 from wing_model.interfaces.diagnostics import level_of
 from wing_model.viz import entities as ent
 from wing_model.viz.browser import BROWSER_MESH_RATE_HZ, BrowserTee
-from wing_model.viz.buffer import ColumnBuffer, TIMELINE
+from wing_model.viz.buffer import ColumnBuffer, PeriodDecimator, TIMELINE
 from wing_model.viz.decode import Columns, decode_batch
 from wing_model.viz.entities import DOFS, JOINT_INDEX
 from wing_model.viz.geometry import point_in_body, SIDES, wing_to_body, WingGeometry
@@ -90,7 +90,7 @@ class RunLogger:
         self.rec = recording
         self.streams = [r for r in (recording, browser) if r is not None]
         self.geometry = geometry
-        self.mesh_period_ns = max(1, int(round(1e9 / mesh_rate_hz)))
+        self.mesh = PeriodDecimator(round(1e9 / mesh_rate_hz))
         self.force_scale = float(force_scale)
         self.routes = routes
         full = None
@@ -99,7 +99,6 @@ class RunLogger:
         self.buffer = full if browser is None else BrowserTee(full, browser, browser_mesh_rate_hz)
         self.overview = Overview(self.buffer, max(1, int(round(overview_s * 1e9))))
         self.counts: dict[str, int] = {}
-        self._last_bin: dict[str, int] = {}
         self._pose_t = np.zeros(0, dtype=np.int64)
         self._pose_q = np.zeros((0, 2, 3))
         self._pending: list[
@@ -157,16 +156,6 @@ class RunLogger:
         self.buffer.append(path, rr.Scalars, t_ns, scalars=values)
         self.overview.add(path, t_ns, values)
 
-    def _decimate(self, key: str, t_ns: np.ndarray) -> np.ndarray:
-        """Return the first sample index of each new mesh period (independent of batching)."""
-        bins = t_ns // self.mesh_period_ns
-        keep = np.ones(len(bins), dtype=bool)
-        keep[1:] = bins[1:] != bins[:-1]
-        keep &= bins > self._last_bin.get(key, -1)
-        if keep.any():
-            self._last_bin[key] = int(bins[keep][-1])
-        return np.flatnonzero(keep)
-
     def _set_time(self, t_ns: int) -> None:
         for rec in self.streams:
             rec.set_time(TIMELINE, duration=np.timedelta64(int(t_ns), 'ns'))
@@ -190,7 +179,7 @@ class RunLogger:
         q = self._sides(cols.positions)
         for k, dof in enumerate(DOFS):
             self._scalars(ent.ANGLE[dof], t, q[:, :, k])
-        idx = self._decimate('pose', t)
+        idx = self.mesh.keep('pose', t)
         if len(idx):
             tips = []
             for s, side in enumerate(SIDES):
@@ -235,7 +224,7 @@ class RunLogger:
         self._scalars(f'{ent.FLUID_FORCE}/{name}', t, f)
         self._scalars(f'{ent.THRUST}/{name}', t, f[:, 0])
         if anchor is not None:
-            idx = self._decimate(f'wrench/{name}', t)
+            idx = self.mesh.keep(f'wrench/{name}', t)
             if len(idx):
                 self._pending.append((t[idx], f[idx], name, anchor))
                 self._resolve_arrows()
@@ -319,7 +308,7 @@ class RunLogger:
         t, z = cols.t, cols.z
         self._scalars(ent.SPEED, t, cols.vx)
         self._scalars(ent.DEPTH, t, -z)
-        idx = self._decimate('surface', t)
+        idx = self.mesh.keep('surface', t)
         if len(idx):
             # altitude z above the surface -> the surface is z below the body origin (+Z is down)
             translation = np.stack([np.zeros(len(idx)), np.zeros(len(idx)), z[idx]], axis=1)
