@@ -10,6 +10,7 @@ Grid, order, in-flight window, first stamp, tolerance, and its use through Input
 from __future__ import annotations
 
 import pytest
+from wing_model.errors import ConfigError
 from wing_model.interfaces import stamp_gate, validation
 from wing_model.interfaces.stamp_gate import StampGate
 from wing_model.interfaces.stamps import seconds_to_ns
@@ -123,6 +124,19 @@ def test_from_parameters_and_argv(tmp_path):
     g = stamp_gate.from_argv(argv, '/ns')
     assert (g.window, g.samples_per_message) == (3, 180)
     assert stamp_gate.from_argv(['node']) is None
+
+
+def test_from_argv_reports_unusable_generator_chunking_as_a_config_error(tmp_path):
+    # a consumer node reads the generator's entry before the generator can refuse it: its own
+    # error must be one line (ConfigError), not a ValueError traceback
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text(
+        '/**/kinematics_generator:\n  ros__parameters:\n    max_chunks_in_flight: 3\n'
+        '    samples_per_message: 40\n    sample_rate: -5.0\n'
+    )
+    argv = ['node', '--ros-args', '--params-file', str(bad)]
+    with pytest.raises(ConfigError, match=r'kinematics_generator.*sample_rate must be > 0'):
+        stamp_gate.from_argv(argv)
 
 
 def test_validator_counts_gate_rejections_per_topic_and_kind(gate):

@@ -64,6 +64,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 import math
 
+from wing_model.errors import ConfigError
 from wing_model.interfaces import qos
 from wing_model.interfaces.parameter_files import (
     fully_qualified_name,
@@ -308,6 +309,13 @@ def from_argv(
     (its ``--params-file`` files, as every graph node gets config/graph.yaml): the generator's
     chunking from its entry; None if the files do not give it.
     """
-    return StampGate.from_parameters(
-        generator_parameters(argv, namespace, generator_node), **options
-    )
+    try:
+        return StampGate.from_parameters(
+            generator_parameters(argv, namespace, generator_node), **options
+        )
+    except ValueError as exc:
+        # the generator rejects the same values in its own parameter callback; a consumer that
+        # reads them first must say so in one line too, not crash
+        raise ConfigError(
+            f'{generator_node}: --params-file gives the generator unusable chunking: {exc}'
+        ) from None
