@@ -36,6 +36,10 @@ from wing_model.physics.kinematics import (
     wing_angular_acceleration,
     wing_angular_velocity,
 )
+from wing_model.physics.lift_deficiency import (
+    IndicialLiftDeficiency,
+    PeriodicLiftDeficiency,
+)
 from wing_model.physics.performance import (
     cycle_mean,
     cycle_performance,
@@ -45,9 +49,12 @@ from wing_model.physics.performance import (
     POWER_MODES,
 )
 from wing_model.physics.wing import (
+    check_hydro_model,
     CoreLoads,
+    DEFAULT_HYDRO_MODEL,
     DEFAULT_RETRACTION_MODEL,
     evaluate_wing,
+    HYDRO_MODELS,
     mirror_to_port,
     RETRACTION_MODELS,
     wing_core,
@@ -56,21 +63,26 @@ from wing_model.physics.wing import (
 )
 
 __all__ = [
+    'DEFAULT_HYDRO_MODEL',
     'DEFAULT_PITCH_AXIS',
     'DEFAULT_POWER_MODE',
     'DEFAULT_RETRACTION_MODEL',
+    'HYDRO_MODELS',
     'POWER_MODES',
     'RETRACTION_MODELS',
     'CoreLoads',
     'CyclePerformance',
     'ElementFlow',
+    'IndicialLiftDeficiency',
     'JointKinematics',
+    'PeriodicLiftDeficiency',
     'WingLoads',
     'added_mass_inertia',
     'added_pitch_inertia',
     'body_angular_acceleration',
     'body_angular_velocity',
     'body_inertia',
+    'check_hydro_model',
     'cycle_mean',
     'cycle_performance',
     'cycle_times',

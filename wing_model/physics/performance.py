@@ -17,10 +17,13 @@ from typing import NamedTuple
 import numpy as np
 from wing_model.physics.inertia import DEFAULT_PITCH_AXIS
 from wing_model.physics.kinematics import sin_cos
+from wing_model.physics.lift_deficiency import PeriodicLiftDeficiency
 from wing_model.physics.scratch import fresh, Scratch
 from wing_model.physics.wing import (
     check_elements,
+    check_hydro_model,
     check_retraction_model,
+    DEFAULT_HYDRO_MODEL,
     DEFAULT_RETRACTION_MODEL,
     wing_core_components,
 )
@@ -101,6 +104,7 @@ def cycle_performance(
     pitch_axis=DEFAULT_PITCH_AXIS,
     added_pitch=True,
     retraction_model=DEFAULT_RETRACTION_MODEL,
+    hydro_model=DEFAULT_HYDRO_MODEL,
     workers=None,
 ) -> CyclePerformance:
     """
@@ -142,6 +146,9 @@ def cycle_performance(
         as in
         :func:`~wing_model.physics.wing.evaluate_wing` (retraction_model "fold", the default,
         or "sweep").
+    hydro_model
+        "paper" (default) or "unsteady" (docs/model.md §15): under "unsteady" the lift deficiency
+        is the exact per-harmonic C(n k) of the periodic wake (PeriodicLiftDeficiency).
     workers
         threads over batch chunks of 2**15 design-samples (numpy releases the GIL);
         default None = one per CPU. Batches of one chunk (up to 1024 designs at 64 steps)
@@ -154,6 +161,7 @@ def cycle_performance(
     """
     _validate(n_steps, n_elements, power_mode)
     check_retraction_model(retraction_model)
+    unsteady = check_hydro_model(hydro_model) == 'unsteady'
     if workers is not None and (int(workers) != workers or workers < 1):
         raise ValueError(
             f'workers={workers!r} is invalid: use None (one thread per CPU) or an integer >= 1'
@@ -245,6 +253,12 @@ def cycle_performance(
             pitch_axis=a,
             added_pitch=added_pitch,
             retraction_model=retraction_model,
+            hydro_model=hydro_model,
+            # time-major samples of the first half period when n_eval < n_steps (half-wave
+            # symmetry holds for the normal flow too: it has odd harmonics only)
+            lift_deficiency=(
+                PeriodicLiftDeficiency(f, axis=0, half_wave=n_eval < n_steps) if unsteady else None
+            ),
             take=take,
         )
         means = []

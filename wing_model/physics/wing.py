@@ -37,11 +37,17 @@ from wing_model.physics.kinematics import (
     to_body,
 )
 from wing_model.physics.scratch import fresh, give
+from wing_model.physics.unsteady_loads import apparent_camber_force, suction_correction
 
 #: How retraction β enters the blade elements (docs/model.md §5): "fold" (the paper's folded wing:
 #: streamwise strips over the projected semi-span s cos β) or "sweep" (the tip rotated aft by β)
 RETRACTION_MODELS = ('fold', 'sweep')
 DEFAULT_RETRACTION_MODEL = 'fold'
+#: The hydrodynamic model of the blade elements (docs/model.md §15): "paper" (quasi-steady
+#: harmonic lift and drag laws, eqs 4-7) or "unsteady" (Theodorsen's lift deficiency on the
+#: circulatory part, leading-edge suction in attached flow, the stream's non-circulatory force)
+HYDRO_MODELS = ('paper', 'unsteady')
+DEFAULT_HYDRO_MODEL = 'paper'
 
 
 class WingLoads(NamedTuple):
@@ -67,6 +73,19 @@ def check_retraction_model(retraction_model) -> str:
             f'of {", ".join(RETRACTION_MODELS)}'
         )
     return retraction_model
+
+
+def check_hydro_model(hydro_model) -> str:
+    """
+    ``hydro_model`` if it is one of :data:`HYDRO_MODELS`.
+
+    Else ValueError naming the allowed values.
+    """
+    if hydro_model not in HYDRO_MODELS:
+        raise ValueError(
+            f'hydro_model={hydro_model!r} is invalid: use one of {", ".join(HYDRO_MODELS)}'
+        )
+    return hydro_model
 
 
 def _fluid_inertia(s, c, rho, n_elements, a, sb, cb, fold, added_pitch):
@@ -177,6 +196,8 @@ def wing_core_components(
     pitch_axis=DEFAULT_PITCH_AXIS,
     added_pitch=True,
     retraction_model=DEFAULT_RETRACTION_MODEL,
+    hydro_model=DEFAULT_HYDRO_MODEL,
+    lift_deficiency=None,
     take=None,
 ):
     """
@@ -197,8 +218,12 @@ def wing_core_components(
         β).
     semi_span, chord, forward_speed, fluid_density, cl_max, cd_max, wing_thickness, wing_density
         design parameters as in :func:`evaluate_wing` (SI units).
-    n_elements, added_mass, gyroscopic, pitch_axis, added_pitch, retraction_model
+    n_elements, added_mass, gyroscopic, pitch_axis, added_pitch, retraction_model, hydro_model
         options as in :func:`evaluate_wing`.
+    lift_deficiency
+        under ``unsteady``: the operator C[·] of the wake (a
+        :class:`~wing_model.physics.lift_deficiency.PeriodicLiftDeficiency` or
+        :class:`~wing_model.physics.lift_deficiency.IndicialLiftDeficiency` for this layout).
     take
         optional factory of work arrays of the broadcast shape
         (a :class:`~wing_model.physics.scratch.Scratch`, for chunked loops); None allocates.
@@ -213,6 +238,12 @@ def wing_core_components(
     """
     n_elements = check_elements(n_elements)
     fold = check_retraction_model(retraction_model) == 'fold'
+    unsteady = check_hydro_model(hydro_model) == 'unsteady'
+    if unsteady and lift_deficiency is None:
+        raise ValueError(
+            "hydro_model='unsteady' needs lift_deficiency= (a PeriodicLiftDeficiency for one "
+            'period of samples, an IndicialLiftDeficiency for a stream)'
+        )
     (ox, oy, oz), (ax, ay, az) = angular_components(st, ct, sb, cb, rate, accel, take=take)
     s = np.asarray(semi_span, dtype=float)
     c = np.asarray(chord, dtype=float)
@@ -247,9 +278,15 @@ def wing_core_components(
         a_z,
         np.multiply(o_x, -span, out=fresh(take)),
     )
-    force, moment = linear_flow_loads(
-        *flow, xi, span, c, x_cp, fluid_density, cl_max, cd_max, take=take
-    )
+    if unsteady:
+        force, moment = _unsteady_loads(
+            flow, o_x, o_y, (ex, ey, ez) if not fold else (ct, 0.0, ez), xi, span, c, x_cp, U,
+            fluid_density, cl_max, cd_max, lift_deficiency,
+        )
+    else:
+        force, moment = linear_flow_loads(
+            *flow, xi, span, c, x_cp, fluid_density, cl_max, cd_max, take=take
+        )
     give(take, *flow)
     if fold:  # back to wing axes: v_wing = R_β v_pitched
         give(take, o_x, o_y)
@@ -305,6 +342,29 @@ def wing_core_components(
     return (ex, ey, ez), force, moment, torque
 
 
+def _unsteady_loads(
+    flow, o_x, o_y, roll_axis, xi, span, c, x_cp, U, rho, cl_max, cd_max, lift_deficiency
+):
+    """
+    Strip-axis force and root moment of the ``unsteady`` model (docs/model.md §15).
+
+    The harmonic law at the lift-deficient three-quarter-chord normal flow, at the quarter chord,
+    plus the suction hand-over and the stream's non-circulatory force (unsteady_loads.py).
+    """
+    a_x, b_x, a_z, b_z = flow
+    half = 0.5 * c
+    three_quarter = x_cp - half  # chordwise position of the three-quarter chord, m
+    a_c, b_c = lift_deficiency((a_z - o_y * half, b_z), U / half)
+    (fx, _, fz), (mx, my, mz) = linear_flow_loads(
+        a_x, b_x, a_c, b_c, xi, span, c, x_cp, rho, cl_max, cd_max
+    )
+    dfx, dmz = suction_correction(a_x, b_x, a_c, b_c, o_y, xi, span, c, rho, cl_max, cd_max)
+    ex, ey, _ = roll_axis
+    e_z_rate = o_y * ex - o_x * ey  # d/dt of body X̂'s z component in the strip axes
+    fn = apparent_camber_force(U, e_z_rate, span, c, rho)
+    return (fx + dfx, 0.0, fz + fn), (mx + fn * (0.5 * span), my - three_quarter * fn, mz + dmz)
+
+
 def wing_core(
     kin: JointKinematics,
     semi_span,
@@ -322,6 +382,8 @@ def wing_core(
     pitch_axis=DEFAULT_PITCH_AXIS,
     added_pitch=True,
     retraction_model=DEFAULT_RETRACTION_MODEL,
+    hydro_model=DEFAULT_HYDRO_MODEL,
+    lift_deficiency=None,
 ) -> CoreLoads:
     """
     Wing-axis loads and joint torques without the body-axis transforms.
@@ -378,6 +440,8 @@ def wing_core(
         pitch_axis=a,
         added_pitch=added_pitch,
         retraction_model=retraction_model,
+        hydro_model=hydro_model,
+        lift_deficiency=lift_deficiency,
     )
     return CoreLoads(*(np.stack(np.broadcast_arrays(*p), axis=-1) for p in parts))
 
@@ -399,6 +463,8 @@ def evaluate_wing(
     pitch_axis=DEFAULT_PITCH_AXIS,
     added_pitch=True,
     retraction_model=DEFAULT_RETRACTION_MODEL,
+    hydro_model=DEFAULT_HYDRO_MODEL,
+    lift_deficiency=None,
 ) -> WingLoads:
     """
     Hydrodynamic and inertial loads on one starboard wing for any sampled joint trajectory.
@@ -439,6 +505,16 @@ def evaluate_wing(
         paper's folded wing: streamwise strips over the projected span s cos β, chord
         unchanged) or "sweep" (strips along the swept plate, seeing the chordwise flow U cos
         β).
+    hydro_model
+        the blade elements' hydrodynamics (docs/model.md §15): "paper" (default, the
+        quasi-steady harmonic laws) or "unsteady" (lift deficiency, leading-edge suction,
+        non-circulatory stream force).
+    lift_deficiency
+        required under "unsteady": an
+        :class:`~wing_model.physics.lift_deficiency.IndicialLiftDeficiency` (a stream: keep one
+        per wing and pass it every chunk, it carries the wake) or a
+        :class:`~wing_model.physics.lift_deficiency.PeriodicLiftDeficiency` (``kin`` samples
+        exactly one period, time axis -1).
 
     Returns
     -------
@@ -461,6 +537,8 @@ def evaluate_wing(
         pitch_axis=pitch_axis,
         added_pitch=added_pitch,
         retraction_model=retraction_model,
+        hydro_model=hydro_model,
+        lift_deficiency=lift_deficiency,
     )
     R = rotation_matrix(kin.angle)
     return WingLoads(
