@@ -11,8 +11,8 @@ oscillating airfoil", NACA Report 567 (1936); R. T. Jones, "The unsteady lift of
 aspect ratio", NACA Report 681 (1940), for the two-state approximation of Wagner's indicial
 function (Wagner, ZAMM 5, 1925). Pure numpy/scipy, no ROS import; every function broadcasts.
 
-Nothing here is wired into the blade-element model yet: these are the closed forms the unsteady
-option will be validated against (and the indicial constants it will carry across chunks).
+These are the closed forms the unsteady option (lift_deficiency.py, unsteady_loads.py) is
+validated against (test_physics_unsteady_model.py), and Jones's classical lag constants.
 """
 
 from __future__ import annotations

@@ -27,6 +27,7 @@ Vectorised over (..., ) rows and E elements; no ROS import.
 from __future__ import annotations
 
 import numpy as np
+from wing_model.physics.blade_element import linear_flow_loads
 
 #: effective incidence (rad) up to which the leading-edge suction is full, and from which none
 SUCTION_HANDOVER = (np.radians(10.0), np.radians(20.0))
@@ -184,3 +185,51 @@ def apparent_camber_force(forward_speed, roll_axis_rate_z, semi_span, chord, flu
     """
     b = 0.5 * np.asarray(chord, dtype=float)
     return (np.pi * fluid_density) * b * b * semi_span * (-forward_speed) * roll_axis_rate_z
+
+
+def unsteady_strip_loads(
+    flow, o_x, o_y, roll_axis, xi, span, c, x_cp, U, rho, cl_max, cd_max, lift_deficiency
+):
+    """
+    Return the strip-axis force and root moment of the ``unsteady`` model (docs/model.md §15).
+
+    The harmonic law at the lift-deficient three-quarter-chord normal flow, at the quarter chord
+    (:func:`~wing_model.physics.blade_element.linear_flow_loads`), plus
+    :func:`suction_correction` and :func:`apparent_camber_force`.
+
+    Parameters
+    ----------
+    flow
+        (a_x, b_x, a_z, b_z): the quarter-chord flow w = a + b ξ of the strips, m/s, each (...).
+    o_x, o_y
+        strip-axis angular velocity components, rad/s, (...).
+    roll_axis
+        (e_x, e_y, e_z): body X̂ in the strip axes, (...) or scalars.
+    xi
+        element midpoints r_j / s, (E,).
+    span, c, x_cp
+        strip span, chord, quarter-chord position aft of the pitch axis (negative aft), m.
+    U
+        forward speed, m/s.
+    rho, cl_max, cd_max
+        fluid density (kg/m^3) and harmonic-law maxima.
+    lift_deficiency
+        the wake operator C[·] (lift_deficiency.py) for this array layout.
+
+    Returns
+    -------
+        ((F_x, 0.0, F_z), (M_x, M_y, M_z)) in the strip axes, N and N m.
+
+    """
+    a_x, b_x, a_z, b_z = flow
+    half = 0.5 * c
+    three_quarter = x_cp - half  # chordwise position of the three-quarter chord, m
+    a_c, b_c = lift_deficiency((a_z - o_y * half, b_z), U / half)
+    (fx, _, fz), (mx, my, mz) = linear_flow_loads(
+        a_x, b_x, a_c, b_c, xi, span, c, x_cp, rho, cl_max, cd_max
+    )
+    dfx, dmz = suction_correction(a_x, b_x, a_c, b_c, o_y, xi, span, c, rho, cl_max, cd_max)
+    ex, ey, _ = roll_axis
+    e_z_rate = o_y * ex - o_x * ey  # d/dt of body X̂'s z component in the strip axes
+    fn = apparent_camber_force(U, e_z_rate, span, c, rho)
+    return (fx + dfx, 0.0, fz + fn), (mx + fn * (0.5 * span), my - three_quarter * fn, mz + dmz)

@@ -37,7 +37,7 @@ from wing_model.physics.kinematics import (
     to_body,
 )
 from wing_model.physics.scratch import fresh, give
-from wing_model.physics.unsteady_loads import apparent_camber_force, suction_correction
+from wing_model.physics.unsteady_loads import unsteady_strip_loads
 
 #: How retraction β enters the blade elements (docs/model.md §5): "fold" (the paper's folded wing:
 #: streamwise strips over the projected semi-span s cos β) or "sweep" (the tip rotated aft by β)
@@ -279,7 +279,7 @@ def wing_core_components(
         np.multiply(o_x, -span, out=fresh(take)),
     )
     if unsteady:
-        force, moment = _unsteady_loads(
+        force, moment = unsteady_strip_loads(
             flow, o_x, o_y, (ex, ey, ez) if not fold else (ct, 0.0, ez), xi, span, c, x_cp, U,
             fluid_density, cl_max, cd_max, lift_deficiency,
         )
@@ -340,29 +340,6 @@ def wing_core_components(
     torque = (t_roll, t_pitch, hz)
     give(take, tmp, tmp2, ox, oy, oz, ax, ay, az)
     return (ex, ey, ez), force, moment, torque
-
-
-def _unsteady_loads(
-    flow, o_x, o_y, roll_axis, xi, span, c, x_cp, U, rho, cl_max, cd_max, lift_deficiency
-):
-    """
-    Strip-axis force and root moment of the ``unsteady`` model (docs/model.md §15).
-
-    The harmonic law at the lift-deficient three-quarter-chord normal flow, at the quarter chord,
-    plus the suction hand-over and the stream's non-circulatory force (unsteady_loads.py).
-    """
-    a_x, b_x, a_z, b_z = flow
-    half = 0.5 * c
-    three_quarter = x_cp - half  # chordwise position of the three-quarter chord, m
-    a_c, b_c = lift_deficiency((a_z - o_y * half, b_z), U / half)
-    (fx, _, fz), (mx, my, mz) = linear_flow_loads(
-        a_x, b_x, a_c, b_c, xi, span, c, x_cp, rho, cl_max, cd_max
-    )
-    dfx, dmz = suction_correction(a_x, b_x, a_c, b_c, o_y, xi, span, c, rho, cl_max, cd_max)
-    ex, ey, _ = roll_axis
-    e_z_rate = o_y * ex - o_x * ey  # d/dt of body X̂'s z component in the strip axes
-    fn = apparent_camber_force(U, e_z_rate, span, c, rho)
-    return (fx + dfx, 0.0, fz + fn), (mx + fn * (0.5 * span), my - three_quarter * fn, mz + dmz)
 
 
 def wing_core(
