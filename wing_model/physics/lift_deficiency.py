@@ -22,7 +22,6 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-from scipy.signal import lfilter
 from wing_model.physics.unsteady import theodorsen
 
 #: A five-lag fit of Theodorsen's C(k): C ~= 1 - Σ A_i i k / (i k + β_i), i.e. Wagner's function
@@ -159,10 +158,13 @@ class IndicialLiftDeficiency:
 
     C[x] = (1 - Σ A_i) x + Σ A_i z_i with ż_i = λ_i (x - z_i), λ_i = β_i U / b (the lag form of
     :data:`WAGNER_FIT`). Each step is exact for an input linear between samples (first-order hold),
-    so the chunking does not change the answer. The first call starts from rest in the sense of a
-    steady history (z_i = x at the first sample), so a constant input gives its quasi-steady value
-    at once. Time runs along the last axis; the other axes (the batch) must keep their shape from
-    call to call.
+    so the chunking does not change the answer. The first call starts from a steady history (z_i =
+    x at the first sample), so a constant input gives its quasi-steady value at once. Time runs
+    along the last axis; the other axes (the batch) must keep their shape from call to call (a new
+    shape starts a new history).
+
+    A chunk of T samples is one matrix product: the recursion's response to the previous sample,
+    the chunk and the lag states, tabulated once per (U / b, T) (a stream keeps both for a gait).
 
     Parameters
     ----------
@@ -173,16 +175,53 @@ class IndicialLiftDeficiency:
 
     """
 
+    _CACHE_SIZE = 32  # (rate, T) operators kept: a mission has a few gaits and chunk lengths
+    _BLOCK = 256  # longest chunk done as one product (the operator is T x T); longer ones in parts
+
     def __init__(self, sample_period: float, lags=WAGNER_FIT):
         if not (np.isfinite(sample_period) and sample_period > 0):
             raise ValueError(f'sample_period must be > 0 s, got {sample_period!r}')
         self.sample_period = float(sample_period)
         self.lags = tuple((float(a), float(b)) for a, b in lags)
-        self._state = None  # per signal: (last input (...,), lag states (n_lags, ...))
+        self._operators: dict = {}
+        self._state = None  # (batch shape, last inputs (S, rows), lag states (S, rows, n_lags))
 
     def reset(self) -> None:
         """Forget the wake: the next chunk starts from a steady history again."""
         self._state = None
+
+    def _operator(self, rate: float, n: int):
+        """(M, P, Z, D): output and end-state maps of one chunk of n samples at U / b = rate."""
+        key = (rate, n)
+        op = self._operators.get(key)
+        if op is not None:
+            return op
+        amplitudes = np.array([a for a, _ in self.lags])
+        m = np.zeros((n, n + 1))
+        m[:, 1:] = np.eye(n) * (1.0 - amplitudes.sum())
+        from_state = np.empty((n, len(self.lags)))
+        end = np.empty((len(self.lags), n + 1))
+        decay = np.empty(len(self.lags))
+        for i, (a, beta) in enumerate(self.lags):
+            h = beta * rate * self.sample_period
+            e = np.exp(-h)
+            g = -np.expm1(-h) / h if h > 0 else 1.0
+            b0, b1 = 1.0 - g, g - e
+            row = np.zeros(n + 1)  # z_n as a combination of [x_prev, x_0 .. x_{n-1}]
+            for k in range(n):
+                row *= e
+                row[k] += b1
+                row[k + 1] += b0
+                m[k] += a * row
+            end[i] = row
+            powers = e ** np.arange(1, n + 1)
+            from_state[:, i] = a * powers
+            decay[i] = powers[-1]
+        op = (m.T.copy(), from_state.T.copy(), end.T.copy(), decay)
+        if len(self._operators) >= self._CACHE_SIZE:
+            self._operators.pop(next(iter(self._operators)))
+        self._operators[key] = op
+        return op
 
     def __call__(self, signals, convective_rate):
         """
@@ -201,35 +240,35 @@ class IndicialLiftDeficiency:
             list of arrays of shape (..., T).
 
         """
-        xs = [np.asarray(x, dtype=float) for x in signals]
-        shape = xs[0].shape
-        batch = shape[:-1]
-        rate = np.broadcast_to(np.asarray(convective_rate, dtype=float), batch + (1,))[..., 0]
-        if self._state is None or self._state[0][0].shape != batch:
-            self._state = [(x[..., 0].copy(), np.repeat(x[None, ..., 0], len(self.lags), 0))
-                           for x in xs]
+        xs = np.stack([np.asarray(x, dtype=float) for x in signals])
+        if xs.shape[-1] > self._BLOCK:  # the answer does not depend on the chunking
+            parts = [
+                self(list(xs[..., i:i + self._BLOCK]), convective_rate)
+                for i in range(0, xs.shape[-1], self._BLOCK)
+            ]
+            return [np.concatenate(p, axis=-1) for p in zip(*parts, strict=True)]
+        n_sig, shape = xs.shape[0], xs.shape[1:]
+        batch, n = shape[:-1], shape[-1]
         rows = int(np.prod(batch))
-        flat_rate = rate.reshape(rows)
-        rates, groups = np.unique(flat_rate, return_inverse=True)
-        out, new_state = [], []
-        for x, (last, z) in zip(xs, self._state, strict=True):
-            x2 = x.reshape(rows, shape[-1])
-            last2 = last.reshape(rows)
-            z2 = z.reshape(len(self.lags), rows)
-            y = (1.0 - sum(a for a, _ in self.lags)) * x2
-            z_end = np.empty_like(z2)
-            for g, lam_unit in enumerate(rates):
-                sel = groups == g
-                for i, (a, beta) in enumerate(self.lags):
-                    h = beta * lam_unit * self.sample_period
-                    e = np.exp(-h)
-                    gfac = -np.expm1(-h) / h if h > 0 else 1.0
-                    b0, b1 = 1.0 - gfac, gfac - e
-                    zi = (b1 * last2[sel] + e * z2[i, sel])[:, None]
-                    zs, _ = lfilter([b0, b1], [1.0, -e], x2[sel], axis=-1, zi=zi)
-                    y[sel] += a * zs
-                    z_end[i, sel] = zs[:, -1]
-            out.append(y.reshape(shape))
-            new_state.append((x2[:, -1].reshape(batch).copy(), z_end.reshape(z.shape)))
-        self._state = new_state
-        return out
+        x = xs.reshape(n_sig, rows, n)
+        rate = np.broadcast_to(np.asarray(convective_rate, dtype=float), batch + (1,))
+        rate = rate.reshape(rows)
+        if self._state is None or self._state[0] != (n_sig,) + batch:
+            self._state = (
+                (n_sig,) + batch,
+                x[:, :, 0].copy(),
+                np.repeat(x[:, :, :1], len(self.lags), axis=2),
+            )
+        _, last, lag_state = self._state
+        extended = np.concatenate([last[:, :, None], x], axis=2)
+        out = np.empty_like(x)
+        new_state = np.empty_like(lag_state)
+        rates, groups = np.unique(rate, return_inverse=True)
+        for g, r in enumerate(rates):
+            m, from_state, end, decay = self._operator(float(r), n)
+            sel = slice(None) if rates.size == 1 else (groups == g)
+            ext, z = extended[:, sel], lag_state[:, sel]
+            out[:, sel] = ext @ m + z @ from_state
+            new_state[:, sel] = ext @ end + z * decay
+        self._state = ((n_sig,) + batch, x[:, :, -1].copy(), new_state)
+        return list(out.reshape((n_sig,) + shape))
