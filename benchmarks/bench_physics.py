@@ -14,9 +14,11 @@ of the grid (its per-design time is extrapolated to the grid; one design is one 
 starts threads); its results must equal the batch's within 1e-9 relative before anything is
 printed. Each repeat times the batch (single thread and one thread per CPU, the default) and the
 single loop back to back, so that machine load hits both alike; the figures reported are medians
-over the repeats, with the load average before and after.
+over the repeats, with the load average before and after. ``--hydro-model`` picks the blade-element
+hydrodynamics (``paper``, the default, or ``unsteady``: Theodorsen's lift deficiency per harmonic).
 
     python benchmarks/bench_physics.py [--json] [--repeat N] [--single-subset N]
+        [--hydro-model paper|unsteady]
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ import platform
 import time
 
 import numpy as np
-from wing_model.physics import cycle_performance
+from wing_model.physics import cycle_performance, DEFAULT_HYDRO_MODEL, HYDRO_MODELS
 
 WATER = {
     'fluid_density': 1025.0,
@@ -51,7 +53,7 @@ def fig6_grid():
     )
 
 
-def run_batch(U, f, phi0, th0, workers=1):
+def run_batch(U, f, phi0, th0, workers=1, hydro_model=DEFAULT_HYDRO_MODEL):
     return cycle_performance(
         0.4,
         0.1,
@@ -65,6 +67,7 @@ def run_batch(U, f, phi0, th0, workers=1):
         n_steps=64,
         n_elements=20,
         workers=workers,
+        hydro_model=hydro_model,
     )
 
 
@@ -98,7 +101,14 @@ def main(argv=None) -> int:
     parser.add_argument(
         '--single-subset', type=int, default=300, help='designs timed one call each (>= 200)'
     )
+    parser.add_argument(
+        '--hydro-model',
+        choices=HYDRO_MODELS,
+        default=DEFAULT_HYDRO_MODEL,
+        help=f'blade-element hydrodynamics (default {DEFAULT_HYDRO_MODEL})',
+    )
     args = parser.parse_args(argv)
+    hydro = args.hydro_model
     U, f, phi0, th0 = fig6_grid()
     n = U.size
     rng = np.random.default_rng(0)
@@ -106,14 +116,19 @@ def main(argv=None) -> int:
     load_before = os.getloadavg()
 
     def single_loop():
-        return [run_batch(U.flat[i], f.flat[i], phi0.flat[i], th0.flat[i], workers=1) for i in idx]
+        return [
+            run_batch(U.flat[i], f.flat[i], phi0.flat[i], th0.flat[i], hydro_model=hydro)
+            for i in idx
+        ]
 
-    perf = run_batch(U, f, phi0, th0)  # warm-up
+    perf = run_batch(U, f, phi0, th0, hydro_model=hydro)  # warm-up
     check_equal(perf, single_loop(), idx)
     rows = []
     for _ in range(max(1, args.repeat)):
-        perf, wall, cpu = _timed(lambda: run_batch(U, f, phi0, th0, workers=1))
-        perf_t, wall_t, _ = _timed(lambda: run_batch(U, f, phi0, th0, workers=None))
+        perf, wall, cpu = _timed(lambda: run_batch(U, f, phi0, th0, hydro_model=hydro))
+        perf_t, wall_t, _ = _timed(
+            lambda: run_batch(U, f, phi0, th0, workers=None, hydro_model=hydro)
+        )
         singles, wall_s, cpu_s = _timed(single_loop)
         rows.append((wall, cpu, wall_t, wall_s / len(idx), cpu_s / len(idx)))
     check_equal(perf, singles, idx)
@@ -124,6 +139,7 @@ def main(argv=None) -> int:
     ratios_t = [r[3] * n / r[2] for r in rows]
     result = {
         'designs': int(n),
+        'hydro_model': hydro,
         'n_steps': 64,
         'n_elements': 20,
         'repeats': len(rows),
@@ -149,7 +165,7 @@ def main(argv=None) -> int:
     }
     print(
         f'Fig 6 grid: {n} designs x 64 steps x 20 elements, inertia + '
-        f'added mass; medians of {len(rows)} repeats'
+        f'added mass, hydro model {hydro}; medians of {len(rows)} repeats'
     )
     print(f'load average before {load_before[0]:.2f}, after {load_after[0]:.2f} (1 min)')
     print(

@@ -20,6 +20,7 @@
       k_induced: 1.2         # induced drag factor (Pennycuick, Flight)
       power_mode: net        # net: mean of signed power; positive: negative power is not recovered
       retraction_model: fold # fold: the paper's folded wing (span s cos beta); sweep: tip rotated aft
+      hydro_model: paper     # paper: quasi-steady blade elements (eqs 6-7); unsteady: Theodorsen/Wagner lift deficiency
       profile_power: paper   # paper: eq 24 (grows as U^3); pennycuick: constant (8.4/AR) P_am (Flight)
     environment:
       rho_water: 1025.0      # kg/m^3, sea water (ITTC 2011)

@@ -29,13 +29,14 @@ from wing_model.interfaces.parameter_files import (  # noqa: F401
 from wing_model.paths import config_file
 from wing_model.physics.aerial import PROFILE_POWER_MODELS
 from wing_model.physics.performance import POWER_MODES
-from wing_model.physics.wing import RETRACTION_MODELS
+from wing_model.physics.wing import HYDRO_MODELS, RETRACTION_MODELS
 
 DEFAULTS_FILE = 'guillemot.yaml'
 #: Model keys whose value is one word out of a fixed set (the physics layer defines each set once).
 CHOICES: dict[str, tuple[str, ...]] = {
     'power_mode': POWER_MODES,
     'retraction_model': RETRACTION_MODELS,
+    'hydro_model': HYDRO_MODELS,
     'profile_power': PROFILE_POWER_MODELS,
 }
 
@@ -310,6 +311,7 @@ class Model:
     retraction_model: (
         str  #: "fold" (the paper's folded wing) or "sweep" (tip rotated aft), docs/model.md §5
     )
+    hydro_model: str  #: "paper" (quasi-steady) or "unsteady" (lift deficiency), docs/model.md §15
     profile_power: (
         str  #: "paper" (eq 24, P ∝ U³) or "pennycuick" (constant, Flight), docs/model.md §12
     )
@@ -399,6 +401,7 @@ def load_defaults(path) -> Defaults:
             'k_induced',
             'power_mode',
             'retraction_model',
+            'hydro_model',
             'profile_power',
         ),
         path,

@@ -9,7 +9,7 @@ import argparse
 import json
 import math
 
-from wing_model.cli.model_options import add_model_flags, apply_model_flags
+from wing_model.cli.model_options import add_model_flags, apply_model_flags, AQUATIC
 from wing_model.config import LIMITS, load_defaults, POWER_MODES, require_choice
 from wing_model.paths import config_file
 
@@ -58,7 +58,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         help='net: mean signed shaft power; positive: negative power not recovered '
         f'({", ".join(POWER_MODES)})',
     )
-    add_model_flags(parser, 'retraction_model')
+    add_model_flags(parser, *AQUATIC)
     parser.add_argument(
         '--no-added-mass', action='store_true', help='leave out the added-mass inertia'
     )
@@ -80,7 +80,7 @@ def resolve_inputs(args) -> dict:
     defaults = apply_model_flags(
         args,
         load_defaults(args.params if args.params else config_file('guillemot.yaml')),
-        'retraction_model',
+        *AQUATIC,
     )
     vehicle, model, gait = defaults.vehicle, defaults.model, defaults.gait_water
     # SI fallbacks; a flag given in degrees is converted, a default stays exactly as loaded.
@@ -127,6 +127,7 @@ def resolve_inputs(args) -> dict:
         'n_elements': given['n_elements'],
         'power_mode': power_mode,
         'retraction_model': model.retraction_model,
+        'hydro_model': model.hydro_model,
         'added_mass': not args.no_added_mass,
         'added_pitch_inertia': not args.no_added_mass,
         'gyroscopic': not args.no_gyroscopic,
@@ -161,6 +162,7 @@ def evaluate(inputs: dict) -> dict:
         pitch_axis=inputs['pitch_axis_chords'],
         added_pitch=inputs['added_pitch_inertia'],
         retraction_model=inputs['retraction_model'],
+        hydro_model=inputs['hydro_model'],
     )
     result = {
         'thrust_N': float(perf.thrust),
@@ -194,7 +196,7 @@ def run(args) -> int:
         f'pitch {math.degrees(i["pitch_amplitude_rad"]):g} deg, phase '
         f'{math.degrees(i["phase_rad"]):g} deg, '
         f'{i["frequency_hz"]:g} Hz, {i["forward_speed_mps"]:g} m/s, power mode {i["power_mode"]}, '
-        f'retraction model {i["retraction_model"]}'
+        f'retraction model {i["retraction_model"]}, hydro model {i["hydro_model"]}'
     )
     rows = [
         ('mean thrust', result['thrust_N'], 'N'),

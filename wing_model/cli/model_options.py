@@ -5,10 +5,10 @@
 Command-line flags that override one-word model choices of the defaults file (``model.<key>``).
 
 One table for every subcommand that evaluates the wing, so a flag has the same name, help and check
-everywhere: ``--retraction-model fold|sweep`` (``aquatic``, ``chart``, ``mission-energy``,
-``optimize``, ``reproduce``) and ``--profile-power paper|pennycuick`` (``aerial``, ``chart``,
-``mission-energy``, ``optimize``, ``reproduce``). The allowed values are
-:data:`wing_model.config.CHOICES`.
+everywhere: ``--retraction-model fold|sweep`` and ``--hydro-model paper|unsteady``
+(``aquatic``, ``chart``, ``mission-energy``, ``optimize``, ``reproduce``) and ``--profile-power
+paper|pennycuick`` (``aerial``, ``chart``, ``mission-energy``, ``optimize``, ``reproduce``). The
+allowed values are :data:`wing_model.config.CHOICES`.
 """
 
 from __future__ import annotations
@@ -25,14 +25,22 @@ MODEL_FLAGS = {
         "projected span s cos beta) or sweep (tip rotated aft); default: the config's "
         'model.retraction_model',
     ),
+    'hydro_model': (
+        '--hydro-model',
+        "blade-element hydrodynamics: paper (quasi-steady, eqs 6-7) or unsteady (the wake's lift "
+        "deficiency: Theodorsen's C(k) per harmonic over a cycle, Wagner's indicial response in "
+        "the graph); default: the config's model.hydro_model",
+    ),
     'profile_power': (
         '--profile-power',
         'aerial profile power: paper (eq 24, grows as U^3) or pennycuick (constant (8.4/AR) P_am, '
         "Pennycuick's Flight); default: the config's model.profile_power",
     ),
 }
+#: the flags of the commands that evaluate the aquatic wing
+AQUATIC = ('retraction_model', 'hydro_model')
 #: the flags of the commands that evaluate both media (aquatic wing and aerial power)
-BOTH_MEDIA = ('retraction_model', 'profile_power')
+BOTH_MEDIA = (*AQUATIC, 'profile_power')
 
 
 def add_model_flags(parser, *keys: str) -> None:

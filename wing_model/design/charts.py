@@ -59,6 +59,7 @@ AQUATIC_OPTIONS = (
     'n_elements',
     'power_mode',
     'retraction_model',
+    'hydro_model',
 )  # used when present in the constants
 
 Progress = Callable[[int], object]  # called with the number of panels just finished (tqdm.update)
@@ -177,6 +178,7 @@ def chart_constants(defaults) -> dict:
         'n_elements': m.n_elements,
         'power_mode': m.power_mode,
         'retraction_model': m.retraction_model,
+        'hydro_model': m.hydro_model,
         'profile_power': m.profile_power,
     }
 
@@ -189,6 +191,7 @@ def _aquatic_note(constants: Mapping[str, float], physics_options: Mapping) -> s
         f'$\\rho$ = {merged["fluid_density"]:g} kg/m³, '
         f'power mode {merged.get("power_mode", "net")}, retraction '
         f'{merged.get("retraction_model", "fold")}, '
+        f'hydro model {merged.get("hydro_model", "paper")}, '
         'pitch leads roll by 90 deg, both wings'
     )
 

@@ -377,6 +377,7 @@ def evaluate_batch(
             n_elements=m.n_elements,
             power_mode=m.power_mode,
             retraction_model=m.retraction_model,
+            hydro_model=m.hydro_model,
         )
         cond_power = np.asarray(perf.power, dtype=float).reshape(len(keys), n_batch)
         cond_thrust = np.asarray(perf.thrust, dtype=float).reshape(len(keys), n_batch)

@@ -56,6 +56,7 @@ MODEL_KEYS = (
     'k_induced',
     'power_mode',
     'retraction_model',
+    'hydro_model',
     'profile_power',
 )
 PHASE_KEYS = ('name', 'medium', 'speed', 'duration', 'distance', 'gait', 'depth')
