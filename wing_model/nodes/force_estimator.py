@@ -11,6 +11,11 @@ Subscribes ``setpoints`` and ``odom``; publishes ``estimated_torques`` (the setp
 (window means) and ``fluid_wrench/total`` (chunk mean of both wings) and ``/diagnostics``
 (``<node>: inputs``). See docs/interfaces.md.
 
+Hydrodynamics ``model.hydro_model``: ``paper`` (quasi-steady) or ``unsteady``; under ``unsteady``
+one :class:`wing_model.physics.IndicialLiftDeficiency` carries the wake state from each chunk of
+the setpoint stream to the next (both wings share it: the port wing is the mirrored starboard one,
+evaluated in the same batch).
+
 Input validation (wing_model.interfaces.validation): a ``setpoints`` chunk that does not decode,
 lacks six joints x (positions, velocities, accelerations) in every point, holds a non-finite value,
 carries joint names other than those of the first accepted chunk, has non-increasing
@@ -44,11 +49,17 @@ import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from wing_model.errors import ConfigError
 from wing_model.interfaces import diagnostics, stamp_gate, trajectory_codec, validation
 from wing_model.nodes import common, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.flow import FlowTimeline, medium_of
-from wing_model.physics import evaluate_wing, JointKinematics, mirror_to_port
+from wing_model.physics import (
+    evaluate_wing,
+    IndicialLiftDeficiency,
+    JointKinematics,
+    mirror_to_port,
+)
 
 MEDIA = ('air', 'water')
 REQUIRED = ('positions', 'velocities', 'accelerations')
@@ -78,6 +89,7 @@ PARAMETERS = vehicle_parameters.constants(
     'model.cd_max',
     'model.n_elements',
     'model.retraction_model',
+    'model.hydro_model',
     'environment.rho_water',
     'environment.rho_air',
 ) + [
@@ -150,6 +162,7 @@ class ForceEstimator(Node):
         self._speed = float(v['forward_speed'])
         self._decimation = int(v['wrench_decimation'])
         self._wait_odom = bool(v['wait_for_odometry'])
+        self._hydro_model = v['model.hydro_model']
         self.add_on_set_parameters_callback(
             common.validating_callback(PARAMETERS, self._accept_changes)
         )
@@ -169,6 +182,8 @@ class ForceEstimator(Node):
         self.validator = validation.InputValidator()
         self._gate = stamp_gate.from_argv(sys.argv, self.get_namespace())
         self.validator.set_gate('setpoints', self._gate)
+        #: the wake state of the setpoint stream (None under the quasi-steady ``paper`` model)
+        self.lift_deficiency = self._make_lift_deficiency()
         self._sim_time = bool(self.get_parameter('use_sim_time').value)
         self.chunks = 0
         self.gaps = 0
@@ -178,7 +193,8 @@ class ForceEstimator(Node):
         flow = 'waiting for odom' if self._wait_odom else f'{self._medium} at {self._speed:g} m/s'
         self.get_logger().info(
             f'estimating loads of {v["model.n_elements"]} blade elements per wing '
-            f'(retraction model {v["model.retraction_model"]}); {flow}'
+            f'(retraction model {v["model.retraction_model"]}, hydro model '
+            f'{self._hydro_model}); {flow}'
         )
 
     def _accept_changes(self, params) -> str | None:
@@ -306,6 +322,8 @@ class ForceEstimator(Node):
             added_mass=v['added_mass'],
             gyroscopic=v['gyroscopic'],
             retraction_model=v['model.retraction_model'],
+            hydro_model=self._hydro_model,
+            lift_deficiency=self.lift_deficiency,
         )
         effort = loads.joint_torque.transpose(1, 0, 2).reshape(n, 6)
         out = trajectory_codec.encode(
@@ -316,6 +334,22 @@ class ForceEstimator(Node):
         )
         self._torque_pub.publish(out)
         self._publish_wrenches(traj, loads)
+
+    def _make_lift_deficiency(self) -> IndicialLiftDeficiency | None:
+        """
+        Return the one wake-state filter of the setpoint stream under ``unsteady`` (else None).
+
+        Its sample period is the generator's, ``1 / sample_rate`` of the chunking in the node's
+        parameter files (the stamp gate's); without that chunking ``unsteady`` is a ConfigError.
+        """
+        if self._hydro_model != 'unsteady':
+            return None
+        if self._gate is None:
+            raise ConfigError(
+                f"{self.get_name()}: parameter 'model.hydro_model' = {self._hydro_model!r} needs "
+                "the generator's sample_rate: pass the graph's --params-file config/graph.yaml"
+            )
+        return IndicialLiftDeficiency(sample_period=1.0 / self._gate.sample_rate)
 
     def _publish_wrenches(self, traj: trajectory_codec.Trajectory, loads) -> None:
         # index 0 of the batch is the port (left) wing, evaluated as a starboard wing then mirrored

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from rclpy.parameter import Parameter
 from wing_model.nodes import common
-from wing_model.physics import POWER_MODES, RETRACTION_MODELS
+from wing_model.physics import HYDRO_MODELS, POWER_MODES, RETRACTION_MODELS
 from wing_model.physics.aerial import PROFILE_POWER_MODELS
 
 P = common.ParameterSpec
@@ -72,6 +72,12 @@ _TABLE = [
         "How retraction enters the blade elements: 'fold' (the paper's folded "
         "wing, projected span s cos beta) or 'sweep' (tip rotated aft)",
         RETRACTION_MODELS,
+    ),
+    _choice(
+        'model.hydro_model',
+        "Blade-element hydrodynamics: 'paper' (quasi-steady, eqs 6-7) or 'unsteady' (the "
+        "wake's lift deficiency, Wagner's indicial response carried across chunks)",
+        HYDRO_MODELS,
     ),
     _choice(
         'model.power_mode',
