@@ -107,7 +107,8 @@ def rows(report_json) -> dict:
 def test_json_is_one_object_with_the_contract_keys_on_every_row(cli_fold):
     text, report, _, _ = cli_fold
     assert text.count('\n') == 1 and text.endswith('\n')  # exactly one JSON object, one line
-    assert set(report) == {'claims', 'inputs'}
+    # model_uncertainty: claims whose status differs by hydro model (test_reproduce_hydro_model.py)
+    assert set(report) == {'claims', 'inputs', 'model_uncertainty'}
     assert report['inputs']['retraction_model'] == 'fold'
     for row in report['claims']:
         assert set(row) == set(claims.CLAIM_KEYS), row

@@ -30,13 +30,16 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         'span, chord, mass and hull, the GA span against the '
         "guillemot's and each conclusion. Each row says how "
         'it was measured and which rule gives its status (reproduced, partly, not_reproduced). '
-        'See docs/reproduction.md.',
+        'Every claim is also stated under each other hydro model (--hydro-model); the claims '
+        'whose status changes are listed as model uncertainty. See docs/reproduction.md.',
     )
     parser.add_argument(
         '--json',
         action='store_true',
         help='print one JSON object {"claims": [{"id", "claim", "paper", "model", "status", '
-        '"reason"}, ...], "inputs": {...}}',
+        '"reason"}, ...], "inputs": {...}, "model_uncertainty": {"key", "models", '
+        '"claims_compared", "claims_differing", "rows": [{"id", "claim", "status", "model"}, '
+        '...]}} (model_uncertainty: the claims whose status differs between hydro models)',
     )
     parser.add_argument(
         '--out', metavar='DIR', help=f'write the report as a markdown table to DIR/{REPORT_FILE}'
@@ -62,6 +65,7 @@ def command_line(args) -> str:
     for flag, value in (
         ('--params', args.params),
         ('--retraction-model', args.retraction_model),
+        ('--hydro-model', args.hydro_model),
         ('--profile-power', args.profile_power),
         ('--seed', None if args.seed == '0' else args.seed),
         ('--out', args.out),
@@ -83,7 +87,8 @@ def run(args) -> int:
 
     from wing_model.design.reproduce import reproduce, step_names
 
-    bar = Progress('reproduce', len(step_names()), leave=False)
+    steps = step_names(hydro_model=defaults.model.hydro_model)
+    bar = Progress('reproduce', len(steps), leave=False)
     try:  # the report calls progress(name) after each step
         report = reproduce(defaults, seed=seed, progress=lambda name: bar.advance(1, name))
     finally:
@@ -111,8 +116,29 @@ def run(args) -> int:
         f'reproduced, {counts["partly"]} partly, '
         f'{counts["not_reproduced"]} not reproduced (retraction model '
         f'{defaults.model.retraction_model}, '
+        f'hydro model {defaults.model.hydro_model}, '
         f'profile power {defaults.model.profile_power})'
     )
+    print_uncertainty(report)
     if out is not None:
         print(out / REPORT_FILE)
     return 0
+
+
+def print_uncertainty(report) -> None:
+    """Print the model-uncertainty rows of ``report``: the claims whose status differs."""
+    if not report.compared:
+        return
+    models = ' / '.join(report.compared)
+    rows = report.uncertainty
+    if not rows:
+        print(f'model uncertainty (hydro model {models}): no claim changes status')
+        return
+    print(
+        f'model uncertainty (hydro model {models}): {len(rows)} of {len(report.claims)} claims '
+        'change status'
+    )
+    width = max(len(row.id) for row in rows)
+    for row in rows:
+        statuses = ', '.join(f'{h}: {row.status[h]}' for h in report.compared)
+        print(f'  {row.id:<{width}}  {statuses}')

@@ -255,19 +255,25 @@ def ordering_counts(
 # ---------------------------------------------------------------------------------------- markdown
 
 
-def _cell(value) -> str:
+def markdown_cell(value) -> str:
+    """Return ``value`` as the text of one markdown table cell (``|`` escaped, one line)."""
     text = f'{value:.6g}' if isinstance(value, float) else str(value)
     return text.replace('|', '\\|').replace('\n', ' ')
 
 
 def to_markdown(
-    claims: Sequence[Claim], inputs: dict, command: str, notes: Sequence[str] = ()
+    claims: Sequence[Claim],
+    inputs: dict,
+    command: str,
+    notes: Sequence[str] = (),
+    *,
+    sections: Sequence[str] = (),
 ) -> str:
     """
     Return the report as a markdown page.
 
-    Generated-file header, constants used, one table row per claim, then ``notes`` (one bullet
-    each).
+    Generated-file header, constants used, one table row per claim, then ``sections`` (markdown
+    blocks, each with its own ``##`` heading), then ``notes`` (one bullet each).
     """
     counts = {s: sum(c.status == s for c in claims) for s in STATUSES}
     lines = [
@@ -291,7 +297,7 @@ def to_markdown(
         '|---|---|',
     ]
     for key, value in inputs.items():
-        lines.append(f'| {_cell(key)} | {_cell(value)} |')
+        lines.append(f'| {markdown_cell(key)} | {markdown_cell(value)} |')
     lines += [
         '',
         '## Claims',
@@ -300,7 +306,9 @@ def to_markdown(
         '|---|---|---|---|---|---|',
     ]
     for c in claims:
-        lines.append('| ' + ' | '.join(_cell(getattr(c, k)) for k in CLAIM_KEYS) + ' |')
+        lines.append('| ' + ' | '.join(markdown_cell(getattr(c, k)) for k in CLAIM_KEYS) + ' |')
+    for section in sections:
+        lines += ['', section]
     if notes:
         lines += ['', '## Notes', ''] + [f'* {note}' for note in notes]
     return '\n'.join(lines) + '\n'

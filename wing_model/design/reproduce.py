@@ -22,6 +22,11 @@ This module measures; :mod:`wing_model.design.paper_claims` (Figs 6-8) and
   --fix-gait``), and :func:`wing_model.mission.energy.evaluate_batch` for a span sweep of the
   bird's stroke.
 
+Model uncertainty: the aquatic and mission measurements are repeated under every other
+hydrodynamic model of :data:`wing_model.physics.HYDRO_MODELS` (``paper``, ``unsteady``; the aerial
+ones do not depend on it), every claim is stated again from them, and the claims whose status
+changes become :class:`UncertaintyRow` rows of the report.
+
 Everything is SI inside; degrees appear only in the report text.
 """
 
@@ -34,7 +39,8 @@ import math
 
 import numpy as np
 from wing_model.design import charts
-from wing_model.design.claims import Claim, to_markdown
+from wing_model.design.claims import Claim, markdown_cell, to_markdown
+from wing_model.physics import DEFAULT_HYDRO_MODEL, HYDRO_MODELS
 
 MISSIONS = ('guillemot', 'ship_inspection', 'oil_platform', 'littoral_sar')
 PROFILE_CONVENTIONS = ('paper', 'pennycuick')
@@ -53,32 +59,177 @@ GA_QUICK = {'popsize': 5, 'maxiter': 12}
 Progress = Callable[[str], object]  # called with the name of each finished step
 
 
-def step_names(missions=MISSIONS) -> list[str]:
-    """Names of the measurement steps in order (one progress call each)."""
+def _hydro_suffix(hydro_model: str, main: str) -> str:
+    """Return the step-name suffix of a model-uncertainty run (empty for the main model)."""
+    return '' if hydro_model == main else f' (hydro {hydro_model})'
+
+
+def uncertainty_models(hydro_model: str) -> tuple[str, ...]:
+    """Return the hydrodynamic models a report compares with ``hydro_model``, in their order."""
+    return tuple(h for h in HYDRO_MODELS if h != hydro_model)
+
+
+def step_names(
+    missions=MISSIONS, *, hydro_model: str = DEFAULT_HYDRO_MODEL, model_uncertainty: bool = True
+) -> list[str]:
+    """
+    Names of the measurement steps in order (one progress call each).
+
+    Parameters
+    ----------
+    missions
+        shipped mission names; the first is the guillemot's.
+    hydro_model
+        the report's hydrodynamic model; the model-uncertainty steps of the others follow its
+        own, suffixed ``(hydro <model>)`` (the Fig 8 grids are measured once).
+    model_uncertainty
+        include those steps.
+
+    """
     names = ['fig6 grids', 'fig7 grid', 'fig8 grids', "bird's-stroke span sweep"]
     for k, mission in enumerate(missions):
         names += [f'GA {mission} (free gait)', f"GA {mission} (bird's gait)"]
         if k == 0:
             names.append(f"GA {mission} (bird's gait, β 0)")
+    base = list(names)
+    for other in uncertainty_models(hydro_model) if model_uncertainty else ():
+        suffix = _hydro_suffix(other, hydro_model)
+        names += [f'{name}{suffix}' for name in base if name != 'fig8 grids']
     return names
 
 
 @dataclass(frozen=True)
+class UncertaintyRow:
+    """
+    One claim whose status depends on the hydrodynamic model (a ``model_uncertainty`` row).
+
+    Attributes
+    ----------
+        id: the claim's id (as in ``claims``).
+        claim: the statement in words.
+        status: hydrodynamic model -> the claim's status under it.
+        model: hydrodynamic model -> the measured figure under it.
+
+    """
+
+    id: str  # noqa: A003
+    claim: str
+    status: dict
+    model: dict
+
+    def as_dict(self) -> dict:
+        return {
+            'id': self.id,
+            'claim': self.claim,
+            'status': dict(self.status),
+            'model': dict(self.model),
+        }
+
+
+def uncertainty_rows(by_model: dict) -> tuple[UncertaintyRow, ...]:
+    """
+    Return the claims whose status differs between hydrodynamic models.
+
+    Parameters
+    ----------
+    by_model
+        hydrodynamic model -> its list of Claims (same ids, in the report's order).
+
+    Returns
+    -------
+        one UncertaintyRow per claim id whose statuses are not all equal, in the claims' order;
+        ``status`` and ``model`` keyed in :data:`wing_model.physics.HYDRO_MODELS` order.
+
+    """
+    models = [h for h in HYDRO_MODELS if h in by_model]
+    claims = {h: {c.id: c for c in by_model[h]} for h in models}
+    rows = []
+    for first in by_model[models[0]]:
+        found = {h: claims[h].get(first.id) for h in models}
+        if any(c is None for c in found.values()):
+            continue  # a claim made under one model only cannot be compared
+        if len({c.status for c in found.values()}) > 1:
+            rows.append(
+                UncertaintyRow(
+                    first.id,
+                    first.claim,
+                    {h: c.status for h, c in found.items()},
+                    {h: c.model for h, c in found.items()},
+                )
+            )
+    return tuple(rows)
+
+
+@dataclass(frozen=True)
 class Report:
-    """The claims and the inputs they were measured with."""
+    """
+    The claims and the inputs they were measured with.
+
+    ``compared``: the hydrodynamic models every claim was also stated under (empty: no
+    model-uncertainty comparison); ``uncertainty``: the claims whose status differs among them.
+    """
 
     claims: tuple[Claim, ...]
     inputs: dict
+    compared: tuple[str, ...] = ()
+    uncertainty: tuple[UncertaintyRow, ...] = ()
+
+    def uncertainty_dict(self) -> dict:
+        """Return the ``model_uncertainty`` object of ``reproduce --json``."""
+        return {
+            'key': 'hydro_model',
+            'models': list(self.compared),
+            'claims_compared': len(self.claims),
+            'claims_differing': len(self.uncertainty),
+            'rows': [row.as_dict() for row in self.uncertainty],
+        }
 
     def as_dict(self) -> dict:
-        """Return the ``reproduce --json`` object: ``{"claims": [...], "inputs": {...}}``."""
-        return {'claims': [c.as_dict() for c in self.claims], 'inputs': dict(self.inputs)}
+        """
+        Return the ``reproduce --json`` object.
+
+        ``{"claims": [...], "inputs": {...}}``, plus ``"model_uncertainty"``
+        (:meth:`uncertainty_dict`) when the claims were compared across hydrodynamic models.
+        """
+        out = {'claims': [c.as_dict() for c in self.claims], 'inputs': dict(self.inputs)}
+        if self.compared:
+            out['model_uncertainty'] = self.uncertainty_dict()
+        return out
+
+    def uncertainty_markdown(self) -> str:
+        """Return the ``## Model uncertainty`` section of the markdown report ('' without one)."""
+        if not self.compared:
+            return ''
+        models = list(self.compared)
+        lines = [
+            '## Model uncertainty: hydrodynamic model',
+            '',
+            f'Every claim stated again with the aquatic and mission measurements under each '
+            f'hydrodynamic model ({", ".join(models)}; `--hydro-model`, config key '
+            f'`model.hydro_model`); the table lists the claims whose status differs '
+            f'({len(self.uncertainty)} of {len(self.claims)}). The rows above use '
+            f'{self.inputs.get("hydro_model", models[0])}.',
+            '',
+        ]
+        if not self.uncertainty:
+            return '\n'.join([*lines, 'No claim changes status.'])
+        header = ['id', 'claim'] + [f'status ({h})' for h in models]
+        header += [f'model ({h})' for h in models]
+        lines += ['| ' + ' | '.join(header) + ' |', '|' + '---|' * len(header)]
+        for row in self.uncertainty:
+            cells = [row.id, row.claim] + [row.status[h] for h in models]
+            cells += [row.model[h] for h in models]
+            lines.append('| ' + ' | '.join(markdown_cell(c) for c in cells) + ' |')
+        return '\n'.join(lines)
 
     def markdown(self, command: str) -> str:
         """Return the report in markdown for ``reproduce --out``, ``command`` in its header."""
         from wing_model.design.paper_claims import NOTES
 
-        return to_markdown(self.claims, self.inputs, command, NOTES)
+        section = self.uncertainty_markdown()
+        return to_markdown(
+            self.claims, self.inputs, command, NOTES, sections=(section,) if section else ()
+        )
 
 
 def _tick(progress: Progress | None, name: str) -> None:
@@ -89,7 +240,13 @@ def _tick(progress: Progress | None, name: str) -> None:
 # --------------------------------------------------------------------------------------- aquatic
 
 
-def measure_aquatic(constants: dict, *, retraction_model: str, resolution: int = 25) -> dict:
+def measure_aquatic(
+    constants: dict,
+    *,
+    retraction_model: str,
+    hydro_model: str | None = None,
+    resolution: int = 25,
+) -> dict:
     """
     Fig 6 chart and its +10 % semi-span and +10 % chord variants, one physics batch each.
 
@@ -99,6 +256,9 @@ def measure_aquatic(constants: dict, *, retraction_model: str, resolution: int =
         :func:`wing_model.design.charts.chart_constants` of the defaults.
     retraction_model
         ``"fold"`` or ``"sweep"``, passed to ``cycle_performance``.
+    hydro_model
+        ``"paper"`` or ``"unsteady"``, passed to ``cycle_performance``; None keeps the constants'
+        ``hydro_model``.
     resolution
         roll and pitch amplitudes per inner axis (0..45 deg).
 
@@ -108,6 +268,8 @@ def measure_aquatic(constants: dict, *, retraction_model: str, resolution: int =
 
     """
     opts = {'resolution': resolution, 'per_panel': False, 'retraction_model': retraction_model}
+    if hydro_model is not None:
+        opts['hydro_model'] = hydro_model
     return {
         'fig6': charts.fig6_chart(constants, **opts),
         'fig6_span': charts.fig6_chart(
@@ -119,12 +281,18 @@ def measure_aquatic(constants: dict, *, retraction_model: str, resolution: int =
     }
 
 
-def measure_fig7(constants: dict, *, retraction_model: str, resolution: int = 25) -> dict:
+def measure_fig7(
+    constants: dict,
+    *,
+    retraction_model: str,
+    hydro_model: str | None = None,
+    resolution: int = 25,
+) -> dict:
     """
     Fig 7 chart and the retraction cuts of every β > 0 row against β = 0, per semi-span.
 
     The cut of row β at semi-span s is 1 − ΣX(β)/ΣX(0) over the cells (φ0, θ0) with positive thrust
-    at both β and 0, for X = thrust and X = power.
+    at both β and 0, for X = thrust and X = power. ``hydro_model``: as :func:`measure_aquatic`.
 
     Returns
     -------
@@ -132,8 +300,13 @@ def measure_fig7(constants: dict, *, retraction_model: str, resolution: int = 25
         n_span), rows β > 0), ``common_cells`` (same shape).
 
     """
+    opts = {} if hydro_model is None else {'hydro_model': hydro_model}
     fig7 = charts.fig7_chart(
-        constants, resolution=resolution, per_panel=False, retraction_model=retraction_model
+        constants,
+        resolution=resolution,
+        per_panel=False,
+        retraction_model=retraction_model,
+        **opts,
     )
     thrust, power = fig7.thrust, fig7.power
     positive = thrust > 0.0
@@ -225,16 +398,17 @@ def measure_aerial(defaults, *, resolution: int = 25) -> dict:
 # -------------------------------------------------------------------------------------- missions
 
 
-def _with_retraction_model(constants, retraction_model: str):
-    return dataclasses.replace(
-        constants, model=dataclasses.replace(constants.model, retraction_model=retraction_model)
-    )
+def _with_model(constants, **choices):
+    """Return ``constants`` with the given one-word model choices (None values left out)."""
+    changes = {key: value for key, value in choices.items() if value is not None}
+    return dataclasses.replace(constants, model=dataclasses.replace(constants.model, **changes))
 
 
 def measure_missions(
     defaults,
     *,
     retraction_model: str,
+    hydro_model: str | None = None,
     seed: int = 0,
     quick: bool = False,
     missions=MISSIONS,
@@ -249,6 +423,9 @@ def measure_missions(
         :class:`wing_model.config.Defaults`.
     retraction_model
         written to ``model.retraction_model`` of the mission constants.
+    hydro_model
+        written to ``model.hydro_model`` of the mission constants (None: the defaults' and
+        missions' own).
     seed
         differential-evolution seed.
     quick
@@ -278,7 +455,11 @@ def measure_missions(
         mission = load_mission(name, defaults=defaults)
         loaded[name] = (
             mission,
-            _with_retraction_model(mission_constants(mission, defaults), retraction_model),
+            _with_model(
+                mission_constants(mission, defaults),
+                retraction_model=retraction_model,
+                hydro_model=hydro_model,
+            ),
         )
 
     mission, constants = loaded[missions[0]]
@@ -385,6 +566,7 @@ def report_inputs(defaults, *, seed: int, quick: bool, resolution: int) -> dict:
     return {
         'params_file': _shown_path(defaults.source),
         'retraction_model': m.retraction_model,
+        'hydro_model': m.hydro_model,  # the claims' rows; model_uncertainty compares the others
         'profile_power': m.profile_power,  # Fig 8 statuses and the GA's air phases
         'power_mode': m.power_mode,
         'cl_max': m.cl_max,
@@ -415,14 +597,57 @@ def report_inputs(defaults, *, seed: int, quick: bool, resolution: int) -> dict:
     }
 
 
+def _claims_under(
+    defaults,
+    *,
+    retraction_model: str,
+    hydro_model: str,
+    suffix: str,
+    aerial: dict | None,
+    seed: int,
+    quick: bool,
+    resolution: int,
+    progress: Progress | None,
+) -> tuple[list[Claim], dict]:
+    """
+    Measure and state every claim under one hydrodynamic model.
+
+    ``aerial``: the Fig 8 measurement of an earlier run (it does not depend on the hydrodynamic
+    model), or None to measure it here. ``suffix`` is appended to every progress step name.
+    Returns (claims, the aerial measurement).
+    """
+    from wing_model.design.conclusions import build_claims
+
+    def tick(name: str) -> None:
+        _tick(progress, name + suffix)
+
+    defaults = _with_model(defaults, hydro_model=hydro_model)
+    constants = charts.chart_constants(defaults)
+    options = {'retraction_model': retraction_model, 'hydro_model': hydro_model}
+    aquatic = measure_aquatic(constants, **options, resolution=resolution)
+    tick('fig6 grids')
+    aquatic.update(measure_fig7(constants, **options, resolution=resolution))
+    tick('fig7 grid')
+    if aerial is None:
+        aerial = measure_aerial(defaults, resolution=resolution)
+        tick('fig8 grids')
+    missions = measure_missions(
+        defaults, **options, seed=seed, quick=quick, progress=None if progress is None else tick
+    )
+    claims = build_claims(aquatic, aerial, missions, profile_power=defaults.model.profile_power)
+    return claims, aerial
+
+
 def reproduce(
     defaults,
     *,
     retraction_model: str | None = None,
+    hydro_model: str | None = None,
     seed: int = 0,
     quick: bool = False,
     resolution: int = 25,
     progress: Progress | None = None,
+    model_uncertainty: bool = True,
 ) -> Report:
     """
     Measure every claim of the paper on this model.
@@ -434,6 +659,9 @@ def reproduce(
     retraction_model
         ``"fold"`` or ``"sweep"``; None takes
         ``defaults.model.retraction_model``.
+    hydro_model
+        ``"paper"`` or ``"unsteady"``, the model of the report's rows; None takes
+        ``defaults.model.hydro_model``.
     seed
         GA seed.
     quick
@@ -442,26 +670,37 @@ def reproduce(
         points per inner chart axis.
     progress
         called with each step name of :func:`step_names` when it finishes.
+    model_uncertainty
+        also state every claim under the other hydrodynamic models
+        (:func:`uncertainty_models`) and keep those whose status differs (``Report.uncertainty``).
 
     Returns
     -------
         Report with one Claim per statement and the inputs used.
 
     """
-    from wing_model.design.conclusions import build_claims
-
     model = retraction_model or defaults.model.retraction_model
-    defaults = _with_retraction_model(defaults, model)
-    constants = charts.chart_constants(defaults)
-    aquatic = measure_aquatic(constants, retraction_model=model, resolution=resolution)
-    _tick(progress, 'fig6 grids')
-    aquatic.update(measure_fig7(constants, retraction_model=model, resolution=resolution))
-    _tick(progress, 'fig7 grid')
-    aerial = measure_aerial(defaults, resolution=resolution)
-    _tick(progress, 'fig8 grids')
-    missions = measure_missions(
-        defaults, retraction_model=model, seed=seed, quick=quick, progress=progress
-    )
-    claims = build_claims(aquatic, aerial, missions, profile_power=defaults.model.profile_power)
+    hydro = hydro_model or defaults.model.hydro_model
+    defaults = _with_model(defaults, retraction_model=model, hydro_model=hydro)
+    common = {
+        'retraction_model': model,
+        'seed': seed,
+        'quick': quick,
+        'resolution': resolution,
+        'progress': progress,
+    }
+    claims, aerial = _claims_under(defaults, hydro_model=hydro, suffix='', aerial=None, **common)
     inputs = report_inputs(defaults, seed=seed, quick=quick, resolution=resolution)
-    return Report(tuple(claims), inputs)
+    if not model_uncertainty:
+        return Report(tuple(claims), inputs)
+    by_model = {hydro: claims}
+    for other in uncertainty_models(hydro):
+        by_model[other], _ = _claims_under(
+            defaults,
+            hydro_model=other,
+            suffix=_hydro_suffix(other, hydro),
+            aerial=aerial,
+            **common,
+        )
+    compared = tuple(h for h in HYDRO_MODELS if h in by_model)
+    return Report(tuple(claims), inputs, compared, uncertainty_rows(by_model))
