@@ -181,3 +181,34 @@ def test_a_bad_value_at_start_is_one_line_exit_2(ros_env):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1, proc.stderr
     assert "'model.hydro_model'" in lines[0] and 'use one of paper, unsteady' in lines[0]
+
+
+def test_a_medium_change_starts_a_new_wake(build, water):
+    node = build([*water, '-p', 'model.hydro_model:=unsteady'])
+    chunks = _chunks()
+    sent = []
+    node._torque_pub.publish = sent.append
+    node._on_setpoints(_encode(*chunks[0]))
+    node._medium = 'air'  # the vehicle left the water: the water's wake is gone
+    node._on_setpoints(_encode(*chunks[1]))
+    node._medium = 'water'
+    node._on_setpoints(_encode(*chunks[2]))
+    got = [trajectory_codec.decode(raw).effort for raw in sent]
+    fresh = _expected(node, chunks, filter_per_chunk=True)
+    np.testing.assert_allclose(got[2], fresh[2], rtol=1e-12, atol=1e-12)
+    carried = _expected(node, chunks)
+    assert not np.allclose(got[2], carried[2], rtol=1e-9, atol=0.0)
+
+
+
+def test_a_missing_chunk_starts_a_new_wake(build, water):
+    node = build([*water, '-p', 'model.hydro_model:=unsteady'])
+    chunks = _chunks()
+    sent = []
+    node._torque_pub.publish = sent.append
+    node._on_setpoints(_encode(*chunks[0]))
+    node._on_setpoints(_encode(*chunks[2]))  # chunk 1 never came
+    assert node.gaps == 1
+    got = [trajectory_codec.decode(raw).effort for raw in sent]
+    fresh = _expected(node, chunks, filter_per_chunk=True)
+    np.testing.assert_allclose(got[1], fresh[2], rtol=1e-12, atol=1e-12)

@@ -14,7 +14,7 @@ Subscribes ``setpoints`` and ``odom``; publishes ``estimated_torques`` (the setp
 Hydrodynamics ``model.hydro_model``: ``paper`` (quasi-steady) or ``unsteady``; under ``unsteady``
 one :class:`wing_model.physics.IndicialLiftDeficiency` carries the wake state from each chunk of
 the setpoint stream to the next (both wings share it: the port wing is the mirrored starboard one,
-evaluated in the same batch).
+evaluated in the same batch); a change of medium or a missing chunk starts a new wake.
 
 Input validation (wing_model.interfaces.validation): a ``setpoints`` chunk that does not decode,
 lacks six joints x (positions, velocities, accelerations) in every point, holds a non-finite value,
@@ -184,6 +184,7 @@ class ForceEstimator(Node):
         self.validator.set_gate('setpoints', self._gate)
         #: the wake state of the setpoint stream (None under the quasi-steady ``paper`` model)
         self.lift_deficiency = self._make_lift_deficiency()
+        self._wake_medium: str | None = None  # medium of the last chunk (the wake's)
         self._sim_time = bool(self.get_parameter('use_sim_time').value)
         self.chunks = 0
         self.gaps = 0
@@ -292,11 +293,19 @@ class ForceEstimator(Node):
     def _process(self, traj: trajectory_codec.Trajectory, medium: str, speed: float) -> None:
         n = len(traj.offsets)
         self.chunks += 1
-        if self._last_end is not None and traj.stamp - self._last_end[0] > 1.5 * self._last_end[1]:
+        gap = (
+            self._last_end is not None and traj.stamp - self._last_end[0] > 1.5 * self._last_end[1]
+        )
+        if gap:
             self.gaps += 1
             self.get_logger().warning(
                 f'setpoints gap before stamp {traj.stamp} ns (chunk missing)'
             )
+        # the wake carried by the unsteady model belongs to one medium and one unbroken stream:
+        # entering the water (or leaving it) or missing a chunk starts a new one
+        if self.lift_deficiency is not None and (gap or medium != self._wake_medium):
+            self.lift_deficiency.reset()
+        self._wake_medium = medium
         step = int(traj.offsets[1] - traj.offsets[0]) if n > 1 else 0
         self._last_end = (int(traj.times[-1]), step or traj.stamp - (self._last_end or (0, 0))[0])
 
