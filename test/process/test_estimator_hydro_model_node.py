@@ -200,7 +200,6 @@ def test_a_medium_change_starts_a_new_wake(build, water):
     assert not np.allclose(got[2], carried[2], rtol=1e-9, atol=0.0)
 
 
-
 def test_a_missing_chunk_starts_a_new_wake(build, water):
     node = build([*water, '-p', 'model.hydro_model:=unsteady'])
     chunks = _chunks()
