@@ -65,3 +65,18 @@ def test_events_without_an_events_executor_warns_once_and_spins_single(ros_env):
     assert 'SingleThreadedExecutor' in warnings[0], warnings
     assert 'executor: single' in out + err and 'spinning SingleThreadedExecutor' in out + err
     assert 'Traceback' not in out + err
+
+
+def test_the_default_falls_back_to_single_without_a_warning(ros_env):
+    env = {k: v for k, v in ros_env.items() if k != 'WING_MODEL_EXECUTOR'}
+    proc = subprocess.Popen(
+        [sys.executable, '-c', NODE], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        out, err = proc.communicate(timeout=60)
+    finally:
+        reap(proc)
+    assert proc.returncode == 3, out + err
+    assert 'warning' not in err, err  # nobody asked for events: nothing to warn about
+    assert 'executor: single' in out + err and 'spinning SingleThreadedExecutor' in out + err

@@ -398,7 +398,9 @@ def _dump_profile(profiler, name: str) -> None:
 #: values.
 EXECUTOR_ENV = 'WING_MODEL_EXECUTOR'
 EXECUTORS = ('events', 'single')
-DEFAULT_EXECUTOR = 'single'
+#: events: measured 35 % less graph CPU with one-wingbeat chunks, 10 % with 0.5 s chunks
+#: (docs/benchmarks_executor.md), and the whole process suite passes on it
+DEFAULT_EXECUTOR = 'events'
 
 
 def executor_kind() -> str:
@@ -421,12 +423,15 @@ def _make_executor(kind: str):
         try:
             from rclpy.experimental import EventsExecutor
         except ImportError:  # an rclpy without it (Humble, early Jazzy releases)
-            print(
-                f'warning: {EXECUTOR_ENV}=events: this rclpy has no '
-                'rclpy.experimental.EventsExecutor; spinning the SingleThreadedExecutor',
-                file=sys.stderr,
-                flush=True,
-            )
+            import os
+
+            if os.environ.get(EXECUTOR_ENV, '').strip():  # asked for: say it is not there
+                print(
+                    f'warning: {EXECUTOR_ENV}=events: this rclpy has no '
+                    'rclpy.experimental.EventsExecutor; spinning the SingleThreadedExecutor',
+                    file=sys.stderr,
+                    flush=True,
+                )
             return SingleThreadedExecutor()
         return EventsExecutor()
     return SingleThreadedExecutor()
