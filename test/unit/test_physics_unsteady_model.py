@@ -113,9 +113,10 @@ def test_slow_pitch_recovers_the_attached_quasi_steady_lift():
 
 def test_suction_hands_over_between_ten_and_twenty_degrees_and_never_in_reversed_flow():
     w_x = -np.ones(5)
-    lo, hi = np.tan(np.radians([10.0, 20.0]))
-    middle = np.sqrt((lo * lo + hi * hi) / 2)  # the smoothstep runs in tan² α
-    w_c = np.array([np.tan(np.radians(5.0)), lo, -middle, hi, np.tan(np.radians(40.0))])
+    lo, hi = np.sin(np.radians([10.0, 20.0])) ** 2
+    middle = np.arcsin(np.sqrt((lo + hi) / 2))  # the weight is linear in sin² α
+    w_c = np.tan(np.radians([5.0, 10.0, 0.0, 20.0, 40.0]))
+    w_c[2] = -np.tan(middle)
     assert suction_weight(w_x, w_c) == pytest.approx([1.0, 1.0, 0.5, 0.0, 0.0])
     assert suction_weight(np.array([0.5]), np.array([0.01]))[0] == 0.0
 

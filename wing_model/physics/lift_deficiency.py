@@ -138,8 +138,19 @@ class PeriodicLiftDeficiency:
         k1 = 2.0 * np.pi * self.frequency / np.asarray(convective_rate, dtype=float)
         harmonic_shape = [1] * first.ndim
         harmonic_shape[axis] = n // 2 + 1
-        harmonics = np.arange(n // 2 + 1, dtype=float).reshape(harmonic_shape)
-        gain = theodorsen_interpolated(harmonics * k1)
+        if self.half_wave:  # only odd harmonics: even ones are zero in a half-wave history
+            gain = np.zeros(np.broadcast_shapes(tuple(harmonic_shape), np.shape(k1)), complex)
+            odd = [slice(None)] * first.ndim
+            odd[axis] = slice(1, None, 2)
+            gain[tuple(odd)] = theodorsen_interpolated(
+                np.arange(1, n // 2 + 1, 2, dtype=float).reshape(
+                    [-1 if i == axis else 1 for i in range(first.ndim)]
+                )
+                * k1
+            )
+        else:
+            harmonics = np.arange(n // 2 + 1, dtype=float).reshape(harmonic_shape)
+            gain = theodorsen_interpolated(harmonics * k1)
         out = []
         for x in signals:
             x = np.asarray(x, dtype=float)

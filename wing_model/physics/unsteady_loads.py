@@ -12,7 +12,7 @@ the harmonic law lacks:
   (NACA Report 567), scaled by C_Lmax / π so that it belongs to the law's own small-angle lift
   slope 2 C_Lmax (thin-aerofoil theory when C_Lmax = π). It hands over to the harmonic law's
   chordwise force as the effective incidence grows: full suction up to :data:`SUCTION_HANDOVER`
-  [0], none from [1] on (a smoothstep in tan² α between), none in reversed flow. Why: a sharp flat
+  [0], none from [1] on (linear in sin² α between), none in reversed flow. Why: a sharp flat
   plate keeps its suction only while the flow stays attached at the leading edge, a few degrees;
   past that the suction is lost (Polhamus's analogy) and the force turns normal to the plate, as
   the paper's law with C_Lmax = C_Dmax has it.
@@ -49,34 +49,29 @@ def suction_weight(w_x, w_c, handover=SUCTION_HANDOVER):
 
     Returns
     -------
-        weight in [0, 1], shape of the inputs: a smoothstep in tan² α between the two angles,
-        0 where w_x >= 0 (reversed flow).
+        weight in [0, 1], shape of the inputs: linear in sin² α between the two angles, 0 where
+        w_x >= 0 (reversed flow).
 
     """
     w_x = np.asarray(w_x, dtype=float)
-    w_c = np.asarray(w_c, dtype=float)
-    return _weight(w_x * w_x, w_c * w_c, w_x, *_handover_constants(handover))
+    w_c2 = np.square(np.asarray(w_c, dtype=float))
+    speed2 = np.maximum(w_x * w_x + w_c2, _TINY)
+    return _weight(w_c2, speed2, w_x, *_handover_constants(handover))
 
 
 def _handover_constants(handover):
-    lo, hi = np.tan(handover[0]) ** 2, np.tan(handover[1]) ** 2
-    return lo, 1.0 / (hi - lo)
+    lo, hi = np.sin(handover[0]) ** 2, np.sin(handover[1]) ** 2
+    return 1.0 + lo / (hi - lo), 1.0 / (hi - lo)
 
 
-def _weight(w_x2, w_c2, w_x, lo, inv_width, out=None):
-    """:func:`suction_weight` from w_x², w_c² and w_x (the arrays are not changed)."""
-    # −sign(w_x) w_x², floored: reversed flow (w_x >= 0) gets a huge tan² α, i.e. no suction
-    t = np.copysign(w_x2, -w_x, out=out)
-    np.maximum(t, _TINY, out=t)
-    np.divide(w_c2, t, out=t)  # tan² α
-    t -= lo
-    t *= inv_width
+def _weight(w_c2, speed2, w_x, offset, slope, out=None):
+    """:func:`suction_weight` from w_c², V² (floored > 0) and w_x (the arrays are not changed)."""
+    t = np.divide(w_c2, speed2, out=out)  # sin² α
+    t *= -slope
+    t += offset
     np.clip(t, 0.0, 1.0, out=t)
-    smooth = np.multiply(t, -2.0)
-    smooth += 3.0
-    smooth *= t
-    smooth *= t
-    return np.subtract(1.0, smooth, out=t)
+    t *= w_x < 0.0  # reversed flow: no suction
+    return t
 
 
 def suction_correction(
@@ -136,11 +131,11 @@ def suction_correction(
         blk = slice(start, min(rows, start + step))
         w_x = table @ flow_x[:, blk]
         w_c = table @ flow_c[:, blk]
-        w_x2 = np.multiply(w_x, w_x)
+        speed = np.multiply(w_x, w_x)
         w_c2 = np.multiply(w_c, w_c)
-        weight = _weight(w_x2, w_c2, w_x, lo, inv_width)
-        speed = np.add(w_x2, w_c2, out=w_x2)
-        np.maximum(speed, _TINY, out=speed)
+        speed += w_c2
+        np.maximum(speed, _TINY, out=speed)  # V², floored where the flow vanishes
+        weight = _weight(w_c2, speed, w_x, lo, inv_width)
         np.sqrt(speed, out=speed)
         law = np.multiply(w_c2, w_x, out=w_c2)
         law /= speed
