@@ -54,6 +54,7 @@ from wing_model.graph.supervisor import stop_when_exited, Supervisor
 from wing_model.graph.topology import GRAPH, launch_specs
 from wing_model.interfaces import trajectory_codec
 from wing_model.nodes import common
+from wing_model.physics import DEFAULT_HYDRO_MODEL, HYDRO_MODELS
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from proc_cpu import CpuSampler, per_sim_second  # noqa: I100, E402
@@ -127,6 +128,12 @@ def main(argv=None) -> int:
         help=f'chunk size (default {MISSION_SAMPLES_PER_MESSAGE}, as wing-model mission)',
     )
     parser.add_argument(
+        '--hydro-model',
+        choices=HYDRO_MODELS,
+        default=DEFAULT_HYDRO_MODEL,
+        help=f"the force estimator's model.hydro_model (default {DEFAULT_HYDRO_MODEL})",
+    )
+    parser.add_argument(
         '--json', action='store_true', help='print one JSON object as the last line'
     )
     args = parser.parse_args(argv)
@@ -152,12 +159,13 @@ def main(argv=None) -> int:
     }
     tmp = tempfile.TemporaryDirectory(prefix='bench_graph_')
     user = []
+    estimator = {'model': {'hydro_model': args.hydro_model}}
+    entries = {'/**/force_estimator': {'ros__parameters': estimator}}
     if chunking:
-        path = Path(tmp.name) / 'chunking.yaml'
-        path.write_text(
-            yaml.safe_dump({'/**/kinematics_generator': {'ros__parameters': chunking}})
-        )
-        user.append(path)
+        entries['/**/kinematics_generator'] = {'ros__parameters': chunking}
+    path = Path(tmp.name) / 'bench.yaml'
+    path.write_text(yaml.safe_dump(entries))
+    user.append(path)
     specs = launch_specs(user, overrides)
     next(s for s in specs if s.name == 'force_estimator').parameters['wait_for_odometry'] = True
     probe = Probe(domain, args.duration)
@@ -178,6 +186,10 @@ def main(argv=None) -> int:
         print(text, file=sys.stderr)
         print(f'bench_graph: graph failed (exit {code})', file=sys.stderr)
         return 1
+    if f'hydro model {args.hydro_model})' not in text:  # the estimator says which it runs
+        print(text, file=sys.stderr)
+        print(f'bench_graph: the estimator did not run {args.hydro_model}', file=sys.stderr)
+        return 1
     sent, acked = probe.seen['setpoints'], probe.seen['joint_power']
     latency = np.array([acked[s] - sent[s] for s in sent if s in acked]) * 1e3
     result = {
@@ -189,6 +201,7 @@ def main(argv=None) -> int:
         'simulated_s': args.duration,
         'setpoint_rate_hz': 360.0,
         'samples_per_message': args.samples_per_message or 40,
+        'hydro_model': args.hydro_model,
         'cpu_s_per_sim_s': per_sim_second(cpu, args.duration),
         'loadavg_1min': round(os.getloadavg()[0], 2),
     }
