@@ -114,6 +114,11 @@ class MissionPlanner(Node):
         )
 
         self._odom_pub = common.publisher(self, 'odom')
+        # one message, refilled per chunk: building an Odometry costs ~0.5 ms of Python each time
+        self._odom_msg = Odometry()
+        self._odom_msg.header.frame_id = ODOM_FRAME
+        self._odom_msg.child_frame_id = BODY_FRAME
+        self._odom_msg.pose.pose.orientation.w = 1.0
         self._state_pub = common.publisher(self, 'mission_state')
         self._events_pub = common.publisher(self, 'mission_events')
         self._report_pub = common.publisher(self, 'mission_report')
@@ -329,10 +334,9 @@ class MissionPlanner(Node):
         self._send_queue()
 
     def _odom(self, cmd: ChunkCommand) -> Odometry:
-        msg = Odometry()
-        msg.header.stamp = common.time_msg(common.seconds_to_ns(cmd.stamp))
-        msg.header.frame_id = ODOM_FRAME
-        msg.child_frame_id = BODY_FRAME
+        msg = self._odom_msg  # published (serialised) before the next chunk refills it
+        ns = common.seconds_to_ns(cmd.stamp)
+        msg.header.stamp.sec, msg.header.stamp.nanosec = common.split_ns(ns)
         msg.pose.pose.position.x = float(cmd.distance)
         if cmd.medium == 'water':
             depth = cmd.depth if cmd.depth else self._v['surface_depth']
