@@ -64,6 +64,10 @@ setup(
             'ros-rosgraph-msgs',
         ],
         'test': ['pytest', 'pytest-timeout', 'hypothesis', 'rosbags', 'ruff'],
+        # validation/vlm_crosscheck.py only (docs/validation.md); never needed by `make test`.
+        # Its API changes between releases: the script is written against 5.1. Its own pins
+        # (numpy >= 2.1, scipy >= 1.15, matplotlib >= 3.9.3, all < next major) admit the lock.
+        'validation': ['pterasoftware>=5.1,<5.2'],
     },
     zip_safe=True,
     maintainer='wing_model developers',

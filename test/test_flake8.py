@@ -14,7 +14,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The package's Python sources (the venvs, build trees and recordings beside them are not).
-SOURCES = ('wing_model', 'test', 'benchmarks', 'launch_scripts', 'setup.py')
+SOURCES = ('wing_model', 'test', 'benchmarks', 'launch_scripts', 'validation', 'setup.py')
 
 
 @pytest.mark.flake8

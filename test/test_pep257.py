@@ -9,7 +9,7 @@ from ament_pep257.main import main
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-SOURCES = ('wing_model', 'test', 'benchmarks', 'launch_scripts', 'setup.py')
+SOURCES = ('wing_model', 'test', 'benchmarks', 'launch_scripts', 'validation', 'setup.py')
 
 
 @pytest.mark.linter
