@@ -126,14 +126,22 @@ def add_parser(subparsers) -> None:
     p.add_argument(
         '--namespace', metavar='NS', default='', help='run the whole graph under this namespace'
     )
+    from wing_model.cli.model_options import add_model_flags, BOTH_MEDIA
+
+    add_model_flags(p, *BOTH_MEDIA)
     add_domain_argument(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    import tempfile
+
+    from wing_model.cli.model_options import BOTH_MEDIA, model_flag_values
     from wing_model.graph.domain import run_domain
+    from wing_model.graph.mission_run import write_params
     from wing_model.graph.supervisor import stop_when_exited, Supervisor
     from wing_model.graph.topology import GRAPH, launch_specs
+    from wing_model.interfaces.node_files import reads_model_config
 
     user = [check_params_file(name) for name in args.params]
     overrides: dict = {}
@@ -142,8 +150,16 @@ def run(args: argparse.Namespace) -> int:
     if args.speed is not None:
         overrides['speed_factor'] = parse_speed(args.speed)
     check_namespace(args.namespace)
+    model = model_flag_values(args, *BOTH_MEDIA)
     env = run_environment()
-    with run_domain(env, share=args.share_domain) as domain:  # held until every node has stopped
+    with (
+        tempfile.TemporaryDirectory(prefix='wing_model_launch_') as workdir,
+        run_domain(env, share=args.share_domain) as domain,  # held until every node has stopped
+    ):
+        if model:  # a flag beats the files: every model node's model.<key>, after --params
+            nodes = [n for n in GRAPH.names if reads_model_config(n)]
+            entries = {f'/**/{n}': {'model': dict(model)} for n in nodes}  # no YAML aliases
+            user.append(write_params(Path(workdir) / 'model_flags.yaml', entries))
         supervisor = Supervisor(
             launch_specs(user, overrides, mock_hardware=args.mock_hardware),
             namespace=args.namespace,

@@ -76,7 +76,9 @@ def add_parser(subparsers) -> None:
         help="print the nodes' log lines (default: only on failure)",
     )
     from wing_model.cli.launch import add_domain_argument
+    from wing_model.cli.model_options import add_model_flags, BOTH_MEDIA
 
+    add_model_flags(p, *BOTH_MEDIA)
     add_domain_argument(p)
     p.set_defaults(func=run)
 
@@ -84,10 +86,12 @@ def add_parser(subparsers) -> None:
 def _check_inputs(args) -> tuple[object, list[Path]]:
     """Validate everything before a process starts; returns (mission, extra parameter files)."""
     from wing_model.cli.launch import check_params_file, parse_speed
+    from wing_model.cli.model_options import BOTH_MEDIA, model_flag_values
     from wing_model.cli.output import check_parent_writable
     from wing_model.mission.model import load_mission
 
     mission = load_mission(args.mission)  # ConfigError: one line naming the file / phase / key
+    model_flag_values(args, *BOTH_MEDIA)  # UserError: one line naming the flag
     if args.speed is not None:
         parse_speed(args.speed)
     extra = [check_params_file(name) for name in args.params]

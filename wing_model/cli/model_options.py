@@ -73,6 +73,19 @@ def apply_model_flags(args, defaults, *keys: str):
     return dataclasses.replace(defaults, model=dataclasses.replace(defaults.model, **changes))
 
 
+def model_flag_values(args, *keys: str) -> dict:
+    """
+    Return ``{model key: value}`` of the given flags that were set, each checked (UserError).
+
+    For the graph commands, which pass them to every node as ``model.<key>`` parameters.
+    """
+    return {
+        key: require_choice(MODEL_FLAGS[key][0], getattr(args, key), CHOICES[key])
+        for key in keys
+        if getattr(args, key, None) is not None
+    }
+
+
 def model_inputs(defaults) -> dict:
     """Return the one-word model choices in force, for the ``inputs`` of a ``--json`` report."""
     return {key: getattr(defaults.model, key) for key in CHOICES}

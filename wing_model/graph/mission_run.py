@@ -30,9 +30,11 @@ import sys
 import tempfile
 import uuid
 
+from wing_model.config import CHOICES
 from wing_model.graph import topology
 from wing_model.graph.supervisor import ProcessSpec, Supervisor
 from wing_model.graph.topology import GENERATOR, Options, PLANNER
+from wing_model.interfaces import node_files
 import yaml
 
 #: Mission settings a user --params file may change. Chunks of 180 samples at 360 Hz = 0.5 s, equal
@@ -161,6 +163,11 @@ def build_specs(
         flag_values[f'/**/{GENERATOR}'] = {'speed_factor': speed_factor(args.speed)}
     if run_id:
         flag_values[f'/**/{PLANNER}'] = {'run_id': run_id}
+    model = {k: getattr(args, k) for k in CHOICES if getattr(args, k, None) is not None}
+    if model:  # --hydro-model, --retraction-model, --profile-power: every node's model.<key>
+        for node in topology.GRAPH.names:
+            if node_files.reads_model_config(node):
+                flag_values.setdefault(f'/**/{node}', {})['model'] = dict(model)  # no aliases
     if flag_values:
         flags.append(write_params(workdir / 'mission_flags.yaml', flag_values))
     parameters = {}
