@@ -46,19 +46,21 @@ raise SystemExit(common.run_node(Ticker, []))
 """
 
 
-def test_events_without_an_events_executor_warns_once_and_spins_single(ros_env):
+def _run_ticker(env) -> tuple[int, str, str]:
     proc = subprocess.Popen(
-        [sys.executable, '-c', NODE],
-        env=dict(ros_env, WING_MODEL_EXECUTOR='events'),
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
+        [sys.executable, '-c', NODE], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
         text=True,
     )
     try:
         out, err = proc.communicate(timeout=60)
     finally:
         reap(proc)
-    assert proc.returncode == 3, out + err
+    return proc.returncode, out, err
+
+
+def test_events_without_an_events_executor_warns_once_and_spins_single(ros_env):
+    code, out, err = _run_ticker(dict(ros_env, WING_MODEL_EXECUTOR='events'))
+    assert code == 3, out + err
     warnings = [line for line in err.splitlines() if 'EventsExecutor' in line]
     assert len(warnings) == 1, err
     assert warnings[0].startswith('warning: WING_MODEL_EXECUTOR=events'), warnings
@@ -68,15 +70,7 @@ def test_events_without_an_events_executor_warns_once_and_spins_single(ros_env):
 
 
 def test_the_default_falls_back_to_single_without_a_warning(ros_env):
-    env = {k: v for k, v in ros_env.items() if k != 'WING_MODEL_EXECUTOR'}
-    proc = subprocess.Popen(
-        [sys.executable, '-c', NODE], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        out, err = proc.communicate(timeout=60)
-    finally:
-        reap(proc)
-    assert proc.returncode == 3, out + err
+    code, out, err = _run_ticker({k: v for k, v in ros_env.items() if k != 'WING_MODEL_EXECUTOR'})
+    assert code == 3, out + err
     assert 'warning' not in err, err  # nobody asked for events: nothing to warn about
     assert 'executor: single' in out + err and 'spinning SingleThreadedExecutor' in out + err
