@@ -168,6 +168,7 @@ class ForceEstimator(Node):
         )
 
         self._torque_pub = common.publisher(self, 'estimated_torques')
+        self._wrench_msg = WrenchStamped()
         self._wrench_pubs = [
             common.publisher(self, 'fluid_wrench/left'),
             common.publisher(self, 'fluid_wrench/right'),
@@ -371,14 +372,16 @@ class ForceEstimator(Node):
         d = self._decimation if n % self._decimation == 0 else n
         f_win = force.reshape(2, n // d, d, 3).mean(axis=2)
         m_win = moment.reshape(2, n // d, d, 3).mean(axis=2)
+        msg = self._wrench_msg  # refilled per message: building one costs more than publishing
+        msg.header.frame_id = frame
         for side in (0, 1):
             for w in range(n // d):
                 self._wrench_pubs[side].publish(
-                    _wrench(int(traj.times[w * d]), frame, f_win[side, w], m_win[side, w])
+                    _fill_wrench(msg, int(traj.times[w * d]), f_win[side, w], m_win[side, w])
                 )
         total_f = force.sum(axis=0).mean(axis=0)
         total_m = moment.sum(axis=0).mean(axis=0)
-        self._wrench_pubs[2].publish(_wrench(traj.stamp, frame, total_f, total_m))
+        self._wrench_pubs[2].publish(_fill_wrench(msg, traj.stamp, total_f, total_m))
 
     # ------------------------------------------------------------------ diagnostics
     def _publish_diagnostics(self) -> None:
@@ -401,14 +404,13 @@ class ForceEstimator(Node):
         )
 
 
-def _wrench(stamp: int, frame: str, force, moment) -> WrenchStamped:
-    msg = WrenchStamped()
-    msg.header.stamp = common.time_msg(stamp)
-    msg.header.frame_id = frame
+def _fill_wrench(msg: WrenchStamped, stamp: int, force, moment) -> WrenchStamped:
+    """Return ``msg`` with the stamp (ns), force (N) and moment (N m) of one window."""
+    msg.header.stamp.sec, msg.header.stamp.nanosec = common.split_ns(stamp)
     f = msg.wrench.force
-    f.x, f.y, f.z = (float(x) for x in force)
+    f.x, f.y, f.z = force.tolist()
     m = msg.wrench.torque
-    m.x, m.y, m.z = (float(x) for x in moment)
+    m.x, m.y, m.z = moment.tolist()
     return msg
 
 
