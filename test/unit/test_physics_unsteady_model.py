@@ -19,12 +19,13 @@ from wing_model.physics import (
     IndicialLiftDeficiency,
     PeriodicLiftDeficiency,
 )
-from wing_model.physics.lift_deficiency import (
+from wing_model.physics.lift_deficiency import theodorsen_interpolated, WAGNER_FIT
+from wing_model.physics.unsteady import (
+    garrick_plunge_thrust,
     lag_response,
-    theodorsen_interpolated,
-    WAGNER_FIT,
+    theodorsen,
+    theodorsen_lift,
 )
-from wing_model.physics.unsteady import garrick_plunge_thrust, theodorsen, theodorsen_lift
 from wing_model.physics.unsteady_loads import suction_weight
 
 RHO, U, CHORD, SPAN = 1000.0, 1.0, 0.1, 0.3
@@ -45,7 +46,7 @@ def test_interpolated_theodorsen_and_the_fitted_lags_match_the_exact_function():
     exact = theodorsen(k)
     assert np.max(np.abs(theodorsen_interpolated(k) - exact)) < 1e-6
     assert theodorsen_interpolated(0.0) == 1.0
-    rel = np.abs(lag_response(k) - exact) / np.abs(exact)
+    rel = np.abs(lag_response(k, WAGNER_FIT) - exact) / np.abs(exact)
     assert rel.max() < 8e-4
     assert sum(a for a, _ in WAGNER_FIT) == pytest.approx(0.5, abs=1e-9)
 
@@ -175,7 +176,7 @@ def test_indicial_filter_is_independent_of_chunking_and_has_the_lag_response():
     y = IndicialLiftDeficiency(1 / fs)([np.sin(2 * np.pi * f * t)], rate)[0]
     tail = slice(-int(fs / f), None)
     got = _first_harmonic(y[tail]) / _first_harmonic(np.sin(2 * np.pi * f * t[tail]))
-    assert got == pytest.approx(lag_response(2 * np.pi * f / rate), abs=2e-4)
+    assert got == pytest.approx(lag_response(2 * np.pi * f / rate, WAGNER_FIT), abs=2e-4)
 
 
 def test_unsteady_needs_a_wake_operator_and_a_known_model_name():

@@ -73,26 +73,6 @@ def theodorsen_interpolated(k):
     return out
 
 
-def lag_response(k, lags=WAGNER_FIT):
-    """
-    Return the frequency response 1 - Σ A_i i k / (i k + β_i) of a sum of lags.
-
-    Parameters
-    ----------
-    k
-        reduced frequency (-), any shape.
-    lags
-        (A_i, β_i) pairs, e.g. :data:`WAGNER_FIT`.
-
-    Returns
-    -------
-        complex array of the shape of ``k``.
-
-    """
-    ik = 1j * np.asarray(k, dtype=float)
-    return 1.0 - sum(a * ik / (ik + beta) for a, beta in lags)
-
-
 class PeriodicLiftDeficiency:
     """
     C[Q] of one period of samples: harmonic n scaled by the exact C(n k₁).

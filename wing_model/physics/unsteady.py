@@ -48,16 +48,36 @@ def theodorsen(k):
     return out
 
 
+def lag_response(k, lags):
+    """
+    Return the frequency response 1 - Σ A_i i k / (i k + β_i) of a sum of first-order lags.
+
+    The C(k) of the Wagner function φ(s) = 1 - Σ A_i exp(-β_i s).
+
+    Parameters
+    ----------
+    k
+        reduced frequency (-), any shape.
+    lags
+        (A_i, β_i) pairs, e.g. :data:`WAGNER_JONES`.
+
+    Returns
+    -------
+        complex array of the shape of ``k``.
+
+    """
+    ik = 1j * np.asarray(k, dtype=float)
+    return 1.0 - sum(a * ik / (ik + beta) for a, beta in lags)
+
+
 def theodorsen_jones(k):
     """
     Return the frequency response of Jones's two-state form, the state-space C(k) of a chunked run.
 
-    C(k) ~= 1 - Σ A_i i k / (i k + β_i) with :data:`WAGNER_JONES`; within 2.5 % of
-    :func:`theodorsen` for k in 0.05..1 (test_physics_unsteady.py). ``k`` (-) >= 0, any shape.
+    :func:`lag_response` of :data:`WAGNER_JONES`; within 2.5 % of :func:`theodorsen` for k in
+    0.05..1 (test_physics_unsteady.py). ``k`` (-) >= 0, any shape.
     """
-    k = np.asarray(k, dtype=float)
-    ik = 1j * k
-    return 1.0 - sum(a * ik / (ik + beta) for a, beta in WAGNER_JONES)
+    return lag_response(k, WAGNER_JONES)
 
 
 def wagner_jones(s):
