@@ -138,10 +138,9 @@ def run(args: argparse.Namespace) -> int:
 
     from wing_model.cli.model_options import BOTH_MEDIA, model_flag_values
     from wing_model.graph.domain import run_domain
-    from wing_model.graph.mission_run import write_params
+    from wing_model.graph.mission_run import model_flag_entries, write_params
     from wing_model.graph.supervisor import stop_when_exited, Supervisor
     from wing_model.graph.topology import GRAPH, launch_specs
-    from wing_model.interfaces.node_files import reads_model_config
 
     user = [check_params_file(name) for name in args.params]
     overrides: dict = {}
@@ -156,9 +155,8 @@ def run(args: argparse.Namespace) -> int:
         tempfile.TemporaryDirectory(prefix='wing_model_launch_') as workdir,
         run_domain(env, share=args.share_domain) as domain,  # held until every node has stopped
     ):
-        if model:  # a flag beats the files: every model node's model.<key>, after --params
-            nodes = [n for n in GRAPH.names if reads_model_config(n)]
-            entries = {f'/**/{n}': {'model': dict(model)} for n in nodes}  # no YAML aliases
+        if model:  # a flag beats the files: after every --params
+            entries = model_flag_entries(model)
             user.append(write_params(Path(workdir) / 'model_flags.yaml', entries))
         supervisor = Supervisor(
             launch_specs(user, overrides, mock_hardware=args.mock_hardware),

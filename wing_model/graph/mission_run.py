@@ -91,6 +91,20 @@ def mission_overrides(mission) -> dict:
     return {key: values for key, values in (('vehicle', vehicle), ('model', model)) if values}
 
 
+def model_flag_entries(model: dict) -> dict:
+    """
+    Return ``{'/**/<node>': {'model': model}}`` for every node that reads the model config.
+
+    The graph commands' model flags (``--hydro-model`` ...); one dict per node, so that the YAML
+    written holds no aliases (rcl refuses them).
+    """
+    return {
+        f'/**/{node}': {'model': dict(model)}
+        for node in topology.GRAPH.names
+        if node_files.reads_model_config(node)
+    }
+
+
 def write_params(path: Path, entries: dict) -> Path:
     path.write_text(
         yaml.safe_dump(
@@ -164,10 +178,9 @@ def build_specs(
     if run_id:
         flag_values[f'/**/{PLANNER}'] = {'run_id': run_id}
     model = {k: getattr(args, k) for k in CHOICES if getattr(args, k, None) is not None}
-    if model:  # --hydro-model, --retraction-model, --profile-power: every node's model.<key>
-        for node in topology.GRAPH.names:
-            if node_files.reads_model_config(node):
-                flag_values.setdefault(f'/**/{node}', {})['model'] = dict(model)  # no aliases
+    if model:  # --hydro-model, --retraction-model, --profile-power
+        for node, values in model_flag_entries(model).items():
+            flag_values.setdefault(node, {}).update(values)
     if flag_values:
         flags.append(write_params(workdir / 'mission_flags.yaml', flag_values))
     parameters = {}

@@ -114,7 +114,7 @@ class MissionPlanner(Node):
         )
 
         self._odom_pub = common.publisher(self, 'odom')
-        # one message, refilled per chunk: building an Odometry costs ~0.5 ms of Python each time
+        # one message, refilled per chunk: building an Odometry costs ~75 us of Python each time
         self._odom_msg = Odometry()
         self._odom_msg.header.frame_id = ODOM_FRAME
         self._odom_msg.child_frame_id = BODY_FRAME
