@@ -62,7 +62,7 @@ def _run(env: dict, mode: str) -> subprocess.Popen:
 EXPECTED = {
     'events': 'EventsExecutor',
     'single': 'SingleThreadedExecutor',
-    '': 'EventsExecutor',  # the default
+    '': 'SingleThreadedExecutor',  # the default
 }
 
 
@@ -75,7 +75,7 @@ def test_done_future_ends_the_node_on_the_chosen_executor(ros_env, kind):
     finally:
         reap(proc)
     assert proc.returncode == 3, out
-    assert f'executor: {kind or "events"}' in out, out
+    assert f'executor: {kind or "single"}' in out, out
     assert f'spinning {EXPECTED[kind]}' in out, out
     assert 'Traceback' not in out
 

@@ -398,9 +398,10 @@ def _dump_profile(profiler, name: str) -> None:
 #: values.
 EXECUTOR_ENV = 'WING_MODEL_EXECUTOR'
 EXECUTORS = ('events', 'single')
-#: events: measured 35 % less graph CPU with one-wingbeat chunks, 10 % with 0.5 s chunks
-#: (docs/benchmarks_executor.md), and the whole process suite passes on it
-DEFAULT_EXECUTOR = 'events'
+#: single: events is faster (35 % less graph CPU with one-wingbeat chunks,
+#: docs/benchmarks_executor.md) but a signal can shut the context down under one of its timer
+#: callbacks, which it then logs as FATAL (seen once in CI); until run_node covers that, opt-in
+DEFAULT_EXECUTOR = 'single'
 
 
 def executor_kind() -> str:
