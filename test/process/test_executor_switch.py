@@ -23,10 +23,12 @@ pytestmark = pytest.mark.timeout(90)
 
 NODE = r"""
 import sys
+import time
 import rclpy
 import wing_model.nodes
 from rclpy.node import Node
 from rclpy.task import Future
+from std_msgs.msg import Empty
 from wing_model.nodes import common
 
 class Ticker(Node):
@@ -35,7 +37,8 @@ class Ticker(Node):
         self.ticks = 0
         self.exit_code = 0
         self.done = Future() if sys.argv[1] == "done" else None
-        self.timer = self.create_timer(0.01, self.tick)
+        self.pub = self.create_publisher(Empty, "busy", 1)
+        self.timer = self.create_timer(0.001 if sys.argv[1] == "busy" else 0.01, self.tick)
 
     def tick(self):
         self.ticks += 1
@@ -44,6 +47,11 @@ class Ticker(Node):
             if self.done is not None:
                 self.exit_code = 3
                 self.done.set_result(True)
+        if sys.argv[1] == "busy":  # nearly always inside a callback that needs the context
+            end = time.monotonic() + 0.005
+            while time.monotonic() < end:
+                self.pub.get_subscription_count()
+                self.pub.publish(Empty())
 
 raise SystemExit(common.run_node(Ticker, []))
 """
@@ -62,7 +70,7 @@ def _run(env: dict, mode: str) -> subprocess.Popen:
 EXPECTED = {
     'events': 'EventsExecutor',
     'single': 'SingleThreadedExecutor',
-    '': 'SingleThreadedExecutor',  # the default
+    '': 'EventsExecutor',  # the default
 }
 
 
@@ -75,7 +83,7 @@ def test_done_future_ends_the_node_on_the_chosen_executor(ros_env, kind):
     finally:
         reap(proc)
     assert proc.returncode == 3, out
-    assert f'executor: {kind or "single"}' in out, out
+    assert f'executor: {kind or "events"}' in out, out
     assert f'spinning {EXPECTED[kind]}' in out, out
     assert 'Traceback' not in out
 
@@ -96,6 +104,30 @@ def test_sigint_while_spinning_exits_zero(ros_env, kind):
         reap(proc)
     assert proc.returncode == 0, seen + out
     assert 'Traceback' not in seen + out
+
+
+@pytest.mark.parametrize('kind', ['events', 'single'])
+def test_signals_inside_a_busy_callback_exit_zero_without_a_fatal(ros_env, kind):
+    """
+    A signal that lands in a timer callback using the context ends the node cleanly.
+
+    (CI once saw the EventsExecutor log "publisher's context is invalid" as FATAL there.)
+    """
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGINT):
+        proc = _run(dict(ros_env, WING_MODEL_EXECUTOR=kind), 'busy')
+        try:
+            seen = ''
+            for line in proc.stdout:
+                seen += line
+                if 'spinning' in line:
+                    break
+            proc.send_signal(sig)
+            out, _ = proc.communicate(timeout=30)
+        finally:
+            reap(proc)
+        assert proc.returncode == 0, (sig, seen + out)
+        for bad in ('Traceback', 'FATAL', 'context is invalid'):
+            assert bad not in seen + out, (sig, seen + out)
 
 
 def test_bad_value_is_one_line_and_exit_2(ros_env):

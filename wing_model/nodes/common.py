@@ -398,10 +398,13 @@ def _dump_profile(profiler, name: str) -> None:
 #: values.
 EXECUTOR_ENV = 'WING_MODEL_EXECUTOR'
 EXECUTORS = ('events', 'single')
-#: single: events is faster (35 % less graph CPU with one-wingbeat chunks,
-#: docs/benchmarks_executor.md) but a signal can shut the context down under one of its timer
-#: callbacks, which it then logs as FATAL (seen once in CI); until run_node covers that, opt-in
-DEFAULT_EXECUTOR = 'single'
+#: events: 35 % less graph CPU with one-wingbeat chunks (docs/benchmarks_executor.md). Under it
+#: run_node takes SIGINT/SIGTERM itself (:func:`_spin_events`), so no signal shuts the context down
+#: under a running callback (which the EventsExecutor would log as FATAL).
+DEFAULT_EXECUTOR = 'events'
+#: Wall seconds the EventsExecutor spins between looks at the stop signals, the ``done`` future
+#: and the context (a signal also ends the slice it lands in).
+EVENTS_SLICE_S = 0.5
 
 
 def executor_kind() -> str:
@@ -438,19 +441,29 @@ def _make_executor(kind: str):
     return SingleThreadedExecutor()
 
 
-def _spin_events(executor, done) -> None:
+def _spin_events(executor, done, stop: list[int], wakers: list[Callable[[], None]]) -> None:
     """
-    Spin the EventsExecutor in bounded slices.
+    Spin the EventsExecutor until a signal, ``done`` (None: never) or a context shutdown.
 
-    EventsExecutor's spin() and spin_until_future_complete() without a timeout never run a callback
-    (rclpy 9.1, seen here): spin in bounded slices until ``done`` (None: never) completes or the
-    context shuts down.
+    rclpy's signal handlers would shut the context down under a running callback (which the
+    EventsExecutor logs as FATAL), so run_node's own handlers append to ``stop`` and call
+    ``wakers``: this loop adds one that completes the Future the executor spins on, which stops it
+    after the callback the signal landed in. From a thread, because the signal may have interrupted
+    the main thread inside that Future's own (non-reentrant) lock. Spun in EVENTS_SLICE_S slices:
+    without a timeout the EventsExecutor never ran a callback here (rclpy 9.1).
     """
+    import threading
+
     from rclpy.task import Future
 
-    future = done if done is not None else Future()
-    while rclpy.ok() and not future.done():
-        executor.spin_until_future_complete(future, timeout_sec=1.0)
+    wake = Future()
+    if done is not None:
+        done.add_done_callback(lambda _done: wake.set_result(True))
+    wakers.append(
+        lambda: threading.Thread(target=wake.set_result, args=(True,), daemon=True).start()
+    )
+    while not stop and rclpy.ok() and not wake.done():
+        executor.spin_until_future_complete(wake, timeout_sec=EVENTS_SLICE_S)
 
 
 def sim_now_ns(node: Node, sim_time: bool) -> int | None:
@@ -477,13 +490,16 @@ def run_node(
     bad value prints one line and returns 2. Nodes with a ``spin_with`` loop always get a
     SingleThreadedExecutor.
 
-    rclpy's default signal handlers cover SIGINT and SIGTERM; either shuts the context down and
-    ends spin() through ExternalShutdownException, a clean exit (code 0); SIGINT raises no
-    KeyboardInterrupt (:func:`wing_model.nodes.signals_for_rclpy`), so it never interrupts a
-    callback half-way. A ConfigError while building the node prints one line and returns 2. Signals
+    Signals: under ``events`` run_node takes SIGINT and SIGTERM itself: they end the spin at the
+    next EVENTS_SLICE_S (:func:`_spin_events`) and start the shutdown deadline, and the context
+    stays valid until the node is torn down, so no callback runs against a shut-down context. Under
+    ``single`` rclpy's default handlers shut the context down and end spin() through
+    ExternalShutdownException, a clean exit (code 0); SIGINT raises no KeyboardInterrupt
+    (:func:`wing_model.nodes.signals_for_rclpy`), so it never interrupts a callback half-way, and a
+    signal that shuts the context down while the node is being built makes the construction fail:
+    a clean exit too. A ConfigError while building the node prints one line and returns 2. Signals
     that arrive before rclpy.init are handled by :func:`wing_model.nodes.quiet_early_exit` (exit 0,
-    no traceback); a signal that shuts the context down
-    while the node is being built makes the construction fail: that is a clean exit too.
+    no traceback).
 
     A node may drive the executor itself with a ``spin_with(executor)`` method (the Rerun bridge
     takes its queues in bulk), or end by itself by completing a ``done`` Future; ``on_shutdown()``
@@ -510,13 +526,8 @@ def run_node(
 
     stop: list[int] = []
     previous = {}
-    if own_signals:
-        previous = {
-            s: signal.signal(s, lambda signum, _frame: stop.append(signum))
-            for s in (signal.SIGINT, signal.SIGTERM)
-        }
-    else:
-        wing_model.nodes.signals_for_rclpy()  # rclpy.init installs its handlers on top of these
+    hidden_loop = False  # a node's own loop found after the signal handlers were chosen
+    wakers: list[Callable[[], None]] = []  # what a stop signal must wake (_spin_events)
     node = guard = profiler = None
     exit_code = 0
     if defaults:
@@ -524,11 +535,31 @@ def run_node(
         if args is None:
             sys.argv[:] = argv
         args = argv
+
+    def on_stop_signal(signum, _frame) -> None:
+        stop.append(signum)
+        if guard is not None and not own_signals:  # the recorder's deadline starts at its return
+            guard.arm()
+        if hidden_loop:  # that loop ends on a context shutdown, as under rclpy's own handlers
+            rclpy.try_shutdown()
+        for wake in wakers:
+            wake()
+
     try:
         try:
             check_params_files(sys.argv if args is None else args)
             kind = executor_kind()
-            if own_signals:
+            # Nodes with their own loop (spin_with: the recorder, the Rerun bridge, through
+            # RawIntake's rcl wait set) keep the SingleThreadedExecutor whatever the switch says.
+            if own_signals or getattr(node_factory, 'spin_with', None) is not None:
+                kind = 'single'
+            if own_signals or kind == 'events':
+                previous = {
+                    s: signal.signal(s, on_stop_signal) for s in (signal.SIGINT, signal.SIGTERM)
+                }
+            else:
+                wing_model.nodes.signals_for_rclpy()  # rclpy.init chains its handlers to these
+            if previous:
                 from rclpy.signals import SignalHandlerOptions
 
                 rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
@@ -544,14 +575,12 @@ def run_node(
         # The executor first: a signal that lands inside its constructor leaves a half-built object
         # whose __del__ prints a traceback, so keep that window right after rclpy.init, before the
         # node logs that it is up (tests and users signal a node once it says so).
-        # Nodes with their own loop (spin_with: the recorder, the Rerun bridge, through RawIntake's
-        # rcl wait set) keep the SingleThreadedExecutor whatever WING_MODEL_EXECUTOR says.
-        if own_signals or getattr(node_factory, 'spin_with', None) is not None:
-            kind = 'single'
         executor = _make_executor(kind)
         if isinstance(executor, SingleThreadedExecutor):  # 'events' may fall back
             kind = 'single'
-        guard = ShutdownGuard(rclpy.get_default_context(), watch=not own_signals)
+        guard = ShutdownGuard(rclpy.get_default_context(), watch=not previous)
+        if stop and not own_signals:  # a signal before the guard existed
+            guard.arm()
         try:
             node = node_factory()
         except ConfigError:
@@ -566,14 +595,17 @@ def run_node(
         spin_with = getattr(node, 'spin_with', None)  # a node's own loop that drives the executor
         if spin_with is not None and kind != 'single':  # a factory that hid its node's own loop
             executor = _make_executor(kind := 'single')
+            hidden_loop = True
+            if stop:
+                rclpy.try_shutdown()
         node.executor_kind = kind
         node.get_logger().info(f'executor: {kind}')
         if spin_with is not None and own_signals:
             spin_with(executor, stop)
         elif spin_with is not None:
             spin_with(executor)
-        elif kind == 'events':
-            _spin_events(executor, done)
+        elif previous:  # the events kind (or its single fallback) under run_node's own signals
+            _spin_events(executor, done, stop, wakers)
         elif done is not None:
             executor.spin_until_future_complete(done)
         else:
@@ -585,7 +617,7 @@ def run_node(
         # shuts the
         # context down in the middle of it: a clean shutdown, not a crash. Anything else is
         # re-raised.
-        if rclpy.ok() and not wing_model.nodes.INTERRUPTS:
+        if rclpy.ok() and not wing_model.nodes.INTERRUPTS and not stop:
             raise
     except ConfigError as exc:
         print(f'error: {exc}', file=sys.stderr, flush=True)
