@@ -422,7 +422,12 @@ def executor_kind() -> str:
     return kind
 
 
-def _make_executor(kind: str):
+def make_executor(kind: str):
+    """
+    Return a new executor of ``kind`` (:data:`EXECUTORS`).
+
+    ``events`` falls back to the SingleThreadedExecutor where rclpy has no EventsExecutor.
+    """
     if kind == 'events':
         try:
             from rclpy.experimental import EventsExecutor
@@ -575,7 +580,7 @@ def run_node(
         # The executor first: a signal that lands inside its constructor leaves a half-built object
         # whose __del__ prints a traceback, so keep that window right after rclpy.init, before the
         # node logs that it is up (tests and users signal a node once it says so).
-        executor = _make_executor(kind)
+        executor = make_executor(kind)
         if isinstance(executor, SingleThreadedExecutor):  # 'events' may fall back
             kind = 'single'
         guard = ShutdownGuard(rclpy.get_default_context(), watch=not previous)
@@ -594,7 +599,7 @@ def run_node(
         done = getattr(node, 'done', None)  # an rclpy Future a node completes to end by itself
         spin_with = getattr(node, 'spin_with', None)  # a node's own loop that drives the executor
         if spin_with is not None and kind != 'single':  # a factory that hid its node's own loop
-            executor = _make_executor(kind := 'single')
+            executor = make_executor(kind := 'single')
             hidden_loop = True
             if stop:
                 rclpy.try_shutdown()

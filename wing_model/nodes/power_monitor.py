@@ -169,6 +169,8 @@ class PowerMonitor(Node):
         self._power_pub = common.publisher(self, 'joint_power')
         self._summary_pub = common.publisher(self, 'power_summary')
         self._battery_pub = common.publisher(self, 'battery')
+        # refilled per chunk (every field set each time): building one costs more than publishing
+        self._summary_msg, self._battery_msg = JointState(), BatteryState()
         self._diag_pub = common.publisher(self, '/diagnostics')
         common.subscription(self, 'estimated_torques', self._on_torques, raw=True)
         common.subscription(self, 'odom', self._on_odom)
@@ -384,8 +386,9 @@ class PowerMonitor(Node):
         names = [*traj.joint_names, 'total']
         end_ns = int(traj.times[-1])
         self._last_stamp = end_ns
-        summary = JointState(name=names)
-        summary.header.stamp = common.time_msg(end_ns)
+        summary = self._summary_msg
+        summary.name = names
+        summary.header.stamp.sec, summary.header.stamp.nanosec = common.split_ns(end_ns)
         summary.position = chunk.energy[-1].tolist()
         summary.velocity = chunk.cycle_mean.tolist()
         self._summary_pub.publish(summary)
@@ -409,8 +412,8 @@ class PowerMonitor(Node):
     def _battery(self, stamp: int, chunk) -> BatteryState:
         used = float(chunk.energy[-1, -1]) / self._v['drivetrain_efficiency']
         volts = float(self._v['battery_voltage'])
-        msg = BatteryState()
-        msg.header.stamp = common.time_msg(stamp)
+        msg = self._battery_msg
+        msg.header.stamp.sec, msg.header.stamp.nanosec = common.split_ns(stamp)
         msg.voltage = volts
         msg.current = -float(chunk.chunk_mean_total) / self._v['drivetrain_efficiency'] / volts
         msg.capacity = msg.design_capacity = float(self._v['battery_capacity'])
