@@ -126,7 +126,10 @@ def test_signals_inside_a_busy_callback_exit_zero_without_a_fatal(ros_env, kind)
         finally:
             reap(proc)
         assert proc.returncode == 0, (sig, seen + out)
-        for bad in ('Traceback', 'FATAL', 'context is invalid'):
+        # only under events does run_node keep the context valid until teardown; under single
+        # rclpy's handler still shuts it down mid-callback (rcl may then warn that a rosout
+        # publish failed) and the executor raises that into run_node as a clean shutdown
+        for bad in ('Traceback', 'FATAL', *(['context is invalid'] if kind == 'events' else [])):
             assert bad not in seen + out, (sig, seen + out)
 
 
