@@ -88,22 +88,30 @@ def test_done_future_ends_the_node_on_the_chosen_executor(ros_env, kind):
     assert 'Traceback' not in out
 
 
-@pytest.mark.parametrize('kind', ['events', 'single'])
-def test_sigint_while_spinning_exits_zero(ros_env, kind):
-    proc = _run(dict(ros_env, WING_MODEL_EXECUTOR=kind), 'spin')
+def _signal_when_spinning(env: dict, mode: str, sig: int) -> tuple[int, str]:
+    """Start the node, send ``sig`` once it says it is spinning; (exit code, its whole output)."""
+    proc = _run(env, mode)
     try:
         seen = ''
         for line in proc.stdout:
             seen += line
             if 'spinning' in line:
                 break
-        assert f'spinning {EXPECTED[kind]}' in seen, seen
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(sig)
         out, _ = proc.communicate(timeout=30)
     finally:
         reap(proc)
-    assert proc.returncode == 0, seen + out
-    assert 'Traceback' not in seen + out
+    return proc.returncode, seen + out
+
+
+@pytest.mark.parametrize('kind', ['events', 'single'])
+def test_sigint_while_spinning_exits_zero(ros_env, kind):
+    code, out = _signal_when_spinning(
+        dict(ros_env, WING_MODEL_EXECUTOR=kind), 'spin', signal.SIGINT
+    )
+    assert f'spinning {EXPECTED[kind]}' in out, out
+    assert code == 0, out
+    assert 'Traceback' not in out
 
 
 @pytest.mark.parametrize('kind', ['events', 'single'])
@@ -114,23 +122,13 @@ def test_signals_inside_a_busy_callback_exit_zero_without_a_fatal(ros_env, kind)
     (CI once saw the EventsExecutor log "publisher's context is invalid" as FATAL there.)
     """
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGINT):
-        proc = _run(dict(ros_env, WING_MODEL_EXECUTOR=kind), 'busy')
-        try:
-            seen = ''
-            for line in proc.stdout:
-                seen += line
-                if 'spinning' in line:
-                    break
-            proc.send_signal(sig)
-            out, _ = proc.communicate(timeout=30)
-        finally:
-            reap(proc)
-        assert proc.returncode == 0, (sig, seen + out)
+        code, out = _signal_when_spinning(dict(ros_env, WING_MODEL_EXECUTOR=kind), 'busy', sig)
+        assert code == 0, (sig, out)
         # only under events does run_node keep the context valid until teardown; under single
         # rclpy's handler still shuts it down mid-callback (rcl may then warn that a rosout
         # publish failed) and the executor raises that into run_node as a clean shutdown
         for bad in ('Traceback', 'FATAL', *(['context is invalid'] if kind == 'events' else [])):
-            assert bad not in seen + out, (sig, seen + out)
+            assert bad not in out, (sig, out)
 
 
 def test_bad_value_is_one_line_and_exit_2(ros_env):
