@@ -53,7 +53,10 @@ from trajectory_msgs.msg import JointTrajectory
 from wing_model.graph.supervisor import stop_when_exited, Supervisor
 from wing_model.graph.topology import GRAPH, launch_specs
 from wing_model.interfaces import trajectory_codec
+from wing_model.interfaces.parameter_files import parameters_for
+from wing_model.interfaces.stamp_gate import GENERATOR_NODE
 from wing_model.nodes import common
+from wing_model.paths import config_file
 from wing_model.physics import DEFAULT_HYDRO_MODEL, HYDRO_MODELS
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -192,6 +195,7 @@ def main(argv=None) -> int:
         return 1
     sent, acked = probe.seen['setpoints'], probe.seen['joint_power']
     latency = np.array([acked[s] - sent[s] for s in sent if s in acked]) * 1e3
+    generator = parameters_for([config_file('graph.yaml')], GENERATOR_NODE, required=True)
     result = {
         'realtime_factor': float(finished.group(2)),
         'dropped': int(finished.group(3)) + sum(1 for s in sent if s not in acked),
@@ -199,8 +203,8 @@ def main(argv=None) -> int:
         'latency_p99_ms': float(np.percentile(latency, 99)),
         'chunks': int(finished.group(1)),
         'simulated_s': args.duration,
-        'setpoint_rate_hz': 360.0,
-        'samples_per_message': args.samples_per_message or 40,
+        'setpoint_rate_hz': float(generator['sample_rate']),
+        'samples_per_message': args.samples_per_message or int(generator['samples_per_message']),
         'hydro_model': args.hydro_model,
         'cpu_s_per_sim_s': per_sim_second(cpu, args.duration),
         'loadavg_1min': round(os.getloadavg()[0], 2),

@@ -7,14 +7,15 @@ The transport floor of the three-node graph: rclpy and Fast DDS alone, no physic
 
 Three processes stand where bench_graph.py's nodes stand, on the same topics and QoS (the
 interfaces table) and the same executor (``WING_MODEL_EXECUTOR`` through ``common.executor_kind``):
-a *source* publishes chunks of real setpoint bytes (``trajectory_codec.encode`` of a gait chunk of
-``--samples-per-message`` samples) on ``setpoints`` in lock-step (at most ``--window``
-unacknowledged), a *relay* republishes each chunk it takes on ``estimated_torques``, a *sink*
-republishes it on ``joint_power``, which is the source's acknowledgement. No decoding, no physics,
-no diagnostics, no /clock: what is left is the per-message cost of rclpy's take and publish and of
-Fast DDS over loopback, the most the graph could reach on this machine with its messages.
+a *source* publishes chunks of setpoint bytes of the generator's shape (``trajectory_codec.encode``
+of ``--samples-per-message`` points of config/graph.yaml's six joints at its sample rate) on
+``setpoints`` in lock-step (at most ``--window`` unacknowledged), a *relay* republishes each chunk
+it takes on ``estimated_torques``, a *sink* republishes it on ``joint_power``, which is the
+source's acknowledgement. No decoding, no physics, no diagnostics, no /clock: what is left is the
+per-message cost of rclpy's take and publish and of Fast DDS over loopback, the most the graph
+could reach on this machine with its messages.
 
-It prints, for the chunk's simulated length (``samples / --rate``),
+It prints, for the chunk's simulated length (samples / graph.yaml's ``sample_rate``),
 
 * realtime_factor_floor: simulated seconds / wall seconds from the first chunk to the last
   acknowledgement,
@@ -44,22 +45,28 @@ from rclpy.node import Node
 from rclpy.task import Future
 from wing_model.graph.mission_run import MISSION_SAMPLES_PER_MESSAGE, MISSION_WINDOW
 from wing_model.interfaces import trajectory_codec
+from wing_model.interfaces.parameter_files import parameters_for
+from wing_model.interfaces.stamp_gate import GENERATOR_NODE
 from wing_model.nodes import common
+from wing_model.paths import config_file
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from proc_cpu import CpuSampler, per_sim_second  # noqa: I100, E402
 
-RATE_HZ = 360.0  # graph.yaml's setpoint rate (40 samples per 9 Hz wingbeat)
 HOPS = {'relay': ('setpoints', 'estimated_torques'), 'sink': ('estimated_torques', 'joint_power')}
 
 
-def chunk_bytes(samples: int, stamp_ns: int) -> bytes:
-    """Serialize a setpoints chunk of ``samples`` points with three joints (the generator's)."""
-    offsets = (np.arange(samples) * (1e9 / RATE_HZ)).astype(np.int64)
-    angles = np.sin(np.outer(np.arange(samples), [0.1, 0.2, 0.3]))
-    return trajectory_codec.encode(
-        stamp_ns, ['roll', 'pitch', 'retract'], offsets, [angles, angles, angles, None]
-    )
+def generator_setup() -> tuple[list[str], float]:
+    """Return the generator's joint names and sample rate (Hz) in config/graph.yaml."""
+    params = parameters_for([config_file('graph.yaml')], GENERATOR_NODE, required=True)
+    return list(params['joint_names']), float(params['sample_rate'])
+
+
+def chunk_bytes(samples: int, stamp_ns: int, names: list[str], rate_hz: float) -> bytes:
+    """Serialize a setpoints chunk of ``samples`` points of ``names`` sampled at ``rate_hz``."""
+    offsets = (np.arange(samples) * (1e9 / rate_hz)).astype(np.int64)
+    angles = np.sin(np.outer(np.arange(samples), np.linspace(0.1, 0.6, len(names))))
+    return trajectory_codec.encode(stamp_ns, names, offsets, [angles, angles, angles, None])
 
 
 class Hop(Node):
@@ -72,12 +79,12 @@ class Hop(Node):
         self.sub = common.subscription(self, source, self.out.publish, raw=True)
 
 
-def run_source(samples: int, window: int, chunks: int) -> dict:
+def run_source(samples: int, window: int, chunks: int, names: list[str], rate_hz: float) -> dict:
     """Publish ``chunks`` chunks in lock-step; wall time from the first to the last ack."""
     rclpy.init()
     node = rclpy.create_node('floor_source')
     pub = common.publisher(node, 'setpoints')
-    payloads = [chunk_bytes(samples, k + 1) for k in range(min(chunks, 64))]
+    payloads = [chunk_bytes(samples, k + 1, names, rate_hz) for k in range(min(chunks, 64))]
     state = {'sent': 0, 'acked': 0, 'start': None, 'end': None}
     finished = Future()
 
@@ -129,7 +136,8 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     if args.role:  # a hop, run as the graph's nodes are run
         return common.run_node(lambda: Hop(args.role), [])
-    chunk_s = args.samples_per_message / RATE_HZ
+    names, rate_hz = generator_setup()
+    chunk_s = args.samples_per_message / rate_hz
     chunks = max(1, round(args.duration / chunk_s))
     procs = {
         role: subprocess.Popen(
@@ -144,7 +152,7 @@ def main(argv=None) -> int:
     sampler.start()
     try:
         own = time.process_time()
-        result = run_source(args.samples_per_message, args.window, chunks)
+        result = run_source(args.samples_per_message, args.window, chunks, names, rate_hz)
         own = time.process_time() - own  # this process: the source (and the sampler thread)
     finally:
         for p in procs.values():
