@@ -9,21 +9,15 @@ Benchmarks are not a package: the module is imported by path.
 
 from __future__ import annotations
 
-import importlib.util
 import os
-from pathlib import Path
 
 import pytest
-
-PATH = Path(__file__).resolve().parents[2] / 'benchmarks' / 'proc_cpu.py'
+from support.scripts import load_script
 
 
 @pytest.fixture(scope='module')
 def proc_cpu():
-    spec = importlib.util.spec_from_file_location('bench_proc_cpu', PATH)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script('benchmarks/proc_cpu.py', 'bench_proc_cpu')
 
 
 def test_parse_stat_counts_fields_after_the_last_parenthesis(proc_cpu):

@@ -11,15 +11,13 @@ in CI; the missing-extra test always runs, with an import of PteraSoftware made 
 from __future__ import annotations
 
 import importlib
-import importlib.util
 import os
-from pathlib import Path
 import subprocess
 import sys
 
 import pytest
+from support.scripts import load_script, ROOT
 
-ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / 'validation' / 'vlm_crosscheck.py'
 MESSAGE = (
     'vlm_crosscheck: PteraSoftware is not installed; install the validation extra: '
@@ -28,10 +26,7 @@ MESSAGE = (
 
 
 def _script():
-    spec = importlib.util.spec_from_file_location('vlm_crosscheck', SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script('validation/vlm_crosscheck.py', 'vlm_crosscheck')
 
 
 def test_without_the_extra_the_script_prints_one_line_and_exits_2(tmp_path):
