@@ -495,9 +495,10 @@ def run_node(
     bad value prints one line and returns 2. Nodes with a ``spin_with`` loop always get a
     SingleThreadedExecutor.
 
-    Signals: under ``events`` run_node takes SIGINT and SIGTERM itself: they end the spin at the
-    next EVENTS_SLICE_S (:func:`_spin_events`) and start the shutdown deadline, and the context
-    stays valid until the node is torn down, so no callback runs against a shut-down context. Under
+    Signals: under ``events`` run_node takes SIGINT and SIGTERM itself: they end the spin after the
+    callback they land in (an idle node within EVENTS_SLICE_S, :func:`_spin_events`) and start the
+    shutdown deadline, and the context stays valid until the node is torn down, so no callback runs
+    against a shut-down context. Under
     ``single`` rclpy's default handlers shut the context down and end spin() through
     ExternalShutdownException, a clean exit (code 0); SIGINT raises no KeyboardInterrupt
     (:func:`wing_model.nodes.signals_for_rclpy`), so it never interrupts a callback half-way, and a
