@@ -134,13 +134,15 @@ def test_estimator_rejects_bad_odometry(estimator):
     h.odom.publish(odometry(common.seconds_to_ns(2.0), speed=math.nan))
     h.odom.publish(odometry(common.seconds_to_ns(0.5)))  # backwards
     h.odom.publish(odometry(common.seconds_to_ns(1.0)))  # not after the last accepted
-    h.spin_until(lambda: h.last('inputs').get('rejected/odom') == '3', what='3 odom rejections')
+    h.odom.publish(b'\x00\x01\x00\x00\x07')  # raw bytes that are no Odometry: counted, not raised
+    h.spin_until(lambda: h.last('inputs').get('rejected/odom') == '4', what='4 odom rejections')
     d = h.last('inputs')
-    assert (d['accepted/odom'], d['rejected/odom/non_finite'], d['rejected/odom/stamp']) == (
-        '1',
-        '1',
-        '2',
-    )
+    assert (
+        d['accepted/odom'],
+        d['rejected/odom/non_finite'],
+        d['rejected/odom/stamp'],
+        d['rejected/odom/other'],
+    ) == ('1', '1', '2', '1')
 
 
 GENERATOR_YAML = """

@@ -5,7 +5,8 @@
 The interfaces codecs against the real CDR: rclpy's own serialize/deserialize and DDS wire bytes.
 
 JointTrajectory with 0, 1, 2, 40 and 400 points, 6 joints (and other joint counts), every mix of
-empty and full fields; JointState; malformed bytes are rejected (ValueError), never misread.
+empty and full fields; JointState; Odometry and WrenchStamped; malformed bytes are rejected
+(ValueError), never misread.
 """
 
 from __future__ import annotations
@@ -20,10 +21,12 @@ import wing_model.nodes  # noqa: F401
 # isort: split
 
 from builtin_interfaces.msg import Duration  # noqa: I100 (after the ROS environment fix)
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
-from wing_model.interfaces import joint_state_codec, trajectory_codec
+from wing_model.interfaces import joint_state_codec, stamped_codec, trajectory_codec
 from wing_model.interfaces.stamps import NS_PER_S, stamp_ns
 
 SIX = [
@@ -221,3 +224,56 @@ def test_joint_state_round_trips(n_joints):
         for cut in range(0, len(blobs[0]), 3):
             with pytest.raises(ValueError):
                 joint_state_codec.decode_joint_state(blobs[0][:cut])
+
+
+@pytest.mark.parametrize(('frame', 'child'), [('', ''), ('odom', 'base_link_frd'), ('ab', 'xyz')])
+def test_odometry_decode_equals_rclpy_fields(frame, child):
+    """Every frame-id length (each padding case) gives rclpy's stamp, frame ids and 85 values."""
+    rng = np.random.default_rng(len(frame) + 7 * len(child))
+    msg = Odometry()
+    msg.header.stamp.sec, msg.header.stamp.nanosec = 12, 345_678_901
+    msg.header.frame_id, msg.child_frame_id = frame, child
+    pose, twist = msg.pose.pose, msg.twist.twist
+    pose.position.x, pose.position.y, pose.position.z = rng.normal(size=3).tolist()
+    q = pose.orientation
+    q.x, q.y, q.z, q.w = rng.normal(size=4).tolist()
+    msg.pose.covariance = rng.normal(size=36)
+    twist.linear.x, twist.linear.y, twist.linear.z = rng.normal(size=3).tolist()
+    twist.angular.x, twist.angular.y, twist.angular.z = rng.normal(size=3).tolist()
+    msg.twist.covariance = rng.normal(size=36)
+    expected = [
+        pose.position.x, pose.position.y, pose.position.z, q.x, q.y, q.z, q.w,
+        *msg.pose.covariance,
+        twist.linear.x, twist.linear.y, twist.linear.z,
+        twist.angular.x, twist.angular.y, twist.angular.z,
+        *msg.twist.covariance,
+    ]  # fmt: skip
+    data = serialize_message(msg)
+    odom = stamped_codec.decode_odometry(data)
+    assert odom.stamp == 12 * NS_PER_S + 345_678_901
+    assert (odom.frame_id, odom.child_frame_id) == (frame, child)
+    np.testing.assert_array_equal(odom.values, expected)
+    assert odom.z == pose.position.z and odom.forward_speed == twist.linear.x
+    end = stamped_codec.odometry_values_index(data) + 8 * stamped_codec.ODOMETRY_VALUES
+    for cut in range(0, end, 5):
+        with pytest.raises(ValueError):
+            stamped_codec.decode_odometry(data[:cut])
+
+
+@pytest.mark.parametrize('frame', ['', 'b', 'base_link_frd'])
+def test_wrench_encode_is_read_by_rclpy(frame):
+    force, torque = [1.5, -2.25, 3e-3], [-4.0, 5.5, -6.125e2]
+    stamp = 3 * NS_PER_S + 7
+    data = stamped_codec.encode_wrench(stamp, frame, force, torque)
+    msg = deserialize_message(data, WrenchStamped)
+    assert stamp_ns(msg.header.stamp) == stamp and msg.header.frame_id == frame
+    w = msg.wrench
+    assert [w.force.x, w.force.y, w.force.z] == force
+    assert [w.torque.x, w.torque.y, w.torque.z] == torque
+    # rclpy's bytes at the same offsets (its padding bytes are not zeroed, its buffer may be
+    # longer)
+    theirs = serialize_message(msg)
+    at = stamped_codec.wrench_values_index(data)
+    assert at == stamped_codec.wrench_values_index(theirs)
+    assert at + 8 * stamped_codec.WRENCH_VALUES == len(data)
+    assert theirs[:16] == data[:16] and theirs[at:len(data)] == data[at:]

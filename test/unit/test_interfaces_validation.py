@@ -14,7 +14,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from wing_model.interfaces import diagnostics, trajectory_codec, validation
+from wing_model.interfaces import diagnostics, stamped_codec, trajectory_codec, validation
 from wing_model.interfaces.stamps import NS_PER_S, seconds_to_ns, split_ns, stamp_ns
 
 NAMES = ['l_roll', 'l_pitch', 'l_ret', 'r_roll', 'r_pitch', 'r_ret']
@@ -85,21 +85,13 @@ def test_joint_state_and_odometry_checks():
     assert 'effort' in validation.joint_state_problem(state, required=('position', 'effort'))
     state.velocity = np.array([0, 0, math.nan, 0, 0, 0])
     assert validation._kind(validation.joint_state_problem(state)) == 'non_finite'
-    xyz = SimpleNamespace(x=0.0, y=0.0, z=1.0)
-    odom = SimpleNamespace(
-        pose=SimpleNamespace(
-            pose=SimpleNamespace(
-                position=xyz, orientation=SimpleNamespace(x=0.0, y=0.0, z=0.0, w=1.0)
-            ),
-            covariance=[0.0] * 36,
-        ),
-        twist=SimpleNamespace(
-            twist=SimpleNamespace(linear=xyz, angular=xyz), covariance=[0.0] * 36
-        ),
-    )
+    values = np.zeros(stamped_codec.ODOMETRY_VALUES)
+    values[6] = 1.0  # orientation w
+    odom = stamped_codec.OdometryArrays(0, 'odom', 'base_link_frd', values)
     assert validation.odometry_problem(odom) is None
-    odom.pose.covariance[7] = math.inf
+    values[3 + 4 + 7] = math.inf  # a pose covariance entry
     assert validation._kind(validation.odometry_problem(odom)) == 'non_finite'
+    assert 'inf' in validation.odometry_problem(odom)
     assert validation.joint_names_problem(NAMES) is None
     assert validation.joint_names_problem(NAMES[:5]) and validation.joint_names_problem(
         [*NAMES[:5], '']

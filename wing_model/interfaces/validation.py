@@ -14,7 +14,7 @@ Checks (each returns the reason a message is refused, or None):
   empty or full, all values finite, ``time_from_start`` strictly increasing from >= 0.
 * :func:`joint_state_problem` - a sensor_msgs/JointState (message or decoded arrays): names, array
   lengths, finite values.
-* :func:`odometry_problem` - a nav_msgs/Odometry: finite pose, twist and covariances.
+* :func:`odometry_problem` - a decoded nav_msgs/Odometry: finite pose, twist and covariances.
 * :func:`joint_names_problem` - the graph's six joint names (a parameter value).
 * :func:`decode_problem` - run a decoder on raw bytes; a decoding error becomes a reason (kind
   'other').
@@ -156,32 +156,16 @@ def joint_state_problem(
     return None
 
 
-def odometry_problem(msg) -> str | None:
-    """Why a nav_msgs/Odometry must be refused (None = valid): every pose / twist value finite."""
-    p, q = msg.pose.pose.position, msg.pose.pose.orientation
-    v, w = msg.twist.twist.linear, msg.twist.twist.angular
-    values = np.array(
-        [
-            p.x,
-            p.y,
-            p.z,
-            q.x,
-            q.y,
-            q.z,
-            q.w,
-            v.x,
-            v.y,
-            v.z,
-            w.x,
-            w.y,
-            w.z,
-            *msg.pose.covariance,
-            *msg.twist.covariance,
-        ],
-        dtype=float,
-    )
-    if not np.all(np.isfinite(values)):
-        return f'pose/twist: non-finite value {float(values[~np.isfinite(values)][0])!r}'
+def odometry_problem(odom) -> str | None:
+    """
+    Why an odometry message must be refused (None = valid): every pose / twist value finite.
+
+    ``odom``: a :class:`~wing_model.interfaces.stamped_codec.OdometryArrays` (its 85 values).
+    """
+    values = odom.values
+    finite = np.isfinite(values)
+    if not finite.all():
+        return f'pose/twist: non-finite value {float(values[~finite][0])!r}'
     return None
 
 

@@ -43,14 +43,17 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 # isort: split
 
-from geometry_msgs.msg import WrenchStamped  # noqa: I100 (after the ROS environment fix)
-from nav_msgs.msg import Odometry
-import numpy as np
-from rclpy.clock import Clock, ClockType
+from rclpy.clock import Clock, ClockType  # noqa: I100 (after the ROS environment fix)
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from wing_model.errors import ConfigError
-from wing_model.interfaces import diagnostics, stamp_gate, trajectory_codec, validation
+from wing_model.interfaces import (
+    diagnostics,
+    stamp_gate,
+    stamped_codec,
+    trajectory_codec,
+    validation,
+)
 from wing_model.nodes import common, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.flow import FlowTimeline, medium_of
@@ -168,14 +171,13 @@ class ForceEstimator(Node):
         )
 
         self._torque_pub = common.publisher(self, 'estimated_torques')
-        self._wrench_msg = WrenchStamped()
         self._wrench_pubs = [
             common.publisher(self, 'fluid_wrench/left'),
             common.publisher(self, 'fluid_wrench/right'),
             common.publisher(self, 'fluid_wrench/total'),
         ]
         common.subscription(self, 'setpoints', self._on_setpoints, raw=True)
-        common.subscription(self, 'odom', self._on_odom)
+        common.subscription(self, 'odom', self._on_odom, raw=True)
         self._odom = FlowTimeline(wait=self._wait_odom)
         self._pending: deque[trajectory_codec.Trajectory] = deque()
         self._last_end = None
@@ -235,9 +237,10 @@ class ForceEstimator(Node):
             stamp, self._gate.reference_ns(common.sim_now_ns(self, self._sim_time))
         )
 
-    def _on_odom(self, msg: Odometry) -> None:
-        stamp = common.stamp_ns(msg.header.stamp)
-        problem = validation.odometry_problem(msg)
+    def _on_odom(self, raw: bytes) -> None:
+        odom, problem = validation.decode_problem(stamped_codec.decode_odometry, raw)
+        problem = problem or validation.odometry_problem(odom)
+        stamp = None if odom is None else odom.stamp
         ahead = self._ahead(stamp) if problem is None else None
         if ahead and stamp > self._gate.first_bound_ns:
             problem = f'{ahead}, beyond the planned run ({self._gate.first_bound_ns} ns)'
@@ -252,7 +255,7 @@ class ForceEstimator(Node):
                 f'reference): {ahead}',
                 throttle_duration_sec=1.0,
             )
-        self._odom.add(stamp, medium_of(msg.pose.pose.position.z), msg.twist.twist.linear.x)
+        self._odom.add(stamp, medium_of(odom.z), odom.forward_speed)
         self._drain()
 
     def _on_setpoints(self, raw: bytes) -> None:
@@ -362,26 +365,28 @@ class ForceEstimator(Node):
         return IndicialLiftDeficiency(sample_period=1.0 / self._gate.sample_rate)
 
     def _publish_wrenches(self, traj: trajectory_codec.Trajectory, loads) -> None:
-        # index 0 of the batch is the port (left) wing, evaluated as a starboard wing then mirrored
-        force = np.stack([mirror_to_port(loads.force_body[0]), loads.force_body[1]])  # (2, T, 3)
-        moment = np.stack(
-            [mirror_to_port(loads.moment_body[0], pseudo=True), loads.moment_body[1]]
-        )
-        n = force.shape[1]
+        # index 0 of the batch is the port (left) wing, evaluated as a starboard wing, then
+        # mirrored: window means first, then the mirror (a sign per component commutes with them)
+        n = loads.force_body.shape[1]
         frame = self._v['frame_id']
         d = self._decimation if n % self._decimation == 0 else n
-        f_win = force.reshape(2, n // d, d, 3).mean(axis=2)
-        m_win = moment.reshape(2, n // d, d, 3).mean(axis=2)
-        msg = self._wrench_msg  # refilled per message: building one costs more than publishing
-        msg.header.frame_id = frame
+        f_win = loads.force_body.reshape(2, n // d, d, 3).mean(axis=2)
+        m_win = loads.moment_body.reshape(2, n // d, d, 3).mean(axis=2)
+        f_win[0] = mirror_to_port(f_win[0])
+        m_win[0] = mirror_to_port(m_win[0], pseudo=True)
+        f_list, m_list = f_win.tolist(), m_win.tolist()
         for side in (0, 1):
             for w in range(n // d):
                 self._wrench_pubs[side].publish(
-                    _fill_wrench(msg, int(traj.times[w * d]), f_win[side, w], m_win[side, w])
+                    stamped_codec.encode_wrench(
+                        int(traj.times[w * d]), frame, f_list[side][w], m_list[side][w]
+                    )
                 )
-        total_f = force.sum(axis=0).mean(axis=0)
-        total_m = moment.sum(axis=0).mean(axis=0)
-        self._wrench_pubs[2].publish(_fill_wrench(msg, traj.stamp, total_f, total_m))
+        total_f = f_win.sum(axis=0).mean(axis=0)  # equal windows: the chunk mean of both wings
+        total_m = m_win.sum(axis=0).mean(axis=0)
+        self._wrench_pubs[2].publish(
+            stamped_codec.encode_wrench(traj.stamp, frame, total_f.tolist(), total_m.tolist())
+        )
 
     # ------------------------------------------------------------------ diagnostics
     def _publish_diagnostics(self) -> None:
@@ -402,16 +407,6 @@ class ForceEstimator(Node):
         self._diag_pub.publish(
             common.diagnostic_array(self, 'inputs', level, message, values, stamp)
         )
-
-
-def _fill_wrench(msg: WrenchStamped, stamp: int, force, moment) -> WrenchStamped:
-    """Return ``msg`` with the stamp (ns), force (N) and moment (N m) of one window."""
-    msg.header.stamp.sec, msg.header.stamp.nanosec = common.split_ns(stamp)
-    f = msg.wrench.force
-    f.x, f.y, f.z = force.tolist()
-    m = msg.wrench.torque
-    m.x, m.y, m.z = moment.tolist()
-    return msg
 
 
 def main(args=None) -> int:

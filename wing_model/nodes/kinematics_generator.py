@@ -41,8 +41,7 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 # isort: split
 
-from nav_msgs.msg import Odometry  # noqa: I100 (after the ROS environment fix)
-import numpy as np
+import numpy as np  # noqa: I100 (after the ROS environment fix)
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -50,7 +49,13 @@ from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import Bool
 from wing_model.gait import GaitTarget, StreamingGait
-from wing_model.interfaces import diagnostics, stamp_gate, trajectory_codec, validation
+from wing_model.interfaces import (
+    diagnostics,
+    stamp_gate,
+    stamped_codec,
+    trajectory_codec,
+    validation,
+)
 from wing_model.nodes import common
 from wing_model.nodes.common import ParameterSpec as P
 
@@ -235,7 +240,7 @@ class KinematicsGenerator(Node):
         self._clock_pub = common.publisher(self, '/clock')
         self._setpoint_pub = common.publisher(self, 'setpoints')
         self._ack_sub = common.subscription(self, 'joint_power', self._on_ack, raw=True)
-        self._odom_sub = common.subscription(self, 'odom', self._on_odom)
+        self._odom_sub = common.subscription(self, 'odom', self._on_odom, raw=True)
         self._estop_sub = common.subscription(self, 'estop', self._on_estop)
         self._diag_pub = common.publisher(self, '/diagnostics')
         self.validator = validation.InputValidator()
@@ -322,12 +327,13 @@ class KinematicsGenerator(Node):
         self._try_produce()
         self._check_done()
 
-    def _on_odom(self, msg: Odometry) -> None:
-        stamp = common.stamp_ns(msg.header.stamp)
-        if not self.validator.accept('odom', validation.odometry_problem(msg), stamp):
+    def _on_odom(self, raw: bytes) -> None:
+        odom, problem = validation.decode_problem(stamped_codec.decode_odometry, raw)
+        problem = problem or validation.odometry_problem(odom)
+        if not self.validator.accept('odom', problem, None if problem else odom.stamp):
             self._reject()
             return
-        self._odom_stamp = max(self._odom_stamp, stamp)
+        self._odom_stamp = max(self._odom_stamp, odom.stamp)
         self._try_produce()
 
     def _reject(self) -> None:

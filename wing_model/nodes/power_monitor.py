@@ -35,8 +35,7 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 # isort: split
 
-from nav_msgs.msg import Odometry  # noqa: I100 (after the ROS environment fix)
-import numpy as np
+import numpy as np  # noqa: I100 (after the ROS environment fix)
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -45,6 +44,7 @@ from wing_model.interfaces import (
     diagnostics,
     joint_state_codec,
     stamp_gate,
+    stamped_codec,
     trajectory_codec,
     validation,
 )
@@ -173,7 +173,7 @@ class PowerMonitor(Node):
         self._summary_msg, self._battery_msg = JointState(), BatteryState()
         self._diag_pub = common.publisher(self, '/diagnostics')
         common.subscription(self, 'estimated_torques', self._on_torques, raw=True)
-        common.subscription(self, 'odom', self._on_odom)
+        common.subscription(self, 'odom', self._on_odom, raw=True)
         self._wait_odom = bool(v['wait_for_odometry'])
         self._aerial = {kw: v[name] for kw, name in AERIAL_PARAMETER_OF.items()}
         self._aerial_power: dict[float, float] = {}  # speed m/s -> eq 26 total W
@@ -265,14 +265,15 @@ class PowerMonitor(Node):
             )
         return self._gate.ahead_problem(stamp, reference)
 
-    def _on_odom(self, msg: Odometry) -> None:
-        stamp = common.stamp_ns(msg.header.stamp)
+    def _on_odom(self, raw: bytes) -> None:
         # Same checks as the force estimator: a bad flow condition must never reach the energy
         # counter.
-        if not self.validator.accept('odom', validation.odometry_problem(msg), stamp):
+        odom, problem = validation.decode_problem(stamped_codec.decode_odometry, raw)
+        problem = problem or validation.odometry_problem(odom)
+        if not self.validator.accept('odom', problem, None if problem else odom.stamp):
             self._reject()
             return
-        self._odom.add(stamp, medium_of(msg.pose.pose.position.z), msg.twist.twist.linear.x)
+        self._odom.add(odom.stamp, medium_of(odom.z), odom.forward_speed)
         self._drain()
 
     def _flow(self, stamp: int) -> tuple[str, float] | None | bool:

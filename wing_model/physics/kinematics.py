@@ -71,9 +71,9 @@ def harmonic_joint_kinematics(
     s_p, c_p = np.sin(wt + psi), np.cos(wt + psi)
     shape = np.broadcast_shapes(wt.shape, beta.shape, phi0.shape, th0.shape, psi.shape)
     zero = np.zeros(shape)
-    angle = np.stack(np.broadcast_arrays(phi0 * s_r, th0 * s_p, beta + zero), axis=-1)
-    rate = np.stack(np.broadcast_arrays(phi0 * w * c_r, th0 * w * c_p, zero), axis=-1)
-    accel = np.stack(np.broadcast_arrays(-phi0 * w * w * s_r, -th0 * w * w * s_p, zero), axis=-1)
+    angle = stack_last((phi0 * s_r, th0 * s_p, beta + zero))
+    rate = stack_last((phi0 * w * c_r, th0 * w * c_p, zero))
+    accel = stack_last((-phi0 * w * w * s_r, -th0 * w * w * s_p, zero))
     return JointKinematics(angle, rate, accel)
 
 
@@ -131,16 +131,36 @@ def rotation_matrix(angle) -> np.ndarray:
     """
     sf, cf, st, ct, sb, cb = _sincos(angle)
     # Rφ = [[1,0,0],[0,cf,sf],[0,-sf,cf]]; Rθ = [[ct,0,st],[0,1,0],[-st,0,ct]] (rotation by -θ
-    # about y); Rβ = [[cb,sb,0],[-sb,cb,0],[0,0,1]].  A = Rθ Rφ:
-    a0 = (ct, -st * sf, st * cf)
-    a1 = (np.zeros_like(cf), cf, sf)
-    a2 = (-st, -ct * sf, ct * cf)
-    rows = (
-        tuple(cb * a0[k] + sb * a1[k] for k in range(3)),
-        tuple(-sb * a0[k] + cb * a1[k] for k in range(3)),
-        a2,
-    )
-    return np.stack([np.stack(np.broadcast_arrays(*row), axis=-1) for row in rows], axis=-2)
+    # about y); Rβ = [[cb,sb,0],[-sb,cb,0],[0,0,1]].  A = Rθ Rφ has rows
+    # (ct, -st sf, st cf), (0, cf, sf), (-st, -ct sf, ct cf); R = Rβ A.
+    st_sf, st_cf = st * sf, st * cf
+    R = np.empty(ct.shape + (3, 3))
+    R[..., 0, 0] = cb * ct
+    R[..., 0, 1] = sb * cf - cb * st_sf
+    R[..., 0, 2] = cb * st_cf + sb * sf
+    R[..., 1, 0] = -sb * ct
+    R[..., 1, 1] = sb * st_sf + cb * cf
+    R[..., 1, 2] = cb * sf - sb * st_cf
+    R[..., 2, 0] = -st
+    R[..., 2, 1] = -ct * sf
+    R[..., 2, 2] = ct * cf
+    return R
+
+
+def stack_last(parts, shape: tuple[int, ...] | None = None) -> np.ndarray:
+    """
+    Stack broadcastable components (arrays or scalars) along a new last axis.
+
+    ``np.stack(np.broadcast_arrays(*parts), axis=-1)`` filled into one array: the same values,
+    without the per-call overhead that dominates the chunk-sized arrays of the graph's nodes.
+    ``shape``: the components' broadcast shape when the caller knows it (None = computed).
+    """
+    if shape is None:
+        shape = np.broadcast_shapes(*(np.shape(p) for p in parts))
+    out = np.empty(shape + (len(parts),))
+    for i, p in enumerate(parts):
+        out[..., i] = p
+    return out
 
 
 def joint_axes_wing(angle) -> np.ndarray:
@@ -165,9 +185,7 @@ def joint_axes_wing(angle) -> np.ndarray:
     e_roll = (ct * cb, -ct * sb, -st)
     e_pitch = (-sb, -cb, zero)
     e_retr = (zero, zero, zero + 1.0)
-    return np.stack(
-        [np.stack(np.broadcast_arrays(*e), axis=-1) for e in (e_roll, e_pitch, e_retr)], axis=-2
-    )
+    return np.stack([stack_last(e) for e in (e_roll, e_pitch, e_retr)], axis=-2)
 
 
 def angular_components(st, ct, sb, cb, rate, accel=None, take=None):

@@ -34,6 +34,7 @@ from wing_model.physics.kinematics import (
     angular_components,
     JointKinematics,
     rotation_matrix,
+    stack_last,
     to_body,
 )
 from wing_model.physics.scratch import fresh, give
@@ -392,7 +393,7 @@ def wing_core(
     # outputs
     full = np.broadcast_shapes(kin.angle.shape[:-1], *(d.shape for d in design))
     st, ct, sb, cb, *motion = (
-        np.broadcast_to(v, full)
+        v if v.shape == full else np.broadcast_to(v, full)
         for v in (np.sin(theta), np.cos(theta), np.sin(beta), np.cos(beta), *rate, *accel)
     )
     s, c, U, rho, cl, cd, t_w, rho_w, a = design
@@ -420,7 +421,7 @@ def wing_core(
         hydro_model=hydro_model,
         lift_deficiency=lift_deficiency,
     )
-    return CoreLoads(*(np.stack(np.broadcast_arrays(*p), axis=-1) for p in parts))
+    return CoreLoads(*(stack_last(p, full) for p in parts))
 
 
 def evaluate_wing(

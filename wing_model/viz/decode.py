@@ -35,7 +35,7 @@ from collections.abc import Sequence
 import struct
 
 import numpy as np
-from wing_model.interfaces import joint_state_codec, trajectory_codec
+from wing_model.interfaces import joint_state_codec, stamped_codec, trajectory_codec
 from wing_model.interfaces.stamps import NS_PER_S
 
 _U32 = struct.Struct('<I')
@@ -241,8 +241,9 @@ def decode_trajectories(blobs: Sequence[bytes]) -> Columns:
 
 
 def _wrench_layout(buf):
-    at = _align(_header_end(buf), 8)
-    return _mask(len(buf), (at, at + 48)), lambda arr: Columns(force=_f8(arr, at, 3))
+    at = stamped_codec.wrench_values_index(buf)
+    end = at + 8 * stamped_codec.WRENCH_VALUES
+    return _mask(len(buf), (at, end)), lambda arr: Columns(force=_f8(arr, at, 3))
 
 
 def _battery_layout(buf):
@@ -258,10 +259,11 @@ def _battery_layout(buf):
 
 
 def _odometry_layout(buf):
-    pos = _align(_skip_string(buf, _header_end(buf)), 8)  # child_frame_id, then pose.pose.position
-    twist = pos + 8 * (3 + 4 + 36)
-    return _mask(len(buf), (pos, twist + 8 * (6 + 36))), lambda arr: Columns(
-        z=_f8(arr, pos + 16)[:, 0], vx=_f8(arr, twist)[:, 0]
+    at = stamped_codec.odometry_values_index(buf)
+    end = at + 8 * stamped_codec.ODOMETRY_VALUES
+    return _mask(len(buf), (at, end)), lambda arr: Columns(
+        z=_f8(arr, at + 8 * stamped_codec.ODOMETRY_Z)[:, 0],
+        vx=_f8(arr, at + 8 * stamped_codec.ODOMETRY_VX)[:, 0],
     )
 
 

@@ -1,0 +1,96 @@
+# Copyright 2026 wing_model developers
+# SPDX-License-Identifier: Apache-2.0
+
+"""
+CDR codec for the graph's fixed-layout stamped messages (numpy in and out; no ROS import).
+
+nav_msgs/Odometry and geometry_msgs/WrenchStamped are a std_msgs/Header, for Odometry a
+``child_frame_id`` string, then only float64 values with no sequence in between: 85 of them for
+Odometry (pose position 3, orientation 4, pose covariance 36, twist linear 3, angular 3, twist
+covariance 36), 6 for a wrench (force, torque). After the strings the values are one aligned block,
+so a node reads an odometry message with one ``frombuffer`` and writes a wrench with one pack
+instead of building nested rclpy message objects per message. The primitives and the byte layout
+are :mod:`wing_model.interfaces.trajectory_codec`'s (XCDR1 little endian, as rmw_fastrtps writes).
+:mod:`wing_model.viz.decode` reads whole batches with the same offsets.
+"""
+
+from __future__ import annotations
+
+import struct
+from typing import NamedTuple
+
+import numpy as np
+from wing_model.interfaces.trajectory_codec import read_header, read_string, write_header
+
+#: float64 values of a nav_msgs/Odometry after its child_frame_id, in message order.
+ODOMETRY_VALUES = 3 + 4 + 36 + 3 + 3 + 36
+#: indices in those values of pose.pose.position.z and twist.twist.linear.x
+ODOMETRY_Z, ODOMETRY_VX = 2, 3 + 4 + 36
+#: float64 values of a geometry_msgs/WrenchStamped after its header (force xyz, torque xyz).
+WRENCH_VALUES = 6
+_WRENCH = struct.Struct('<6d')
+
+
+def _values_index(pos: int, count: int, buf) -> int:
+    """Buffer index of ``count`` float64 values at payload offset ``pos`` (8-aligned first)."""
+    pos += -pos % 8
+    if pos + 4 + 8 * count > len(buf):
+        raise ValueError(
+            f'truncated message: {count} doubles at byte {pos + 4} run past its {len(buf)} bytes'
+        )
+    return pos + 4
+
+
+def odometry_values_index(buf) -> int:
+    """Return the buffer index of an Odometry's 85 values; ValueError when it is not one."""
+    _, _, pos = read_header(buf)
+    _, pos = read_string(buf, pos)  # child_frame_id
+    return _values_index(pos, ODOMETRY_VALUES, buf)
+
+
+def wrench_values_index(buf) -> int:
+    """Return the buffer index of a WrenchStamped's 6 values; ValueError when it is not one."""
+    _, _, pos = read_header(buf)
+    return _values_index(pos, WRENCH_VALUES, buf)
+
+
+class OdometryArrays(NamedTuple):
+    """A decoded nav_msgs/Odometry: ``stamp`` ns, the two frame ids, ``values`` (85,) SI."""
+
+    stamp: int
+    frame_id: str
+    child_frame_id: str
+    values: np.ndarray
+
+    @property
+    def z(self) -> float:
+        """pose.pose.position.z, m (the odom frame's z, up; the surface at 0)."""
+        return float(self.values[ODOMETRY_Z])
+
+    @property
+    def forward_speed(self) -> float:
+        """twist.twist.linear.x, m/s (body x)."""
+        return float(self.values[ODOMETRY_VX])
+
+
+def decode_odometry(buf) -> OdometryArrays:
+    """Parse one serialized Odometry (ValueError when the bytes are not one)."""
+    stamp, frame_id, pos = read_header(buf)
+    child, pos = read_string(buf, pos)
+    at = _values_index(pos, ODOMETRY_VALUES, buf)
+    values = np.frombuffer(buf, dtype='<f8', count=ODOMETRY_VALUES, offset=at).copy()
+    return OdometryArrays(stamp, frame_id, child, values)
+
+
+def encode_wrench(stamp: int, frame_id: str, force, torque) -> bytes:
+    """
+    Serialize a geometry_msgs/WrenchStamped (the bytes a DDS writer puts on the wire).
+
+    ``stamp`` ns, ``force`` (3,) N and ``torque`` (3,) N m, any sequences of floats.
+    """
+    out = write_header(stamp, frame_id)
+    out += b'\x00' * (-(len(out) - 4) % 8)
+    fx, fy, fz = force
+    tx, ty, tz = torque
+    out += _WRENCH.pack(fx, fy, fz, tx, ty, tz)
+    return bytes(out)
