@@ -11,6 +11,10 @@
   No defaultUnicastLocatorList: with one (127.0.0.1 UDP) every sample went over UDP instead of shared
   memory, and under load a lost datagram of a large chunk waited for the next heartbeat: a run's last
   chunks could miss the recorder when the graph stopped.
+  initialAnnouncements: 20 at 0.1 s instead of Fast DDS's 5: with 5, a node that started next to
+  running ones waited ~2.4 s (the next 3 s lease announcement) for its first service or topic match
+  in most runs; with 20 it matches in 0.1-0.2 s (docs/benchmarks.md, issue 15). Nothing changes once
+  the graph runs.
   docs/deployment.md says how to open the graph to other hosts on purpose.
 -->
 <dds xmlns="http://www.eprosima.com">
@@ -30,6 +34,12 @@
     <participant profile_name="wing_model_loopback" is_default_profile="true">
       <rtps>
         <builtin>
+          <discovery_config>
+            <initialAnnouncements>
+              <count>20</count>
+              <period><sec>0</sec><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
           <metatrafficUnicastLocatorList>
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </metatrafficUnicastLocatorList>

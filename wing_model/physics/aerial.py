@@ -44,7 +44,6 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 __all__ = [
     'DEFAULT_PROFILE_POWER',
@@ -598,6 +597,9 @@ def min_power_speed_numeric(
                 profile_power=profile_power,
             ).total
         )
+
+    # imported here: scipy.optimize costs every node that imports the physics ~0.3 s at start-up
+    from scipy.optimize import minimize_scalar
 
     result = minimize_scalar(total, bounds=bounds, method='bounded', options={'xatol': xatol})
     if not result.success:

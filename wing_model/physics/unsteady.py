@@ -18,7 +18,6 @@ validated against (test_physics_unsteady_model.py), and Jones's classical lag co
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import hankel2
 
 #: Jones's two-state approximation of Wagner's function: φ(s) = 1 - Σ A_i exp(-β_i s), s = U t / b.
 WAGNER_JONES = ((0.165, 0.0455), (0.335, 0.3))
@@ -38,6 +37,8 @@ def theodorsen(k):
         complex array of the shape of ``k``; C(0) = 1 (quasi-steady), C(k) -> 1/2 as k -> infinity.
 
     """
+    from scipy.special import hankel2  # here: ~0.15 s of start-up for every node otherwise
+
     k = np.asarray(k, dtype=float)
     if np.any(k < 0) or not np.all(np.isfinite(k)):
         raise ValueError('reduced frequency k must be finite and >= 0')
