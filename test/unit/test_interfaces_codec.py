@@ -277,3 +277,25 @@ def test_wrench_encode_is_read_by_rclpy(frame):
     assert at == stamped_codec.wrench_values_index(theirs)
     assert at + 8 * stamped_codec.WRENCH_VALUES == len(data)
     assert theirs[:16] == data[:16] and theirs[at:len(data)] == data[at:]
+
+
+def test_repeated_structure_is_recognised_by_its_bytes_only():
+    """
+    The decoder's memo of recent structures never hands one message's names to another.
+
+    Same lengths, another name, another frame or point count: each decodes as itself.
+    """
+    fields = _fields(4, 6, (1, 1, 0, 0), seed=9)
+    renamed = [*SIX[:5], 'right_wing_retractioX']  # same length as the original
+    cases = [
+        (SIX, 'frd', 4),
+        (renamed, 'frd', 4),
+        (SIX, 'fre', 4),
+        (SIX, 'frd', 3),
+        (SIX, 'frd', 4),
+    ]
+    for names, frame, n in cases * 2:
+        offsets = np.arange(n, dtype=np.int64) * 10
+        cut = [None if f is None else f[:n] for f in fields]
+        data = trajectory_codec.encode(5 * NS_PER_S + n, names, offsets, cut, frame)
+        _assert_same(trajectory_codec.decode(data), 5 * NS_PER_S + n, names, offsets, cut, frame)

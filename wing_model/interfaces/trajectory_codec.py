@@ -211,15 +211,40 @@ class TrajectoryLayout(NamedTuple):
     end: int
 
 
+#: The structure before the points of recently decoded messages (frame id, joint names, point
+#: count: bytes 12 to the first point), newest first, with what they decode to. The graph's
+#: messages repeat it on every chunk, so a byte comparison replaces reading the strings again.
+_RECENT_PREFIXES: list[tuple[int, bytes, str, tuple[str, ...], int]] = []
+_MAX_PREFIXES = 8
+
+
+def _known_prefix(buf) -> tuple[int, bytes, str, tuple[str, ...], int] | None:
+    """Return the entry of :data:`_RECENT_PREFIXES` that ``buf`` repeats (None: none)."""
+    if bytes(buf[:2]) != ENCAPSULATION[:2]:
+        return None
+    for entry in _RECENT_PREFIXES:
+        if buf[12:entry[0]] == entry[1]:
+            return entry
+    return None
+
+
 def _points_start(buf) -> tuple[int, str, list[str], int, int]:
-    stamp, frame_id, pos = read_header(buf)
-    names, pos = read_strings(buf, pos)
-    pos += -pos % 4
-    n_points = read_u32(buf, pos)
-    pos += 4
+    known = _known_prefix(buf)
+    if known is None:
+        _, frame_id, pos = read_header(buf)
+        names, pos = read_strings(buf, pos)
+        pos += -pos % 4
+        n_points = read_u32(buf, pos)
+        pos += 4
+        known = (pos + 4, bytes(buf[12:pos + 4]), frame_id, tuple(names), n_points)
+        _RECENT_PREFIXES.insert(0, known)
+        del _RECENT_PREFIXES[_MAX_PREFIXES:]
+    end, _, frame_id, names, n_points = known
+    pos = end - 4
     if n_points * _MIN_POINT > len(buf) - 4 - pos:
         raise ValueError(f'{n_points} points cannot fit in the {len(buf) - 4 - pos} bytes left')
-    return stamp, frame_id, names, n_points, pos
+    sec, nsec = _TIME.unpack_from(buf, 4)
+    return sec * NS_PER_S + nsec, frame_id, list(names), n_points, pos
 
 
 def layout(buf) -> TrajectoryLayout | None:
@@ -308,6 +333,23 @@ def decode(buf) -> Trajectory:
     if lay is None:
         return _walk(buf)
     t, j = lay.n_points, len(lay.joint_names)
+    lengths = [(n,) if t else () for n in lay.sizes]
+    stride = lay.stride
+    if t == 1 or (
+        t > 1
+        and lay.rest.duration - lay.first.duration == stride
+        and all(r - f == stride for r, f in zip(lay.rest.data, lay.first.data, strict=True))
+    ):
+        # point 0 sits on the same stride as the others (the usual case): one view per field
+        fields = [
+            strided(buf, '<f8', at + 4, t, stride, j).copy() if n == j and j else None
+            for n, at in zip(lay.sizes, lay.first.data, strict=True)
+        ]
+        d0 = lay.first.duration + 4
+        offsets = strided(buf, '<i4', d0, t, stride).astype(np.int64) * NS_PER_S + strided(
+            buf, '<u4', d0 + 4, t, stride
+        )
+        return Trajectory(lay.stamp, lay.frame_id, lay.joint_names, offsets, fields, lengths)
     offsets = np.empty(t, dtype=np.int64)
     fields = [np.empty((t, j)) if t and n == j and j else None for n in lay.sizes]
     if t:
@@ -317,7 +359,7 @@ def decode(buf) -> Trajectory:
             if values is not None:
                 values[0] = np.frombuffer(buf, dtype='<f8', count=j, offset=at + 4)
     if t > 1:
-        rest, stride = t - 1, lay.stride
+        rest = t - 1
         for values, at in zip(fields, lay.rest.data, strict=True):
             if values is not None:
                 values[1:] = strided(buf, '<f8', at + 4, rest, stride, j)
@@ -325,7 +367,6 @@ def decode(buf) -> Trajectory:
         offsets[1:] = strided(buf, '<i4', d1, rest, stride).astype(np.int64) * NS_PER_S + strided(
             buf, '<u4', d1 + 4, rest, stride
         )
-    lengths = [(n,) if t else () for n in lay.sizes]
     return Trajectory(lay.stamp, lay.frame_id, lay.joint_names, offsets, fields, lengths)
 
 
@@ -388,46 +429,68 @@ def encode(
         header frame id.
 
     """
-    out = write_header(stamp, frame_id)
-    write_strings(out, joint_names)
-    out += b'\x00' * (-(len(out) - 4) % 4)
     offsets = np.asarray(offsets_ns, dtype=np.int64).reshape(-1)
     t = len(offsets)
-    out += _U32.pack(t)
     rows = [None if f is None else np.ascontiguousarray(f, dtype='<f8') for f in fields]
     for f in rows:
         if f is not None and (f.ndim != 2 or f.shape[0] != t):
             raise ValueError(f'field has shape {f.shape} for {t} points')
+    sizes = tuple(0 if f is None else f.shape[1] for f in rows)
+    template, first, rest = _encode_template(frame_id, tuple(joint_names), t, sizes)
+    buf = template.copy()
+    buf[4:12] = np.frombuffer(_TIME.pack(int(stamp) // NS_PER_S, int(stamp) % NS_PER_S), np.uint8)
     if t == 0:
-        return bytes(out)
-    sizes = [0 if f is None else f.shape[1] for f in rows]
-    first = point_offsets(sizes, len(out) - 4)
-    rest = point_offsets(sizes, first.end)
-    stride = rest.end - first.end
-    end = first.end + (t - 1) * stride
-    buf = np.zeros(4 + end, dtype=np.uint8)
-    buf[: len(out)] = np.frombuffer(bytes(out), dtype=np.uint8)
+        return buf.tobytes()
     durations = np.empty(t, dtype=_DURATION)
     durations['sec'], durations['nanosec'] = offsets // NS_PER_S, offsets % NS_PER_S
     durations = durations.view(np.uint8).reshape(t, 8)
-    counts = np.array(sizes, dtype='<u4').view(np.uint8).reshape(4, 4)
-    for p, (count_at, data_at, n, f) in enumerate(
-        zip(first.counts, first.data, sizes, rows, strict=True)
-    ):
-        buf[4 + count_at:8 + count_at] = counts[p]
+    for data_at, n, f in zip(first.data, sizes, rows, strict=True):
         if n:
             buf[4 + data_at:4 + data_at + 8 * n] = f[0].view(np.uint8)
     buf[4 + first.duration:12 + first.duration] = durations[0]
     if t > 1:
-        block = buf[4 + first.end:4 + end].reshape(t - 1, stride)  # points 1.. as rows
+        stride = rest.end - first.end
+        block = buf[4 + first.end:].reshape(t - 1, stride)  # points 1.. as rows
         base = first.end
-        for p, (count_at, data_at, n, f) in enumerate(
-            zip(rest.counts, rest.data, sizes, rows, strict=True)
-        ):
-            block[:, count_at - base:count_at - base + 4] = counts[p]
+        for data_at, n, f in zip(rest.data, sizes, rows, strict=True):
             if n:
                 block[:, data_at - base:data_at - base + 8 * n] = (
                     f[1:].view(np.uint8).reshape(t - 1, 8 * n)
                 )
         block[:, rest.duration - base:rest.duration - base + 8] = durations[1:]
     return buf.tobytes()
+
+
+@lru_cache(maxsize=64)
+def _encode_template(
+    frame_id: str, joint_names: tuple[str, ...], t: int, sizes: tuple[int, ...]
+) -> tuple[np.ndarray, PointOffsets | None, PointOffsets | None]:
+    """
+    Return the bytes of a message whose stamp, durations and values are zero.
+
+    Everything else (strings, point count, every point's sequence lengths, padding) is in place;
+    with the offsets of point 0 and point 1 (None without points). Read-only.
+    """
+    out = write_header(0, frame_id)
+    write_strings(out, joint_names)
+    out += b'\x00' * (-(len(out) - 4) % 4)
+    out += _U32.pack(t)
+    if t == 0:
+        buf = np.frombuffer(bytes(out), dtype=np.uint8).copy()
+        buf.setflags(write=False)
+        return buf, None, None
+    first = point_offsets(sizes, len(out) - 4)
+    rest = point_offsets(sizes, first.end)
+    stride = rest.end - first.end
+    end = first.end + (t - 1) * stride
+    buf = np.zeros(4 + end, dtype=np.uint8)
+    buf[: len(out)] = np.frombuffer(bytes(out), dtype=np.uint8)
+    counts = np.array(sizes, dtype='<u4').view(np.uint8).reshape(4, 4)
+    for p, count_at in enumerate(first.counts):
+        buf[4 + count_at:8 + count_at] = counts[p]
+    if t > 1:
+        block = buf[4 + first.end:4 + end].reshape(t - 1, stride)
+        for p, count_at in enumerate(rest.counts):
+            block[:, count_at - first.end:count_at - first.end + 4] = counts[p]
+    buf.setflags(write=False)
+    return buf, first, rest

@@ -72,7 +72,7 @@ def _names_problem(
 
 
 def _non_finite(name: str, values: np.ndarray) -> str | None:
-    if np.all(np.isfinite(values)):
+    if np.isfinite(values).all():  # the method: np.all's Python wrapper costs more per chunk
         return None
     bad = np.argwhere(~np.isfinite(values))[0]
     if values.ndim == 1:
@@ -124,7 +124,7 @@ def trajectory_problem(
         if problem:
             return problem
     offsets = np.asarray(traj.offsets)
-    if offsets[0] < 0 or np.any(np.diff(offsets) <= 0):
+    if offsets[0] < 0 or (offsets[1:] <= offsets[:-1]).any():
         return 'time_from_start not strictly increasing from >= 0'
     return None
 
