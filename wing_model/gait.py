@@ -24,6 +24,7 @@ from dataclasses import dataclass, replace
 import math
 
 import numpy as np
+from wing_model.physics.kinematics import stack_last
 
 TWO_PI = 2.0 * math.pi
 
@@ -77,13 +78,20 @@ class _Ramp:
     t0: float
     duration: float
 
-    def evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Value, first and second time derivative at times ``t`` (s, shape (T,))."""
+    def evaluate(self, t: np.ndarray) -> tuple:
+        """
+        Value, first and second time derivative at times ``t`` (s, shape (T,), ascending).
+
+        Scalars (the same numbers) where the ramp is flat over all of ``t``: none, not yet
+        started or already done, which is most chunks; arrays of ``t``'s shape otherwise.
+        """
         delta = self.end - self.start
         if self.duration <= 0.0 or delta == 0.0:
-            value = np.full_like(t, self.end)
-            zero = np.zeros_like(t)
-            return value, zero, zero
+            return self.end, 0.0, 0.0
+        if t[0] >= self.t0 + self.duration:  # u = 1 at every sample
+            return self.start + delta, 0.0, 0.0
+        if t[-1] <= self.t0:  # u = 0 at every sample
+            return self.start + delta * 0.0, 0.0, 0.0
         u = np.clip((t - self.t0) / self.duration, 0.0, 1.0)
         inside = (u > 0.0) & (u < 1.0)
         value = self.start + delta * u * u * (3.0 - 2.0 * u)
@@ -92,7 +100,7 @@ class _Ramp:
         return value, rate, accel
 
     def value_at(self, t: float) -> float:
-        return float(self.evaluate(np.array([t], dtype=float))[0][0])
+        return float(np.reshape(self.evaluate(np.array([t], dtype=float))[0], -1)[0])
 
 
 @dataclass(frozen=True)
@@ -172,9 +180,10 @@ class StreamingGait:
 
         roll = _harmonic(a_phi, da_phi, dda_phi, stroke, omega, 0.0)
         pitch = _harmonic(a_th, da_th, dda_th, stroke + psi, omega + dpsi, ddpsi)
-        angle = np.stack([roll[0], pitch[0], beta], axis=-1)
-        rate = np.stack([roll[1], pitch[1], dbeta], axis=-1)
-        accel = np.stack([roll[2], pitch[2], ddbeta], axis=-1)
+        shape = (n_samples,)
+        angle = stack_last((roll[0], pitch[0], beta), shape)
+        rate = stack_last((roll[1], pitch[1], dbeta), shape)
+        accel = stack_last((roll[2], pitch[2], ddbeta), shape)
 
         self._sample_index += n_samples
         self._stroke_phase = math.fmod(

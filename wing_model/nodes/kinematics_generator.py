@@ -238,6 +238,7 @@ class KinematicsGenerator(Node):
         )
 
         self._clock_pub = common.publisher(self, '/clock')
+        self._clock_msg = ClockMsg()  # refilled per chunk: building one costs more than publishing
         self._setpoint_pub = common.publisher(self, 'setpoints')
         self._ack_sub = common.subscription(self, 'joint_power', self._on_ack, raw=True)
         self._odom_sub = common.subscription(self, 'odom', self._on_odom, raw=True)
@@ -422,12 +423,17 @@ class KinematicsGenerator(Node):
         stamp = int(sample_ns[0])
         both = (np.concatenate([a, a], axis=1) for a in (chunk.angle, chunk.rate, chunk.accel))
         msg = trajectory_codec.encode(stamp, self._names, sample_ns - stamp, [*both, None])
-        self._clock_pub.publish(ClockMsg(clock=common.time_msg(stamp)))
+        self._publish_clock(stamp)
         if not self._in_flight:
             self._progress_wall = time.monotonic()  # the wait for an acknowledgement starts now
         self._in_flight[index] = stamp
         self._next_chunk += 1
         self._setpoint_pub.publish(msg)
+
+    def _publish_clock(self, stamp: int) -> None:
+        clock = self._clock_msg.clock
+        clock.sec, clock.nanosec = common.split_ns(stamp)
+        self._clock_pub.publish(self._clock_msg)
 
     def _check_done(self) -> None:
         if (
@@ -439,7 +445,7 @@ class KinematicsGenerator(Node):
             return
         wall = time.monotonic() - self._wall_start
         sim = self._last_chunk * self._n / self._fs
-        self._clock_pub.publish(ClockMsg(clock=common.time_msg(common.seconds_to_ns(sim))))
+        self._publish_clock(common.seconds_to_ns(sim))
         self.get_logger().info(
             f'finished: chunks={self._last_chunk} '
             f'samples={self._last_chunk * self._n} simulated={sim:.3f} s '
