@@ -24,7 +24,7 @@ from builtin_interfaces.msg import Duration  # noqa: I100 (after the ROS environ
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.serialization import deserialize_message, serialize_message
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import BatteryState, JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from wing_model.interfaces import joint_state_codec, stamped_codec, trajectory_codec
 from wing_model.interfaces.stamps import NS_PER_S, stamp_ns
@@ -299,3 +299,38 @@ def test_repeated_structure_is_recognised_by_its_bytes_only():
         cut = [None if f is None else f[:n] for f in fields]
         data = trajectory_codec.encode(5 * NS_PER_S + n, names, offsets, cut, frame)
         _assert_same(trajectory_codec.decode(data), 5 * NS_PER_S + n, names, offsets, cut, frame)
+
+
+def test_odometry_encode_is_read_by_rclpy_and_decodes_back():
+    values = np.random.default_rng(3).normal(size=stamped_codec.ODOMETRY_VALUES)
+    for frame, child in [('odom', 'base_link_frd'), ('', 'c'), ('abc', '')]:
+        data = stamped_codec.encode_odometry(9 * NS_PER_S + 1, frame, child, values)
+        msg = deserialize_message(data, Odometry)
+        assert stamp_ns(msg.header.stamp) == 9 * NS_PER_S + 1
+        assert (msg.header.frame_id, msg.child_frame_id) == (frame, child)
+        assert msg.pose.pose.position.z == values[stamped_codec.ODOMETRY_Z]
+        assert msg.twist.twist.linear.x == values[stamped_codec.ODOMETRY_VX]
+        assert msg.twist.covariance[35] == values[-1] and msg.pose.covariance[0] == values[7]
+        np.testing.assert_array_equal(stamped_codec.decode_odometry(data).values, values)
+        np.testing.assert_array_equal(
+            stamped_codec.decode_odometry(serialize_message(msg)).values, values
+        )
+    with pytest.raises(ValueError):
+        stamped_codec.encode_odometry(0, 'odom', 'base', values[:-1])
+
+
+def test_battery_values_equal_rclpy_fields():
+    msg = BatteryState(
+        voltage=7.4, temperature=21.5, current=-2.25, charge=1.5, capacity=3.0,
+        design_capacity=3.0, percentage=0.5, location='hull',
+    )  # fmt: skip
+    msg.cell_voltage = [3.7, 3.7]
+    msg.header.stamp.sec, msg.header.stamp.nanosec = 4, 5
+    msg.header.frame_id = 'batt'
+    data = serialize_message(msg)
+    stamp, values = stamped_codec.decode_battery(data)
+    assert stamp == 4 * NS_PER_S + 5
+    for name in stamped_codec.BATTERY:  # float32 on the wire: rclpy's value rounded the same way
+        assert values[name] == pytest.approx(getattr(msg, name), rel=1e-7), name
+    with pytest.raises(ValueError):
+        stamped_codec.decode_battery(data[: stamped_codec.battery_values_index(data) + 20])

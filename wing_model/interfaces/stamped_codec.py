@@ -8,8 +8,10 @@ nav_msgs/Odometry and geometry_msgs/WrenchStamped are a std_msgs/Header, for Odo
 ``child_frame_id`` string, then only float64 values with no sequence in between: 85 of them for
 Odometry (pose position 3, orientation 4, pose covariance 36, twist linear 3, angular 3, twist
 covariance 36), 6 for a wrench (force, torque). After the strings the values are one aligned block,
-so a node reads an odometry message with one ``frombuffer`` and writes a wrench with one pack
-instead of building nested rclpy message objects per message. The primitives and the byte layout
+so a node reads or writes an odometry message with one ``frombuffer`` / pack and writes a wrench
+with one pack instead of building nested rclpy message objects per message. A
+sensor_msgs/BatteryState starts the same way: after its header seven float32 (:data:`BATTERY`),
+which is all the planner reads of it. The primitives and the byte layout
 are :mod:`wing_model.interfaces.trajectory_codec`'s (XCDR1 little endian, as rmw_fastrtps writes).
 :mod:`wing_model.viz.decode` reads whole batches with the same offsets.
 """
@@ -20,7 +22,12 @@ import struct
 from typing import NamedTuple
 
 import numpy as np
-from wing_model.interfaces.trajectory_codec import read_header, read_string, write_header
+from wing_model.interfaces.trajectory_codec import (
+    read_header,
+    read_string,
+    write_header,
+    write_string,
+)
 
 #: float64 values of a nav_msgs/Odometry after its child_frame_id, in message order.
 ODOMETRY_VALUES = 3 + 4 + 36 + 3 + 3 + 36
@@ -29,6 +36,17 @@ ODOMETRY_Z, ODOMETRY_VX = 2, 3 + 4 + 36
 #: float64 values of a geometry_msgs/WrenchStamped after its header (force xyz, torque xyz).
 WRENCH_VALUES = 6
 _WRENCH = struct.Struct('<6d')
+#: the float32 fields right after a sensor_msgs/BatteryState's header, in message order
+BATTERY = (
+    'voltage',
+    'temperature',
+    'current',
+    'charge',
+    'capacity',
+    'design_capacity',
+    'percentage',
+)
+_BATTERY = struct.Struct('<7f')
 
 
 def _values_index(pos: int, count: int, buf) -> int:
@@ -46,6 +64,22 @@ def odometry_values_index(buf) -> int:
     _, _, pos = read_header(buf)
     _, pos = read_string(buf, pos)  # child_frame_id
     return _values_index(pos, ODOMETRY_VALUES, buf)
+
+
+def battery_values_index(buf) -> int:
+    """Return the buffer index of a BatteryState's seven float32 (:data:`BATTERY`)."""
+    _, _, pos = read_header(buf)
+    pos += -pos % 4
+    if pos + 4 + _BATTERY.size > len(buf):
+        raise ValueError(f'truncated message: {len(buf)} bytes end inside the battery values')
+    return pos + 4
+
+
+def decode_battery(buf) -> tuple[int, dict[str, float]]:
+    """Return ``(stamp ns, {field: value})`` of the :data:`BATTERY` fields of a BatteryState."""
+    stamp = read_header(buf)[0]
+    values = _BATTERY.unpack_from(buf, battery_values_index(buf))
+    return stamp, dict(zip(BATTERY, values, strict=True))
 
 
 def wrench_values_index(buf) -> int:
@@ -80,6 +114,23 @@ def decode_odometry(buf) -> OdometryArrays:
     at = _values_index(pos, ODOMETRY_VALUES, buf)
     values = np.frombuffer(buf, dtype='<f8', count=ODOMETRY_VALUES, offset=at).copy()
     return OdometryArrays(stamp, frame_id, child, values)
+
+
+def encode_odometry(stamp: int, frame_id: str, child_frame_id: str, values) -> bytes:
+    """
+    Serialize a nav_msgs/Odometry (the bytes a DDS writer puts on the wire, padding zeroed).
+
+    ``stamp`` ns; ``values``: the 85 float64 in message order (see :class:`OdometryArrays`).
+    """
+    values = np.ascontiguousarray(values, dtype='<f8')
+    if values.shape != (ODOMETRY_VALUES,):
+        raise ValueError(
+            f'odometry values have shape {values.shape}, expected ({ODOMETRY_VALUES},)'
+        )
+    out = write_header(stamp, frame_id)
+    write_string(out, child_frame_id)
+    out += b'\x00' * (-(len(out) - 4) % 8)
+    return bytes(out) + values.tobytes()
 
 
 def encode_wrench(stamp: int, frame_id: str, force, torque) -> bytes:

@@ -37,16 +37,21 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 # isort: split
 
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: I100 (after the ROS environment fix)
-from nav_msgs.msg import Odometry
+import numpy as np
 from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from sensor_msgs.msg import BatteryState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 from wing_model.errors import ConfigError
-from wing_model.interfaces import diagnostics, stamp_gate, trajectory_codec, validation
+from wing_model.interfaces import (
+    diagnostics,
+    stamp_gate,
+    stamped_codec,
+    trajectory_codec,
+    validation,
+)
 from wing_model.interfaces.parameter_files import fully_qualified_name
 from wing_model.mission.model import load_mission
 from wing_model.mission.state_machine import (
@@ -72,6 +77,8 @@ LEVELS = {
     State.ABORTED: diagnostics.ERROR,
 }
 ODOM_FRAME, BODY_FRAME = 'odom', 'base_link_frd'
+#: indices in the odometry values (stamped_codec) of pose.pose.position.x and orientation w
+ODOM_X, ODOM_ORIENTATION_W = 0, 6
 TICK_S = 0.1  # wall period of the planner's timer
 STATE_PERIOD_S = 0.2  # wall period of mission_state while nothing changes
 
@@ -114,16 +121,15 @@ class MissionPlanner(Node):
         )
 
         self._odom_pub = common.publisher(self, 'odom')
-        # one message, refilled per chunk: building an Odometry costs ~75 us of Python each time
-        self._odom_msg = Odometry()
-        self._odom_msg.header.frame_id = ODOM_FRAME
-        self._odom_msg.child_frame_id = BODY_FRAME
-        self._odom_msg.pose.pose.orientation.w = 1.0
+        # the 85 odometry values, refilled per chunk and published as CDR bytes (stamped_codec):
+        # building an Odometry costs ~75 us of Python each time
+        self._odom_values = np.zeros(stamped_codec.ODOMETRY_VALUES)
+        self._odom_values[ODOM_ORIENTATION_W] = 1.0
         self._state_pub = common.publisher(self, 'mission_state')
         self._events_pub = common.publisher(self, 'mission_events')
         self._report_pub = common.publisher(self, 'mission_report')
         common.subscription(self, 'joint_power', self._on_power, raw=True)
-        common.subscription(self, 'battery', self._on_battery)
+        common.subscription(self, 'battery', self._on_battery, raw=True)
         common.subscription(self, '/diagnostics', self._on_diagnostics)
         self.create_service(Trigger, '~/start', self._srv_start)
         self.create_service(Trigger, '~/abort', self._srv_abort)
@@ -260,10 +266,14 @@ class MissionPlanner(Node):
         self._handle(self.sm.on_power(traj.stamp / common.NS_PER_S, energy, time.monotonic()))
         self._pump()
 
-    def _on_battery(self, msg: BatteryState) -> None:
-        if math.isfinite(msg.percentage):
-            stamp = common.stamp_ns(msg.header.stamp) / common.NS_PER_S
-            self._handle(self.sm.on_battery(float(msg.percentage), stamp))
+    def _on_battery(self, raw: bytes) -> None:
+        battery, problem = validation.decode_problem(stamped_codec.decode_battery, raw)
+        if problem is not None:
+            self.get_logger().error(f'battery ignored: {problem}', throttle_duration_sec=5.0)
+            return
+        stamp, values = battery
+        if math.isfinite(values['percentage']):
+            self._handle(self.sm.on_battery(values['percentage'], stamp / common.NS_PER_S))
 
     def _on_diagnostics(self, msg: DiagnosticArray) -> None:
         suffix = self._v['actuator_status_suffix']
@@ -333,19 +343,17 @@ class MissionPlanner(Node):
         self._gait_sent = gait
         self._send_queue()
 
-    def _odom(self, cmd: ChunkCommand) -> Odometry:
-        msg = self._odom_msg  # published (serialised) before the next chunk refills it
-        ns = common.seconds_to_ns(cmd.stamp)
-        msg.header.stamp.sec, msg.header.stamp.nanosec = common.split_ns(ns)
-        msg.pose.pose.position.x = float(cmd.distance)
+    def _odom(self, cmd: ChunkCommand) -> bytes:
+        values = self._odom_values
+        values[ODOM_X] = float(cmd.distance)
         if cmd.medium == 'water':
             depth = cmd.depth if cmd.depth else self._v['surface_depth']
-            msg.pose.pose.position.z = -float(depth)
+            values[stamped_codec.ODOMETRY_Z] = -float(depth)
         else:
-            msg.pose.pose.position.z = float(self._v['air_altitude'])
-        msg.pose.pose.orientation.w = 1.0
-        msg.twist.twist.linear.x = float(cmd.speed)
-        return msg
+            values[stamped_codec.ODOMETRY_Z] = float(self._v['air_altitude'])
+        values[stamped_codec.ODOMETRY_VX] = float(cmd.speed)
+        ns = common.seconds_to_ns(cmd.stamp)
+        return stamped_codec.encode_odometry(ns, ODOM_FRAME, BODY_FRAME, values)
 
     # ------------------------------------------------------------------ outputs
     def _handle(self, events: list[Event]) -> None:

@@ -38,18 +38,6 @@ import numpy as np
 from wing_model.interfaces import joint_state_codec, stamped_codec, trajectory_codec
 from wing_model.interfaces.stamps import NS_PER_S
 
-_U32 = struct.Struct('<I')
-
-
-def _align(pos: int, n: int) -> int:
-    """
-    Buffer index ``pos`` aligned to ``n``.
-
-    (CDR alignment is relative to the end of the 4-byte header).
-    """
-    rem = (pos - 4) % n
-    return pos + (n - rem if rem else 0)
-
 
 class Columns(dict):
     """Decoded arrays of a batch; keys as attributes (``cols.t``)."""
@@ -58,17 +46,6 @@ class Columns(dict):
 
 
 # ---------------------------------------------------------------------------- byte-level helpers
-def _skip_string(buf, pos: int) -> int:
-    pos = _align(pos, 4)
-    (n,) = _U32.unpack_from(buf, pos)
-    return pos + 4 + n
-
-
-def _header_end(buf) -> int:
-    """Offset just after std_msgs/Header (stamp at 4..12, then frame_id)."""
-    return _skip_string(buf, 12)
-
-
 def _stack(blobs: Sequence[bytes]) -> np.ndarray | None:
     """(k, L) uint8 of equally long messages, else None."""
     n = len(blobs[0])
@@ -247,14 +224,10 @@ def _wrench_layout(buf):
 
 
 def _battery_layout(buf):
-    at = _align(
-        _header_end(buf), 4
-    )  # voltage, temperature, current, charge, capacity, design, percentage
-    return _mask(len(buf), (at, at + 28)), lambda arr: Columns(
-        voltage=_f4(arr, at),
-        current=_f4(arr, at + 8),
-        charge=_f4(arr, at + 12),
-        percentage=_f4(arr, at + 24),
+    at = stamped_codec.battery_values_index(buf)
+    column = {name: at + 4 * i for i, name in enumerate(stamped_codec.BATTERY)}
+    return _mask(len(buf), (at, at + 4 * len(column))), lambda arr: Columns(
+        **{k: _f4(arr, column[k]) for k in ('voltage', 'current', 'charge', 'percentage')}
     )
 
 
