@@ -20,7 +20,6 @@ Environment fixes that must happen before ``import rclpy``.
 
 from __future__ import annotations
 
-import importlib.metadata
 import os
 from pathlib import Path
 import sys
@@ -50,6 +49,8 @@ def profile_variable(environ: dict | None = None) -> str:
     env = os.environ if environ is None else environ
     distro = env.get('ROS_DISTRO', '').strip().lower()
     if not distro:
+        import importlib.metadata  # here: ~45 ms at every node's start-up otherwise
+
         try:
             importlib.metadata.version('ros-fastrtps')
             return PROFILE_VARIABLES[1]
