@@ -17,7 +17,8 @@ wingbeat per message: ``--samples-per-message 40 --window 8``). It prints
 * latency_median_ms / latency_p99_ms: wall time from a setpoints chunk to its joint_power chunk,
   both as received by the probe,
 * dropped: chunks the generator counted as never acknowledged, plus setpoint chunks the probe saw
-  without a joint_power chunk,
+  without a joint_power chunk (``dropped_by_generator``: the first part alone; the probe keeps a
+  history for every chunk of the run, so a slow probe does not count as loss),
 * cpu_s_per_sim_s: per node name, CPU seconds (user + system) of that node's process per simulated
   second, start-up included, sampled from /proc/<pid>/stat every 0.1 s (``proc_cpu.py``: the
   teardown after the last sample before a node exits is missed).
@@ -30,6 +31,7 @@ from __future__ import annotations
 import argparse
 import io
 import json
+import math
 import os
 from pathlib import Path
 import re
@@ -49,7 +51,6 @@ from nav_msgs.msg import Odometry  # noqa: I100 (after the ROS environment fix)
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
-from trajectory_msgs.msg import JointTrajectory
 from wing_model.graph.supervisor import stop_when_exited, Supervisor
 from wing_model.graph.topology import GRAPH, launch_specs
 from wing_model.interfaces import trajectory_codec
@@ -66,15 +67,18 @@ from proc_cpu import CpuSampler, per_sim_second  # noqa: I100, E402
 class Probe(threading.Thread):
     """Records the wall time at which each chunk stamp is seen on setpoints and joint_power."""
 
-    def __init__(self, domain_id: int, duration: float):
+    def __init__(self, domain_id: int, duration: float, chunks: int):
         super().__init__(daemon=True)
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node('bench_probe', context=self.context)
         self.seen = {'setpoints': {}, 'joint_power': {}}
+        # a history for every chunk of the run: this Python reader (its own thread, a
+        # SingleThreadedExecutor) is slower than the graph, and a chain-deep history (64)
+        # overflowed at 300x, counting chunks it missed as dropped
         self.subs = [
-            self.node.create_subscription(
-                JointTrajectory, topic, self._recorder(topic), common.CHAIN_QOS, raw=True
+            common.subscription(
+                self.node, topic, self._recorder(topic), raw=True, depth=chunks + 64
             )
             for topic in self.seen
         ]
@@ -171,7 +175,10 @@ def main(argv=None) -> int:
     user.append(path)
     specs = launch_specs(user, overrides)
     next(s for s in specs if s.name == 'force_estimator').parameters['wait_for_odometry'] = True
-    probe = Probe(domain, args.duration)
+    generator = parameters_for([config_file('graph.yaml')], GENERATOR_NODE, required=True)
+    samples = args.samples_per_message or int(generator['samples_per_message'])
+    chunks = math.ceil(args.duration * float(generator['sample_rate']) / samples)
+    probe = Probe(domain, args.duration, chunks)
     probe.start()
     log = io.StringIO()
     supervisor = Supervisor(specs, env=env, output=log)
@@ -195,10 +202,10 @@ def main(argv=None) -> int:
         return 1
     sent, acked = probe.seen['setpoints'], probe.seen['joint_power']
     latency = np.array([acked[s] - sent[s] for s in sent if s in acked]) * 1e3
-    generator = parameters_for([config_file('graph.yaml')], GENERATOR_NODE, required=True)
     result = {
         'realtime_factor': float(finished.group(2)),
         'dropped': int(finished.group(3)) + sum(1 for s in sent if s not in acked),
+        'dropped_by_generator': int(finished.group(3)),
         'latency_median_ms': float(np.median(latency)),
         'latency_p99_ms': float(np.percentile(latency, 99)),
         'chunks': int(finished.group(1)),
