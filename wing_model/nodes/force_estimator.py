@@ -370,8 +370,9 @@ class ForceEstimator(Node):
         n = loads.force_body.shape[1]
         frame = self._v['frame_id']
         d = self._decimation if n % self._decimation == 0 else n
-        f_win = loads.force_body.reshape(2, n // d, d, 3).mean(axis=2)
-        m_win = loads.moment_body.reshape(2, n // d, d, 3).mean(axis=2)
+        # sum / d is what ndarray.mean computes, without its Python wrapper per call
+        f_win = loads.force_body.reshape(2, n // d, d, 3).sum(axis=2) / d
+        m_win = loads.moment_body.reshape(2, n // d, d, 3).sum(axis=2) / d
         f_win[0] = mirror_to_port(f_win[0])
         m_win[0] = mirror_to_port(m_win[0], pseudo=True)
         f_list, m_list = f_win.tolist(), m_win.tolist()
@@ -382,8 +383,9 @@ class ForceEstimator(Node):
                         int(traj.times[w * d]), frame, f_list[side][w], m_list[side][w]
                     )
                 )
-        total_f = f_win.sum(axis=0).mean(axis=0)  # equal windows: the chunk mean of both wings
-        total_m = m_win.sum(axis=0).mean(axis=0)
+        # equal windows: the chunk mean of both wings
+        total_f = (f_win[0] + f_win[1]).sum(axis=0) / (n // d)
+        total_m = (m_win[0] + m_win[1]).sum(axis=0) / (n // d)
         self._wrench_pubs[2].publish(
             stamped_codec.encode_wrench(traj.stamp, frame, total_f.tolist(), total_m.tolist())
         )

@@ -162,6 +162,19 @@ def inverse_speed_moments(c0, c1, c2, xi, n_max: int = 4, rows_per_chunk: int = 
     return _moments(coef, xi, n_max, rows_per_chunk)
 
 
+def any_nonzero(x) -> bool:
+    """``np.any(x)`` of a scalar or array, without np.any's Python wrapper on every call."""
+    return bool(np.asarray(x).any())
+
+
+@functools.lru_cache(maxsize=64)
+def element_midpoints(n_elements: int) -> np.ndarray:
+    """Read-only ξ_j = (j + ½) / E of E equal strips, shape (E,)."""
+    xi = (np.arange(n_elements) + 0.5) / n_elements
+    xi.setflags(write=False)
+    return xi
+
+
 @functools.lru_cache(maxsize=16)
 def _element_tables(xi_bytes: bytes, n_max: int):
     """Read-only [1, ξ, ξ²] (E, 3) and [ξ^n] (n_max + 1, E) tables for the element midpoints ξ."""
@@ -258,9 +271,10 @@ def linear_flow_loads(
         (scalar), and so is M_y when x_cp is 0 everywhere.
 
     """
-    a_x, b_x, a_z, b_z = np.broadcast_arrays(
-        *(np.asarray(v, dtype=float) for v in (a_x, b_x, a_z, b_z))
-    )
+    flow = [np.asarray(v, dtype=float) for v in (a_x, b_x, a_z, b_z)]
+    if len({f.shape for f in flow}) > 1:  # one shape already (the usual case): no views needed
+        flow = np.broadcast_arrays(*flow)
+    a_x, b_x, a_z, b_z = flow
     # few (...) arrays, reused in place; w_x² = x0 + 2 x1 ξ + x2 ξ², w_z² likewise, V² = c0 + c1 ξ
     # + c2 ξ²
     xs, zs, coef = (np.empty((9,) + a_x.shape) if take is None else take(9)).reshape(
@@ -306,5 +320,5 @@ def linear_flow_loads(
     mz = np.multiply(s_x[1], -(kd * s), out=fresh(take))
     give(take, xs, m, tmp)  # xs: the (3, 3, ...) block
     x_cp = np.asarray(x_cp, dtype=float)
-    my = np.multiply(fz, -x_cp, out=fresh(take)) if np.any(x_cp) else 0.0
+    my = np.multiply(fz, -x_cp, out=fresh(take)) if any_nonzero(x_cp) else 0.0
     return (fx, 0.0, fz), (mx, my, mz)

@@ -20,7 +20,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from wing_model.physics.blade_element import linear_flow_loads
+from wing_model.physics.blade_element import any_nonzero, element_midpoints, linear_flow_loads
 from wing_model.physics.inertia import (
     added_mass_moments,
     added_pitch_inertia,
@@ -255,7 +255,7 @@ def wing_core_components(
     ey = np.multiply(ct, nsb, out=fresh(take))
     ez = np.negative(st, out=fresh(take))
     x_cp = (a - 0.25) * c
-    xi = (np.arange(n_elements) + 0.5) / n_elements
+    xi = element_midpoints(n_elements)
     tmp, tmp2 = fresh(take), fresh(take)
     if fold:
         # The paper's folded wing: streamwise strips over the projected span s cos β, in the
@@ -271,7 +271,7 @@ def wing_core_components(
         span, o_x, o_y = s, ox, oy
         a_x = np.multiply(ct, -U * cb, out=fresh(take))
     a_z = np.multiply(st, U, out=fresh(take))  # −U e_z + ω_y x_cp
-    if np.any(x_cp):
+    if any_nonzero(x_cp):
         a_z += np.multiply(o_y, x_cp, out=tmp)
     flow = (
         a_x,
@@ -373,7 +373,10 @@ def wing_core(
     accel = tuple(kin.accel[..., i] for i in range(3))
 
     def col(v):
-        return np.asarray(v, dtype=float)[..., None]
+        v = np.asarray(v, dtype=float)
+        # one design: a numpy scalar, so that its own terms (plate inertia, flow constants) cost
+        # scalar operations, not the per-call overhead of one-element arrays
+        return v[()] if v.ndim == 0 else v[..., None]
 
     design = [
         col(v)
