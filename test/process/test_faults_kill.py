@@ -14,12 +14,22 @@ import re
 import signal
 import subprocess
 import sys
+import time
 
 import pytest
 from support.wait import wait_for_log
+from wing_model.bag import bag_info
 
 pytestmark = pytest.mark.timeout(120)
 NODES = ['kinematics_generator', 'force_estimator', 'power_monitor', 'mission_planner', 'recorder']
+
+
+def _messages_in(bag) -> int:
+    """Messages in the complete chunks of a bag being written (0 while it has none or no file)."""
+    try:
+        return bag_info(bag).message_count
+    except Exception:  # noqa: BLE001 - not there yet, or caught between two writes
+        return 0
 
 
 @pytest.mark.parametrize('victim', NODES)
@@ -52,6 +62,11 @@ def test_sigkill_mid_mission(tmp_path, ros_env, victim):
         # mid-mission
         for topic in ('/estimated_torques', '/joint_power', '/setpoints', '/odom'):
             wait_for_log(log, f'subscribed to {topic} ', proc)
+        # and the bag holds a flushed chunk: the mission starts as soon as its nodes match, so
+        # without this wait a killed recorder can die before its first flush
+        deadline = time.monotonic() + 60
+        while _messages_in(bag) == 0 and time.monotonic() < deadline:
+            time.sleep(0.1)
         subprocess.run(['kill', '-KILL', str(pid)], check=True)
         proc.wait(timeout=60)
     finally:

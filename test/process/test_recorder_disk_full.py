@@ -179,7 +179,7 @@ def test_a_mission_recording_onto_a_full_disk_ends_with_its_report_and_one_error
     tmp_path, ros_env, short_mission
 ):
     """
-    ``wing-model mission --record`` into a 64 KiB tmpfs.
+    ``wing-model mission --record`` into a 128 KiB tmpfs.
 
     The mission runs to its end and prints its report, then one ``error:`` line that names the
     recorder's failure and the node log it kept (the work directory's when its copy into the full
@@ -188,7 +188,10 @@ def test_a_mission_recording_onto_a_full_disk_ends_with_its_report_and_one_error
     import re
 
     mission = short_mission
-    with small_tmpfs(tmp_path / 'fs', '64k') as fs:
+    # paced at 1x, each 0.5 s flush holds about one chunk, so the first ones fit and the 4 s
+    # mission overflows the disk; at --speed max the whole run lands in the first flush (the
+    # mission starts as soon as its nodes match) and nothing would fit
+    with small_tmpfs(tmp_path / 'fs', '128k') as fs:
         bag = fs / 'bag'
         run = subprocess.run(
             [
@@ -198,7 +201,7 @@ def test_a_mission_recording_onto_a_full_disk_ends_with_its_report_and_one_error
                 'mission',
                 str(mission),
                 '--speed',
-                'max',
+                '1',
                 '--record',
                 str(bag),
             ],
