@@ -22,6 +22,7 @@
     wait_for_odometry: false   # true when a mission planner publishes odom
     exit_when_done: true       # exit 0 after the last chunk of `duration` is acknowledged
     stall_timeout: 5.0         # s wall clock without acknowledgement progress (chunks in flight) -> diagnostics ERROR
+    clock_rate: 100.0          # Hz wall clock: /clock at most this often (and before chunk 0, after the last); 0 = before every chunk
     wait_for_subscribers: [""] # nodes (recorder, rerun_bridge) to be matched on setpoints before chunk 0
     use_sim_time: false        # this node is the /clock source
 /**/force_estimator:

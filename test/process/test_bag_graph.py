@@ -144,6 +144,7 @@ def graph_bag(tmp_path_factory):
             'speed_factor': 0.0,
             'exit_when_done': True,
             'wait_for_odometry': True,
+            'clock_rate': 0.0,  # a /clock before every chunk: log_time is checked against each
         }
     )
     for (

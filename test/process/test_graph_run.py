@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import subprocess
 import sys
 
@@ -268,3 +269,29 @@ def test_same_numbers_with_other_flow_control(graph_run, ros_env, tmp_path):
             _points(second.msgs[topic], field), _points(first.msgs[topic], field)
         )
     assert 'window 1' in output
+
+
+def test_a_bounded_clock_rate_changes_no_number(graph_run, ros_env, tmp_path):
+    """
+    ``clock_rate: 2`` (Hz of wall clock) sends ``/clock`` at most that often, not per chunk.
+
+    The run at ``--speed max`` then sees only the clock before chunk 0, at most one more per half
+    second of wall time and the final one, on the chunk grid and increasing, and the sim-time nodes
+    give the same torques and energies as graph.yaml's rate.
+    """
+    first, _ = graph_run
+    extra = WAIT_FOR_ODOM.replace(
+        'wait_for_odometry: true\n', 'wait_for_odometry: true\n    clock_rate: 2.0\n', 1
+    )
+    second, output = _run_graph(ros_env, tmp_path, extra)
+    for topic, field in (('estimated_torques', 'effort'), ('joint_power', 'positions')):
+        np.testing.assert_array_equal(
+            _points(second.msgs[topic], field), _points(first.msgs[topic], field)
+        )
+    wall = float(re.search(r'finished: .* wall=([\d.]+) s', output).group(1))
+    n_chunks = math.ceil(DURATION * 9.0)
+    clocks = [common.stamp_ns(m.clock) for m in second.msgs['/clock']]
+    assert 1 <= len(clocks) <= 2 + math.ceil(wall * 2.0) < n_chunks, (clocks, wall)
+    assert clocks == sorted(set(clocks)) and clocks[-1] == common.seconds_to_ns(DURATION)
+    on_grid = {common.seconds_to_ns(k * 40 / 360.0) for k in range(n_chunks + 1)}
+    assert set(clocks) <= on_grid, clocks

@@ -81,7 +81,7 @@ TOPICS: tuple[Topic, ...] = (
         '/clock',
         'rosgraph_msgs/msg/Clock',
         'clock',
-        'one per chunk (9 Hz) + final',
+        'one per chunk (9 Hz), at most `clock_rate` (100) per wall s, + final',
         9.0,
         ['kinematics_generator'],
         ['every use_sim_time node', 'recorder'],

@@ -4,8 +4,10 @@
 """
 kinematics_generator: owns simulated time; streams wing joint setpoints from the harmonic gait.
 
-Publishes ``/clock`` and ``setpoints`` (trajectory_msgs/JointTrajectory, one chunk of
-``samples_per_message`` samples per message) and subscribes to ``joint_power`` (the power monitor's
+Publishes ``/clock`` (the stamp of the chunk that follows it, before chunk 0 and then at most
+``clock_rate`` times per wall second, and the end time after the last chunk) and ``setpoints``
+(trajectory_msgs/JointTrajectory, one chunk of ``samples_per_message`` samples per message) and
+subscribes to ``joint_power`` (the power monitor's
 per-chunk output, the lock-step acknowledgement), ``odom`` and ``estop`` (std_msgs/Bool, latched).
 See docs/interfaces.md.
 
@@ -195,6 +197,17 @@ PARAMETERS = [
         common.positive,
     ),
     P(
+        'clock_rate',
+        Parameter.Type.DOUBLE,
+        common.float_descriptor(
+            'Most /clock messages per wall second (always one before chunk 0 and one after the '
+            'last chunk); 0 = one before every chunk',
+            0.0,
+            1.0e6,
+            read_only=True,
+        ),
+    ),
+    P(
         'wait_for_subscribers',
         Parameter.Type.STRING_ARRAY,
         common.plain_descriptor(
@@ -239,6 +252,10 @@ class KinematicsGenerator(Node):
 
         self._clock_pub = common.publisher(self, '/clock')
         self._clock_msg = ClockMsg()  # refilled per chunk: building one costs more than publishing
+        # /clock at most clock_rate times per wall second (as `ros2 bag play --clock` does): at
+        # --speed max one per chunk woke every sim-time node for ~10 % of a mission's CPU
+        self._clock_period = 1.0 / v['clock_rate'] if v['clock_rate'] > 0 else 0.0
+        self._clock_wall = -math.inf
         self._setpoint_pub = common.publisher(self, 'setpoints')
         self._ack_sub = common.subscription(self, 'joint_power', self._on_ack, raw=True)
         self._odom_sub = common.subscription(self, 'odom', self._on_odom, raw=True)
@@ -423,7 +440,10 @@ class KinematicsGenerator(Node):
         stamp = int(sample_ns[0])
         both = (np.concatenate([a, a], axis=1) for a in (chunk.angle, chunk.rate, chunk.accel))
         msg = trajectory_codec.encode(stamp, self._names, sample_ns - stamp, [*both, None])
-        self._publish_clock(stamp)
+        now = time.monotonic()
+        if index == 0 or now - self._clock_wall >= self._clock_period:
+            self._publish_clock(stamp)
+            self._clock_wall = now
         if not self._in_flight:
             self._progress_wall = time.monotonic()  # the wait for an acknowledgement starts now
         self._in_flight[index] = stamp
