@@ -21,7 +21,8 @@ The FIRST stamp (no reference yet) is accepted if it is on the grid and
 
 * it is 0 (chunk 0: how every graph starts), or
 * a current simulated time ``now_ns`` is known (a node on ``use_sim_time`` that has received
-  ``/clock``, which the generator publishes just before each chunk): ``now - history`` <= stamp <=
+  ``/clock``, which the generator publishes before chunk 0 and then at most ``clock_rate`` times
+  per wall second, each time the stamp of the chunk that follows): ``now - history`` <= stamp <=
   ``now + (window + margin) T``, ``history`` = ``qos.CHAIN.depth`` chunks (what transient-local can
   replay to a late joiner), or
 * no time is known: stamp <= ``first_bound_ns`` (the generator's planned ``duration`` when set,
