@@ -253,21 +253,31 @@ def test_torques_and_power_equal_the_physics(graph_run):
     np.testing.assert_allclose(got, expected, atol=1e-9 * np.max(np.abs(f)))
 
 
-def test_same_numbers_with_other_flow_control(graph_run, ros_env, tmp_path):
+def _same_numbers_with(graph_run, ros_env, tmp_path, generator_line: str):
     """
-    Window 1 instead of graph.yaml's 8 gives the same numbers.
+    Run the graph again with one more generator parameter line (YAML ``name: value``).
 
-    Lock-step scheduling changes, the torques and energies must not.
+    Assert it gives graph_run's torques and energies; return its (probe, output).
     """
     first, _ = graph_run
     extra = WAIT_FOR_ODOM.replace(
-        'wait_for_odometry: true\n', 'wait_for_odometry: true\n    max_chunks_in_flight: 1\n', 1
+        'wait_for_odometry: true\n', f'wait_for_odometry: true\n    {generator_line}\n', 1
     )
     second, output = _run_graph(ros_env, tmp_path, extra)
     for topic, field in (('estimated_torques', 'effort'), ('joint_power', 'positions')):
         np.testing.assert_array_equal(
             _points(second.msgs[topic], field), _points(first.msgs[topic], field)
         )
+    return second, output
+
+
+def test_same_numbers_with_other_flow_control(graph_run, ros_env, tmp_path):
+    """
+    Window 1 instead of graph.yaml's 8 gives the same numbers.
+
+    Lock-step scheduling changes, the torques and energies must not.
+    """
+    _, output = _same_numbers_with(graph_run, ros_env, tmp_path, 'max_chunks_in_flight: 1')
     assert 'window 1' in output
 
 
@@ -279,15 +289,7 @@ def test_a_bounded_clock_rate_changes_no_number(graph_run, ros_env, tmp_path):
     second of wall time and the final one, on the chunk grid and increasing (fewer than one per
     chunk), and the sim-time nodes give the same torques and energies as graph.yaml's rate.
     """
-    first, _ = graph_run
-    extra = WAIT_FOR_ODOM.replace(
-        'wait_for_odometry: true\n', 'wait_for_odometry: true\n    clock_rate: 2.0\n', 1
-    )
-    second, output = _run_graph(ros_env, tmp_path, extra)
-    for topic, field in (('estimated_torques', 'effort'), ('joint_power', 'positions')):
-        np.testing.assert_array_equal(
-            _points(second.msgs[topic], field), _points(first.msgs[topic], field)
-        )
+    second, output = _same_numbers_with(graph_run, ros_env, tmp_path, 'clock_rate: 2.0')
     wall = float(re.search(r'finished: .* wall=([\d.]+) s', output).group(1))
     n_chunks = math.ceil(DURATION * 9.0)
     clocks = [common.stamp_ns(m.clock) for m in second.msgs['/clock']]
