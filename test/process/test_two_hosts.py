@@ -119,6 +119,11 @@ def test_a_mission_across_two_hosts_matches_one_host_and_the_ground_bag_has_ever
     base.update(
         ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='SUBNET', PYTHONUNBUFFERED='1'
     )
+    # rclpy's experimental EventsExecutor crashed (SIGSEGV in its spin) or hung in a QoS event
+    # handler at shutdown in 2 of 6 of these cross-host runs (issue 15 note, session 11); this
+    # test is about discovery and the numbers across hosts, so it runs the nodes on the
+    # SingleThreadedExecutor until that is understood
+    base['WING_MODEL_EXECUTOR'] = 'single'
     procs = {}
     try:
         for (role, _address), (_peer, peer_address), args in (
