@@ -31,8 +31,9 @@ from wing_model.interfaces.trajectory_codec import (
 
 #: float64 values of a nav_msgs/Odometry after its child_frame_id, in message order.
 ODOMETRY_VALUES = 3 + 4 + 36 + 3 + 3 + 36
-#: indices in those values of pose.pose.position.z and twist.twist.linear.x
-ODOMETRY_Z, ODOMETRY_VX = 2, 3 + 4 + 36
+#: indices in those values of pose.pose.position x and z, pose.pose.orientation.w and
+#: twist.twist.linear.x
+ODOMETRY_X, ODOMETRY_Z, ODOMETRY_QW, ODOMETRY_VX = 0, 2, 6, 3 + 4 + 36
 #: float64 values of a geometry_msgs/WrenchStamped after its header (force xyz, torque xyz).
 WRENCH_VALUES = 6
 _WRENCH = struct.Struct('<6d')
@@ -59,27 +60,36 @@ def _values_index(pos: int, count: int, buf) -> int:
     return pos + 4
 
 
+def _odometry_start(buf) -> tuple[int, str, str, int]:
+    """``(stamp ns, frame_id, child_frame_id, buffer index of the 85 values)`` of an Odometry."""
+    stamp, frame_id, pos = read_header(buf)
+    child, pos = read_string(buf, pos)
+    return stamp, frame_id, child, _values_index(pos, ODOMETRY_VALUES, buf)
+
+
 def odometry_values_index(buf) -> int:
     """Return the buffer index of an Odometry's 85 values; ValueError when it is not one."""
-    _, _, pos = read_header(buf)
-    _, pos = read_string(buf, pos)  # child_frame_id
-    return _values_index(pos, ODOMETRY_VALUES, buf)
+    return _odometry_start(buf)[3]
+
+
+def _battery_start(buf) -> tuple[int, int]:
+    """``(stamp ns, buffer index of the seven float32)`` of a BatteryState."""
+    stamp, _, pos = read_header(buf)
+    pos += -pos % 4
+    if pos + 4 + _BATTERY.size > len(buf):
+        raise ValueError(f'truncated message: {len(buf)} bytes end inside the battery values')
+    return stamp, pos + 4
 
 
 def battery_values_index(buf) -> int:
     """Return the buffer index of a BatteryState's seven float32 (:data:`BATTERY`)."""
-    _, _, pos = read_header(buf)
-    pos += -pos % 4
-    if pos + 4 + _BATTERY.size > len(buf):
-        raise ValueError(f'truncated message: {len(buf)} bytes end inside the battery values')
-    return pos + 4
+    return _battery_start(buf)[1]
 
 
 def decode_battery(buf) -> tuple[int, dict[str, float]]:
     """Return ``(stamp ns, {field: value})`` of the :data:`BATTERY` fields of a BatteryState."""
-    stamp = read_header(buf)[0]
-    values = _BATTERY.unpack_from(buf, battery_values_index(buf))
-    return stamp, dict(zip(BATTERY, values, strict=True))
+    stamp, at = _battery_start(buf)
+    return stamp, dict(zip(BATTERY, _BATTERY.unpack_from(buf, at), strict=True))
 
 
 def wrench_values_index(buf) -> int:
@@ -109,9 +119,7 @@ class OdometryArrays(NamedTuple):
 
 def decode_odometry(buf) -> OdometryArrays:
     """Parse one serialized Odometry (ValueError when the bytes are not one)."""
-    stamp, frame_id, pos = read_header(buf)
-    child, pos = read_string(buf, pos)
-    at = _values_index(pos, ODOMETRY_VALUES, buf)
+    stamp, frame_id, child, at = _odometry_start(buf)
     values = np.frombuffer(buf, dtype='<f8', count=ODOMETRY_VALUES, offset=at).copy()
     return OdometryArrays(stamp, frame_id, child, values)
 

@@ -77,8 +77,6 @@ LEVELS = {
     State.ABORTED: diagnostics.ERROR,
 }
 ODOM_FRAME, BODY_FRAME = 'odom', 'base_link_frd'
-#: indices in the odometry values (stamped_codec) of pose.pose.position.x and orientation w
-ODOM_X, ODOM_ORIENTATION_W = 0, 6
 TICK_S = 0.1  # wall period of the planner's timer
 STATE_PERIOD_S = 0.2  # wall period of mission_state while nothing changes
 
@@ -124,7 +122,7 @@ class MissionPlanner(Node):
         # the 85 odometry values, refilled per chunk and published as CDR bytes (stamped_codec):
         # building an Odometry costs ~75 us of Python each time
         self._odom_values = np.zeros(stamped_codec.ODOMETRY_VALUES)
-        self._odom_values[ODOM_ORIENTATION_W] = 1.0
+        self._odom_values[stamped_codec.ODOMETRY_QW] = 1.0
         self._state_pub = common.publisher(self, 'mission_state')
         self._events_pub = common.publisher(self, 'mission_events')
         self._report_pub = common.publisher(self, 'mission_report')
@@ -345,7 +343,7 @@ class MissionPlanner(Node):
 
     def _odom(self, cmd: ChunkCommand) -> bytes:
         values = self._odom_values
-        values[ODOM_X] = float(cmd.distance)
+        values[stamped_codec.ODOMETRY_X] = float(cmd.distance)
         if cmd.medium == 'water':
             depth = cmd.depth if cmd.depth else self._v['surface_depth']
             values[stamped_codec.ODOMETRY_Z] = -float(depth)
