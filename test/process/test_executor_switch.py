@@ -4,9 +4,9 @@
 """
 WING_MODEL_EXECUTOR (issue 15): run_node spins the executor it names.
 
-Timers and ``done`` futures work with either executor, SIGINT still ends the node cleanly, a bad
-value is one line and exit 2, and the nodes with their own loop (the recorder) keep the
-SingleThreadedExecutor.
+Timers and ``done`` futures work with either executor, SIGINT still ends the node cleanly, the
+executor lets its node go before destroy_node, a bad value is one line and exit 2, and the nodes
+with their own loop (the recorder) keep the SingleThreadedExecutor.
 """
 
 from __future__ import annotations
@@ -39,6 +39,11 @@ class Ticker(Node):
         self.done = Future() if sys.argv[1] == "done" else None
         self.pub = self.create_publisher(Empty, "busy", 1)
         self.timer = self.create_timer(0.001 if sys.argv[1] == "busy" else 0.01, self.tick)
+
+    def destroy_node(self):
+        # run_node must have let the executor go first (its QoS event handlers, issue 15)
+        print(f"executor holds {len(self.executor.get_nodes())} nodes at destroy_node", flush=True)
+        super().destroy_node()
 
     def tick(self):
         self.ticks += 1
@@ -85,6 +90,7 @@ def test_done_future_ends_the_node_on_the_chosen_executor(ros_env, kind):
     assert proc.returncode == 3, out
     assert f'executor: {kind or "events"}' in out, out
     assert f'spinning {EXPECTED[kind]}' in out, out
+    assert 'executor holds 0 nodes at destroy_node' in out, out
     assert 'Traceback' not in out
 
 
@@ -111,6 +117,7 @@ def test_sigint_while_spinning_exits_zero(ros_env, kind):
     )
     assert f'spinning {EXPECTED[kind]}' in out, out
     assert code == 0, out
+    assert 'executor holds 0 nodes at destroy_node' in out, out
     assert 'Traceback' not in out
 
 

@@ -72,7 +72,14 @@ def test_sigkill_of_the_cli_ends_every_node_and_frees_the_domain(tmp_path, ros_e
         assert not any(gone(pid) for pid in pids.values())
         os.kill(runner.pid, signal.SIGKILL)
         runner.wait(timeout=10)
-        wait(lambda: all(gone(pid) for pid in pids.values()), 40, 'every node to end')
+        try:
+            wait(lambda: all(gone(pid) for pid in pids.values()), 40, 'every node to end')
+        except AssertionError as exc:
+            alive = [name for name, pid in pids.items() if not gone(pid)]
+            for name in alive:  # no orphan outlives the test; their stacks are in the log
+                os.kill(pids[name], signal.SIGKILL)
+            survivors = f'still running 40 s after SIGKILL: {alive}'
+            raise AssertionError(f'{survivors}\n{log.read_text()}') from exc
     finally:
         reap(runner)
     text = log.read_text()

@@ -471,6 +471,25 @@ def _spin_events(executor, done, stop: list[int], wakers: list[Callable[[], None
         executor.spin_until_future_complete(wake, timeout_sec=EVENTS_SLICE_S)
 
 
+def _release_executor(executor, node: Node) -> None:
+    """
+    Take ``node`` off ``executor`` and shut the executor down, before ``node.destroy_node()``.
+
+    The EventsExecutor holds every subscription and waitable of its nodes (the QoS event handlers
+    rclpy gives each publisher and subscription) "in use" until it lets them go. Left to its
+    destructor, that happens after destroy_node and rclpy.shutdown, when run_node's frame is
+    freed: each event handler is then destroyed after its publisher and context, which crashed a
+    node with SIGSEGV (or hung it) in ``EventHandler.__exit__`` outside every shutdown deadline.
+    Shut down here, the executor releases them while they are valid and inside the teardown
+    deadline; destroy_node then frees each handler before its publisher, as under the
+    SingleThreadedExecutor. rclpy's examples shut the executor down before destroying its nodes.
+    """
+    if executor is None:
+        return
+    executor.remove_node(node)
+    executor.shutdown()
+
+
 def sim_now_ns(node: Node, sim_time: bool) -> int | None:
     """
     Return the node's simulated time from /clock, ns.
@@ -534,7 +553,7 @@ def run_node(
     previous = {}
     hidden_loop = False  # a node's own loop found after the signal handlers were chosen
     wakers: list[Callable[[], None]] = []  # what a stop signal must wake (_spin_events)
-    node = guard = profiler = None
+    node = guard = profiler = executor = None
     exit_code = 0
     if defaults:
         argv = with_default_files(sys.argv if args is None else args, defaults.rsplit('.', 1)[-1])
@@ -600,7 +619,9 @@ def run_node(
         done = getattr(node, 'done', None)  # an rclpy Future a node completes to end by itself
         spin_with = getattr(node, 'spin_with', None)  # a node's own loop that drives the executor
         if spin_with is not None and kind != 'single':  # a factory that hid its node's own loop
+            _release_executor(executor, node)
             executor = make_executor(kind := 'single')
+            executor.add_node(node)
             hidden_loop = True
             if stop:
                 rclpy.try_shutdown()
@@ -638,6 +659,7 @@ def run_node(
                 finish()
             _dump_profile(profiler, node.get_name())
             guard.begin_teardown(node.get_name(), exit_code or getattr(node, 'exit_code', 0) or 0)
+            _release_executor(executor, node)
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
