@@ -6,7 +6,7 @@
 The transport floor of the three-node graph: rclpy and Fast DDS alone, no physics.
 
 Three processes stand where bench_graph.py's nodes stand, on the same topics and QoS (the
-interfaces table) and the same executor (``WING_MODEL_EXECUTOR`` through ``common.executor_kind``):
+interfaces table) and the same executor (``WING_MODEL_EXECUTOR`` through ``runner.executor_kind``):
 a *source* publishes chunks of setpoint bytes of the generator's shape (``trajectory_codec.encode``
 of ``--samples-per-message`` points of config/graph.yaml's six joints at its sample rate) on
 ``setpoints`` in lock-step (at most ``--window`` unacknowledged), a *relay* republishes each chunk
@@ -47,7 +47,7 @@ from wing_model.graph.mission_run import MISSION_SAMPLES_PER_MESSAGE, MISSION_WI
 from wing_model.interfaces import trajectory_codec
 from wing_model.interfaces.parameter_files import parameters_for
 from wing_model.interfaces.stamp_gate import GENERATOR_NODE
-from wing_model.nodes import common
+from wing_model.nodes import common, runner
 from wing_model.paths import config_file
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -102,7 +102,7 @@ def run_source(samples: int, window: int, chunks: int, names: list[str], rate_hz
             send()
 
     common.subscription(node, 'joint_power', on_ack, raw=True)
-    executor = common.make_executor(common.executor_kind())
+    executor = runner.make_executor(runner.executor_kind())
     executor.add_node(node)
     deadline = time.monotonic() + 30.0
     while time.monotonic() < deadline and not (
@@ -135,7 +135,7 @@ def main(argv=None) -> int:
     parser.add_argument('--json', action='store_true')
     args = parser.parse_args(argv)
     if args.role:  # a hop, run as the graph's nodes are run
-        return common.run_node(lambda: Hop(args.role), [])
+        return runner.run_node(lambda: Hop(args.role), [])
     names, rate_hz = generator_setup()
     chunk_s = args.samples_per_message / rate_hz
     chunks = max(1, round(args.duration / chunk_s))
@@ -171,7 +171,7 @@ def main(argv=None) -> int:
         'chunks_per_s': round(chunks / result['wall_s'], 1),
         'samples_per_message': args.samples_per_message,
         'window': args.window,
-        'executor': common.executor_kind(),
+        'executor': runner.executor_kind(),
         'simulated_s': simulated,
         'cpu_s_per_sim_s': per_sim_second(cpu, simulated),
         'loadavg_1min': round(os.getloadavg()[0], 2),

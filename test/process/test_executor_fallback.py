@@ -25,7 +25,7 @@ sys.modules['rclpy.experimental'] = None  # as if this rclpy had no EventsExecut
 import rclpy
 from rclpy.node import Node
 from rclpy.task import Future
-from wing_model.nodes import common
+from wing_model.nodes import runner
 
 class Ticker(Node):
     def __init__(self):
@@ -42,7 +42,7 @@ class Ticker(Node):
             self.exit_code = 3
             self.done.set_result(True)
 
-raise SystemExit(common.run_node(Ticker, []))
+raise SystemExit(runner.run_node(Ticker, []))
 """
 
 

@@ -29,7 +29,7 @@ import wing_model.nodes
 from rclpy.node import Node
 from rclpy.task import Future
 from std_msgs.msg import Empty
-from wing_model.nodes import common
+from wing_model.nodes import runner
 
 class Ticker(Node):
     def __init__(self):
@@ -58,7 +58,7 @@ class Ticker(Node):
                 self.pub.get_subscription_count()
                 self.pub.publish(Empty())
 
-raise SystemExit(common.run_node(Ticker, []))
+raise SystemExit(runner.run_node(Ticker, []))
 """
 
 

@@ -94,7 +94,7 @@ STUCK_NODE = r"""
 import time
 import wing_model.nodes
 from rclpy.node import Node
-from wing_model.nodes import common
+from wing_model.nodes import runner
 
 class StuckOnShutdown(Node):
     def __init__(self):
@@ -108,7 +108,7 @@ class StuckOnShutdown(Node):
     def on_shutdown(self):
         time.sleep(60)  # a shutdown that never finishes
 
-raise SystemExit(common.run_node(StuckOnShutdown))
+raise SystemExit(runner.run_node(StuckOnShutdown))
 """
 
 
@@ -227,7 +227,7 @@ import sys
 import time
 import wing_model.nodes
 from rclpy.node import Node
-from wing_model.nodes import common
+from wing_model.nodes import runner
 
 class SignalInCallback(Node):
     def __init__(self):
@@ -247,7 +247,7 @@ class SignalInCallback(Node):
                 "Unable to convert call argument '0' to Python object"
             )
 
-raise SystemExit(common.run_node(SignalInCallback, []))
+raise SystemExit(runner.run_node(SignalInCallback, []))
 """
 
 

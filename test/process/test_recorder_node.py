@@ -8,7 +8,7 @@ ROS processes, each on its own domain.
 
 * Parameters are :class:`~wing_model.nodes.common.ParameterSpec`s declared through
   ``common.declare_all`` (rclpy enforces the ranges; ``validating_callback`` the rest), the node
-  runs under ``common.run_node``.
+  runs under ``runner.run_node``.
 * A refused parameter is one ``error: recorder: ...`` line, caught by the supervisor like any
   node's.
 * After SIGINT the recorder takes what is still in flight until its publishers are gone (or each

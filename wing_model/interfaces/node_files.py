@@ -6,7 +6,7 @@ The parameter files each node reads by default, by file name in config/ (no ROS 
 
 One table for both ways a node starts: in a graph (:mod:`wing_model.graph.topology` builds every
 process's ``--params-file`` list from it, then adds the command's and the user's files) and alone
-(``ros2 run wing_model <node>`` with no ``--params-file``: :func:`wing_model.nodes.common.run_node`
+(``ros2 run wing_model <node>`` with no ``--params-file``: :func:`wing_model.nodes.runner.run_node`
 passes these files from the installed share directory, :func:`wing_model.paths.config_file`).
 """
 

@@ -9,7 +9,7 @@ before any node module imports rclpy. When a process was started to run a node
 (``python -m wing_model.nodes.<node>`` or a ``<node>`` console script) it also installs
 :func:`quiet_early_exit`: a SIGINT/SIGTERM that arrives while the node is still importing
 (numpy, scipy, rclpy take seconds on a loaded machine) ends the process with code 0 and no
-traceback. :func:`wing_model.nodes.common.run_node` hands the signals back to rclpy.
+traceback. :func:`wing_model.nodes.runner.run_node` hands the signals back to rclpy.
 """
 
 import faulthandler

@@ -54,7 +54,7 @@ from wing_model.interfaces import (
     trajectory_codec,
     validation,
 )
-from wing_model.nodes import common, vehicle_parameters
+from wing_model.nodes import common, runner, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.flow import FlowTimeline, medium_of
 from wing_model.physics import (
@@ -412,7 +412,7 @@ class ForceEstimator(Node):
 
 
 def main(args=None) -> int:
-    return common.run_node(ForceEstimator, args, defaults=__spec__.name)
+    return runner.run_node(ForceEstimator, args, defaults=__spec__.name)
 
 
 if __name__ == '__main__':

@@ -58,7 +58,7 @@ from wing_model.interfaces import (
     trajectory_codec,
     validation,
 )
-from wing_model.nodes import common
+from wing_model.nodes import common, runner
 from wing_model.nodes.common import ParameterSpec as P
 
 #: Streamed while e-stopped: no flapping, wings level and unswept (rad, Hz).
@@ -556,7 +556,7 @@ class KinematicsGenerator(Node):
 
 
 def main(args=None) -> int:
-    return common.run_node(KinematicsGenerator, args, defaults=__spec__.name)
+    return runner.run_node(KinematicsGenerator, args, defaults=__spec__.name)
 
 
 if __name__ == '__main__':

@@ -61,7 +61,7 @@ from wing_model.mission.state_machine import (
     MissionStateMachine,
     State,
 )
-from wing_model.nodes import common
+from wing_model.nodes import common, runner
 
 # CHUNKING: re-exported
 from wing_model.nodes.planner_parameters import CHUNKING, declare, PARAMETERS  # noqa: F401
@@ -461,7 +461,7 @@ def _make() -> MissionPlanner:
 
 
 def main(args=None) -> int:
-    return common.run_node(_make, args, defaults=__spec__.name)
+    return runner.run_node(_make, args, defaults=__spec__.name)
 
 
 if __name__ == '__main__':

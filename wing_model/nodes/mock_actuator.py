@@ -49,7 +49,7 @@ from wing_model.interfaces import (
     trajectory_codec,
     validation,
 )
-from wing_model.nodes import common
+from wing_model.nodes import common, runner
 from wing_model.nodes.common import ParameterSpec as P
 
 #: The in-flight window a gate made from the first chunk assumes (the generator's largest
@@ -490,7 +490,7 @@ class MockActuator(Node):
 
 
 def main(args=None) -> int:
-    return common.run_node(MockActuator, args, defaults=__spec__.name)
+    return runner.run_node(MockActuator, args, defaults=__spec__.name)
 
 
 if __name__ == '__main__':

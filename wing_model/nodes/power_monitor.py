@@ -49,7 +49,7 @@ from wing_model.interfaces import (
     validation,
 )
 from wing_model.mission.energy import AERIAL_POWER_INPUTS, vehicle_aerial_power
-from wing_model.nodes import common, vehicle_parameters
+from wing_model.nodes import common, runner, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.flow import FlowTimeline, medium_of
 from wing_model.power_stream import measured_at, PowerAccumulator
@@ -464,7 +464,7 @@ class PowerMonitor(Node):
 
 
 def main(args=None) -> int:
-    return common.run_node(PowerMonitor, args, defaults=__spec__.name)
+    return runner.run_node(PowerMonitor, args, defaults=__spec__.name)
 
 
 if __name__ == '__main__':

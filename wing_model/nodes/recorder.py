@@ -12,7 +12,7 @@ clock (``/clock`` when ``use_sim_time`` is true); ``publish_time`` is the DDS so
 the node runs on the system clock, and on simulated time the receive time minus the measured
 transport latency (received - source timestamp, wall clock), because DDS only stamps wall time.
 
-The node runs under :func:`wing_model.nodes.common.run_node` with its own signal handling:
+The node runs under :func:`wing_model.nodes.runner.run_node` with its own signal handling:
 SIGINT/SIGTERM (or ``duration``) end the recording, then the recorder drains what is still in
 flight (:meth:`Recorder.drain`) and closes the bag. A write failure (a full disk) stops the
 recording at once: the bag is closed as far as the disk allows
@@ -46,7 +46,7 @@ from wing_model.bag.selection import topic_selected
 from wing_model.bag.writer import BagWriteError, BagWriter
 from wing_model.errors import ConfigError, UserError
 from wing_model.interfaces.qos import from_attributes, reader_for
-from wing_model.nodes import common
+from wing_model.nodes import common, runner
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.common import qos_profile
 from wing_model.nodes.intake import RawIntake
@@ -346,7 +346,7 @@ class Recorder(Node):
         """
         Record until ``stop``.
 
-        (the list :func:`~wing_model.nodes.common.run_node`'s signal handlers append to) is
+        (the list :func:`~wing_model.nodes.runner.run_node`'s signal handlers append to) is
         non-empty or ``duration`` has passed, then :meth:`drain`.
 
         Discovery and flushing run on wall-clock periods between waits; one
@@ -521,7 +521,7 @@ class Recorder(Node):
         return info
 
     def on_shutdown(self) -> None:
-        """Close the bag (:func:`~wing_model.nodes.common.run_node` calls it after spinning)."""
+        """Close the bag (:func:`~wing_model.nodes.runner.run_node` calls it after spinning)."""
         self.close_bag()
 
 
@@ -535,7 +535,7 @@ def run(args=None, parameter_overrides=None, duration: float | None = None) -> i
     For ``wing-model bag record`` (in process): the signal handlers only set a flag, the recorder
     drains and closes its bag, and the previous handlers are restored.
     """
-    return common.run_node(
+    return runner.run_node(
         lambda: Recorder(parameter_overrides, duration, stop_on_write_error=True),
         args,
         own_signals=True,
@@ -552,7 +552,7 @@ def main(args=None) -> None:
     """
 
     def node_run() -> int:
-        return common.run_node(Recorder, args, own_signals=True)
+        return runner.run_node(Recorder, args, own_signals=True)
 
     profile_path = os.environ.get('WING_MODEL_RECORDER_PROFILE')
     if not profile_path:

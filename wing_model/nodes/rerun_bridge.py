@@ -31,7 +31,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from wing_model.errors import ConfigError, UserError
 from wing_model.interfaces.qos import OBSERVER_DEPTH, PROFILES
-from wing_model.nodes import common, vehicle_parameters
+from wing_model.nodes import common, runner, vehicle_parameters
 from wing_model.nodes.common import ParameterSpec as P
 from wing_model.nodes.intake import RawIntake
 from wing_model.viz.browser import browser_path
@@ -284,7 +284,7 @@ class RerunBridge(Node):
             self.logger_.flush()
 
     def on_shutdown(self) -> None:
-        """Log what is pending, finish the .rrd, stop the web server (common.run_node calls it)."""
+        """Log what is pending, finish the .rrd, stop the web server (runner.run_node calls it)."""
         try:
             self._take_queued()
         # rclpy cannot take any more once the context is gone: log what was taken
@@ -305,7 +305,7 @@ class RerunBridge(Node):
 
 
 def main(args=None) -> int:
-    return common.run_node(RerunBridge, args, defaults=__spec__.name)
+    return runner.run_node(RerunBridge, args, defaults=__spec__.name)
 
 
 if __name__ == '__main__':

@@ -5,7 +5,7 @@
 Bounded node exits: a node that hangs on its way out prints its stacks and exits.
 
 It prints every thread's stack and exits by itself. ROS-free apart from the rclpy context it
-watches; used by :func:`wing_model.nodes.common.run_node` and the recorder.
+watches; used by :func:`wing_model.nodes.runner.run_node` and the recorder.
 """
 
 from __future__ import annotations
