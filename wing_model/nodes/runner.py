@@ -101,7 +101,7 @@ EXECUTORS = ('events', 'single')
 #: under a running callback (which the EventsExecutor would log as FATAL).
 DEFAULT_EXECUTOR = 'events'
 #: Wall seconds the EventsExecutor spins between looks at the stop signals, the ``done`` future
-#: and the context (a signal also ends the slice it lands in).
+#: and the context (a signal ends the slice it lands in at once: :func:`_wake_on_signals`).
 EVENTS_SLICE_S = 0.5
 
 
@@ -169,6 +169,41 @@ def _spin_events(executor, done, stop: list[int], wakers: list[Callable[[], None
         executor.spin_until_future_complete(wake, timeout_sec=EVENTS_SLICE_S)
 
 
+def _wake_on_signals(wakers: list[Callable[[], None]]) -> Callable[[], None]:
+    """
+    Call ``wakers`` from a thread as soon as a signal arrives; return the function that undoes it.
+
+    Python runs a signal handler only when the main thread next runs Python code, and under the
+    EventsExecutor the main thread waits in C++ until an event or the end of its EVENTS_SLICE_S
+    slice: a node with no timer due took ~0.5 s to notice SIGINT. ``signal.set_wakeup_fd`` has
+    the C-level handler write the signal number to a pipe at once; a thread blocked on that pipe
+    runs the wakers, the spin returns, and the Python handler (``stop``, the deadline) runs next.
+    """
+    import os
+    import signal
+    import threading
+
+    read_fd, write_fd = os.pipe()
+    os.set_blocking(write_fd, False)
+    previous_fd = signal.set_wakeup_fd(write_fd, warn_on_full_buffer=False)
+
+    def watch() -> None:
+        try:
+            while os.read(read_fd, 64):  # b'' once write_fd is closed
+                for wake in list(wakers):
+                    wake()
+        finally:
+            os.close(read_fd)
+
+    threading.Thread(target=watch, name='signal_wakeup', daemon=True).start()
+
+    def undo() -> None:
+        signal.set_wakeup_fd(previous_fd)
+        os.close(write_fd)
+
+    return undo
+
+
 def _release_executor(executor, node: Node) -> None:
     """
     Take ``node`` off ``executor`` and shut the executor down, before ``node.destroy_node()``.
@@ -203,7 +238,7 @@ def run_node(
     SingleThreadedExecutor.
 
     Signals: under ``events`` run_node takes SIGINT and SIGTERM itself: they end the spin after the
-    callback they land in (an idle node within EVENTS_SLICE_S, :func:`_spin_events`) and start the
+    callback they land in (an idle node at once, :func:`_wake_on_signals`) and start the
     shutdown deadline, and the context stays valid until the node is torn down, so no callback runs
     against a shut-down context. Under
     ``single`` rclpy's default handlers shut the context down and end spin() through
@@ -242,6 +277,7 @@ def run_node(
     hidden_loop = False  # a node's own loop found after the signal handlers were chosen
     wakers: list[Callable[[], None]] = []  # what a stop signal must wake (_spin_events)
     node = guard = profiler = executor = None
+    unwake = None  # undoes _wake_on_signals
     exit_code = 0
     if defaults:
         argv = with_default_files(sys.argv if args is None else args, defaults.rsplit('.', 1)[-1])
@@ -272,6 +308,8 @@ def run_node(
                 }
             else:
                 wing_model.nodes.signals_for_rclpy()  # rclpy.init chains its handlers to these
+            if kind == 'events' and not own_signals:
+                unwake = _wake_on_signals(wakers)
             if previous:
                 from rclpy.signals import SignalHandlerOptions
 
@@ -353,6 +391,8 @@ def run_node(
             rclpy.shutdown()
         if guard is not None:
             guard.end_teardown()
+        if unwake is not None:
+            unwake()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     return getattr(node, 'exit_code', 0) or 0
