@@ -19,14 +19,19 @@ from wing_model.nodes import runner
 
 
 @pytest.fixture
-def quiet_sigusr1():
-    # a Python handler, so the C-level handler writes the wake-up fd
-    previous = signal.signal(signal.SIGUSR1, lambda *_: None)
-    yield signal.SIGUSR1
-    signal.signal(signal.SIGUSR1, previous)
+def python_handlers():
+    """No-op Python handlers for SIGUSR1 and SIGTERM: the C-level handler writes the wake-up fd."""
+    calls: list[int] = []
+    previous = {
+        s: signal.signal(s, lambda signum, _frame: calls.append(signum))
+        for s in (signal.SIGUSR1, signal.SIGTERM)
+    }
+    yield calls
+    for s, handler in previous.items():
+        signal.signal(s, handler)
 
 
-def test_a_signal_runs_the_wakers_on_the_wakeup_thread(quiet_sigusr1):
+def test_a_stop_signal_runs_the_wakers_on_the_wakeup_thread(python_handlers):
     woken = threading.Event()
     seen: list[str] = []
 
@@ -36,14 +41,15 @@ def test_a_signal_runs_the_wakers_on_the_wakeup_thread(quiet_sigusr1):
 
     undo = runner._wake_on_signals([waker])
     try:
-        os.kill(os.getpid(), quiet_sigusr1)
+        os.kill(os.getpid(), signal.SIGTERM)
         assert woken.wait(10), 'no waker ran'
     finally:
         undo()
     assert seen[0] == 'signal_wakeup', seen
+    assert python_handlers == [signal.SIGTERM]  # the Python handler still ran
 
 
-def test_undo_restores_the_wakeup_fd_and_wakes_nothing_more(quiet_sigusr1):
+def test_undo_restores_the_wakeup_fd_and_wakes_nothing_more(python_handlers):
     woken = threading.Event()
     undo = runner._wake_on_signals([woken.set])
     undo()
@@ -52,5 +58,18 @@ def test_undo_restores_the_wakeup_fd_and_wakes_nothing_more(quiet_sigusr1):
     for t in watchers:
         t.join(10)  # the pipe closed: the thread ends
     assert not any(t.is_alive() for t in watchers)
-    os.kill(os.getpid(), quiet_sigusr1)
+    os.kill(os.getpid(), signal.SIGTERM)
     assert not woken.is_set()
+
+
+def test_another_python_handled_signal_wakes_nothing(python_handlers):
+    woken = threading.Event()
+    undo = runner._wake_on_signals([woken.set])
+    try:
+        os.kill(os.getpid(), signal.SIGUSR1)  # handled in Python, written to the pipe, not a stop
+        assert not woken.wait(1.0), 'SIGUSR1 woke the spin'
+        os.kill(os.getpid(), signal.SIGTERM)
+        assert woken.wait(10), 'SIGTERM woke nothing'
+    finally:
+        undo()
+    assert python_handlers == [signal.SIGUSR1, signal.SIGTERM]

@@ -12,6 +12,7 @@ by :mod:`wing_model.nodes.shutdown`. Import it only from node modules (it import
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+import signal
 import sys
 
 import rclpy
@@ -100,6 +101,8 @@ EXECUTORS = ('events', 'single')
 #: run_node takes SIGINT/SIGTERM itself (:func:`_spin_events`), so no signal shuts the context down
 #: under a running callback (which the EventsExecutor would log as FATAL).
 DEFAULT_EXECUTOR = 'events'
+#: The signals that stop a node (run_node's own handlers take them under ``events``).
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 #: Wall seconds the EventsExecutor spins between looks at the stop signals, the ``done`` future
 #: and the context (a signal ends the slice it lands in at once: :func:`_wake_on_signals`).
 EVENTS_SLICE_S = 0.5
@@ -169,9 +172,11 @@ def _spin_events(executor, done, stop: list[int], wakers: list[Callable[[], None
         executor.spin_until_future_complete(wake, timeout_sec=EVENTS_SLICE_S)
 
 
-def _wake_on_signals(wakers: list[Callable[[], None]]) -> Callable[[], None]:
+def _wake_on_signals(
+    wakers: list[Callable[[], None]], signals: tuple[int, ...] = STOP_SIGNALS
+) -> Callable[[], None]:
     """
-    Call ``wakers`` from a thread as soon as a signal arrives; return the function that undoes it.
+    Call ``wakers`` from a thread as soon as one of ``signals`` arrives; return the undo function.
 
     Python runs a signal handler only when the main thread next runs Python code, and under the
     EventsExecutor the main thread waits in C++ until an event or the end of its EVENTS_SLICE_S
@@ -180,7 +185,6 @@ def _wake_on_signals(wakers: list[Callable[[], None]]) -> Callable[[], None]:
     runs the wakers, the spin returns, and the Python handler (``stop``, the deadline) runs next.
     """
     import os
-    import signal
     import threading
 
     read_fd, write_fd = os.pipe()
@@ -189,9 +193,11 @@ def _wake_on_signals(wakers: list[Callable[[], None]]) -> Callable[[], None]:
 
     def watch() -> None:
         try:
-            while os.read(read_fd, 64):  # b'' once write_fd is closed
-                for wake in list(wakers):
-                    wake()
+            # the pipe carries one byte per signal, its number; b'' once write_fd is closed
+            while numbers := os.read(read_fd, 64):
+                if any(n in signals for n in numbers):  # not another Python-handled signal
+                    for wake in list(wakers):
+                        wake()
         finally:
             os.close(read_fd)
 
@@ -268,8 +274,6 @@ def run_node(
     at the end (``wing-model bag record`` runs the recorder in its own process). The node's
     ``exit_code`` attribute, if any, is the return value.
     """
-    import signal
-
     import wing_model.nodes
 
     stop: list[int] = []
@@ -303,9 +307,7 @@ def run_node(
             if own_signals or getattr(node_factory, 'spin_with', None) is not None:
                 kind = 'single'
             if own_signals or kind == 'events':
-                previous = {
-                    s: signal.signal(s, on_stop_signal) for s in (signal.SIGINT, signal.SIGTERM)
-                }
+                previous = {s: signal.signal(s, on_stop_signal) for s in STOP_SIGNALS}
             else:
                 wing_model.nodes.signals_for_rclpy()  # rclpy.init chains its handlers to these
             if kind == 'events' and not own_signals:
