@@ -20,14 +20,14 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
-from wing_model.interfaces.stamps import NS_PER_S
-from wing_model.interfaces.trajectory_codec import (
+from wing_model.interfaces.cdr import (
     read_f64_sequence,
     read_header,
     read_strings,
     write_header,
     write_strings,
 )
+from wing_model.interfaces.stamps import NS_PER_S
 
 FIELDS = ('position', 'velocity', 'effort')
 _U32 = np.dtype('<u4')

@@ -11,8 +11,8 @@ covariance 36), 6 for a wrench (force, torque). After the strings the values are
 so a node reads or writes an odometry message with one ``frombuffer`` / pack and writes a wrench
 with one pack instead of building nested rclpy message objects per message. A
 sensor_msgs/BatteryState starts the same way: after its header seven float32 (:data:`BATTERY`),
-which is all the planner reads of it. The primitives and the byte layout
-are :mod:`wing_model.interfaces.trajectory_codec`'s (XCDR1 little endian, as rmw_fastrtps writes).
+which is all the planner reads of it. The primitives are :mod:`wing_model.interfaces.cdr`'s
+(XCDR1 little endian, as rmw_fastrtps writes).
 :mod:`wing_model.viz.decode` reads whole batches with the same offsets.
 """
 
@@ -22,7 +22,7 @@ import struct
 from typing import NamedTuple
 
 import numpy as np
-from wing_model.interfaces.trajectory_codec import (
+from wing_model.interfaces.cdr import (
     read_header,
     read_string,
     write_header,

@@ -7,7 +7,8 @@ The graph's one CDR codec for trajectory_msgs/JointTrajectory (numpy in, numpy o
 Chunks of samples travel as standard JointTrajectory CDR (XCDR1 little endian, as rmw_fastrtps
 writes it): nodes publish the bytes made here (``Publisher.publish(bytes)``) and subscribe with
 ``raw=True``; any ROS 2 subscriber, bag or tool reads them as normal messages.
-sensor_msgs/JointState is in :mod:`wing_model.interfaces.joint_state_codec` (same primitives).
+sensor_msgs/JointState is in :mod:`wing_model.interfaces.joint_state_codec`; the CDR primitives all
+three codecs share are :mod:`wing_model.interfaces.cdr`.
 
 Layout from two points and a stride: CDR aligns every item to at most 8 bytes (relative to the end
 of the 4-byte encapsulation header) and the padding before a point's first ``float64`` block
@@ -30,125 +31,27 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from functools import lru_cache
-import struct
 from typing import NamedTuple
 
 import numpy as np
+from wing_model.interfaces.cdr import (
+    ENCAPSULATION,
+    read_f64_sequence,
+    read_header,
+    read_strings,
+    read_u32,
+    strided,
+    TIME,
+    U32,
+    write_header,
+    write_strings,
+)
 from wing_model.interfaces.stamps import NS_PER_S
 
 #: Point fields in message order.
 FIELDS = ('positions', 'velocities', 'accelerations', 'effort')
-ENCAPSULATION = b'\x00\x01\x00\x00'  # CDR_LE, options 0
-_U32 = struct.Struct('<I')
-_TIME = struct.Struct('<iI')
 _DURATION = np.dtype([('sec', '<i4'), ('nanosec', '<u4')])
 _MIN_POINT = 4 * 4 + 8  # four empty sequences and time_from_start
-
-
-# -------------------------------------------------------------------------------------- primitives
-# Offsets below are payload offsets (bytes after the encapsulation header): buffer index = offset +
-# 4.
-def read_u32(buf, pos: int) -> int:
-    """Return the uint32 at payload offset ``pos`` (4-aligned); ValueError past ``buf``."""
-    if pos + 8 > len(buf):
-        raise ValueError(f'truncated message: {len(buf)} bytes, needs more than {pos + 8}')
-    return _U32.unpack_from(buf, pos + 4)[0]
-
-
-def read_string(buf, pos: int) -> tuple[str, int]:
-    """
-    Return the CDR string starting at payload offset ``pos``.
-
-    (before alignment) and the offset after it.
-    """
-    pos += -pos % 4
-    n = read_u32(buf, pos)
-    start = pos + 8
-    if n < 1 or start + n > len(buf) or buf[start + n - 1] != 0:
-        raise ValueError(f'malformed string at byte {pos + 4} (length {n})')
-    return bytes(buf[start:start + n - 1]).decode(), pos + 4 + n
-
-
-def read_header(buf) -> tuple[int, str, int]:
-    """Return ``(stamp ns, frame_id, offset after it)`` of a message starting with a Header."""
-    if len(buf) < 16 or bytes(buf[:2]) != ENCAPSULATION[:2]:
-        raise ValueError(
-            'not a little-endian CDR message (encapsulation 00 01) of at least 16 bytes'
-        )
-    sec, nsec = _TIME.unpack_from(buf, 4)
-    frame_id, pos = read_string(buf, 8)
-    return sec * NS_PER_S + nsec, frame_id, pos
-
-
-def read_strings(buf, pos: int) -> tuple[list[str], int]:
-    """Return a sequence<string> at offset ``pos`` (before alignment) and the offset after it."""
-    pos += -pos % 4
-    n = read_u32(buf, pos)
-    pos += 4
-    if n * 5 > len(buf) - 4 - pos:
-        raise ValueError(f'{n} strings cannot fit in the {len(buf) - 4 - pos} bytes left')
-    names = []
-    for _ in range(n):
-        name, pos = read_string(buf, pos)
-        names.append(name)
-    return names, pos
-
-
-def read_f64_sequence(buf, pos: int) -> tuple[int, int, int]:
-    """
-    Return a sequence<double> at payload offset ``pos`` (before alignment).
-
-    ``(length n, payload offset of its first double, offset after it)``; ValueError when the
-    doubles run past the end of ``buf``.
-    """
-    pos += -pos % 4
-    n = read_u32(buf, pos)
-    pos += 4
-    if n:
-        pos += -pos % 8
-    if pos + 4 + 8 * n > len(buf):
-        raise ValueError(
-            f'truncated message: {n} doubles at byte {pos + 4} run past its {len(buf)} bytes'
-        )
-    return n, pos, pos + 8 * n
-
-
-def write_string(out: bytearray, text: str) -> None:
-    """Append a CDR string to ``out`` (which starts with the encapsulation header)."""
-    out += b'\x00' * (-(len(out) - 4) % 4)
-    data = text.encode() + b'\x00'
-    out += _U32.pack(len(data))
-    out += data
-
-
-def write_header(stamp: int, frame_id: str) -> bytearray:
-    """Return the encapsulation header, std_msgs/Header stamp (ns) and frame_id."""
-    out = bytearray(ENCAPSULATION)
-    out += _TIME.pack(int(stamp) // NS_PER_S, int(stamp) % NS_PER_S)
-    write_string(out, frame_id)
-    return out
-
-
-def write_strings(out: bytearray, names: Sequence[str]) -> None:
-    out += b'\x00' * (-(len(out) - 4) % 4)
-    out += _U32.pack(len(names))
-    for name in names:
-        write_string(out, name)
-
-
-def strided(
-    buf, dtype: str, offset: int, n: int, stride: int, width: int | None = None
-) -> np.ndarray:
-    """
-    Return a read-only strided view of ``dtype`` items in ``buf``.
-
-    Return a read-only strided view of ``dtype`` items in ``buf``. (n,) (or (n, width)) read-only
-    view of ``dtype`` items at buffer index ``offset`` + k ``stride``.
-    """
-    shape, strides = (
-        ((n,), (stride,)) if width is None else ((n, width), (stride, np.dtype(dtype).itemsize))
-    )
-    return np.ndarray(shape, dtype=dtype, buffer=buf, offset=offset, strides=strides)
 
 
 # ------------------------------------------------------------------------------------------ layout
@@ -243,7 +146,7 @@ def _points_start(buf) -> tuple[int, str, list[str], int, int]:
     pos = end - 4
     if n_points * _MIN_POINT > len(buf) - 4 - pos:
         raise ValueError(f'{n_points} points cannot fit in the {len(buf) - 4 - pos} bytes left')
-    sec, nsec = _TIME.unpack_from(buf, 4)
+    sec, nsec = TIME.unpack_from(buf, 4)
     return sec * NS_PER_S + nsec, frame_id, list(names), n_points, pos
 
 
@@ -353,7 +256,7 @@ def decode(buf) -> Trajectory:
     offsets = np.empty(t, dtype=np.int64)
     fields = [np.empty((t, j)) if t and n == j and j else None for n in lay.sizes]
     if t:
-        sec, nsec = _TIME.unpack_from(buf, lay.first.duration + 4)
+        sec, nsec = TIME.unpack_from(buf, lay.first.duration + 4)
         offsets[0] = sec * NS_PER_S + nsec
         for values, at in zip(fields, lay.first.data, strict=True):
             if values is not None:
@@ -384,7 +287,7 @@ def _walk(buf) -> Trajectory:
         pos += -pos % 4
         if pos + 12 > len(buf):
             raise ValueError(f'truncated message: point {i} has no time_from_start')
-        sec, nsec = _TIME.unpack_from(buf, pos + 4)
+        sec, nsec = TIME.unpack_from(buf, pos + 4)
         offsets[i] = sec * NS_PER_S + nsec
         pos += 8
     j = len(names)
@@ -438,7 +341,7 @@ def encode(
     sizes = tuple(0 if f is None else f.shape[1] for f in rows)
     template, first, rest = _encode_template(frame_id, tuple(joint_names), t, sizes)
     buf = template.copy()
-    buf[4:12] = np.frombuffer(_TIME.pack(int(stamp) // NS_PER_S, int(stamp) % NS_PER_S), np.uint8)
+    buf[4:12] = np.frombuffer(TIME.pack(int(stamp) // NS_PER_S, int(stamp) % NS_PER_S), np.uint8)
     if t == 0:
         return buf.tobytes()
     durations = np.empty(t, dtype=_DURATION)
@@ -474,7 +377,7 @@ def _encode_template(
     out = write_header(0, frame_id)
     write_strings(out, joint_names)
     out += b'\x00' * (-(len(out) - 4) % 4)
-    out += _U32.pack(t)
+    out += U32.pack(t)
     if t == 0:
         buf = np.frombuffer(bytes(out), dtype=np.uint8).copy()
         buf.setflags(write=False)
