@@ -122,7 +122,7 @@ def test_a_mission_across_two_hosts_matches_one_host_and_the_ground_bag_has_ever
     # rclpy's experimental EventsExecutor crashed (SIGSEGV in its spin) or hung in a QoS event
     # handler at shutdown in 2 of 6 of these cross-host runs in session 11. The shutdown half was
     # run_node's teardown order (fixed in session 12: the executor now lets its node go before
-    # destroy_node), and 15 of 15 runs on the EventsExecutor passed after it; the SIGSEGV in the
+    # destroy_node), and 25 of 25 runs on the EventsExecutor passed after it; the SIGSEGV in the
     # spin is not explained, and this test is about discovery and the numbers across hosts, so it
     # runs the nodes on the SingleThreadedExecutor
     base['WING_MODEL_EXECUTOR'] = 'single'
