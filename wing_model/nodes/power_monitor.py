@@ -38,7 +38,6 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 import numpy as np  # noqa: I100 (after the ROS environment fix)
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from sensor_msgs.msg import BatteryState, JointState
 from wing_model.interfaces import (
     diagnostics,
@@ -48,110 +47,18 @@ from wing_model.interfaces import (
     trajectory_codec,
     validation,
 )
-from wing_model.mission.energy import AERIAL_POWER_INPUTS, vehicle_aerial_power
-from wing_model.nodes import common, runner, vehicle_parameters
-from wing_model.nodes.common import ParameterSpec as P
+from wing_model.mission.energy import vehicle_aerial_power
+from wing_model.nodes import common, runner
 from wing_model.nodes.flow import FlowTimeline, medium_of
+from wing_model.nodes.monitor_parameters import AERIAL_PARAMETER_OF, PARAMETERS
 from wing_model.power_stream import measured_at, PowerAccumulator
 
 #: Fields every estimated_torques point must hold for all six joints.
 REQUIRED = ('positions', 'velocities', 'effort')
-POWER_SOURCES = ('commanded', 'measured')
 #: joint_states reader history: more than the largest window (32 chunks) of the mission's
 #: 180-sample chunks can hold, so a burst of measured states is never dropped before the monitor
 #: takes it (docs/hardware_interface.md)
 STATES_DEPTH = 5000
-
-PARAMETERS = [
-    P(
-        'power_source',
-        Parameter.Type.STRING,
-        common.plain_descriptor(
-            "'commanded': tau*qdot of estimated_torques; 'measured': "
-            'velocity and effort of joint_states (the '
-            "actuators or mock_actuator) interpolated at the chunk's sample times",
-            read_only=True,
-            choices=POWER_SOURCES,
-        ),
-        lambda v: None if v in POWER_SOURCES else f'use one of {", ".join(POWER_SOURCES)}',
-    ),
-    P(
-        'battery_capacity',
-        Parameter.Type.DOUBLE,
-        common.float_descriptor('Battery capacity, Ah', 0.0, 1000.0, read_only=True),
-        common.positive,
-    ),
-    P(
-        'battery_voltage',
-        Parameter.Type.DOUBLE,
-        common.float_descriptor(
-            'Battery nominal voltage, V (constant-voltage model)', 0.0, 1000.0, read_only=True
-        ),
-        common.positive,
-    ),
-    P(
-        'drivetrain_efficiency',
-        Parameter.Type.DOUBLE,
-        common.float_descriptor(
-            'Battery energy per joint energy drawn = 1 / efficiency', 0.0, 1.0, read_only=True
-        ),
-        common.positive,
-    ),
-    P(
-        'power_limit',
-        Parameter.Type.DOUBLE,
-        common.float_descriptor(
-            'Diagnostics WARN when the cycle-mean total power exceeds this, W', 0.0, 1.0e6
-        ),
-    ),
-    P(
-        'stale_timeout',
-        Parameter.Type.DOUBLE,
-        common.float_descriptor(
-            'Diagnostics ERROR when no estimated_torques arrived for this long (wall clock), s',
-            0.0,
-            3600.0,
-        ),
-        common.positive,
-    ),
-    P(
-        'diagnostics_period',
-        Parameter.Type.DOUBLE,
-        common.float_descriptor(
-            'Wall-clock period of /diagnostics, s (also sent at once on a level change)', 0.0, 60.0
-        ),
-        common.positive,
-    ),
-    P(
-        'wait_for_odometry',
-        Parameter.Type.BOOL,
-        common.plain_descriptor(
-            'Hold each chunk until an odom stamped >= its stamp arrives; '
-            'the medium and speed are those of the '
-            'latest odom stamped <= the chunk stamp (as the force estimator)',
-            read_only=True,
-        ),
-    ),
-]
-
-
-#: The keyword arguments of ``vehicle_aerial_power`` (eq 26) -> the shared constants
-#: (config/guillemot.yaml, key /**) that give them.
-AERIAL_PARAMETER_OF = {
-    'mass': 'vehicle.mass',
-    'hull_diameter': 'vehicle.hull_diameter',
-    'k_induced': 'model.k_induced',
-    'cd_profile': 'model.cd_profile',
-    'cd_body': 'model.cd_body',
-    'rho_air': 'environment.rho_air',
-    'g': 'environment.g',
-    'profile_power': 'model.profile_power',
-}
-assert set(AERIAL_PARAMETER_OF) == set(AERIAL_POWER_INPUTS)
-PARAMETERS += vehicle_parameters.constants(
-    'model.power_mode', 'vehicle.semi_span', 'vehicle.chord', *AERIAL_PARAMETER_OF.values()
-)
-
 
 class PowerMonitor(Node):
     """Integrates joint power per chunk (numbers from message stamps only: deterministic)."""
