@@ -46,12 +46,7 @@ def _doubles(name, description, positive=True):
 
 
 def _f(name, description, lo, hi, check=common.positive, read_only=True):
-    return P(
-        name,
-        Parameter.Type.DOUBLE,
-        common.float_descriptor(description, lo, hi, read_only=read_only),
-        check,
-    )
+    return common.float_spec(name, description, lo, hi, check, read_only=read_only)
 
 
 PARAMETERS = [

@@ -172,6 +172,20 @@ class ParameterSpec:
         self.name, self.ptype, self.descriptor, self.check = name, ptype, descriptor, check
 
 
+def float_spec(
+    name: str,
+    description: str,
+    lo: float,
+    hi: float,
+    check: Callable[[object], str | None] | None = None,
+    *,
+    read_only: bool = True,
+) -> ParameterSpec:
+    """Return a DOUBLE parameter in [lo, hi] (read-only unless asked), refused by ``check`` too."""
+    descriptor = float_descriptor(description, lo, hi, read_only=read_only)
+    return ParameterSpec(name, Parameter.Type.DOUBLE, descriptor, check)
+
+
 def declare_all(
     node: Node, specs: Sequence[ParameterSpec], defaults: dict | None = None
 ) -> dict[str, object]:

@@ -34,52 +34,43 @@ PARAMETERS = [
         ),
         lambda v: None if v in POWER_SOURCES else f'use one of {", ".join(POWER_SOURCES)}',
     ),
-    P(
-        'battery_capacity',
-        Parameter.Type.DOUBLE,
-        common.float_descriptor('Battery capacity, Ah', 0.0, 1000.0, read_only=True),
-        common.positive,
-    ),
-    P(
+    common.float_spec('battery_capacity', 'Battery capacity, Ah', 0.0, 1000.0, common.positive),
+    common.float_spec(
         'battery_voltage',
-        Parameter.Type.DOUBLE,
-        common.float_descriptor(
-            'Battery nominal voltage, V (constant-voltage model)', 0.0, 1000.0, read_only=True
-        ),
+        'Battery nominal voltage, V (constant-voltage model)',
+        0.0,
+        1000.0,
         common.positive,
     ),
-    P(
+    common.float_spec(
         'drivetrain_efficiency',
-        Parameter.Type.DOUBLE,
-        common.float_descriptor(
-            'Battery energy per joint energy drawn = 1 / efficiency', 0.0, 1.0, read_only=True
-        ),
+        'Battery energy per joint energy drawn = 1 / efficiency',
+        0.0,
+        1.0,
         common.positive,
     ),
-    P(
+    common.float_spec(
         'power_limit',
-        Parameter.Type.DOUBLE,
-        common.float_descriptor(
-            'Diagnostics WARN when the cycle-mean total power exceeds this, W', 0.0, 1.0e6
-        ),
+        'Diagnostics WARN when the cycle-mean total power exceeds this, W',
+        0.0,
+        1.0e6,
+        read_only=False,
     ),
-    P(
+    common.float_spec(
         'stale_timeout',
-        Parameter.Type.DOUBLE,
-        common.float_descriptor(
-            'Diagnostics ERROR when no estimated_torques arrived for this long (wall clock), s',
-            0.0,
-            3600.0,
-        ),
+        'Diagnostics ERROR when no estimated_torques arrived for this long (wall clock), s',
+        0.0,
+        3600.0,
         common.positive,
+        read_only=False,
     ),
-    P(
+    common.float_spec(
         'diagnostics_period',
-        Parameter.Type.DOUBLE,
-        common.float_descriptor(
-            'Wall-clock period of /diagnostics, s (also sent at once on a level change)', 0.0, 60.0
-        ),
+        'Wall-clock period of /diagnostics, s (also sent at once on a level change)',
+        0.0,
+        60.0,
         common.positive,
+        read_only=False,
     ),
     P(
         'wait_for_odometry',

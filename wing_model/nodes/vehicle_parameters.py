@@ -34,12 +34,7 @@ def _choice(name: str, description: str, choices) -> common.ParameterSpec:
 def _constant(
     name: str, description: str, lo: float, hi: float, check=common.positive
 ) -> common.ParameterSpec:
-    return P(
-        name,
-        Parameter.Type.DOUBLE,
-        common.float_descriptor(description, lo, hi, read_only=True),
-        check,
-    )
+    return common.float_spec(name, description, lo, hi, check)
 
 
 _TABLE = [
