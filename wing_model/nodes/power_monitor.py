@@ -60,6 +60,7 @@ REQUIRED = ('positions', 'velocities', 'effort')
 #: takes it (docs/hardware_interface.md)
 STATES_DEPTH = 5000
 
+
 class PowerMonitor(Node):
     """Integrates joint power per chunk (numbers from message stamps only: deterministic)."""
 
