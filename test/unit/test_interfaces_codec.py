@@ -301,6 +301,29 @@ def test_repeated_structure_is_recognised_by_its_bytes_only():
         _assert_same(trajectory_codec.decode(data), 5 * NS_PER_S + n, names, offsets, cut, frame)
 
 
+def test_a_layout_plan_reads_only_messages_of_its_own_sequence_lengths():
+    """
+    A message of a planned one's names, point count and length, other fields, is not misread.
+
+    Velocities-only and accelerations-only chunks are the same length; each decodes as itself, and
+    a point whose count was changed is walked (and refused as truncated), never read by the plan.
+    """
+    offsets = np.arange(40, dtype=np.int64) * 2_777_778
+    values = _fields(40, 6, (1, 1, 1, 1), seed=3)
+    velocities = [values[0], values[1], None, None]
+    accelerations = [values[0], None, values[2], None]
+    for fields in (velocities, accelerations, velocities, accelerations):
+        data = trajectory_codec.encode(NS_PER_S, SIX, offsets, fields, 'frd')
+        _assert_same(trajectory_codec.decode(data), NS_PER_S, SIX, offsets, fields, 'frd')
+    ragged = bytearray(trajectory_codec.encode(NS_PER_S, SIX, offsets, velocities, 'frd'))
+    trajectory_codec.decode(bytes(ragged))  # the plan of this layout is known now
+    lay = trajectory_codec.layout(bytes(ragged))
+    at = 4 + lay.rest.counts[1] + 10 * lay.stride  # point 11's velocity count: 6 -> 5
+    ragged[at:at + 4] = (5).to_bytes(4, 'little')
+    with pytest.raises(ValueError, match='truncated message'):  # walked, and refused
+        trajectory_codec.decode(bytes(ragged))
+
+
 def test_odometry_encode_is_read_by_rclpy_and_decodes_back():
     values = np.random.default_rng(3).normal(size=stamped_codec.ODOMETRY_VALUES)
     for frame, child in [('odom', 'base_link_frd'), ('', 'c'), ('abc', '')]:

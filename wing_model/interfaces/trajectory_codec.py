@@ -34,6 +34,7 @@ from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
+from wing_model.interfaces import trajectory_plan
 from wing_model.interfaces.cdr import (
     ENCAPSULATION,
     read_f64_sequence,
@@ -50,7 +51,6 @@ from wing_model.interfaces.stamps import NS_PER_S
 
 #: Point fields in message order.
 FIELDS = ('positions', 'velocities', 'accelerations', 'effort')
-_DURATION = np.dtype([('sec', '<i4'), ('nanosec', '<u4')])
 _MIN_POINT = 4 * 4 + 8  # four empty sequences and time_from_start
 
 
@@ -232,10 +232,20 @@ def decode(buf) -> Trajectory:
     Vectorised over points when they repeat one layout, else walked point by point. ValueError when
     the bytes are not a JointTrajectory.
     """
+    buf = memoryview(buf).cast('B') if not isinstance(buf, bytes | bytearray) else buf
+    known = _known_prefix(buf)
+    plan = None if known is None else _PLANS.get((known[0], len(buf)))
+    if plan is not None:
+        got = trajectory_plan.read(plan, buf)
+        if got is not None:
+            sec, nsec = TIME.unpack_from(buf, 4)
+            return Trajectory(sec * NS_PER_S + nsec, known[2], known[3], *got, plan.lengths)
     lay = layout(buf)
     if lay is None:
         return _walk(buf)
     t, j = lay.n_points, len(lay.joint_names)
+    if t:  # the next message of this structure and length is read by the plan
+        _remember_plan(buf, lay)
     lengths = [(n,) if t else () for n in lay.sizes]
     stride = lay.stride
     if t == 1 or (
@@ -271,6 +281,23 @@ def decode(buf) -> Trajectory:
             buf, '<u4', d1 + 4, rest, stride
         )
     return Trajectory(lay.stamp, lay.frame_id, lay.joint_names, offsets, fields, lengths)
+
+
+#: Plans of recently decoded layouts by (payload offset of point 0 + 4, message length): with the
+#: prefix bytes equal (:func:`_known_prefix`) only the sequence lengths can differ, and
+#: :func:`trajectory_plan.read` compares those of every point before it reads a value.
+_PLANS: dict[tuple[int, int], trajectory_plan.Plan] = {}
+
+
+def _remember_plan(buf, lay: TrajectoryLayout) -> None:
+    known = _known_prefix(buf)
+    if known is None:
+        return
+    if len(_PLANS) >= _MAX_PREFIXES:
+        _PLANS.pop(next(iter(_PLANS)))
+    _PLANS[(known[0], len(buf))] = trajectory_plan.make_plan(
+        lay.first, lay.rest, lay.stride, lay.n_points, lay.sizes, len(lay.joint_names)
+    )
 
 
 def _walk(buf) -> Trajectory:
@@ -334,45 +361,28 @@ def encode(
     """
     offsets = np.asarray(offsets_ns, dtype=np.int64).reshape(-1)
     t = len(offsets)
-    rows = [None if f is None else np.ascontiguousarray(f, dtype='<f8') for f in fields]
+    rows = [None if f is None else np.asarray(f, dtype='<f8') for f in fields]
     for f in rows:
         if f is not None and (f.ndim != 2 or f.shape[0] != t):
             raise ValueError(f'field has shape {f.shape} for {t} points')
     sizes = tuple(0 if f is None else f.shape[1] for f in rows)
-    template, first, rest = _encode_template(frame_id, tuple(joint_names), t, sizes)
+    template, plan = _encode_template(frame_id, tuple(joint_names), t, sizes)
     buf = template.copy()
     buf[4:12] = np.frombuffer(TIME.pack(int(stamp) // NS_PER_S, int(stamp) % NS_PER_S), np.uint8)
-    if t == 0:
-        return buf.tobytes()
-    durations = np.empty(t, dtype=_DURATION)
-    durations['sec'], durations['nanosec'] = offsets // NS_PER_S, offsets % NS_PER_S
-    durations = durations.view(np.uint8).reshape(t, 8)
-    for data_at, n, f in zip(first.data, sizes, rows, strict=True):
-        if n:
-            buf[4 + data_at:4 + data_at + 8 * n] = f[0].view(np.uint8)
-    buf[4 + first.duration:12 + first.duration] = durations[0]
-    if t > 1:
-        stride = rest.end - first.end
-        block = buf[4 + first.end:].reshape(t - 1, stride)  # points 1.. as rows
-        base = first.end
-        for data_at, n, f in zip(rest.data, sizes, rows, strict=True):
-            if n:
-                block[:, data_at - base:data_at - base + 8 * n] = (
-                    f[1:].view(np.uint8).reshape(t - 1, 8 * n)
-                )
-        block[:, rest.duration - base:rest.duration - base + 8] = durations[1:]
+    if t:
+        trajectory_plan.write(plan, buf[4:], offsets, rows)
     return buf.tobytes()
 
 
 @lru_cache(maxsize=64)
 def _encode_template(
     frame_id: str, joint_names: tuple[str, ...], t: int, sizes: tuple[int, ...]
-) -> tuple[np.ndarray, PointOffsets | None, PointOffsets | None]:
+) -> tuple[np.ndarray, trajectory_plan.Plan | None]:
     """
-    Return the bytes of a message whose stamp, durations and values are zero.
+    Return the bytes of a message whose stamp, durations and values are zero, and its plan.
 
-    Everything else (strings, point count, every point's sequence lengths, padding) is in place;
-    with the offsets of point 0 and point 1 (None without points). Read-only.
+    Everything else (strings, point count, every point's sequence lengths, padding) is in place.
+    Read-only; the plan is None without points.
     """
     out = write_header(0, frame_id)
     write_strings(out, joint_names)
@@ -381,7 +391,7 @@ def _encode_template(
     if t == 0:
         buf = np.frombuffer(bytes(out), dtype=np.uint8).copy()
         buf.setflags(write=False)
-        return buf, None, None
+        return buf, None
     first = point_offsets(sizes, len(out) - 4)
     rest = point_offsets(sizes, first.end)
     stride = rest.end - first.end
@@ -396,4 +406,4 @@ def _encode_template(
         for p, count_at in enumerate(rest.counts):
             block[:, count_at - first.end:count_at - first.end + 4] = counts[p]
     buf.setflags(write=False)
-    return buf, first, rest
+    return buf, trajectory_plan.make_plan(first, rest, stride, t, sizes, len(joint_names))

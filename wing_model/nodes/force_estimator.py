@@ -4,12 +4,18 @@
 """
 force_estimator: fluid loads and motor torques for each setpoint chunk.
 
-(one physics call per chunk).
+(one physics call for the chunks queued together).
 
 Subscribes ``setpoints`` and ``odom``; publishes ``estimated_torques`` (the setpoints plus
 ``effort`` = motor torque) and the fluid wrenches ``fluid_wrench/left``, ``fluid_wrench/right``
 (window means) and ``fluid_wrench/total`` (chunk mean of both wings) and ``/diagnostics``
 (``<node>: inputs``). See docs/interfaces.md.
+
+The setpoint chunks already queued when one arrives are taken with it (at most ``MAX_BATCH``) and
+evaluated in one vectorised call, each with its own flow along a batch axis: at ``--speed max`` a
+call's fixed cost, not its samples, is most of a short chunk's, and the loads are the same bit for
+bit. Every chunk still gets its own messages, in order; ``physics_calls`` on /diagnostics counts
+the calls.
 
 Hydrodynamics ``model.hydro_model``: ``paper`` (quasi-steady) or ``unsteady``; under ``unsteady``
 one :class:`wing_model.physics.IndicialLiftDeficiency` carries the wake state from each chunk of
@@ -43,9 +49,9 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 # isort: split
 
-from rclpy.clock import Clock, ClockType  # noqa: I100 (after the ROS environment fix)
+import numpy as np  # noqa: I100 (after the ROS environment fix)
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from wing_model.errors import ConfigError
 from wing_model.interfaces import (
     diagnostics,
@@ -54,8 +60,8 @@ from wing_model.interfaces import (
     trajectory_codec,
     validation,
 )
-from wing_model.nodes import common, runner, vehicle_parameters
-from wing_model.nodes.common import ParameterSpec as P
+from wing_model.nodes import common, intake, runner
+from wing_model.nodes.estimator_parameters import PARAMETERS
 from wing_model.nodes.flow import FlowTimeline, medium_of
 from wing_model.physics import (
     evaluate_wing,
@@ -64,90 +70,12 @@ from wing_model.physics import (
     mirror_to_port,
 )
 
-MEDIA = ('air', 'water')
 REQUIRED = ('positions', 'velocities', 'accelerations')
 #: Wall-clock period of /diagnostics, s (also sent at once after a rejection).
 DIAGNOSTICS_PERIOD = 1.0
-
-
-def _medium(value) -> str | None:
-    return None if value in MEDIA else f'use one of {", ".join(MEDIA)}'
-
-
-def _f(name, description, lo, hi, read_only=True, check=common.positive):
-    return P(
-        name,
-        Parameter.Type.DOUBLE,
-        common.float_descriptor(description, lo, hi, read_only=read_only),
-        check,
-    )
-
-
-PARAMETERS = vehicle_parameters.constants(
-    'vehicle.semi_span',
-    'vehicle.chord',
-    'vehicle.wing_thickness',
-    'vehicle.wing_density',
-    'model.cl_max',
-    'model.cd_max',
-    'model.n_elements',
-    'model.retraction_model',
-    'model.hydro_model',
-    'environment.rho_water',
-    'environment.rho_air',
-) + [
-    P(
-        'medium',
-        Parameter.Type.STRING,
-        common.plain_descriptor("Fluid when no odom is used: 'air' or 'water'", choices=MEDIA),
-        _medium,
-    ),
-    _f(
-        'forward_speed',
-        'Forward speed through the fluid when no odom is used, m/s',
-        -100.0,
-        100.0,
-        read_only=False,
-        check=None,
-    ),
-    P(
-        'added_mass',
-        Parameter.Type.BOOL,
-        common.plain_descriptor('Include the added-mass inertia (eq 8)', read_only=True),
-    ),
-    P(
-        'gyroscopic',
-        Parameter.Type.BOOL,
-        common.plain_descriptor(
-            'Include the gyroscopic term w x (I w) in the torques', read_only=True
-        ),
-    ),
-    P(
-        'wait_for_odometry',
-        Parameter.Type.BOOL,
-        common.plain_descriptor(
-            'Hold each chunk until an odom stamped >= its stamp arrives; '
-            'take the flow from the latest odom '
-            'stamped <= the chunk stamp',
-            read_only=True,
-        ),
-    ),
-    P(
-        'wrench_decimation',
-        Parameter.Type.INTEGER,
-        common.int_descriptor(
-            'Samples averaged per fluid_wrench/left|right message (1 = '
-            'every sample); must divide the chunk',
-            1,
-            10000,
-        ),
-    ),
-    P(
-        'frame_id',
-        Parameter.Type.STRING,
-        common.plain_descriptor('Body frame of the wrenches (FRD)', read_only=True),
-    ),
-]
+#: Most setpoint chunks evaluated in one physics call: those already queued behind the one that
+#: woke the node join it (one call costs about as much for 8 chunks as for 2 under the paper model)
+MAX_BATCH = 16
 
 
 class ForceEstimator(Node):
@@ -176,8 +104,8 @@ class ForceEstimator(Node):
             common.publisher(self, 'fluid_wrench/right'),
             common.publisher(self, 'fluid_wrench/total'),
         ]
-        common.subscription(self, 'setpoints', self._on_setpoints, raw=True)
-        common.subscription(self, 'odom', self._on_odom, raw=True)
+        self._setpoints_sub = common.subscription(self, 'setpoints', self._on_setpoints, raw=True)
+        self._odom_sub = common.subscription(self, 'odom', self._on_odom, raw=True)
         self._odom = FlowTimeline(wait=self._wait_odom)
         self._pending: deque[trajectory_codec.Trajectory] = deque()
         self._last_end = None
@@ -191,6 +119,7 @@ class ForceEstimator(Node):
         self._sim_time = bool(self.get_parameter('use_sim_time').value)
         self.chunks = 0
         self.gaps = 0
+        self.physics_calls = 0
         self._diag_pub = common.publisher(self, '/diagnostics')
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(DIAGNOSTICS_PERIOD, self._publish_diagnostics, clock=self._steady)
@@ -238,6 +167,10 @@ class ForceEstimator(Node):
         )
 
     def _on_odom(self, raw: bytes) -> None:
+        self._accept_odom(raw)
+        self._drain()
+
+    def _accept_odom(self, raw: bytes) -> None:
         odom, problem = validation.decode_problem(stamped_codec.decode_odometry, raw)
         problem = problem or validation.odometry_problem(odom)
         stamp = None if odom is None else odom.stamp
@@ -256,9 +189,17 @@ class ForceEstimator(Node):
                 throttle_duration_sec=1.0,
             )
         self._odom.add(stamp, medium_of(odom.z), odom.forward_speed)
-        self._drain()
 
     def _on_setpoints(self, raw: bytes) -> None:
+        # the chunks queued behind this one join it in one physics call; the odometry queued
+        # meanwhile is taken first, so that those chunks are paired as if each had come alone
+        for more in (raw, *intake.take_queued(self._setpoints_sub, MAX_BATCH - 1)):
+            self._accept_setpoints(more)
+        for odom in intake.take_queued(self._odom_sub, MAX_BATCH):
+            self._accept_odom(odom)
+        self._drain()
+
+    def _accept_setpoints(self, raw: bytes) -> None:
         traj, problem = validation.decode_problem(trajectory_codec.decode, raw)
         if problem is None:
             problem = validation.trajectory_problem(
@@ -278,7 +219,6 @@ class ForceEstimator(Node):
         if self._joint_names is None:
             self._joint_names = list(traj.joint_names)
         self._pending.append(traj)
-        self._drain()
 
     def _flow(self, stamp: int) -> tuple[str, float] | None:
         """(medium, forward speed) for a chunk stamped ``stamp`` ns, or None to keep waiting."""
@@ -288,13 +228,34 @@ class ForceEstimator(Node):
 
     def _drain(self) -> None:
         while self._pending:
-            flow = self._flow(self._pending[0].stamp)
-            if flow is None:
+            batch = self._next_batch()
+            if not batch:
                 return
-            self._process(self._pending.popleft(), *flow)
+            self._process(batch)
+
+    def _next_batch(self) -> list[tuple[trajectory_codec.Trajectory, str, float]]:
+        """
+        Take the pending chunks whose flow is known, oldest first, as one physics call's batch.
+
+        Chunks of one length stack along a batch axis of their own, each with its own flow: the
+        loads are the same, bit for bit, as one call per chunk (test_force_estimator_batching).
+        Under the unsteady model every call is one chunk, since the wake runs through the stream.
+        """
+        batch = []
+        limit = MAX_BATCH if self.lift_deficiency is None else 1
+        while self._pending and len(batch) < limit:
+            traj = self._pending[0]
+            if batch and len(traj.offsets) != len(batch[0][0].offsets):
+                break
+            flow = self._flow(traj.stamp)
+            if flow is None:
+                break
+            batch.append((self._pending.popleft(), *flow))
+        return batch
 
     # ------------------------------------------------------------------ physics
-    def _process(self, traj: trajectory_codec.Trajectory, medium: str, speed: float) -> None:
+    def _track(self, traj: trajectory_codec.Trajectory, medium: str) -> None:
+        """Count the chunk, warn of a gap before it and start a new wake where the stream broke."""
         n = len(traj.offsets)
         self.chunks += 1
         gap = (
@@ -313,14 +274,27 @@ class ForceEstimator(Node):
         step = int(traj.offsets[1] - traj.offsets[0]) if n > 1 else 0
         self._last_end = (int(traj.times[-1]), step or traj.stamp - (self._last_end or (0, 0))[0])
 
-        def sides(a):  # (T, 6) -> (2, T, 3): [left, right]
-            return a.reshape(n, 2, 3).transpose(1, 0, 2)
-
-        kin = JointKinematics(
-            sides(traj.positions), sides(traj.velocities), sides(traj.accelerations)
-        )
+    def _process(self, batch: list[tuple[trajectory_codec.Trajectory, str, float]]) -> None:
+        for traj, medium, _ in batch:
+            self._track(traj, medium)
         v = self._v
-        rho = v['environment.rho_water'] if medium == 'water' else v['environment.rho_air']
+        n = len(batch[0][0].offsets)
+        k = len(batch)
+
+        def sides(field):  # k x (T, 6) -> (k, 2, T, 3): [chunk][left, right]
+            a = np.stack([getattr(traj, field) for traj, _, _ in batch])
+            return a.reshape(k, n, 2, 3).transpose(0, 2, 1, 3)
+
+        def density(medium):
+            return v['environment.rho_water'] if medium == 'water' else v['environment.rho_air']
+
+        kin = JointKinematics(sides('positions'), sides('velocities'), sides('accelerations'))
+        if k == 1:  # the wings alone as the batch: the unsteady wake's shape, no stacking
+            kin = JointKinematics(kin.angle[0], kin.rate[0], kin.accel[0])
+            speed, rho = batch[0][2], density(batch[0][1])
+        else:  # (k, 1): each chunk's own flow, for both of its wings
+            speed = np.array([[s] for _, _, s in batch])
+            rho = np.array([[density(m)] for _, m, _ in batch])
         loads = evaluate_wing(
             kin,
             v['vehicle.semi_span'],
@@ -338,15 +312,19 @@ class ForceEstimator(Node):
             hydro_model=self._hydro_model,
             lift_deficiency=self.lift_deficiency,
         )
-        effort = loads.joint_torque.transpose(1, 0, 2).reshape(n, 6)
-        out = trajectory_codec.encode(
-            traj.stamp,
-            traj.joint_names,
-            traj.offsets,
-            [traj.positions, traj.velocities, traj.accelerations, effort],
-        )
-        self._torque_pub.publish(out)
-        self._publish_wrenches(traj, loads)
+        self.physics_calls += 1
+        effort = loads.joint_torque.reshape(k, 2, n, 3).transpose(0, 2, 1, 3).reshape(k, n, 6)
+        force = loads.force_body.reshape(k, 2, n, 3)
+        moment = loads.moment_body.reshape(k, 2, n, 3)
+        for i, (traj, _, _) in enumerate(batch):
+            out = trajectory_codec.encode(
+                traj.stamp,
+                traj.joint_names,
+                traj.offsets,
+                [traj.positions, traj.velocities, traj.accelerations, effort[i]],
+            )
+            self._torque_pub.publish(out)
+            self._publish_wrenches(traj, force[i], moment[i])
 
     def _make_lift_deficiency(self) -> IndicialLiftDeficiency | None:
         """
@@ -364,15 +342,16 @@ class ForceEstimator(Node):
             )
         return IndicialLiftDeficiency(sample_period=1.0 / self._gate.sample_rate)
 
-    def _publish_wrenches(self, traj: trajectory_codec.Trajectory, loads) -> None:
-        # index 0 of the batch is the port (left) wing, evaluated as a starboard wing, then
-        # mirrored: window means first, then the mirror (a sign per component commutes with them)
-        n = loads.force_body.shape[1]
+    def _publish_wrenches(self, traj: trajectory_codec.Trajectory, force, moment) -> None:
+        """Publish one chunk's wrenches from its (2, T, 3) body force and moment (port first)."""
+        # index 0 is the port (left) wing, evaluated as a starboard wing, then mirrored: window
+        # means first, then the mirror (a sign per component commutes with them)
+        n = force.shape[1]
         frame = self._v['frame_id']
         d = self._decimation if n % self._decimation == 0 else n
         # sum / d is what ndarray.mean computes, without its Python wrapper per call
-        f_win = loads.force_body.reshape(2, n // d, d, 3).sum(axis=2) / d
-        m_win = loads.moment_body.reshape(2, n // d, d, 3).sum(axis=2) / d
+        f_win = force.reshape(2, n // d, d, 3).sum(axis=2) / d
+        m_win = moment.reshape(2, n // d, d, 3).sum(axis=2) / d
         f_win[0] = mirror_to_port(f_win[0])
         m_win[0] = mirror_to_port(m_win[0], pseudo=True)
         f_list, m_list = f_win.tolist(), m_win.tolist()
@@ -398,6 +377,7 @@ class ForceEstimator(Node):
         values = [
             ('chunks', self.chunks),
             ('gaps', self.gaps),
+            ('physics_calls', self.physics_calls),
             ('pending', len(self._pending)),
             (
                 'stamp_gate',

@@ -14,6 +14,10 @@ a burst is taken at once).
 The node's other subscriptions (the TimeSource's ``/clock``) are served in the same pass with their
 callbacks, as the executor would; the executor stays in charge of timers and services (the caller
 runs ``spin_once(timeout_sec=0)`` every so often).
+
+:func:`take_queued` is the small form for a node that stays on its executor: its callback takes the
+messages queued behind the one it was given and handles them in the same pass (the force
+estimator's one physics call for several chunks).
 """
 
 from __future__ import annotations
@@ -25,6 +29,24 @@ from rclpy.node import Node
 from rclpy.subscription import Subscription
 
 Taken = tuple[str, tuple[bytes, dict]]  # (topic, (serialized message, message info))
+
+
+def take_queued(sub: Subscription, limit: int) -> list:
+    """
+    Take up to ``limit`` messages already queued on ``sub``, oldest first, without waiting.
+
+    For a callback that handles what arrived behind its own message in the same pass (one physics
+    call for several chunks). Both executors then find the queue empty for those messages and run
+    no callback for them (the EventsExecutor's take returns None and is skipped).
+    """
+    taken = []
+    handle, msg_type, raw = sub.handle, sub.msg_type, sub.raw
+    for _ in range(limit):
+        message = handle.take_message(msg_type, raw)
+        if message is None:
+            break
+        taken.append(message[0])
+    return taken
 
 
 def serve_callbacks(sub: Subscription, limit: int = 100) -> None:
