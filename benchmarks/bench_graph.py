@@ -15,13 +15,15 @@ wingbeat per message: ``--samples-per-message 40 --window 8``). It prints
 * realtime_factor: simulated seconds / wall seconds from chunk 0 to the last acknowledgement
   (the generator's own figure),
 * latency_median_ms / latency_p99_ms: wall time from a setpoints chunk to its joint_power chunk,
-  both as received by the probe,
+  both as received by the probe (DDS's receive timestamps),
 * dropped: chunks the generator counted as never acknowledged, plus setpoint chunks the probe saw
   without a joint_power chunk (``dropped_by_generator``: the first part alone; the probe keeps a
   history for every chunk of the run, so a slow probe does not count as loss),
 * cpu_s_per_sim_s: per node name, CPU seconds (user + system) of that node's process per simulated
   second, start-up included, sampled from /proc/<pid>/stat every 0.1 s (``proc_cpu.py``: the
-  teardown after the last sample before a node exits is missed).
+  teardown after the last sample before a node exits is missed),
+* harness_cpu_s_per_sim_s: the same for this process (probe, launcher, sampler), which shares the
+  graph's cores.
 
 ``--json`` makes the last line one JSON object. Example: python benchmarks/bench_graph.py --json
 """
@@ -50,56 +52,60 @@ import yaml
 from nav_msgs.msg import Odometry  # noqa: I100 (after the ROS environment fix)
 import rclpy
 from rclpy.context import Context
-from rclpy.executors import SingleThreadedExecutor
 from wing_model.graph.supervisor import stop_when_exited, Supervisor
 from wing_model.graph.topology import GRAPH, launch_specs
 from wing_model.interfaces import trajectory_codec
 from wing_model.interfaces.parameter_files import parameters_for
 from wing_model.interfaces.stamp_gate import GENERATOR_NODE
 from wing_model.nodes import common
+from wing_model.nodes.intake import RawIntake
 from wing_model.paths import config_file
 from wing_model.physics import DEFAULT_HYDRO_MODEL, HYDRO_MODELS
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from proc_cpu import CpuSampler, per_sim_second  # noqa: I100, E402
 
+#: Wall seconds the probe lets a burst gather before taking it (fewer wake-ups on the 2 cores).
+PROBE_BATCH_S = 0.02
+
 
 class Probe(threading.Thread):
-    """Records the wall time at which each chunk stamp is seen on setpoints and joint_power."""
+    """
+    Records when each chunk stamp reached this process on setpoints and joint_power.
+
+    The probe is an observer on the graph's 2 cores, so it is made light: its raw subscriptions are
+    drained through one wait set (:class:`~wing_model.nodes.intake.RawIntake`, as the recorder
+    does), a burst at a time after ``PROBE_BATCH_S``, instead of one executor callback per message.
+    The times are DDS's ``received_timestamp`` of each message, so taking them in bursts does not
+    blur the latency.
+    """
 
     def __init__(self, domain_id: int, duration: float, chunks: int):
         super().__init__(daemon=True)
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = rclpy.create_node('bench_probe', context=self.context)
+        self.node = rclpy.create_node(
+            'bench_probe', context=self.context, start_parameter_services=False
+        )
         self.seen = {'setpoints': {}, 'joint_power': {}}
-        # a history for every chunk of the run: this Python reader (its own thread, a
-        # SingleThreadedExecutor) is slower than the graph, and a chain-deep history (64)
-        # overflowed at 300x, counting chunks it missed as dropped
-        self.subs = [
-            common.subscription(
-                self.node, topic, self._recorder(topic), raw=True, depth=chunks + 64
-            )
-            for topic in self.seen
-        ]
+        # a history for every chunk of the run: a reader slower than the graph must not overflow
+        # (a chain-deep history of 64 did at 300x, counting chunks it missed as dropped)
+        self.intake = RawIntake(self.node, depth=chunks + 64, batch_delay=PROBE_BATCH_S)
+        self.subs = []
+        for topic in self.seen:
+            sub = common.subscription(self.node, topic, _never_called, raw=True, depth=chunks + 64)
+            self.intake.add(topic, sub)
+            self.subs.append(sub)
         self.odom = self.node.create_publisher(Odometry, 'odom', common.CHAIN_QOS)
         self.duration = duration
         self.stop = threading.Event()
 
-    def _recorder(self, topic):
-        book = self.seen[topic]
-
-        def callback(raw):
-            book.setdefault(trajectory_codec.decode_stamp(raw), time.monotonic())
-
-        return callback
-
     def run(self):
-        executor = SingleThreadedExecutor(context=self.context)
-        executor.add_node(self.node)
         sent = False
         while not self.stop.is_set():
-            executor.spin_once(timeout_sec=0.05)
+            for topic, (raw, info) in self.intake.wait_and_take(0.05):
+                wall = info.get('received_timestamp') or time.time_ns()
+                self.seen[topic].setdefault(trajectory_codec.decode_stamp(raw), wall * 1e-9)
             if (
                 not sent
                 and all(s.get_publisher_count() for s in self.subs)
@@ -112,9 +118,12 @@ class Probe(threading.Thread):
                     msg.twist.twist.linear.x = 19.1
                     self.odom.publish(msg)
                 sent = True
-        executor.shutdown()
         self.node.destroy_node()
         rclpy.shutdown(context=self.context)
+
+
+def _never_called(raw) -> None:
+    """Do nothing: the probe's subscriptions are taken by its intake, never by an executor."""
 
 
 def main(argv=None) -> int:
@@ -178,6 +187,7 @@ def main(argv=None) -> int:
     generator = parameters_for([config_file('graph.yaml')], GENERATOR_NODE, required=True)
     samples = args.samples_per_message or int(generator['samples_per_message'])
     chunks = math.ceil(args.duration * float(generator['sample_rate']) / samples)
+    harness_start = time.process_time()
     probe = Probe(domain, args.duration, chunks)
     probe.start()
     log = io.StringIO()
@@ -187,6 +197,7 @@ def main(argv=None) -> int:
     cpu = sampler.stop()
     probe.stop.set()
     probe.join(timeout=10)
+    harness_cpu = time.process_time() - harness_start
     tmp.cleanup()
     text = log.getvalue()
     finished = re.search(
@@ -214,6 +225,7 @@ def main(argv=None) -> int:
         'samples_per_message': args.samples_per_message or int(generator['samples_per_message']),
         'hydro_model': args.hydro_model,
         'cpu_s_per_sim_s': per_sim_second(cpu, args.duration),
+        'harness_cpu_s_per_sim_s': round(harness_cpu / args.duration, 6),
         'loadavg_1min': round(os.getloadavg()[0], 2),
     }
     print(
@@ -222,6 +234,7 @@ def main(argv=None) -> int:
         f'{result["latency_median_ms"]:.2f} ms, p99 '
         f'{result["latency_p99_ms"]:.2f} ms; CPU s per simulated s: '
         + ', '.join(f'{n} {v:.4f}' for n, v in result['cpu_s_per_sim_s'].items())
+        + f' (this process: {result["harness_cpu_s_per_sim_s"]:.4f})'
         + f'; load {result["loadavg_1min"]}'
     )
     if args.json:
