@@ -4,15 +4,18 @@
 """
 End-to-end wall time of `wing-model mission <mission> --speed max` (goal for guillemot: < 60 s).
 
-Runs the CLI as a subprocess (the whole graph, every node its own process), reads the report from
-the bag directory and compares each phase's energy with the offline `mission_energy`. Prints the
-figures; with --json the last line is one JSON object.
+Runs the CLI as a subprocess (the whole graph, every node its own process), reads the mission
+report and compares each phase's energy with the offline `mission_energy`. Prints the figures; with
+--json the last line is one JSON object.
 
     .venv/bin/python benchmarks/bench_mission.py [--mission guillemot] [--record] [--rerun]
     [--json]
 
-Without --record the bag holds only the small mission_* topics (the report lands in the run
-directory); --rerun also writes a Rerun recording. The load average (1 min) before and after the
+Without --record this is the command a user types, ``wing-model mission <mission> --speed max``,
+plus one parameter file that gives the planner a ``report_path`` (no recorder runs; until session
+13 a recorder of the small mission_* topics ran to land the report, ~1.6 CPU s of a guillemot
+run); --record records the whole bag as ``make demo`` does and reads the report from it; --rerun
+also writes a Rerun recording. The load average (1 min) before and after the
 run is printed: other processes on this 2-core machine slow the graph down.
 
 JSON (issue 15 contract, the names are kept): ``wall_s`` (the whole CLI), ``simulated_s``,
@@ -74,12 +77,17 @@ def main() -> int:
             args.mission,
             '--speed',
             'max',
-            '--record',
-            str(run_dir),
         ]
-        params = ''
-        if not args.record:  # the report still lands in run_dir; record only the small topics
-            params += '/**/recorder:\n  ros__parameters:\n    regex: mission_.*\n'
+        if args.record:
+            cmd += ['--record', str(run_dir)]
+            report_file = run_dir / 'mission_report.json'
+            params = ''
+        else:  # the goal's command as a user types it: no recorder, the planner writes the report
+            report_file = Path(tmp) / 'mission_report.json'
+            params = (
+                '/**/mission_planner:\n  ros__parameters:\n'
+                f'    report_path: {json.dumps(str(report_file))}\n'
+            )
         generator = {
             'samples_per_message': args.samples_per_message,
             'max_chunks_in_flight': args.window,
@@ -107,7 +115,7 @@ def main() -> int:
         if result.returncode != 0:
             print(result.stderr[-4000:], file=sys.stderr)
             return 1
-        report = json.loads((run_dir / 'mission_report.json').read_text())
+        report = json.loads(report_file.read_text())
     offline = mission_energy(
         mission, constants=mission_constants(mission, guillemot_defaults())
     ).as_dict()
