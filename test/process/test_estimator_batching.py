@@ -13,11 +13,11 @@ callbacks, or published to it and left queued on its subscription, which its cal
 
 from __future__ import annotations
 
-import sys
 import time
 
 import numpy as np
 import pytest
+from support.estimator import estimator_builder, loads
 from support.nodes import FS, N, NAMES
 import wing_model.nodes  # noqa: F401
 
@@ -28,7 +28,7 @@ from wing_model.interfaces import stamped_codec, trajectory_codec
 from wing_model.interfaces.stamps import seconds_to_ns
 from wing_model.nodes import common, intake
 from wing_model.paths import config_file
-from wing_model.physics import evaluate_wing, harmonic_joint_kinematics, JointKinematics
+from wing_model.physics import harmonic_joint_kinematics, JointKinematics
 
 CHUNKS = 4
 GRAPH = ['--params-file', str(config_file('guillemot.yaml'))]
@@ -38,25 +38,15 @@ GRAPH += ['--params-file', str(config_file('graph.yaml'))]
 @pytest.fixture
 def build(monkeypatch, tmp_path):
     """Return make(own yaml text, extra args) -> a ForceEstimator built here; shut down after."""
-    made = []
+    path = tmp_path / 'estimator.yaml'
 
-    def make(own: str, *extra: str):
-        from wing_model.nodes.force_estimator import ForceEstimator
+    with estimator_builder(monkeypatch) as make_node:
 
-        path = tmp_path / 'estimator.yaml'
-        path.write_text(f'/**/force_estimator:\n  ros__parameters:\n{own}')
-        argv = ['force_estimator', '--ros-args', *GRAPH, '--params-file', str(path), *extra]
-        monkeypatch.setattr(sys, 'argv', argv)  # the stamp gate reads the node's files from argv
-        rclpy.init(args=argv)
-        node = ForceEstimator()
-        made.append(node)
-        return node
+        def make(own: str, *extra: str):
+            path.write_text(f'/**/force_estimator:\n  ros__parameters:\n{own}')
+            return make_node([*GRAPH, '--params-file', str(path), *extra])
 
-    yield make
-    for node in made:
-        node.destroy_node()
-    if rclpy.ok():
-        rclpy.shutdown()
+        yield make
 
 
 def _chunks():
@@ -80,22 +70,8 @@ def _one_call_each(node, chunks, flows):
     for (_, one), (medium, speed) in zip(chunks, flows, strict=True):
         kin = JointKinematics(*(np.stack([a, 1.1 * a]) for a in one))
         rho = v['environment.rho_water'] if medium == 'water' else v['environment.rho_air']
-        loads = evaluate_wing(
-            kin,
-            v['vehicle.semi_span'],
-            v['vehicle.chord'],
-            speed,
-            rho,
-            cl_max=v['model.cl_max'],
-            cd_max=v['model.cd_max'],
-            wing_thickness=v['vehicle.wing_thickness'],
-            wing_density=v['vehicle.wing_density'],
-            n_elements=v['model.n_elements'],
-            added_mass=v['added_mass'],
-            gyroscopic=v['gyroscopic'],
-            retraction_model=v['model.retraction_model'],
-        )
-        out.append(loads.joint_torque.transpose(1, 0, 2).reshape(N, 6))
+        wing = loads(v, kin, speed, rho)
+        out.append(wing.joint_torque.transpose(1, 0, 2).reshape(N, 6))
     return out
 
 

@@ -13,22 +13,20 @@ same chunks with ONE :class:`IndicialLiftDeficiency` carried from chunk to chunk
 from __future__ import annotations
 
 import subprocess
-import sys
 
 import numpy as np
 import pytest
+from support.estimator import estimator_builder, loads
 from support.nodes import FS, N, NAMES, node_command
 import wing_model.nodes  # noqa: F401
 
 # isort: split
 
-import rclpy  # noqa: I100 (after the ROS environment fix)
-from wing_model.errors import ConfigError
+from wing_model.errors import ConfigError  # noqa: I100 (after the ROS environment fix)
 from wing_model.interfaces import trajectory_codec
 from wing_model.interfaces.stamps import seconds_to_ns
 from wing_model.paths import config_file
 from wing_model.physics import (
-    evaluate_wing,
     harmonic_joint_kinematics,
     IndicialLiftDeficiency,
     JointKinematics,
@@ -47,25 +45,8 @@ def _files(*files) -> list[str]:
 @pytest.fixture
 def build(monkeypatch):
     """Return make(argv tail) -> a ForceEstimator built in this process; shut down after."""
-    made = []
-
-    def make(tail):
-        from wing_model.nodes.force_estimator import ForceEstimator
-
-        argv = ['force_estimator', '--ros-args', *tail]
-        monkeypatch.setattr(sys, 'argv', argv)  # the stamp gate reads the node's files from argv
-        rclpy.init(args=argv)
-        made.append(None)
-        node = ForceEstimator()
-        made[-1] = node
-        return node
-
-    yield make
-    for node in made:
-        if node is not None:
-            node.destroy_node()
-    if rclpy.ok():
-        rclpy.shutdown()
+    with estimator_builder(monkeypatch) as make:
+        yield make
 
 
 def _chunks():
@@ -94,24 +75,15 @@ def _expected(node, chunks, filter_per_chunk=False):
         if filter_per_chunk:
             lift = IndicialLiftDeficiency(sample_period=1.0 / FS)
         kin = JointKinematics(*(np.stack([a, a]) for a in one))
-        loads = evaluate_wing(
+        wing = loads(
+            v,
             kin,
-            v['vehicle.semi_span'],
-            v['vehicle.chord'],
             1.5,
             v['environment.rho_water'],
-            cl_max=v['model.cl_max'],
-            cd_max=v['model.cd_max'],
-            wing_thickness=v['vehicle.wing_thickness'],
-            wing_density=v['vehicle.wing_density'],
-            n_elements=v['model.n_elements'],
-            added_mass=v['added_mass'],
-            gyroscopic=v['gyroscopic'],
-            retraction_model=v['model.retraction_model'],
             hydro_model='unsteady',
             lift_deficiency=lift,
         )
-        efforts.append(loads.joint_torque.transpose(1, 0, 2).reshape(N, 6))
+        efforts.append(wing.joint_torque.transpose(1, 0, 2).reshape(N, 6))
     return efforts
 
 
