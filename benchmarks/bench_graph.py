@@ -91,11 +91,9 @@ class Probe(threading.Thread):
         # a history for every chunk of the run: a reader slower than the graph must not overflow
         # (a chain-deep history of 64 did at 300x, counting chunks it missed as dropped)
         self.intake = RawIntake(self.node, depth=chunks + 64, batch_delay=PROBE_BATCH_S)
-        self.subs = []
         for topic in self.seen:
             sub = common.subscription(self.node, topic, _never_called, raw=True, depth=chunks + 64)
             self.intake.add(topic, sub)
-            self.subs.append(sub)
         self.odom = self.node.create_publisher(Odometry, 'odom', common.CHAIN_QOS)
         self.duration = duration
         self.stop = threading.Event()
@@ -108,7 +106,7 @@ class Probe(threading.Thread):
                 self.seen[topic].setdefault(trajectory_codec.decode_stamp(raw), wall * 1e-9)
             if (
                 not sent
-                and all(s.get_publisher_count() for s in self.subs)
+                and all(s.get_publisher_count() for s in self.intake.subscriptions.values())
                 and self.odom.get_subscription_count() >= 2
             ):
                 for t in (0.0, self.duration):  # start the graph only once this probe is matched

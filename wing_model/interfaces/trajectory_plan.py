@@ -35,7 +35,6 @@ class Plan(NamedTuple):
     :class:`~trajectory_codec.Trajectory` reports it.
     """
 
-    n_points: int
     sizes: tuple[int, int, int, int]
     count_words: np.ndarray
     counts: bytes
@@ -84,7 +83,6 @@ def make_plan(first, rest, stride: int, n_points: int, sizes, n_joints: int) -> 
     joint_fields = tuple(i for i, n in enumerate(sizes) if n == n_joints and n)
     joint_data = np.stack([data[i] for i in joint_fields]) if joint_fields else np.zeros((0, t, 0))
     return Plan(
-        n_points=t,
         sizes=tuple(int(n) for n in sizes),
         count_words=count_words.ravel(),
         counts=np.tile(np.asarray(sizes, dtype='<u4'), t).tobytes(),

@@ -238,7 +238,7 @@ class ForceEstimator(Node):
         Take the pending chunks whose flow is known, oldest first, as one physics call's batch.
 
         Chunks of one length stack along a batch axis of their own, each with its own flow: the
-        loads are the same, bit for bit, as one call per chunk (test_force_estimator_batching).
+        loads are the same, bit for bit, as one call per chunk (test_estimator_batching.py).
         Under the unsteady model every call is one chunk, since the wake runs through the stream.
         """
         batch = []

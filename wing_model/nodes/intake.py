@@ -22,6 +22,7 @@ estimator's one physics call for several chunks).
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 import time
 
 from rclpy import _rclpy_pybind11 as _rclpy
@@ -29,6 +30,21 @@ from rclpy.node import Node
 from rclpy.subscription import Subscription
 
 Taken = tuple[str, tuple[bytes, dict]]  # (topic, (serialized message, message info))
+
+
+def queued(sub: Subscription, limit: int) -> Iterator[tuple]:
+    """
+    Yield up to ``limit`` (message, message info) pairs already queued on ``sub``, oldest first.
+
+    Never waits: it stops at the first empty take. The one take loop of this module: the callback
+    helpers below and :meth:`RawIntake.take` drain through it.
+    """
+    handle, msg_type, raw = sub.handle, sub.msg_type, sub.raw
+    for _ in range(limit):
+        taken = handle.take_message(msg_type, raw)
+        if taken is None:
+            return
+        yield taken
 
 
 def take_queued(sub: Subscription, limit: int) -> list:
@@ -39,23 +55,14 @@ def take_queued(sub: Subscription, limit: int) -> list:
     call for several chunks). Both executors then find the queue empty for those messages and run
     no callback for them (the EventsExecutor's take returns None and is skipped).
     """
-    taken = []
-    handle, msg_type, raw = sub.handle, sub.msg_type, sub.raw
-    for _ in range(limit):
-        message = handle.take_message(msg_type, raw)
-        if message is None:
-            break
-        taken.append(message[0])
-    return taken
+    return [message for message, _info in queued(sub, limit)]
 
 
 def serve_callbacks(sub: Subscription, limit: int = 100) -> None:
     """Take the queued messages of ``sub`` and run its callback on each, as the executor would."""
-    for _ in range(limit):
-        taken = sub.handle.take_message(sub.msg_type, sub.raw)
-        if taken is None:
-            return
-        if sub._callback_type is Subscription.CallbackType.MessageOnly:
+    message_only = sub._callback_type is Subscription.CallbackType.MessageOnly
+    for taken in queued(sub, limit):
+        if message_only:
             sub.callback(taken[0])
         else:
             sub.callback(*taken)
@@ -100,13 +107,7 @@ class RawIntake:
         """
         batch: list[Taken] = []
         for name in self.subscriptions if names is None else names:
-            sub = self.subscriptions[name]
-            handle, msg_type = sub.handle, sub.msg_type
-            for _ in range(self.depth):
-                taken = handle.take_message(msg_type, True)
-                if taken is None:
-                    break
-                batch.append((name, taken))
+            batch += [(name, taken) for taken in queued(self.subscriptions[name], self.depth)]
         for sub in self._foreign:
             serve_callbacks(sub)
         return batch
