@@ -60,36 +60,46 @@ class PowerAccumulator:
         Roll (T,) rad; total_power: None (total = sum of the joints) or the vehicle's drawn power,
         W, scalar or (T,).
         """
-        t = np.asarray(times_ns, dtype=np.int64).astype(float) / NS_PER_S
-        power = np.asarray(effort, dtype=float) * np.asarray(velocity, dtype=float)
-        joint_drawn = power if self.power_mode == 'net' else np.maximum(power, 0.0)
-        if total_power is None:
-            total = power.sum(axis=1, keepdims=True)
-            total_drawn = joint_drawn.sum(axis=1, keepdims=True)
+        # a few whole-chunk passes written into preallocated (T, J+1) arrays, with the carried
+        # previous sample handled apart instead of concatenated in front (the same sums, in the
+        # same order, as integrating the joined rows)
+        t = np.asarray(times_ns, dtype=np.int64) / NS_PER_S
+        effort = np.asarray(effort, dtype=float)
+        n, j = effort.shape
+        power = np.empty((n, j + 1))
+        np.multiply(effort, np.asarray(velocity, dtype=float), out=power[:, :j])
+        if self.power_mode == 'net':
+            drawn = power
         else:
-            total = total_drawn = np.broadcast_to(np.asarray(total_power, dtype=float), t.shape)[
-                :, None
-            ]
-        power = np.concatenate([power, total], axis=1)
-        drawn = np.concatenate([joint_drawn, total_drawn], axis=1)
+            drawn = np.empty_like(power)
+            np.maximum(power[:, :j], 0.0, out=drawn[:, :j])
+        if total_power is None:
+            power[:, j] = power[:, :j].sum(axis=1)
+            if drawn is not power:
+                drawn[:, j] = drawn[:, :j].sum(axis=1)
+        else:
+            power[:, j] = total_power
+            drawn[:, j] = total_power
         roll = np.asarray(roll, dtype=float)
+        energy = np.empty_like(drawn)  # trapezoid increments first, then their running sum
+        dt = np.empty(n)
+        np.subtract(t[1:], t[:-1], out=dt[1:])
+        np.add(drawn[1:], drawn[:-1], out=energy[1:])
         if self._prev is None:
             self._first_t = t[0]
-            t_all, d_all, r_all, e0 = t, drawn, roll, np.zeros(drawn.shape[1])
-            increments = 0.5 * (d_all[1:] + d_all[:-1]) * np.diff(t_all)[:, None]
-            energy = e0 + np.concatenate(
-                [np.zeros((1, drawn.shape[1])), np.cumsum(increments, axis=0)]
-            )
-            e_all = energy
+            energy[0] = 0.0
+            start = np.zeros(j + 1)
+            energy[1:] *= 0.5
+            energy[1:] *= dt[1:, None]
         else:
-            t_prev, d_prev, e_prev, r_prev = self._prev
-            t_all = np.concatenate([[t_prev], t])
-            d_all = np.concatenate([d_prev[None], drawn])
-            r_all = np.concatenate([[r_prev], roll])
-            increments = 0.5 * (d_all[1:] + d_all[:-1]) * np.diff(t_all)[:, None]
-            energy = e_prev + np.cumsum(increments, axis=0)
-            e_all = np.concatenate([e_prev[None], energy])
-        self._record_crossings(t_all, r_all, e_all)
+            t_prev, d_prev, start, r_prev = self._prev
+            np.add(drawn[0], d_prev, out=energy[0])
+            dt[0] = t[0] - t_prev
+            energy *= 0.5
+            energy *= dt[:, None]
+        np.cumsum(energy, axis=0, out=energy)
+        energy += start
+        self._record_crossings(t, roll, energy)
         self._prev = (t[-1], drawn[-1], energy[-1], roll[-1])
         self.last_time_ns = int(times_ns[-1])
         self.chunks += 1
@@ -102,20 +112,29 @@ class PowerAccumulator:
             cycle = drawn[-1].copy()
         self.cycle_mean_total = float(cycle[-1])
         self.total_energy = float(energy[-1, -1])
-        return ChunkPower(power, energy, cycle, float(drawn[:, -1].mean()))
+        # add.reduce / n is ndarray.mean's own arithmetic, without its Python wrapper
+        return ChunkPower(power, energy, cycle, float(np.add.reduce(drawn[:, j]) / n))
 
     def _record_crossings(self, t, roll, energy) -> None:
         """
-        Upward zero crossings (roll[i-1] < 0 <= roll[i]).
+        Upward zero crossings (roll[i-1] < 0 <= roll[i]) within the chunk or from the last sample.
 
         Time and energy linearly interpolated.
         """
-        idx = np.flatnonzero((roll[:-1] < 0.0) & (roll[1:] >= 0.0)) + 1
-        for i in idx:
-            frac = -roll[i - 1] / (roll[i] - roll[i - 1])
-            tc = t[i - 1] + frac * (t[i] - t[i - 1])
-            ec = energy[i - 1] + frac * (energy[i] - energy[i - 1])
-            self._crossings.append((tc, ec))
+        found = []
+        if self._prev is not None:
+            t_prev, _, e_prev, r_prev = self._prev
+            if r_prev < 0.0 <= roll[0]:
+                found.append((t_prev, t[0], r_prev, roll[0], e_prev, energy[0]))
+        # only the latest two crossings are kept: the earlier ones of a long chunk are not
+        # interpolated at all
+        upward = roll[:-1] < 0.0
+        upward &= roll[1:] >= 0.0
+        for i in upward.nonzero()[0][-2:] + 1:
+            found.append((t[i - 1], t[i], roll[i - 1], roll[i], energy[i - 1], energy[i]))
+        for t0, t1, r0, r1, e0, e1 in found[-2:]:
+            frac = -r0 / (r1 - r0)
+            self._crossings.append((t0 + frac * (t1 - t0), e0 + frac * (e1 - e0)))
         del self._crossings[:-2]
 
 

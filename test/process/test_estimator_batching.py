@@ -28,7 +28,7 @@ from wing_model.interfaces import stamped_codec, trajectory_codec
 from wing_model.interfaces.stamps import seconds_to_ns
 from wing_model.nodes import common, intake
 from wing_model.paths import config_file
-from wing_model.physics import harmonic_joint_kinematics, JointKinematics
+from wing_model.physics import harmonic_joint_kinematics, JointKinematics, mirror_to_port
 
 CHUNKS = 4
 GRAPH = ['--params-file', str(config_file('guillemot.yaml'))]
@@ -63,16 +63,33 @@ def _encode(stamp, one):
     return trajectory_codec.encode(stamp, NAMES, offsets, [*both, None])
 
 
-def _one_call_each(node, chunks, flows):
-    """Each chunk's efforts (T, 6) from its own evaluate_wing call at its (medium, speed)."""
+def _one_call_each(node, chunks, flows, wrench=False):
+    """
+    Each chunk's efforts (T, 6) from its own evaluate_wing call at its (medium, speed).
+
+    With ``wrench``: each chunk's total body force and moment instead, (6,), the time mean of the
+    starboard wing plus the mirrored port wing.
+    """
     v = node._v
     out = []
     for (_, one), (medium, speed) in zip(chunks, flows, strict=True):
         kin = JointKinematics(*(np.stack([a, 1.1 * a]) for a in one))
         rho = v['environment.rho_water'] if medium == 'water' else v['environment.rho_air']
         wing = loads(v, kin, speed, rho)
-        out.append(wing.joint_torque.transpose(1, 0, 2).reshape(N, 6))
+        if wrench:
+            force = mirror_to_port(wing.force_body[0]) + wing.force_body[1]
+            moment = mirror_to_port(wing.moment_body[0], pseudo=True) + wing.moment_body[1]
+            out.append(np.concatenate([force.mean(axis=0), moment.mean(axis=0)]))
+        else:
+            out.append(wing.joint_torque.transpose(1, 0, 2).reshape(N, 6))
     return out
+
+
+def _wrench(raw):
+    """(stamp ns, force and moment (6,)) of serialized WrenchStamped bytes."""
+    at = stamped_codec.wrench_values_index(raw)
+    values = np.frombuffer(raw, dtype='<f8', count=stamped_codec.WRENCH_VALUES, offset=at)
+    return trajectory_codec.decode_stamp(raw), values
 
 
 def _odom(stamp, z, speed):
@@ -86,8 +103,9 @@ def _odom(stamp, z, speed):
 
 def test_held_chunks_are_one_call_each_with_its_own_flow(build):
     node = build('    wait_for_odometry: true\n')
-    sent = []
+    sent, totals = [], []
     node._torque_pub.publish = sent.append
+    node._wrench_pubs[2].publish = totals.append
     chunks = _chunks()
     flows = [('water', 1.5), ('water', 2.25), ('air', 9.0), ('water', 0.5)]
     for stamp, one in chunks:
@@ -103,6 +121,11 @@ def test_held_chunks_are_one_call_each_with_its_own_flow(build):
     assert [t.stamp for t in got] == [stamp for stamp, _ in chunks]
     for mine, want in zip(got, _one_call_each(node, chunks, flows), strict=True):
         assert np.array_equal(mine.effort, want)  # bit for bit
+    # each chunk's total fluid wrench is its own flow's too (window means of the whole batch)
+    wrenches = [_wrench(raw) for raw in totals]
+    assert [stamp for stamp, _ in wrenches] == [stamp for stamp, _ in chunks]
+    for (_, mine), want in zip(wrenches, _one_call_each(node, chunks, flows, True), strict=True):
+        np.testing.assert_allclose(mine, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
     # the flows reached the physics: another flow gives other torques
     other = _one_call_each(node, chunks, [('water', 1.5)] * CHUNKS)
     assert not np.allclose(got[2].effort, other[2], rtol=1e-6, atol=0.0)

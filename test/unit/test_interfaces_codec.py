@@ -221,6 +221,9 @@ def test_joint_state_round_trips(n_joints):
                 for name, v in zip(joint_state_codec.FIELDS, values, strict=True):
                     expected = np.zeros(0) if v is None or not n_joints else v[i]
                     np.testing.assert_array_equal(getattr(decoded, name), expected)
+            # one message alone: the same bytes as the batch encoder's
+            one = [None if v is None else v[i] for v in values]
+            assert joint_state_codec.encode_joint_state(stamps[i], names, *one) == blob
         for cut in range(0, len(blobs[0]), 3):
             with pytest.raises(ValueError):
                 joint_state_codec.decode_joint_state(blobs[0][:cut])
@@ -357,3 +360,26 @@ def test_battery_values_equal_rclpy_fields():
         assert values[name] == pytest.approx(getattr(msg, name), rel=1e-7), name
     with pytest.raises(ValueError):
         stamped_codec.decode_battery(data[: stamped_codec.battery_values_index(data) + 20])
+
+
+@pytest.mark.parametrize(('frame', 'location'), [('', ''), ('batt', 'hull'), ('abc', 'wing_root')])
+def test_battery_encode_is_read_by_rclpy(frame, location):
+    values = (7.4, float('nan'), -2.25, 1.5, 3.0, 3.25, 0.5)
+    codes = (
+        BatteryState.POWER_SUPPLY_STATUS_DISCHARGING,
+        BatteryState.POWER_SUPPLY_HEALTH_DEAD,
+        BatteryState.POWER_SUPPLY_TECHNOLOGY_LIPO,
+    )
+    data = stamped_codec.encode_battery(
+        4 * NS_PER_S + 5, values, *codes, True, location=location, frame_id=frame
+    )
+    msg = deserialize_message(data, BatteryState)
+    assert stamp_ns(msg.header.stamp) == 4 * NS_PER_S + 5 and msg.header.frame_id == frame
+    got = [getattr(msg, name) for name in stamped_codec.BATTERY]
+    np.testing.assert_array_equal(np.float32(got), np.float32(values))  # float32 on the wire
+    assert (msg.power_supply_status, msg.power_supply_health, msg.power_supply_technology) == codes
+    assert msg.present and msg.location == location and msg.serial_number == ''
+    assert list(msg.cell_voltage) == [] and list(msg.cell_temperature) == []
+    # rclpy writes the same message to the same length (its padding bytes are not zeroed)
+    assert len(serialize_message(msg)) == len(data)
+    assert stamped_codec.decode_battery(data)[1]['percentage'] == 0.5

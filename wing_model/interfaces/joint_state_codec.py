@@ -17,6 +17,7 @@ once (one layout, the rows differ only in the stamp and the values), and :func:`
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -24,6 +25,7 @@ from wing_model.interfaces.cdr import (
     read_f64_sequence,
     read_header,
     read_strings,
+    TIME,
     write_header,
     write_strings,
 )
@@ -89,6 +91,58 @@ def decode_joint_state(buf) -> JointStateArrays:
     return JointStateArrays(lay.stamp, lay.frame_id, lay.name, *values)
 
 
+@lru_cache(maxsize=32)
+def _template(frame_id: str, names: tuple[str, ...], sizes: tuple[int, int, int]):
+    """
+    Return a JointState's bytes with stamp and values zero, and the buffer index of each field.
+
+    Everything else (frame id, names, sequence lengths, padding) is in place; read-only.
+    """
+    template = write_header(0, frame_id)
+    write_strings(template, names)
+    offsets = []
+    for n in sizes:
+        template += b'\x00' * (-(len(template) - 4) % 4)
+        template += np.array([n], dtype=_U32).tobytes()
+        if n:
+            template += b'\x00' * (-(len(template) - 4) % 8)
+        offsets.append(len(template))
+        template += bytes(8 * n)
+    return bytes(template), tuple(offsets)
+
+
+def _rows(k: int, fields) -> list[np.ndarray | None]:
+    """Each of position, velocity, effort as a (k, n) little-endian float64 array, or None."""
+    return [
+        None if values is None else np.ascontiguousarray(values, dtype='<f8').reshape(k, -1)
+        for values in fields
+    ]
+
+
+def _sizes(rows) -> tuple[int, int, int]:
+    return tuple(0 if a is None else a.shape[1] for a in rows)
+
+
+def encode_joint_state(
+    stamp_ns: int, names: Sequence[str], position=None, velocity=None, effort=None,
+    frame_id: str = '',
+) -> bytes:
+    """
+    Serialize one JointState (the bytes a DDS writer puts on the wire, padding zeroed).
+
+    ``stamp_ns`` int ns; ``position`` / ``velocity`` / ``effort``: (J,) arrays (SI) or None (the
+    field is empty). The layout of a repeated ``names`` / ``frame_id`` / lengths is built once.
+    """
+    rows = _rows(1, (position, velocity, effort))
+    template, offsets = _template(frame_id, tuple(names), _sizes(rows))
+    out = bytearray(template)
+    TIME.pack_into(out, 4, int(stamp_ns) // NS_PER_S, int(stamp_ns) % NS_PER_S)
+    for at, a in zip(offsets, rows, strict=True):
+        if a is not None:
+            out[at:at + 8 * a.size] = a.tobytes()
+    return bytes(out)
+
+
 def encode_joint_states(
     stamps_ns, names: Sequence[str], position=None, velocity=None, effort=None, frame_id: str = ''
 ) -> list[bytes]:
@@ -115,20 +169,9 @@ def encode_joint_states(
     k = len(stamps)
     if k == 0:
         return []
-    template = write_header(0, frame_id)
-    write_strings(template, names)
-    rows, offsets = [], []
-    for values in (position, velocity, effort):
-        a = None if values is None else np.ascontiguousarray(values, dtype='<f8').reshape(k, -1)
-        n = 0 if a is None else a.shape[1]
-        template += b'\x00' * (-(len(template) - 4) % 4)
-        template += np.array([n], dtype=_U32).tobytes()
-        if n:
-            template += b'\x00' * (-(len(template) - 4) % 8)
-        offsets.append(len(template))
-        template += bytes(8 * n)
-        rows.append(a if n else None)
-    arr = np.tile(np.frombuffer(bytes(template), dtype=np.uint8), (k, 1))
+    rows = _rows(k, (position, velocity, effort))
+    template, offsets = _template(frame_id, tuple(names), _sizes(rows))
+    arr = np.tile(np.frombuffer(template, dtype=np.uint8), (k, 1))
     stamp = np.empty(k, dtype=[('sec', '<i4'), ('nanosec', '<u4')])
     stamp['sec'], stamp['nanosec'] = stamps // NS_PER_S, stamps % NS_PER_S
     arr[:, 4:12] = stamp.view(np.uint8).reshape(k, 8)

@@ -18,6 +18,7 @@ which is all the planner reads of it. The primitives are :mod:`wing_model.interf
 
 from __future__ import annotations
 
+from functools import lru_cache
 import struct
 from typing import NamedTuple
 
@@ -25,9 +26,11 @@ import numpy as np
 from wing_model.interfaces.cdr import (
     read_header,
     read_string,
+    TIME,
     write_header,
     write_string,
 )
+from wing_model.interfaces.stamps import NS_PER_S
 
 #: float64 values of a nav_msgs/Odometry after its child_frame_id, in message order.
 ODOMETRY_VALUES = 3 + 4 + 36 + 3 + 3 + 36
@@ -48,6 +51,9 @@ BATTERY = (
     'percentage',
 )
 _BATTERY = struct.Struct('<7f')
+#: the seven float32, then power_supply_status, power_supply_health, power_supply_technology and
+#: present (uint8, uint8, uint8, bool)
+_BATTERY_FIXED = struct.Struct('<7f4B')
 
 
 def _values_index(pos: int, count: int, buf) -> int:
@@ -90,6 +96,44 @@ def decode_battery(buf) -> tuple[int, dict[str, float]]:
     """Return ``(stamp ns, {field: value})`` of the :data:`BATTERY` fields of a BatteryState."""
     stamp, at = _battery_start(buf)
     return stamp, dict(zip(BATTERY, _BATTERY.unpack_from(buf, at), strict=True))
+
+
+@lru_cache(maxsize=8)
+def _battery_template(frame_id: str, location: str, serial_number: str) -> tuple[bytes, int]:
+    """Return a BatteryState with zero stamp and fixed fields, no cells; and their index."""
+    out = write_header(0, frame_id)
+    out += b'\x00' * (-(len(out) - 4) % 4)
+    at = len(out)
+    out += bytes(_BATTERY_FIXED.size)
+    out += bytes(8)  # cell_voltage, cell_temperature: empty sequences
+    write_string(out, location)
+    write_string(out, serial_number)
+    return bytes(out), at
+
+
+def encode_battery(
+    stamp: int,
+    values,
+    status: int,
+    health: int,
+    technology: int,
+    present: bool,
+    *,
+    location: str = '',
+    serial_number: str = '',
+    frame_id: str = '',
+) -> bytes:
+    """
+    Serialize a sensor_msgs/BatteryState without cell values (the bytes a DDS writer puts out).
+
+    ``stamp`` ns; ``values``: the seven :data:`BATTERY` floats in that order (V, °C, A, Ah, Ah,
+    Ah, fraction); ``status``, ``health``, ``technology``: the message's POWER_SUPPLY_* codes.
+    """
+    template, at = _battery_template(frame_id, location, serial_number)
+    out = bytearray(template)
+    out[4:12] = TIME.pack(int(stamp) // NS_PER_S, int(stamp) % NS_PER_S)
+    _BATTERY_FIXED.pack_into(out, at, *values, status, health, technology, bool(present))
+    return bytes(out)
 
 
 def wrench_values_index(buf) -> int:

@@ -314,8 +314,9 @@ class ForceEstimator(Node):
         )
         self.physics_calls += 1
         effort = loads.joint_torque.reshape(k, 2, n, 3).transpose(0, 2, 1, 3).reshape(k, n, 6)
-        force = loads.force_body.reshape(k, 2, n, 3)
-        moment = loads.moment_body.reshape(k, 2, n, 3)
+        wrenches = self._wrenches(
+            loads.force_body.reshape(k, 2, n, 3), loads.moment_body.reshape(k, 2, n, 3)
+        )
         for i, (traj, _, _) in enumerate(batch):
             out = trajectory_codec.encode(
                 traj.stamp,
@@ -324,7 +325,7 @@ class ForceEstimator(Node):
                 [traj.positions, traj.velocities, traj.accelerations, effort[i]],
             )
             self._torque_pub.publish(out)
-            self._publish_wrenches(traj, force[i], moment[i])
+            self._publish_wrenches(traj, *(w[i] for w in wrenches))
 
     def _make_lift_deficiency(self) -> IndicialLiftDeficiency | None:
         """
@@ -342,32 +343,41 @@ class ForceEstimator(Node):
             )
         return IndicialLiftDeficiency(sample_period=1.0 / self._gate.sample_rate)
 
-    def _publish_wrenches(self, traj: trajectory_codec.Trajectory, force, moment) -> None:
-        """Publish one chunk's wrenches from its (2, T, 3) body force and moment (port first)."""
+    def _wrenches(self, force, moment) -> tuple[list, list, list, list]:
+        """
+        Window means of a batch's (k, 2, T, 3) body force and moment (port wing first).
+
+        Returns per chunk, as lists: the window forces and moments (2, W, 3) and the chunk's
+        total force and moment (3,) of both wings; one pass over the whole batch.
+        """
         # index 0 is the port (left) wing, evaluated as a starboard wing, then mirrored: window
         # means first, then the mirror (a sign per component commutes with them)
-        n = force.shape[1]
-        frame = self._v['frame_id']
+        k, _, n, _ = force.shape
         d = self._decimation if n % self._decimation == 0 else n
         # sum / d is what ndarray.mean computes, without its Python wrapper per call
-        f_win = force.reshape(2, n // d, d, 3).sum(axis=2) / d
-        m_win = moment.reshape(2, n // d, d, 3).sum(axis=2) / d
-        f_win[0] = mirror_to_port(f_win[0])
-        m_win[0] = mirror_to_port(m_win[0], pseudo=True)
-        f_list, m_list = f_win.tolist(), m_win.tolist()
+        f_win = force.reshape(k, 2, n // d, d, 3).sum(axis=3) / d
+        m_win = moment.reshape(k, 2, n // d, d, 3).sum(axis=3) / d
+        f_win[:, 0] = mirror_to_port(f_win[:, 0])
+        m_win[:, 0] = mirror_to_port(m_win[:, 0], pseudo=True)
+        # equal windows: the chunk mean of both wings
+        total_f = (f_win[:, 0] + f_win[:, 1]).sum(axis=1) / (n // d)
+        total_m = (m_win[:, 0] + m_win[:, 1]).sum(axis=1) / (n // d)
+        return f_win.tolist(), m_win.tolist(), total_f.tolist(), total_m.tolist()
+
+    def _publish_wrenches(self, traj: trajectory_codec.Trajectory, f_win, m_win, f, m) -> None:
+        """Publish one chunk's window wrenches per wing and its total (from :meth:`_wrenches`)."""
+        frame = self._v['frame_id']
+        windows = len(f_win[0])
+        d = len(traj.offsets) // windows
         for side in (0, 1):
-            for w in range(n // d):
-                self._wrench_pubs[side].publish(
+            pub = self._wrench_pubs[side]
+            for w in range(windows):
+                pub.publish(
                     stamped_codec.encode_wrench(
-                        int(traj.times[w * d]), frame, f_list[side][w], m_list[side][w]
+                        int(traj.times[w * d]), frame, f_win[side][w], m_win[side][w]
                     )
                 )
-        # equal windows: the chunk mean of both wings
-        total_f = (f_win[0] + f_win[1]).sum(axis=0) / (n // d)
-        total_m = (m_win[0] + m_win[1]).sum(axis=0) / (n // d)
-        self._wrench_pubs[2].publish(
-            stamped_codec.encode_wrench(traj.stamp, frame, total_f.tolist(), total_m.tolist())
-        )
+        self._wrench_pubs[2].publish(stamped_codec.encode_wrench(traj.stamp, frame, f, m))
 
     # ------------------------------------------------------------------ diagnostics
     def _publish_diagnostics(self) -> None:

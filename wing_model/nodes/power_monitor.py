@@ -38,7 +38,7 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 import numpy as np  # noqa: I100 (after the ROS environment fix)
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from sensor_msgs.msg import BatteryState, JointState
+from sensor_msgs.msg import BatteryState
 from wing_model.interfaces import (
     diagnostics,
     joint_state_codec,
@@ -77,8 +77,6 @@ class PowerMonitor(Node):
         self._power_pub = common.publisher(self, 'joint_power')
         self._summary_pub = common.publisher(self, 'power_summary')
         self._battery_pub = common.publisher(self, 'battery')
-        # refilled per chunk (every field set each time): building one costs more than publishing
-        self._summary_msg, self._battery_msg = JointState(), BatteryState()
         self._diag_pub = common.publisher(self, '/diagnostics')
         common.subscription(self, 'estimated_torques', self._on_torques, raw=True)
         common.subscription(self, 'odom', self._on_odom, raw=True)
@@ -295,12 +293,11 @@ class PowerMonitor(Node):
         names = [*traj.joint_names, 'total']
         end_ns = int(traj.times[-1])
         self._last_stamp = end_ns
-        summary = self._summary_msg
-        summary.name = names
-        summary.header.stamp.sec, summary.header.stamp.nanosec = common.split_ns(end_ns)
-        summary.position = chunk.energy[-1].tolist()
-        summary.velocity = chunk.cycle_mean.tolist()
-        self._summary_pub.publish(summary)
+        self._summary_pub.publish(
+            joint_state_codec.encode_joint_state(
+                end_ns, names, position=chunk.energy[-1], velocity=chunk.cycle_mean
+            )
+        )
         self._battery_pub.publish(self._battery(end_ns, chunk))
         # joint_power last: it is the generator's acknowledgement, so everything above is out
         # before
@@ -318,27 +315,28 @@ class PowerMonitor(Node):
         else:
             self._set_level(diagnostics.OK, f'cycle-mean power {total_mean:.3f} W')
 
-    def _battery(self, stamp: int, chunk) -> BatteryState:
-        used = float(chunk.energy[-1, -1]) / self._v['drivetrain_efficiency']
+    def _battery(self, stamp: int, chunk) -> bytes:
+        """Serialize the BatteryState at ``stamp`` ns after ``chunk`` (no temperature model)."""
+        efficiency = self._v['drivetrain_efficiency']
+        used = float(chunk.energy[-1, -1]) / efficiency
         volts = float(self._v['battery_voltage'])
-        msg = self._battery_msg
-        msg.header.stamp.sec, msg.header.stamp.nanosec = common.split_ns(stamp)
-        msg.voltage = volts
-        msg.current = -float(chunk.chunk_mean_total) / self._v['drivetrain_efficiency'] / volts
-        msg.capacity = msg.design_capacity = float(self._v['battery_capacity'])
-        msg.charge = max(self._capacity_j - used, 0.0) / (3600.0 * volts)
-        msg.percentage = msg.charge / msg.capacity
-        msg.power_supply_status = BatteryState.POWER_SUPPLY_STATUS_DISCHARGING
-        msg.power_supply_health = (
+        capacity = float(self._v['battery_capacity'])
+        current = -float(chunk.chunk_mean_total) / efficiency / volts
+        charge = max(self._capacity_j - used, 0.0) / (3600.0 * volts)
+        health = (
             BatteryState.POWER_SUPPLY_HEALTH_GOOD
-            if msg.charge > 0
+            if charge > 0
             else BatteryState.POWER_SUPPLY_HEALTH_DEAD
         )
-        msg.power_supply_technology = BatteryState.POWER_SUPPLY_TECHNOLOGY_UNKNOWN
-        msg.present = True
-        msg.temperature = math.nan  # not modelled
-        msg.location = 'hull'
-        return msg
+        return stamped_codec.encode_battery(
+            stamp,
+            (volts, math.nan, current, charge, capacity, capacity, charge / capacity),
+            BatteryState.POWER_SUPPLY_STATUS_DISCHARGING,
+            health,
+            BatteryState.POWER_SUPPLY_TECHNOLOGY_UNKNOWN,
+            True,
+            location='hull',
+        )
 
     # ------------------------------------------------------------------ diagnostics
     def _set_level(self, level, message) -> None:
