@@ -279,3 +279,24 @@ def test_an_exception_in_the_supervisor_still_stops_every_node(ros_env):
         supervisor.run(fail_once_started)
     assert supervisor.returncode('power_monitor') == 0, out.getvalue()
     assert supervisor._spawner is None  # the spawner thread ended once no child was left
+
+
+def test_on_started_runs_once_every_node_is_started_and_a_failure_stops_them(ros_env):
+    out = io.StringIO()
+    specs = [
+        ProcessSpec('power_monitor', 'power_monitor', shared_files()),
+        ProcessSpec('force_estimator', 'force_estimator', shared_files()),
+    ]
+    supervisor = Supervisor(specs, env=ros_env, output=out)
+    seen = []
+
+    def set_up() -> None:
+        # every process exists (and may still be importing) when the caller's set-up runs
+        seen.append({name: proc.pid for name, proc in supervisor.procs.items()})
+        raise RuntimeError('client failed')
+
+    with pytest.raises(RuntimeError, match='client failed'):
+        supervisor.run(lambda _sup: False, on_started=set_up)
+    assert len(seen) == 1 and set(seen[0]) == {'power_monitor', 'force_estimator'}
+    for name in seen[0]:  # stopped, not left running
+        assert supervisor.returncode(name) is not None, out.getvalue()

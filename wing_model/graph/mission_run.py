@@ -290,31 +290,40 @@ def run_mission(
         specs = build_specs(args, mission, extra, workdir, run_id)
         subscribers, services = topology.readiness(specs)
         domain = int(env['ROS_DOMAIN_ID']) if env and env.get('ROS_DOMAIN_ID') else None
-        client = MissionClient(
-            domain_id=domain,
-            subscribers=subscribers,
-            services=services,
-            node_name='mission_watcher',
-            run_id=run_id,
-        )
-        try:
-            if subscribers:  # the planner waits (autostart off) until the client starts it
+        clients: list[MissionClient] = []
+
+        def make_client() -> None:
+            # built while the node processes import (about as long on this machine as the
+            # client's own rclpy start): the planner waits for it, autostart off
+            client = MissionClient(
+                domain_id=domain,
+                subscribers=subscribers,
+                services=services,
+                node_name='mission_watcher',
+                run_id=run_id,
+            )
+            clients.append(client)
+            if subscribers:
                 client.start_when_ready(START_TIMEOUT, _warn_not_subscribed)
+
+        def stop(_supervisor) -> bool:
+            client = clients[0]
+            if on_progress is not None:
+                on_progress(client.progress())
+            return client.is_complete()
+
+        try:
             with open(log_path, 'w', encoding='utf-8') as log:
                 output = _Tee(log, sys.stderr) if getattr(args, 'verbose', False) else log
-
-                def stop(_supervisor) -> bool:
-                    if on_progress is not None:
-                        on_progress(client.progress())
-                    return client.is_complete()
-
                 supervisor = Supervisor(specs, env=env, output=output)
-                code = supervisor.run(stop)
+                code = supervisor.run(stop, on_started=make_client)
         finally:
-            client.shutdown()
+            for client in clients:
+                client.shutdown()
     except BaseException:
         shutil.rmtree(workdir, ignore_errors=True)
         raise
+    client = clients[0]
     report = client.result()
     saved, save_error = None, None
     if args.record is not None and Path(args.record).is_dir():

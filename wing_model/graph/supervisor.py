@@ -371,8 +371,17 @@ class Supervisor:
     def _on_signal(self, signum, _frame) -> None:
         self._signal = signum
 
-    def run(self, stop_condition: Callable[[Supervisor], bool] | None = None) -> int:
-        """Start, supervise, stop; returns 0 on a clean stop, 1 if a node failed."""
+    def run(
+        self,
+        stop_condition: Callable[[Supervisor], bool] | None = None,
+        on_started: Callable[[], None] | None = None,
+    ) -> int:
+        """
+        Start, supervise, stop; returns 0 on a clean stop, 1 if a node failed.
+
+        ``on_started`` runs once every process is started, before supervising (the caller's own
+        set-up then overlaps the nodes' start-up); if it raises, the nodes are stopped.
+        """
         # SIGHUP (the terminal went away) stops the run as SIGINT does, unless it is ignored
         # (nohup)
         stopping = [signal.SIGINT, signal.SIGTERM] + [signal.SIGHUP] * (
@@ -381,6 +390,8 @@ class Supervisor:
         previous = {s: signal.signal(s, self._on_signal) for s in stopping}
         try:
             self.start()
+            if on_started is not None:
+                on_started()
             return self._supervise(stop_condition)
         finally:
             if any(proc.poll() is None for proc in self.procs.values()):
