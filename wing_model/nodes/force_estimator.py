@@ -67,8 +67,8 @@ from wing_model.physics import (
     evaluate_wing,
     IndicialLiftDeficiency,
     JointKinematics,
-    mirror_to_port,
 )
+from wing_model.physics.body_wrench import window_wrenches
 
 REQUIRED = ('positions', 'velocities', 'accelerations')
 #: Wall-clock period of /diagnostics, s (also sent at once after a rejection).
@@ -314,9 +314,14 @@ class ForceEstimator(Node):
         )
         self.physics_calls += 1
         effort = loads.joint_torque.reshape(k, 2, n, 3).transpose(0, 2, 1, 3).reshape(k, n, 6)
-        wrenches = self._wrenches(
-            loads.force_body.reshape(k, 2, n, 3), loads.moment_body.reshape(k, 2, n, 3)
-        )
+        wrenches = [  # per chunk: window forces, moments (2, W, 3), totals (3,)
+            w.tolist()
+            for w in window_wrenches(
+                loads.force_body.reshape(k, 2, n, 3),
+                loads.moment_body.reshape(k, 2, n, 3),
+                self._decimation,
+            )
+        ]
         for i, (traj, _, _) in enumerate(batch):
             out = trajectory_codec.encode(
                 traj.stamp,
@@ -343,29 +348,8 @@ class ForceEstimator(Node):
             )
         return IndicialLiftDeficiency(sample_period=1.0 / self._gate.sample_rate)
 
-    def _wrenches(self, force, moment) -> tuple[list, list, list, list]:
-        """
-        Window means of a batch's (k, 2, T, 3) body force and moment (port wing first).
-
-        Returns per chunk, as lists: the window forces and moments (2, W, 3) and the chunk's
-        total force and moment (3,) of both wings; one pass over the whole batch.
-        """
-        # index 0 is the port (left) wing, evaluated as a starboard wing, then mirrored: window
-        # means first, then the mirror (a sign per component commutes with them)
-        k, _, n, _ = force.shape
-        d = self._decimation if n % self._decimation == 0 else n
-        # sum / d is what ndarray.mean computes, without its Python wrapper per call
-        f_win = force.reshape(k, 2, n // d, d, 3).sum(axis=3) / d
-        m_win = moment.reshape(k, 2, n // d, d, 3).sum(axis=3) / d
-        f_win[:, 0] = mirror_to_port(f_win[:, 0])
-        m_win[:, 0] = mirror_to_port(m_win[:, 0], pseudo=True)
-        # equal windows: the chunk mean of both wings
-        total_f = (f_win[:, 0] + f_win[:, 1]).sum(axis=1) / (n // d)
-        total_m = (m_win[:, 0] + m_win[:, 1]).sum(axis=1) / (n // d)
-        return f_win.tolist(), m_win.tolist(), total_f.tolist(), total_m.tolist()
-
     def _publish_wrenches(self, traj: trajectory_codec.Trajectory, f_win, m_win, f, m) -> None:
-        """Publish one chunk's window wrenches per wing and its total (from :meth:`_wrenches`)."""
+        """Publish one chunk's window wrenches per wing and its total (lists, port wing first)."""
         frame = self._v['frame_id']
         windows = len(f_win[0])
         d = len(traj.offsets) // windows
