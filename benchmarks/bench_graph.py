@@ -23,7 +23,9 @@ wingbeat per message: ``--samples-per-message 40 --window 8``). It prints
   second, start-up included, sampled from /proc/<pid>/stat every 0.1 s (``proc_cpu.py``: the
   teardown after the last sample before a node exits is missed),
 * harness_cpu_s_per_sim_s: the same for this process (probe, launcher, sampler), which shares the
-  graph's cores.
+  graph's cores,
+* vm_loop_ms: the machine's speed just before and just after the run (``vm_speed.py``'s loop, best
+  of 2, ms): the shared VM runs the same code up to 2x apart from minute to minute.
 
 ``--json`` makes the last line one JSON object. Example: python benchmarks/bench_graph.py --json
 """
@@ -64,6 +66,7 @@ from wing_model.physics import DEFAULT_HYDRO_MODEL, HYDRO_MODELS
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from proc_cpu import CpuSampler, per_sim_second  # noqa: I100, E402
+from vm_speed import loop_ms  # noqa: E402
 
 #: Wall seconds the probe lets a burst gather before taking it (fewer wake-ups on the 2 cores).
 PROBE_BATCH_S = 0.02
@@ -185,6 +188,7 @@ def main(argv=None) -> int:
     generator = parameters_for([config_file('graph.yaml')], GENERATOR_NODE, required=True)
     samples = args.samples_per_message or int(generator['samples_per_message'])
     chunks = math.ceil(args.duration * float(generator['sample_rate']) / samples)
+    vm_before = loop_ms(2)
     harness_start = time.process_time()
     probe = Probe(domain, args.duration, chunks)
     probe.start()
@@ -225,6 +229,7 @@ def main(argv=None) -> int:
         'cpu_s_per_sim_s': per_sim_second(cpu, args.duration),
         'harness_cpu_s_per_sim_s': round(harness_cpu / args.duration, 6),
         'loadavg_1min': round(os.getloadavg()[0], 2),
+        'vm_loop_ms': [round(vm_before, 1), round(loop_ms(2), 1)],
     }
     print(
         f'realtime factor {result["realtime_factor"]:.1f}x over {args.duration:g} s simulated, '

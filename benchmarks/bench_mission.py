@@ -15,8 +15,10 @@ Without --record this is the command a user types, ``wing-model mission <mission
 plus one parameter file that gives the planner a ``report_path`` (no recorder runs; until session
 13 a recorder of the small mission_* topics ran to land the report, ~1.6 CPU s of a guillemot
 run); --record records the whole bag as ``make demo`` does and reads the report from it; --rerun
-also writes a Rerun recording. The load average (1 min) before and after the
-run is printed: other processes on this 2-core machine slow the graph down.
+also writes a Rerun recording. The load average (1 min) before and after the run is printed:
+other processes on this 2-core machine slow the graph down; so is ``vm_loop_ms``, the machine's own
+speed just before and after (``vm_speed.py``'s loop, best of 2, ms), since the shared VM runs the
+same code up to 2x apart from minute to minute.
 
 JSON (issue 15 contract, the names are kept): ``wall_s`` (the whole CLI), ``simulated_s``,
 ``energy_rel_error`` (|graph total / offline ``mission-energy`` total - 1|; the worst phase is
@@ -40,6 +42,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from proc_cpu import per_sim_second, run_sampled  # noqa: E402
+from vm_speed import loop_ms  # noqa: E402
 
 
 def main() -> int:
@@ -103,11 +106,13 @@ def main() -> int:
             cmd += ['--rerun', str(Path(tmp) / 'run.rrd')]
         if args.mock_hardware:
             cmd += ['--mock-hardware']
+        vm_before = loop_ms(2)
         load_before = os.getloadavg()[0]
         cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         result, node_cpu, wall = run_sampled(cmd)
         load_after = os.getloadavg()[0]
         cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        vm_after = loop_ms(2)
         # CPU of every process of the run (the launcher waits for its nodes, so they count): unlike
         # the wall time it hardly depends on the other load; cpu_s / cores bounds the wall time on
         # an idle machine
@@ -145,6 +150,7 @@ def main() -> int:
         'loadavg_1min_before': round(load_before, 2),
         'loadavg_1min_after': round(load_after, 2),
         'cpus': os.cpu_count(),
+        'vm_loop_ms': [round(vm_before, 1), round(vm_after, 1)],
     }
     print(result.stdout)
     for key, value in figures.items():

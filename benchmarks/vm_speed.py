@@ -29,13 +29,18 @@ def loop_seconds() -> float:
     return time.perf_counter() - start
 
 
+def loop_ms(runs: int = 3) -> float:
+    """Return the best of ``runs`` runs of the loop, ms (the benchmarks' ``vm_loop_ms``)."""
+    return 1e3 * min(loop_seconds() for _ in range(runs))
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument(
         '--json', action='store_true', help='print one JSON object as the last line'
     )
     args = parser.parse_args(argv)
-    best_ms = 1e3 * min(loop_seconds() for _ in range(3))
+    best_ms = loop_ms()
     print(f'fixed Python loop: {best_ms:.0f} ms (best of 3)')
     if args.json:
         print(json.dumps({'loop_ms': round(best_ms, 1)}))
