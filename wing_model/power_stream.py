@@ -85,21 +85,20 @@ class PowerAccumulator:
         dt = np.empty(n)
         np.subtract(t[1:], t[:-1], out=dt[1:])
         np.add(drawn[1:], drawn[:-1], out=energy[1:])
-        if self._prev is None:
+        prev = self._prev
+        if prev is None:  # the first sample starts at zero energy
             self._first_t = t[0]
-            energy[0] = 0.0
+            energy[0], dt[0] = 0.0, 0.0
             start = np.zeros(j + 1)
-            energy[1:] *= 0.5
-            energy[1:] *= dt[1:, None]
-        else:
-            t_prev, d_prev, start, r_prev = self._prev
+        else:  # the step from the previous chunk's last sample
+            t_prev, d_prev, start, _ = prev
             np.add(drawn[0], d_prev, out=energy[0])
             dt[0] = t[0] - t_prev
-            energy *= 0.5
-            energy *= dt[:, None]
+        energy *= 0.5
+        energy *= dt[:, None]
         np.cumsum(energy, axis=0, out=energy)
         energy += start
-        self._record_crossings(t, roll, energy)
+        self._record_crossings(prev, t, roll, energy)
         self._prev = (t[-1], drawn[-1], energy[-1], roll[-1])
         self.last_time_ns = int(times_ns[-1])
         self.chunks += 1
@@ -115,15 +114,16 @@ class PowerAccumulator:
         # add.reduce / n is ndarray.mean's own arithmetic, without its Python wrapper
         return ChunkPower(power, energy, cycle, float(np.add.reduce(drawn[:, j]) / n))
 
-    def _record_crossings(self, t, roll, energy) -> None:
+    def _record_crossings(self, prev, t, roll, energy) -> None:
         """
         Upward zero crossings (roll[i-1] < 0 <= roll[i]) within the chunk or from the last sample.
 
-        Time and energy linearly interpolated.
+        Time and energy linearly interpolated; ``prev``: the previous chunk's last sample (t s,
+        drawn, energy, roll) or None.
         """
         found = []
-        if self._prev is not None:
-            t_prev, _, e_prev, r_prev = self._prev
+        if prev is not None:
+            t_prev, _, e_prev, r_prev = prev
             if r_prev < 0.0 <= roll[0]:
                 found.append((t_prev, t[0], r_prev, roll[0], e_prev, energy[0]))
         # only the latest two crossings are kept: the earlier ones of a long chunk are not

@@ -101,10 +101,15 @@ def write_string(out: bytearray, text: str) -> None:
     out += data
 
 
+def write_stamp(buf, stamp: int) -> None:
+    """Write the Header stamp (ns) into a serialized Header-first message (``buf`` writable)."""
+    TIME.pack_into(buf, 4, int(stamp) // NS_PER_S, int(stamp) % NS_PER_S)
+
+
 def write_header(stamp: int, frame_id: str) -> bytearray:
     """Return the encapsulation header, std_msgs/Header stamp (ns) and frame_id."""
-    out = bytearray(ENCAPSULATION)
-    out += TIME.pack(int(stamp) // NS_PER_S, int(stamp) % NS_PER_S)
+    out = bytearray(ENCAPSULATION) + bytes(TIME.size)
+    write_stamp(out, stamp)
     write_string(out, frame_id)
     return out
 

@@ -25,8 +25,8 @@ from wing_model.interfaces.cdr import (
     read_f64_sequence,
     read_header,
     read_strings,
-    TIME,
     write_header,
+    write_stamp,
     write_strings,
 )
 from wing_model.interfaces.stamps import NS_PER_S
@@ -136,7 +136,7 @@ def encode_joint_state(
     rows = _rows(1, (position, velocity, effort))
     template, offsets = _template(frame_id, tuple(names), _sizes(rows))
     out = bytearray(template)
-    TIME.pack_into(out, 4, int(stamp_ns) // NS_PER_S, int(stamp_ns) % NS_PER_S)
+    write_stamp(out, stamp_ns)
     for at, a in zip(offsets, rows, strict=True):
         if a is not None:
             out[at:at + 8 * a.size] = a.tobytes()

@@ -26,11 +26,10 @@ import numpy as np
 from wing_model.interfaces.cdr import (
     read_header,
     read_string,
-    TIME,
     write_header,
+    write_stamp,
     write_string,
 )
-from wing_model.interfaces.stamps import NS_PER_S
 
 #: float64 values of a nav_msgs/Odometry after its child_frame_id, in message order.
 ODOMETRY_VALUES = 3 + 4 + 36 + 3 + 3 + 36
@@ -131,7 +130,7 @@ def encode_battery(
     """
     template, at = _battery_template(frame_id, location, serial_number)
     out = bytearray(template)
-    out[4:12] = TIME.pack(int(stamp) // NS_PER_S, int(stamp) % NS_PER_S)
+    write_stamp(out, stamp)
     _BATTERY_FIXED.pack_into(out, at, *values, status, health, technology, bool(present))
     return bytes(out)
 

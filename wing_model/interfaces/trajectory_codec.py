@@ -45,6 +45,7 @@ from wing_model.interfaces.cdr import (
     TIME,
     U32,
     write_header,
+    write_stamp,
     write_strings,
 )
 from wing_model.interfaces.stamps import NS_PER_S
@@ -368,7 +369,7 @@ def encode(
     sizes = tuple(0 if f is None else f.shape[1] for f in rows)
     template, plan = _encode_template(frame_id, tuple(joint_names), t, sizes)
     buf = template.copy()
-    buf[4:12] = np.frombuffer(TIME.pack(int(stamp) // NS_PER_S, int(stamp) % NS_PER_S), np.uint8)
+    write_stamp(buf, stamp)
     if t:
         trajectory_plan.write(plan, buf[4:], offsets, rows)
     return buf.tobytes()
