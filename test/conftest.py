@@ -78,3 +78,20 @@ def short_mission(tmp_path):
     from support.missions import write_mission
 
     return write_mission(tmp_path, name='iso.yaml')
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """Add the faulthandler stacks of nodes that crashed in a failed test to its report."""
+    outcome = yield
+    report = outcome.get_result()
+    if report.when != 'call' or not report.failed:
+        return
+    from support.crashes import fatal_blocks, logs_named_in
+
+    paths = logs_named_in(str(report.longrepr))
+    tmp_path = item.funcargs.get('tmp_path')
+    if tmp_path is not None:
+        paths += sorted(tmp_path.rglob('*.log'))
+    if blocks := fatal_blocks(paths):
+        report.sections.append(('node crashes (faulthandler)', '\n\n'.join(blocks)))

@@ -39,6 +39,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 import json
+import math
 import threading
 import time
 
@@ -226,7 +227,8 @@ class MissionClient:
         """
         self._auto = {
             'deadline': time.monotonic() + timeout,
-            'future': None,
+            'call': None,
+            'answer': None,
             'warned': False,
             'started': False,
             'on_timeout': on_timeout,
@@ -239,13 +241,16 @@ class MissionClient:
         return bool(self._auto and self._auto['started'])
 
     def _auto_start(self) -> None:
+        from wing_model.nodes.service_call import RetriedCall
+
         auto = self._auto
         if auto is None or auto['started']:
             return
-        if auto['future'] is not None:
-            if not auto['future'].done():
+        if auto['call'] is not None:
+            auto['call'].poll()  # an answer the planner dropped is asked for again
+            if not auto['call'].finished:
                 return
-            result, auto['future'] = auto['future'].result(), None
+            result, auto['call'] = auto['answer'].result(), None
             if (
                 result is not None
                 and result.success
@@ -265,7 +270,14 @@ class MissionClient:
             if auto['on_timeout'] is not None:
                 auto['on_timeout'](list(self.subscribers))
         if self._start.service_is_ready():
-            auto['future'] = self._start.call_async(self._trigger.Request())
+            # asked until the planner answers or leaves IDLE (then the timer stops): no timeout
+            auto['call'] = RetriedCall(
+                self._start,
+                self._trigger.Request(),
+                lambda future: auto.__setitem__('answer', future),
+                lambda: None,
+                timeout_s=math.inf,
+            )
 
     def abort(self, reason: str = '', timeout: float = 20.0) -> Answer:
         """

@@ -38,10 +38,8 @@ import wing_model.nodes  # noqa: F401  (ROS environment fix before rclpy)
 
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: I100 (after the ROS environment fix)
 import numpy as np
-from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 from wing_model.errors import ConfigError
@@ -62,6 +60,7 @@ from wing_model.mission.state_machine import (
     State,
 )
 from wing_model.nodes import common, runner
+from wing_model.nodes.generator_link import GeneratorLink
 
 # CHUNKING: re-exported
 from wing_model.nodes.planner_parameters import CHUNKING, declare, PARAMETERS  # noqa: F401
@@ -131,12 +130,7 @@ class MissionPlanner(Node):
         common.subscription(self, '/diagnostics', self._on_diagnostics)
         self.create_service(Trigger, '~/start', self._srv_start)
         self.create_service(Trigger, '~/abort', self._srv_abort)
-        self._param_client = self.create_client(
-            SetParameters, f'{v["generator_node"]}/set_parameters'
-        )
-        self._get_client = self.create_client(
-            GetParameters, f'{v["generator_node"]}/get_parameters'
-        )
+        self._generator = GeneratorLink(self, v['generator_node'])
         self._starting = (
             False  # get_parameters(ramp_time) in flight before the state machine starts
         )
@@ -145,7 +139,7 @@ class MissionPlanner(Node):
             deque()
         )  # issued by the state machine, odom not yet sent
         self._gait_sent: GaitCommand | None = None  # gait the generator confirmed
-        self._gait_request = None  # future of the set_parameters call in flight
+        self._gait_request: GaitCommand | None = None  # set_parameters in flight
         self._reported = False
         self._last_state_publish = -1.0
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -179,7 +173,7 @@ class MissionPlanner(Node):
         if self.sm.state is not State.IDLE or self._starting:
             state = 'starting' if self.sm.state is State.IDLE else self.sm.state.value
             response.success, response.message = False, f'mission is {state}, not IDLE'
-        elif not self._services_ready():
+        elif not self._generator.ready():
             response.success, response.message = (
                 False,
                 'kinematics generator parameter service not available',
@@ -199,9 +193,6 @@ class MissionPlanner(Node):
         return response
 
     # ------------------------------------------------------------------ flow
-    def _services_ready(self) -> bool:
-        return self._param_client.service_is_ready() and self._get_client.service_is_ready()
-
     def _start(self) -> None:
         """
         Read the generator's ramp_time, then start the state machine.
@@ -209,17 +200,16 @@ class MissionPlanner(Node):
         (gait placement depends on it).
         """
         self._starting = True
-        future = self._get_client.call_async(GetParameters.Request(names=['ramp_time']))
-        future.add_done_callback(self._on_ramp_time)
+        self._generator.read_ramp_time(self._on_ramp_time, self._start_failed)
 
-    def _on_ramp_time(self, future) -> None:
+    def _start_failed(self, reason: str) -> None:
+        self._starting = False
+        if self.sm.state is State.IDLE:  # not aborted meanwhile
+            self._handle(self.sm.abort(reason))
+
+    def _on_ramp_time(self, ramp_time: float) -> None:
         self._starting = False
         if self.sm.state is not State.IDLE:  # aborted meanwhile
-            return
-        try:
-            ramp_time = float(future.result().values[0].double_value)
-        except Exception as exc:  # noqa: BLE001 - transport failure or no such parameter
-            self._handle(self.sm.abort(f"reading the generator's ramp_time failed: {exc!r}"))
             return
         self.sm.ramp_time = ramp_time
         self.get_logger().info(
@@ -234,9 +224,10 @@ class MissionPlanner(Node):
             self.sm.state is State.IDLE
             and not self._starting
             and self._v['autostart']
-            and self._services_ready()
+            and self._generator.ready()
         ):
             self._start()
+        self._generator.poll()
         self._handle(self.sm.check_stale(time.monotonic()))
         now = time.monotonic()
         # progress for watchers; transitions publish at once
@@ -316,25 +307,22 @@ class MissionPlanner(Node):
             self._odom_pub.publish(self._odom(cmd))
 
     def _request_gait(self, gait: GaitCommand) -> None:
-        request = SetParameters.Request()
-        request.parameters = [
-            Parameter(name, value=float(value)).to_parameter_msg()
-            for name, value in gait.as_parameters().items()
-        ]
-        future = self._param_client.call_async(request)
-        self._gait_request = future
-        future.add_done_callback(lambda f, g=gait: self._on_gait_set(f, g))
+        self._gait_request = gait
+        self._generator.set_gait(
+            gait.as_parameters(),
+            lambda refused, g=gait: self._on_gait_set(g, refused),
+            self._gait_failed,
+        )
 
-    def _on_gait_set(self, future, gait: GaitCommand) -> None:
+    def _gait_failed(self, reason: str) -> None:
+        self._gait_request = None
+        if not self.sm.finished:
+            self._handle(self.sm.abort(reason))
+
+    def _on_gait_set(self, gait: GaitCommand, refused: list[str]) -> None:
         self._gait_request = None
         if self.sm.finished:
             return
-        try:
-            results = future.result().results
-        except Exception as exc:  # noqa: BLE001 - the service call failed in transport
-            self._handle(self.sm.abort(f"setting the generator's gait failed: {exc}"))
-            return
-        refused = [r.reason for r in results if not r.successful]
         if refused:
             self._handle(self.sm.abort(f'the generator refused the gait: {refused[0]}'))
             return
@@ -374,14 +362,7 @@ class MissionPlanner(Node):
 
         (no odom follows, so the generator stops).
         """
-        if not self._param_client.service_is_ready():
-            return
-        request = SetParameters.Request()
-        request.parameters = [
-            Parameter(name, value=float(value)).to_parameter_msg()
-            for name, value in self.sm.safe_gait.as_parameters().items()
-        ]
-        self._param_client.call_async(request)
+        self._generator.hold(self.sm.safe_gait.as_parameters())
 
     def _finish(self) -> None:
         self._reported = True
