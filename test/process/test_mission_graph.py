@@ -498,7 +498,9 @@ def test_actuator_error_on_diagnostics_aborts_into_the_safe_hold(tmp_path, ros_e
                     names=['roll_amplitude_deg', 'pitch_amplitude_deg', 'retraction_deg']
                 )
             )
-            assert client.wait_for(future.done, 10.0)
+            if not client.wait_for(future.done, 5.0):  # an answer lost in transport: ask again
+                get_params.remove_pending_request(future)
+                return None
             return [v.double_value for v in future.result().values]
 
         assert client.wait_for(

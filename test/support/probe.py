@@ -45,6 +45,10 @@ TOPICS = {
     '/diagnostics': (DiagnosticArray, common.DIAGNOSTICS_QOS),
     '/clock': (Clock, common.CLOCK_QOS),
 }
+#: Seconds a probe spins after a service is discovered before calling it: until the server's
+#: response writer matched the probe's reader, rmw_fastrtps drops the answer ("failed to send
+#: response (timeout)"), and the probe's view of the service can come first.
+SETTLE_S = 0.3
 #: A probe of one node's health only (fault tests): its /diagnostics.
 DIAGNOSTICS_ONLY = ('/diagnostics',)
 
@@ -153,9 +157,15 @@ class Probe:
         self.spin_until(future.done, timeout, what)
         return future.result()
 
+    def settle(self, seconds: float = SETTLE_S) -> None:
+        """Spin for ``seconds``: the server's side of a just-discovered service matches us too."""
+        end = time.monotonic() + seconds
+        self.spin_until(lambda: time.monotonic() >= end, seconds + 1.0, 'settling')
+
     def call(self, client, timeout: float = 30.0):
         """Call a ``std_srvs/Trigger`` service once it is ready; return the response."""
         self.spin_until(client.service_is_ready, timeout, 'service')
+        self.settle()  # a Trigger may not be idempotent: no second request if the answer is lost
         return self.wait_future(client.call_async(Trigger.Request()), timeout, 'service response')
 
     def parameter_client(self, node_name: str) -> AsyncParameterClient:
@@ -163,6 +173,7 @@ class Probe:
         self.spin_until(
             lambda: client.services_are_ready(), 30.0, f'{node_name} parameter services'
         )
+        self.settle()
         return client
 
     def close(self) -> None:
