@@ -37,7 +37,8 @@ def fatal_blocks(paths: list[Path]) -> list[str]:
                 continue
             tag = line.split(']', 1)[0] + ']' if line.startswith('[') else ''
             block = [f'{path}:']
-            for later in lines[i : i + 4 * MAX_LINES]:
+            window = i + 4 * MAX_LINES  # the crashed node's lines among the others'
+            for later in lines[i:window]:
                 if tag and not later.startswith(tag):
                     continue  # another node's line, interleaved
                 block.append(later)
